@@ -1,0 +1,2 @@
+add_library(perilune_campaigns INTERFACE)
+target_link_libraries(perilune_campaigns INTERFACE perilune_io)

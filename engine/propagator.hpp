@@ -1,0 +1,225 @@
+#pragma once
+// Adaptive propagation with exact event location and step handlers (Orekit's split of
+// propagator / event detector / step handler, on an Odeint-style stepper).
+//
+// Loop: attempt a step; on acceptance evaluate f at the end (it is the next step's first
+// stage, so it costs nothing extra), build the dense segment, and ask every detector
+// whether its switching function changed sign. The earliest root is located on the dense
+// output to `event_time_tol` (no force evaluations), then the step is re-taken from its
+// start to exactly that time so the state at the discontinuity carries the stepper's full
+// accuracy, never the interpolant's. The detector acts (stop, or change the system's mode)
+// and the integration restarts there with a fresh derivative: nothing is carried across a
+// discontinuity. Output and statistics read the dense segments; they never shorten steps.
+#include <cmath>
+#include <limits>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "engine/dense_output.hpp"
+#include "engine/embedded_rk.hpp"
+#include "engine/root_finding.hpp"
+
+namespace perilune::engine {
+
+enum class EventAction { kContinue, kStop };
+
+template <int N>
+class EventDetector {
+ public:
+  virtual ~EventDetector() = default;
+  // Switching function; an event is a sign change along the trajectory.
+  virtual double g(double t, const Vec<N>& y) = 0;
+  // Called at the located event with the exact state; may change the system's mode.
+  virtual EventAction on_event(double t, const Vec<N>& y) = 0;
+};
+
+template <int N, int K>
+class StepHandler {
+ public:
+  virtual ~StepHandler() = default;
+  virtual void on_step(const HermiteSegment<N, K>& segment) = 0;
+};
+
+struct PropagatorSettings {
+  double tolerance = 1e-10;
+  double initial_step = 1e-2;
+  double max_step = std::numeric_limits<double>::infinity();
+  double event_time_tol = 1e-6;
+  long max_steps = 50'000'000;
+};
+
+enum class PropagationStatus { kReachedEnd, kStoppedByEvent, kFailed };
+
+struct PropagationStats {
+  long n_steps = 0;
+  long n_rejected = 0;
+  long n_evals = 0;
+  long n_events = 0;
+};
+
+template <int N>
+struct PropagationOutcome {
+  PropagationStatus status = PropagationStatus::kReachedEnd;
+  double t = 0.0;
+  Vec<N> y;
+  PropagationStats stats;
+  std::string message;
+};
+
+template <class Tableau, OdeSystem System>
+class Propagator {
+ public:
+  static constexpr int N = System::kDim;
+  static constexpr int K = System::kSecondOrderDim;
+  using State = Vec<N>;
+  using Detector = EventDetector<N>;
+  using Handler = StepHandler<N, K>;
+
+  explicit Propagator(PropagatorSettings s) : settings_(s) {}
+
+  PropagationOutcome<N> run(System& sys, double t0, const State& y0, double t_end,
+                            std::span<Detector* const> detectors,
+                            std::span<Handler* const> handlers) {
+    PropagationOutcome<N> out;
+    PropagationStats& st = out.stats;
+    double t = t0;
+    State y = y0, f0, y1, f1;
+    auto eval = [&](double tt, const State& yy, State& ff) {
+      sys.derivative(tt, yy, ff);
+      ++st.n_evals;
+    };
+    eval(t, y, f0);
+    signs_.assign(detectors.size(), 0);
+    for (std::size_t k = 0; k < detectors.size(); ++k) signs_[k] = sign_of(detectors[k]->g(t, y));
+
+    double h = std::min(settings_.initial_step, settings_.max_step);
+    const double dir = t_end >= t0 ? 1.0 : -1.0;
+    h *= dir;
+    HermiteSegment<N, K> seg;
+    while (dir * (t_end - t) > 0.0) {
+      if (st.n_steps >= settings_.max_steps) {
+        return fail(out, t, y, "step limit reached (" + std::to_string(settings_.max_steps) +
+                                   " steps) at t = " + std::to_string(t));
+      }
+      bool last = false;
+      if (dir * (t + h - t_end) >= 0.0) {
+        h = t_end - t;
+        last = true;
+      }
+      const double err = stepper_.attempt(sys, t, y, f0, h, settings_.tolerance, y1);
+      st.n_evals += stepper_.kEvalsPerAttempt;
+      if (!(err <= 1.0)) {
+        ++st.n_rejected;
+        h *= stepper_.step_factor(err);
+        if (std::abs(h) < kMinRelStep * std::max(1.0, std::abs(t))) {
+          return fail(out, t, y,
+                      std::isfinite(err) ? "step size underflow at t = " + std::to_string(t)
+                                         : "non-finite state (NaN/Inf) at t = " +
+                                               std::to_string(t));
+        }
+        continue;
+      }
+      const double t1 = last ? t_end : t + h;
+      eval(t1, y1, f1);
+      ++st.n_steps;
+      seg.t0 = t;
+      seg.t1 = t1;
+      seg.y0 = y;
+      seg.f0 = f0;
+      seg.y1 = y1;
+      seg.f1 = f1;
+
+      // Earliest sign change among the detectors.
+      int hit = -1;
+      double t_hit = t1;
+      for (std::size_t k = 0; k < detectors.size(); ++k) {
+        const double g1 = detectors[k]->g(t1, y1);
+        const int s1 = sign_of(g1);
+        if (s1 == 0 || s1 == signs_[k] || signs_[k] == 0) continue;
+        auto gk = [&](double tt) { return detectors[k]->g(tt, seg(tt)); };
+        const double g0 = detectors[k]->g(t, y);
+        // g0 may carry the wrong sign by round-off just after this detector's last event;
+        // the stored sign is authoritative, so bracket from it.
+        const double g0b = sign_of(g0) == signs_[k] ? g0 : signs_[k] * 1e-300;
+        const double root = locate_root(gk, t, t1, g0b, g1, settings_.event_time_tol);
+        if (dir * (root - t_hit) < 0.0 || hit < 0) {
+          hit = static_cast<int>(k);
+          t_hit = root;
+        }
+      }
+
+      if (hit < 0) {
+        for (Handler* hd : handlers) hd->on_step(seg);
+        for (std::size_t k = 0; k < detectors.size(); ++k) {
+          const int s1 = sign_of(detectors[k]->g(t1, y1));
+          if (s1 != 0) signs_[k] = s1;
+        }
+        t = t1;
+        y = y1;
+        f0 = f1;
+        h *= stepper_.step_factor(err);
+        if (std::abs(h) > settings_.max_step) h = dir * settings_.max_step;
+        continue;
+      }
+
+      // Re-take the step exactly to the event time.
+      const double h_event = t_hit - t;
+      State y_event = y1;
+      if (t_hit != t1) {
+        if (h_event != 0.0) {
+          stepper_.attempt(sys, t, y, f0, h_event, settings_.tolerance, y_event);
+          st.n_evals += stepper_.kEvalsPerAttempt;
+        } else {
+          y_event = y;
+        }
+        seg.t1 = t_hit;
+        seg.y1 = y_event;
+        eval(t_hit, y_event, seg.f1);
+      }
+      if (seg.t1 != seg.t0) for (Handler* hd : handlers) hd->on_step(seg);
+      ++st.n_events;
+      signs_[hit] = -signs_[hit];
+      const EventAction action = detectors[hit]->on_event(t_hit, y_event);
+      t = t_hit;
+      y = y_event;
+      if (action == EventAction::kStop) {
+        out.status = PropagationStatus::kStoppedByEvent;
+        out.t = t;
+        out.y = y;
+        return out;
+      }
+      // The mode may have changed: fresh derivative, fresh signs for the other detectors.
+      eval(t, y, f0);
+      for (std::size_t k = 0; k < detectors.size(); ++k) {
+        if (static_cast<int>(k) == hit) continue;
+        const int s = sign_of(detectors[k]->g(t, y));
+        if (s != 0) signs_[k] = s;
+      }
+      // h stays: the step that was working is still the right scale after an interruption.
+    }
+    out.status = PropagationStatus::kReachedEnd;
+    out.t = t;
+    out.y = y;
+    return out;
+  }
+
+ private:
+  static constexpr double kMinRelStep = 1e-13;
+  static int sign_of(double g) { return g > 0.0 ? 1 : (g < 0.0 ? -1 : 0); }
+
+  static PropagationOutcome<N>& fail(PropagationOutcome<N>& out, double t, const State& y,
+                                     std::string msg) {
+    out.status = PropagationStatus::kFailed;
+    out.t = t;
+    out.y = y;
+    out.message = std::move(msg);
+    return out;
+  }
+
+  PropagatorSettings settings_;
+  EmbeddedRk<Tableau, System> stepper_;
+  std::vector<int> signs_;
+};
+
+}  // namespace perilune::engine

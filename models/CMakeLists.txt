@@ -1,0 +1,15 @@
+# Physics: gravity fields, ephemerides, body orientation, third bodies, shadow, spacecraft,
+# control laws, orbital elements, and their composition into lunar dynamics.
+add_library(perilune_models
+  spherical_harmonic_gravity.cpp
+  lunar_orientation.cpp
+  ephemeris.cpp
+  lunar_environment.cpp
+  orbital_elements.cpp
+  shadow.cpp
+  control_liu2022.cpp
+  lunar_dynamics.cpp
+)
+target_include_directories(perilune_models PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(perilune_models PUBLIC perilune_engine)
+target_compile_options(perilune_models PRIVATE ${PERILUNE_WARNINGS})

@@ -1,0 +1,92 @@
+#include "models/lunar_dynamics.hpp"
+
+#include <cmath>
+
+#include "models/constants.hpp"
+#include "models/third_body.hpp"
+
+namespace perilune::models {
+
+LunarDynamics::LunarDynamics(const SphericalHarmonicGravity& gravity,
+                             const LunarEnvironment& env, PerturbationSwitches perturbations,
+                             double epoch_tdb_seconds, const Spacecraft& craft,
+                             std::optional<Liu2022Law> law, ShadowModel shadow,
+                             const Mat3& equator_to_icrf)
+    : gravity_(gravity),
+      env_(env),
+      ws_(gravity.make_workspace()),
+      pert_(perturbations),
+      epoch_(epoch_tdb_seconds),
+      craft_(craft),
+      law_(std::move(law)),
+      shadow_(shadow),
+      eq_to_icrf_(equator_to_icrf) {
+  units_.length_km = 1738.0;
+  units_.time_s = std::sqrt(units_.length_km * units_.length_km * units_.length_km / gravity.mu());
+  units_.mass_kg = craft.mass_kg;
+}
+
+LunarDynamics::State LunarDynamics::initial_state(const Vec3& r_km, const Vec3& v_kms) const {
+  State y;
+  y.segment<3>(0) = r_km / units_.length_km;
+  y.segment<3>(3) = v_kms / units_.velocity_kms();
+  y[6] = 1.0;
+  return y;
+}
+
+OsculatingDetail LunarDynamics::osculating_equatorial(const State& y) const {
+  const Vec3 r = eq_to_icrf_.transpose() * position_km(y);
+  const Vec3 v = eq_to_icrf_.transpose() * velocity_kms(y);
+  return cartesian_to_osculating(r, v, gravity_.mu());
+}
+
+double LunarDynamics::lit_fraction(const Vec3& r_km, const Vec3& sun_km) const {
+  switch (mode_.light) {
+    case LightMode::kLit:
+      return 1.0;
+    case LightMode::kUmbra:
+      return 0.0;
+    case LightMode::kPenumbra:
+      return conical_lit_fraction(
+          conical_geometry(r_km, sun_km, constants::kRadiusMoon, constants::kRadiusSun));
+  }
+  return 1.0;
+}
+
+double LunarDynamics::thrust_fraction(double t, const State& y) const {
+  if (!law_ || !mode_.engine_commanded || !mode_.fuel_left) return 0.0;
+  return lit_fraction(position_km(y), sun_km(t));
+}
+
+void LunarDynamics::derivative(double t, const State& y, State& dy) {
+  const double t_sec = tdb_seconds(t);
+  const EnvironmentState env = env_.at(t_sec);
+  const Vec3 r = position_km(y);
+  Vec3 acc = env.icrf_to_body.transpose() * gravity_.acceleration(env.icrf_to_body * r, ws_);
+  if (pert_.earth) {
+    acc += pert_.earth_j2 ? third_body_oblate(constants::kMuEarth, constants::kJ2Earth,
+                                              constants::kRadiusEarth, env.earth_pole, r,
+                                              env.earth_km)
+                          : third_body_point_mass(constants::kMuEarth, r, env.earth_km);
+  }
+  if (pert_.sun) acc += third_body_point_mass(constants::kMuSun, r, env.sun_km);
+
+  double mdot = 0.0;
+  const double lit = law_ && mode_.engine_commanded && mode_.fuel_left ? lit_fraction(r, env.sun_km) : 0.0;
+  if (lit > 0.0) {
+    const Vec3 v = velocity_kms(y);
+    const Vec3 r_eq = eq_to_icrf_.transpose() * r;
+    const Vec3 v_eq = eq_to_icrf_.transpose() * v;
+    const OsculatingDetail osc = cartesian_to_osculating(r_eq, v_eq, gravity_.mu());
+    const Vec3 dir = eq_to_icrf_ * law_->direction(osc, r_eq, v_eq);
+    const double m = mass_kg(y);
+    const double thrust_n = craft_.thrust_N() * lit;
+    acc += (thrust_n / m * 1e-3) * dir;  // N/kg = m/s^2 -> km/s^2
+    mdot = -thrust_n / (craft_.isp_s * constants::kG0);
+  }
+  dy.segment<3>(0) = y.segment<3>(3);
+  dy.segment<3>(3) = acc / units_.accel_kms2();
+  dy[6] = mdot * units_.time_s / units_.mass_kg;
+}
+
+}  // namespace perilune::models

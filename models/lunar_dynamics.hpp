@@ -1,0 +1,100 @@
+#pragma once
+// Equations of motion of a spacecraft about the Moon (reference section 1), as an engine
+// OdeSystem in normalized units: length L = 1738 km, time T = sqrt(L^3 / mu_M), mass in
+// units of the initial mass. State y = (r / L, v / (L/T), m / m0), ICRF axes, Moon-centred.
+//
+//   r'' = a_M + a_E + a_S + a_T,    m' = -|T| f_lit / (Isp g0) while thrust is produced
+//
+// a_M: spherical-harmonic field evaluated in the body-fixed frame and rotated back;
+// a_E, a_S: third bodies (direct minus indirect); a_T = |T| f_lit / m along the control
+// direction. The discrete mode (engine commanded on, fuel left, light) changes only at
+// events, so within a step the right-hand side is smooth.
+#include <optional>
+
+#include "engine/ode_types.hpp"
+#include "models/control_liu2022.hpp"
+#include "models/lunar_environment.hpp"
+#include "models/shadow.hpp"
+#include "models/spacecraft.hpp"
+#include "models/spherical_harmonic_gravity.hpp"
+
+namespace perilune::models {
+
+struct PerturbationSwitches {
+  bool earth = true;
+  bool earth_j2 = true;
+  bool sun = true;
+};
+
+enum class LightMode { kLit, kPenumbra, kUmbra };
+
+struct DynamicsMode {
+  bool engine_commanded = false;  // hysteresis state of the switching law
+  bool fuel_left = true;
+  LightMode light = LightMode::kLit;
+};
+
+struct NormalizedUnits {
+  double length_km = 1738.0;
+  double time_s = 0.0;
+  double mass_kg = 1.0;
+  double velocity_kms() const { return length_km / time_s; }
+  double accel_kms2() const { return length_km / (time_s * time_s); }
+};
+
+class LunarDynamics {
+ public:
+  static constexpr int kDim = 7;
+  static constexpr int kSecondOrderDim = 3;
+  using State = engine::Vec<kDim>;
+
+  LunarDynamics(const SphericalHarmonicGravity& gravity, const LunarEnvironment& env,
+                PerturbationSwitches perturbations, double epoch_tdb_seconds,
+                const Spacecraft& craft, std::optional<Liu2022Law> law, ShadowModel shadow,
+                const Mat3& equator_to_icrf);
+
+  void derivative(double t, const State& y, State& dy);
+
+  const NormalizedUnits& units() const { return units_; }
+  double epoch_seconds() const { return epoch_; }
+  double tdb_seconds(double t) const { return epoch_ + t * units_.time_s; }
+
+  DynamicsMode& mode() { return mode_; }
+  const DynamicsMode& mode() const { return mode_; }
+  bool controlled() const { return law_.has_value(); }
+  const Liu2022Law* law() const { return law_ ? &*law_ : nullptr; }
+  ShadowModel shadow_model() const { return shadow_; }
+  const Spacecraft& spacecraft() const { return craft_; }
+  const LunarEnvironment& environment() const { return env_; }
+  const Mat3& equator_to_icrf() const { return eq_to_icrf_; }
+
+  // Fraction of full thrust produced at (t, y): 0 when off, out of fuel or in umbra, the lit
+  // fraction of the Sun's disc in penumbra (conical model), else 1.
+  double thrust_fraction(double t, const State& y) const;
+  // Osculating elements in the lunar-equator-of-epoch frame (km, km/s units).
+  OsculatingDetail osculating_equatorial(const State& y) const;
+  // Physical position (km) and velocity (km/s), ICRF.
+  Vec3 position_km(const State& y) const { return y.segment<3>(0) * units_.length_km; }
+  Vec3 velocity_kms(const State& y) const { return y.segment<3>(3) * units_.velocity_kms(); }
+  double mass_kg(const State& y) const { return y[6] * units_.mass_kg; }
+  double dry_mass_normalized() const { return craft_.dry_mass_kg() / units_.mass_kg; }
+  Vec3 sun_km(double t) const { return env_.at(tdb_seconds(t)).sun_km; }
+
+  State initial_state(const Vec3& r_km, const Vec3& v_kms) const;
+
+ private:
+  double lit_fraction(const Vec3& r_km, const Vec3& sun_km) const;
+  const SphericalHarmonicGravity& gravity_;
+  const LunarEnvironment& env_;
+  SphericalHarmonicGravity::Workspace ws_;
+  PerturbationSwitches pert_;
+  double epoch_;
+  Spacecraft craft_;
+  std::optional<Liu2022Law> law_;
+  ShadowModel shadow_;
+  Mat3 eq_to_icrf_;
+  NormalizedUnits units_;
+  DynamicsMode mode_;
+};
+
+}  // namespace perilune::models

@@ -1,0 +1,80 @@
+#pragma once
+// Gravitational acceleration and potential of a fully normalized spherical-harmonic field,
+// singularity-free at the poles (Pines 1973 formulation, normalized).
+//
+//   U(r) = (mu / r) sum_{n=0..N} (R/r)^n sum_{m=0..min(n,M)} Abar_nm(u) [C_nm r_m + S_nm i_m]
+//
+// with s, t, u = x/r, y/r, z/r, r_m + i i_m = (s + i t)^m (= cos^m(phi) e^{i m lambda}) and
+// Abar_nm = Pbar_nm(u) / cos^m(phi), the "derived" normalized Legendre functions, which are
+// polynomials in u and therefore finite at the poles. The gradient is (Pines):
+//   a = mu/r^2 (a1 + s a4, a2 + t a4, a3 + u a4),
+//   a1 = sum rho^n m Abar_nm (C r_{m-1} + S i_{m-1}),  a2 = sum rho^n m Abar_nm (S r_{m-1} - C i_{m-1})
+//   a3 = sum rho^n k3_nm Abar_{n,m+1} D_nm,           a4 = -sum rho^n k4_nm Abar_{n+1,m+1} D_nm
+// where D_nm = C r_m + S i_m and k3, k4 are the normalization ratios
+//   k3 = sqrt((2-d_m0)/2 (n-m)(n+m+1)),  k4 = sqrt((2-d_m0)/2 (2n+1)/(2n+3) (n+m+1)(n+m+2)).
+// (Derivation: differentiate the homogeneous form; uses (n+m+1) A_nm + u A_{n,m+1} =
+// A_{n+1,m+1} for the unnormalized A_nm = d^m P_n / du^m.)
+//
+// Algorithm: forward column recursion in n for rho^n Abar_nm (the standard normalized
+// three-term recursion, stable to high degree), run for blocks of kLanes consecutive orders
+// at once so the sequential dependency of one column is hidden behind the others and the
+// inner loops vectorize. Coefficients (C, S, recursion factors, k3, k4) are laid out per
+// block in exactly the order the loop reads them. No allocation, no division, no branch
+// in the inner loop.
+//
+// Range: Abar_nm at the poles grows like sqrt((n+m)!/(n-m)!) / (2^m m!), about 1e251 at
+// degree 1200 and beyond double range near degree 1450; models up to degree ~1400 are
+// therefore safe without extra scaling.
+// Accuracy: agrees with GeographicLib's Clenshaw summation to ~1e-14 relative at degree 165
+// (tests/gravity_vs_geographiclib_test.cpp).
+#include <Eigen/Core>
+
+#include <vector>
+
+#include "models/gravity_field.hpp"
+
+namespace perilune::models {
+
+class SphericalHarmonicGravity {
+ public:
+  static constexpr int kLanes = 4;
+
+  struct Workspace {
+    std::vector<double> rm, im;  // real/imag parts of (s + i t)^m, m = 0..M+1
+  };
+
+  SphericalHarmonicGravity(const GravityField& field, int degree, int order);
+
+  int degree() const { return degree_; }
+  int order() const { return order_; }
+  double mu() const { return mu_; }
+  double radius() const { return radius_; }
+
+  Workspace make_workspace() const;
+
+  // r in the body-fixed frame of the field, km. Returns the acceleration in km/s^2 and,
+  // if potential != nullptr, the potential in km^2/s^2 (positive convention, U = mu/r + ...).
+  Eigen::Vector3d acceleration(const Eigen::Vector3d& r, Workspace& ws,
+                               double* potential = nullptr) const;
+
+ private:
+  struct alignas(32) Row {  // one recursion step k of one block, for all lanes
+    double c[kLanes], s[kLanes];
+    double a0[kLanes], b0[kLanes];  // column m recursion at degree n = m + k
+    double a1[kLanes], b1[kLanes];  // column m + 1 recursion at degree n + 1
+    double k3[kLanes], k4[kLanes];
+  };
+  struct Block {
+    int m0 = 0;
+    int steps = 0;        // rows in this block
+    std::size_t first = 0;  // index of its first row
+  };
+
+  int degree_, order_;
+  double mu_, radius_;
+  std::vector<Row> rows_;
+  std::vector<Block> blocks_;
+  std::vector<double> sectoral_;  // Abar_mm, m = 0..M+1
+};
+
+}  // namespace perilune::models

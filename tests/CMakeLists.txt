@@ -1,0 +1,16 @@
+find_package(GTest REQUIRED)
+find_package(GeographicLib REQUIRED)
+find_package(Boost REQUIRED)
+
+# Every test binary gets the repository root so it can find presets and the data path.
+function(perilune_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE perilune_campaigns GTest::gtest_main ${GeographicLib_LIBRARIES})
+  target_include_directories(${name} PRIVATE ${GeographicLib_INCLUDE_DIRS} ${Boost_INCLUDE_DIRS})
+  target_compile_definitions(${name} PRIVATE PERILUNE_SOURCE_ROOT="${PERILUNE_SOURCE_ROOT}")
+  target_compile_options(${name} PRIVATE ${PERILUNE_WARNINGS})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endfunction()
+include(GoogleTest)
+
+perilune_test(gravity_test gravity_vs_geographiclib_test.cpp gravity_readers_test.cpp)
