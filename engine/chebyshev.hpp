@@ -5,7 +5,7 @@
 // positions, the Moon's orientation angles, Earth's pole): sampled once per campaign at
 // Chebyshev nodes (exact interpolation there, near-minimax elsewhere), then evaluated with
 // Clenshaw's recurrence in the hot loop at a cost of ~2 flops per coefficient.
-#include <Eigen/Core>
+#include <Eigen/Dense>
 
 #include <cmath>
 #include <stdexcept>

@@ -51,13 +51,17 @@ class EmbeddedRk {
     return norm;
   }
 
-  // Step-size factor after an attempt with error norm err (standard I-controller with
-  // safety 0.9, growth limited to 5x and shrink to 0.2x per attempt).
+  // Step-size factor after an attempt with error norm err: Odeint's default step adjuster
+  // (shrink by max(0.9 err^(-1/(q-1)), 0.2) with q the embedded order; grow by
+  // 0.9 err^(-1/p), at most 5x, only when err < 0.5), so step sequences match Odeint's.
   static double step_factor(double err) {
-    if (err == 0.0) return 5.0;
     if (!std::isfinite(err)) return 0.2;
-    const double exponent = err > 1.0 ? 1.0 / Tableau::kErrorOrder : 1.0 / (Tableau::kOrder);
-    return std::clamp(0.9 * std::pow(err, -exponent), 0.2, 5.0);
+    if (err > 1.0) return std::max(0.9 * std::pow(err, -1.0 / (Tableau::kErrorOrder - 1)), 0.2);
+    if (err < 0.5) {
+      const double floor = std::pow(5.0, -static_cast<double>(Tableau::kOrder));
+      return 0.9 * std::pow(std::max(err, floor), -1.0 / Tableau::kOrder);
+    }
+    return 1.0;
   }
 
  private:

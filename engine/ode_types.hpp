@@ -8,7 +8,7 @@
 // kSecondOrderDim lets dense output use quintic Hermite interpolation on positions
 // (value, first and second derivative at both ends) instead of cubic; nothing else in the
 // engine depends on what the state means.
-#include <Eigen/Core>
+#include <Eigen/Dense>
 
 #include <concepts>
 

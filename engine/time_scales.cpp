@@ -22,14 +22,12 @@ CivilTime parse_iso(std::string_view text) {
   int consumed = 0;
   const int n = std::sscanf(s.c_str(), "%4d-%2d-%2d%c%2d:%2d:%lf%n", &c.year, &c.month, &c.day,
                             &sep, &c.hour, &c.minute, &c.second, &consumed);
+  CivilTime d{};
+  int consumed_date = 0;
   const bool date_only =
-      std::sscanf(s.c_str(), "%4d-%2d-%2d%n", &c.year, &c.month, &c.day, &consumed) == 3 &&
-      consumed == static_cast<int>(s.size());
-  if (date_only) {
-    c.hour = c.minute = 0;
-    c.second = 0.0;
-    return c;
-  }
+      std::sscanf(s.c_str(), "%4d-%2d-%2d%n", &d.year, &d.month, &d.day, &consumed_date) == 3 &&
+      consumed_date == static_cast<int>(s.size());
+  if (date_only) return d;
   if (n != 7 || (sep != 'T' && sep != ' ') || consumed != static_cast<int>(s.size())) {
     throw std::invalid_argument("invalid UTC epoch '" + std::string(text) +
                                 "': expected ISO-8601 'YYYY-MM-DDTHH:MM:SS[.fff]'");

@@ -5,6 +5,8 @@ add_library(perilune_io
   data_path.cpp
   sha256.cpp
   gravity_readers.cpp
+  chebyshev_file.cpp
+  results_file.cpp
 )
 target_include_directories(perilune_io PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(perilune_io PUBLIC perilune_models PRIVATE ${HDF5_C_LIBRARIES} ${HDF5_HL_LIBRARIES} OpenSSL::Crypto)

@@ -17,7 +17,7 @@
 // |Delta_k| > delta_start_k and OFF only when every |Delta_k| < delta_stop_k. The two
 // switching functions are max_k |Delta_k|/delta_start_k - 1 (while OFF) and
 // max_k |Delta_k|/delta_stop_k - 1 (while ON).
-#include <Eigen/Core>
+#include <Eigen/Dense>
 
 #include "models/orbital_elements.hpp"
 

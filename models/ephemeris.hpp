@@ -7,7 +7,7 @@
 //   - DE405 (JPL): Chebyshev records converted once from Debian's casacore table by
 //     tools/convert-de405 and read by io/chebyshev_file.
 // Time arguments are TDB seconds since J2000.0.
-#include <Eigen/Core>
+#include <Eigen/Dense>
 
 #include <array>
 #include <memory>

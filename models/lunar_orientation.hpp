@@ -11,7 +11,7 @@
 // The "lunar equator of epoch" frame (where orbit elements are given): z along the lunar
 // pole at the epoch, x along the ascending node of the lunar equator on the ICRF equator
 // (the IAU "body equator and node of epoch" frame).
-#include <Eigen/Core>
+#include <Eigen/Dense>
 
 namespace perilune::models {
 

@@ -7,7 +7,7 @@
 // latitude u = argp + f is always well defined and is what the round trip uses, so the
 // Cartesian state is reproduced to ~1e-15 relative even where argp and f separately are not.
 // Elliptic orbits only (0 <= e < 1).
-#include <Eigen/Core>
+#include <Eigen/Dense>
 
 namespace perilune::models {
 

@@ -9,7 +9,7 @@
 //   of the Sun's disc = 1 - (overlap area)/(pi a_s^2), the circle-circle lens area (Montenbruck
 //   & Gill 2000, sec. 3.4.2 treat the same geometry). Penumbra starts at c = a_s + a_m,
 //   umbra at c = a_m - a_s; thrust (and mass flow) scale with the lit fraction.
-#include <Eigen/Core>
+#include <Eigen/Dense>
 
 namespace perilune::models {
 

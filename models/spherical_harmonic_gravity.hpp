@@ -27,7 +27,7 @@
 // therefore safe without extra scaling.
 // Accuracy: agrees with GeographicLib's Clenshaw summation to ~1e-14 relative at degree 165
 // (tests/gravity_vs_geographiclib_test.cpp).
-#include <Eigen/Core>
+#include <Eigen/Dense>
 
 #include <vector>
 

@@ -6,7 +6,7 @@
 // with g the body's field at a position relative to its centre. For the Sun g is a point
 // mass; for the Earth a point mass plus J2 about its pole of date k:
 //   g(d) = -mu d / |d|^3 - (3/2) J2 mu R^2 / |d|^5 [ (1 - 5 (d.k)^2/|d|^2) d + 2 (d.k) k ].
-#include <Eigen/Core>
+#include <Eigen/Dense>
 
 #include <cmath>
 

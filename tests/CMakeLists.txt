@@ -7,10 +7,12 @@ function(perilune_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE perilune_campaigns GTest::gtest_main ${GeographicLib_LIBRARIES})
   target_include_directories(${name} PRIVATE ${GeographicLib_INCLUDE_DIRS} ${Boost_INCLUDE_DIRS})
-  target_compile_definitions(${name} PRIVATE PERILUNE_SOURCE_ROOT="${PERILUNE_SOURCE_ROOT}")
+  target_compile_definitions(${name} PRIVATE PERILUNE_SOURCE_ROOT="${PERILUNE_SOURCE_ROOT}"
+    PERILUNE_BINARY="$<TARGET_FILE:perilune>")
   target_compile_options(${name} PRIVATE ${PERILUNE_WARNINGS})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endfunction()
 include(GoogleTest)
 
 perilune_test(gravity_test gravity_vs_geographiclib_test.cpp gravity_readers_test.cpp)
+perilune_test(models_test time_frames_ephemeris_test.cpp third_body_shadow_test.cpp integrator_elements_test.cpp)

@@ -1,0 +1,137 @@
+// perilune: the command line (../shared/spec/interface.md). Exit status: 0 all samples ended
+// normally; 2 usage, campaign-file or data error (nothing written); 3 at least one sample
+// failed (the rest are kept); 1 anything else.
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <unistd.h>
+
+#include "apps/summary_printer.hpp"
+#include "campaigns/campaign.hpp"
+#include "campaigns/campaign_models.hpp"
+#include "campaigns/campaign_runner.hpp"
+#include "io/data_path.hpp"
+#include "io/gravity_readers.hpp"
+
+namespace fs = std::filesystem;
+using namespace perilune;
+
+namespace {
+
+io::DataPath data_path(const std::string& dir) {
+  return dir.empty() ? io::DataPath() : io::DataPath(fs::path(dir));
+}
+
+void print_estimate(const campaigns::Campaign& c, std::ostream& out) {
+  // Force evaluations per simulated day at 50 km: about 1000 per revolution, 13 revolutions
+  // per day, scaled with the tolerance like an 8th-order method. Cost per evaluation grows
+  // with (degree + 2)^2; 20 ns per coefficient pair measured on the reference machine.
+  double core_seconds = 0.0;
+  for (std::size_t k = 0; k < c.sample_count(); ++k) {
+    const campaigns::Scenario s = c.sample(k);
+    const double evals = s.max_days * 13.0 * 1000.0 * std::pow(1e-10 / s.tolerance, 0.125);
+    const double per_eval = 2.0e-9 * (s.degree + 2.0) * (s.degree + 3.0) / 2.0 + 1.0e-6;
+    core_seconds += evals * per_eval;
+  }
+  const int cpus = campaigns::available_cpus();
+  out << "samples: " << c.sample_count() << "\n"
+      << "estimated cost (upper bound, every sample flown to max_days): " << std::fixed << std::setprecision(0)
+      << core_seconds << " core-seconds, about " << std::setprecision(1) << core_seconds / cpus / 60.0
+      << " minutes on " << cpus << " CPU(s)\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Perilune: Monte Carlo campaigns for low lunar orbits"};
+  app.set_version_flag("--version", PERILUNE_VERSION);
+  app.require_subcommand(1);
+
+  std::string campaign_file, out_file, data_dir, progress = "auto", summary_file;
+  int threads = 0;
+  bool overwrite = false;
+
+  CLI::App* run = app.add_subcommand("run", "run a campaign and write its results file");
+  run->add_option("campaign", campaign_file, "campaign file (TOML)")->required();
+  run->add_option("--out", out_file, "results file (default: results/<campaign name>.h5)");
+  run->add_option("--threads", threads, "worker threads (default: every CPU this process may use)")->check(CLI::NonNegativeNumber);
+  run->add_flag("--overwrite", overwrite, "replace an existing results file");
+  run->add_option("--data-dir", data_dir, "directory searched first for data files");
+  run->add_option("--progress", progress, "progress display")->check(CLI::IsMember({"auto", "bar", "log", "none"}));
+
+  CLI::App* validate = app.add_subcommand("validate", "parse and check a campaign; print sample count and cost estimate");
+  validate->add_option("campaign", campaign_file, "campaign file (TOML)")->required();
+  validate->add_option("--data-dir", data_dir, "directory searched first for data files");
+
+  CLI::App* summary = app.add_subcommand("summary", "print a results file as a table");
+  summary->add_option("file", summary_file, "results file (HDF5)")->required()->check(CLI::ExistingFile);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+
+  try {
+    if (*summary) {
+      apps::print_summary(summary_file, std::cout);
+      return 0;
+    }
+    const campaigns::Campaign c = campaigns::load_campaign(campaign_file);
+    const io::DataPath data = data_path(data_dir);
+    if (*validate) {
+      const campaigns::CampaignModels models(c, data);  // checks data files and degrees too
+      for (const auto& w : models.warnings) std::cout << "warning: " << w << "\n";
+      std::cout << campaign_file << ": valid\n";
+      print_estimate(c, std::cout);
+      return 0;
+    }
+    // run
+    fs::path out = out_file.empty() ? fs::path("results") / (c.name + ".h5") : fs::path(out_file);
+    if (fs::exists(out) && !overwrite) {
+      std::cerr << "error: " << out.string() << " exists; pass --overwrite to replace it\n";
+      return 2;
+    }
+    const fs::path dir = out.has_parent_path() ? out.parent_path() : fs::path(".");
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (access(dir.c_str(), W_OK) != 0) {
+      std::cerr << "error: cannot write to directory " << dir.string() << "\n";
+      return 2;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const campaigns::CampaignModels models(c, data);
+    for (const auto& w : models.warnings) std::cerr << "warning: " << w << "\n";
+    const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    campaigns::RunOptions opt;
+    opt.out = out;
+    opt.threads = threads;
+    opt.overwrite = overwrite;
+    opt.progress = progress == "bar" ? campaigns::ProgressMode::kBar
+                   : progress == "log" ? campaigns::ProgressMode::kLog
+                   : progress == "none" ? campaigns::ProgressMode::kNone
+                                        : campaigns::ProgressMode::kAuto;
+    const auto s = campaigns::run_campaign(c, models, opt, std::cerr);
+    std::cout << "\n";
+    apps::print_summary(out, std::cout, 20);
+    std::cout << "\nwall time: " << std::fixed << std::setprecision(2) << s.wall_seconds + setup << " s ("
+              << setup << " s set-up) on " << s.threads << " thread(s)\nresults: " << fs::absolute(out).string() << "\n";
+    return s.n_failed > 0 ? 3 : 0;
+  } catch (const campaigns::CampaignError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const io::DataNotFound& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const io::GravityFileError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,39 @@
+#pragma once
+// The immutable models a campaign shares across all its samples and threads: the gravity
+// field and one kernel per distinct (degree, order), the ephemeris and orientation
+// tabulated over the campaign's span, the epoch and the lunar-equator-of-epoch frame.
+#include <map>
+#include <memory>
+#include <utility>
+
+#include "campaigns/campaign.hpp"
+#include "engine/time_scales.hpp"
+#include "io/data_path.hpp"
+#include "models/gravity_field.hpp"
+#include "models/lunar_environment.hpp"
+#include "models/spherical_harmonic_gravity.hpp"
+
+namespace perilune::campaigns {
+
+class CampaignModels {
+ public:
+  CampaignModels(const Campaign& c, const io::DataPath& data);
+
+  const models::GravityField& field() const { return field_; }
+  const models::SphericalHarmonicGravity& kernel(int degree, int order) const;
+  const models::LunarEnvironment& environment() const { return *env_; }
+  const engine::Epoch& epoch() const { return epoch_; }
+  const models::Mat3& equator_to_icrf() const { return eq_to_icrf_; }
+  std::vector<std::string> warnings;
+
+ private:
+  models::GravityField field_;
+  std::map<std::pair<int, int>, std::unique_ptr<models::SphericalHarmonicGravity>> kernels_;
+  std::shared_ptr<const models::De405Data> de405_;
+  std::unique_ptr<models::EphemerisSource> ephemeris_;
+  std::unique_ptr<models::LunarEnvironment> env_;
+  engine::Epoch epoch_;
+  models::Mat3 eq_to_icrf_;
+};
+
+}  // namespace perilune::campaigns

@@ -1,0 +1,283 @@
+#include "campaigns/sample_runner.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "engine/propagator.hpp"
+#include "engine/rk_tableaus.hpp"
+#include "models/constants.hpp"
+#include "models/lunar_events.hpp"
+
+namespace perilune::campaigns {
+namespace {
+
+using models::LunarDynamics;
+using State = LunarDynamics::State;
+using Segment = engine::HermiteSegment<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>;
+
+enum class Var { kAltitude, kA, kE, kI, kRaan, kArgp, kMass, kThrusting, kX, kY, kZ, kLit };
+
+Var var_of(const std::string& name) {
+  static const std::vector<std::string>& names = trajectory_variables();
+  for (std::size_t k = 0; k < names.size(); ++k)
+    if (names[k] == name) return static_cast<Var>(k);
+  return Var::kAltitude;
+}
+
+double max_days_of(const Campaign& c) {
+  double m = c.base.max_days;
+  for (const GridAxis& ax : c.grid)
+    if (ax.key == "campaign.max_days")
+      for (double v : ax.values) m = std::max(m, v);
+  return m;
+}
+
+// Step handler: trajectory sampling and time-weighted statistics from the dense output.
+class SampleRecorder final : public engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim> {
+ public:
+  static constexpr int kSubSamples = 8;  // per step, midpoint rule for the time fractions
+
+  SampleRecorder(const Campaign& c, LunarDynamics& d, double t_end, std::size_t n_out)
+      : d_(d), edges_(c.histogram.edges()), e_bound_(0.0) {
+    for (const std::string& v : c.trajectory) vars_.push_back(var_of(v));
+    const double step = c.trajectory_step_min * 60.0 / d.units().time_s;
+    out_step_ = step;
+    n_out_ = n_out;
+    t_end_ = t_end;
+    traj_.assign(vars_.size(), std::vector<float>(n_out, std::numeric_limits<float>::quiet_NaN()));
+    hist_.assign(edges_.size() - 1, 0.0);
+  }
+
+  void set_e_bound(double b) { e_bound_ = b; }
+
+  void on_step(const Segment& seg) override {
+    const models::DynamicsMode& mode = d_.mode();
+    const bool maintaining = d_.controlled() && mode.fuel_left;
+    const double lit = light_fraction(seg.t0, seg.y0);
+    const bool producing = d_.controlled() && mode.engine_commanded && mode.fuel_left && lit > 0.0;
+    if (producing && !was_producing_) ++burns_;
+    was_producing_ = producing;
+    const double dt = seg.t1 - seg.t0;
+    if (producing) thrust_time_ += dt;
+    note_altitude(seg.y0);
+    note_altitude(seg.y1);
+    const double h = dt / kSubSamples;
+    for (int k = 0; k < kSubSamples; ++k) {
+      const State y = seg(seg.t0 + (k + 0.5) * h);
+      const double alt = note_altitude(y);
+      if (maintaining) {
+        maint_time_ += h;
+        hist_[bin_of(alt)] += h;
+        if (d_.osculating_equatorial(y).el.e < e_bound_) e_below_ += h;
+      }
+    }
+    // Trajectory samples in (t0, t1], plus t = 0 on the first step.
+    while (next_out_ < n_out_) {
+      const double t = static_cast<double>(next_out_) * out_step_;
+      if (t > seg.t1 || t > t_end_) break;
+      record(next_out_, t, seg(t), mode, producing);
+      ++next_out_;
+    }
+  }
+
+  double light_fraction(double t, const State& y) const {
+    switch (d_.mode().light) {
+      case models::LightMode::kLit: return 1.0;
+      case models::LightMode::kUmbra: return 0.0;
+      case models::LightMode::kPenumbra:
+        return models::conical_lit_fraction(models::conical_geometry(
+            d_.position_km(y), d_.sun_km(t), models::constants::kRadiusMoon, models::constants::kRadiusSun));
+    }
+    return 1.0;
+  }
+
+  void finish(SampleResult& r) const {
+    const double T = d_.units().time_s / 86400.0;
+    r.thrust_time_days = thrust_time_ * T;
+    r.burn_count = static_cast<std::int32_t>(burns_);
+    r.min_altitude_km = min_alt_;
+    r.max_altitude_km = max_alt_;
+    r.altitude_fraction.assign(hist_.size(), maint_time_ > 0 ? 0.0 : std::numeric_limits<double>::quiet_NaN());
+    if (maint_time_ > 0)
+      for (std::size_t k = 0; k < hist_.size(); ++k) r.altitude_fraction[k] = hist_[k] / maint_time_;
+    r.e_below_fraction = maint_time_ > 0 ? e_below_ / maint_time_ : std::numeric_limits<double>::quiet_NaN();
+    r.trajectory = traj_;
+  }
+
+ private:
+  double note_altitude(const State& y) {
+    const double alt = d_.position_km(y).norm() - models::constants::kRadiusMoon;
+    if (std::isnan(min_alt_) || alt < min_alt_) min_alt_ = alt;
+    if (std::isnan(max_alt_) || alt > max_alt_) max_alt_ = alt;
+    return alt;
+  }
+
+  std::size_t bin_of(double alt) const {
+    // edges_ = -inf, e1, ..., eK, +inf: bin b covers [edges_[b], edges_[b+1]).
+    std::size_t b = 0;
+    while (b + 2 < edges_.size() && alt >= edges_[b + 1]) ++b;
+    return b;
+  }
+
+  void record(std::size_t k, double t, const State& y, const models::DynamicsMode& mode, bool producing) {
+    const models::OsculatingDetail osc = d_.osculating_equatorial(y);
+    const models::Vec3 r = d_.position_km(y);
+    for (std::size_t v = 0; v < vars_.size(); ++v) {
+      double val = 0.0;
+      switch (vars_[v]) {
+        case Var::kAltitude: val = r.norm() - models::constants::kRadiusMoon; break;
+        case Var::kA: val = osc.el.a; break;
+        case Var::kE: val = osc.el.e; break;
+        case Var::kI: val = osc.el.i / models::constants::kDeg; break;
+        case Var::kRaan: val = osc.el.raan / models::constants::kDeg; break;
+        case Var::kArgp: val = osc.el.argp / models::constants::kDeg; break;
+        case Var::kMass: val = d_.mass_kg(y); break;
+        case Var::kThrusting:
+          val = producing ? 1.0 : (d_.controlled() && mode.engine_commanded && mode.fuel_left ? 2.0 : 0.0);
+          break;
+        case Var::kX: val = r.x(); break;
+        case Var::kY: val = r.y(); break;
+        case Var::kZ: val = r.z(); break;
+        case Var::kLit: val = light_fraction(t, y); break;
+      }
+      traj_[v][k] = static_cast<float>(val);
+    }
+  }
+
+  LunarDynamics& d_;
+  std::vector<Var> vars_;
+  std::vector<double> edges_;
+  std::vector<double> hist_;
+  std::vector<std::vector<float>> traj_;
+  double e_bound_;
+  double out_step_ = 0.0, t_end_ = 0.0;
+  std::size_t n_out_ = 0, next_out_ = 0;
+  double min_alt_ = std::numeric_limits<double>::quiet_NaN();
+  double max_alt_ = std::numeric_limits<double>::quiet_NaN();
+  double thrust_time_ = 0.0, maint_time_ = 0.0, e_below_ = 0.0;
+  long burns_ = 0;
+  bool was_producing_ = false;
+};
+
+}  // namespace
+
+std::size_t trajectory_length(const Campaign& c) {
+  if (c.trajectory_step_min <= 0 || c.trajectory.empty()) return 0;
+  return static_cast<std::size_t>(std::floor(max_days_of(c) * 1440.0 / c.trajectory_step_min + 1e-9)) + 1;
+}
+
+SampleResult run_sample(const Campaign& c, const CampaignModels& m, std::size_t index) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const Scenario s = c.sample(index);
+  SampleResult r;
+  r.index = index;
+
+  models::Spacecraft craft{s.mass_kg, s.fuel_kg, s.thrust_mN, s.isp_s};
+  const auto& kernel = m.kernel(static_cast<int>(s.degree), static_cast<int>(s.order));
+  const double deg = models::constants::kDeg;
+
+  // Initial state from the elements in the chosen frame.
+  models::KeplerElements el{s.a_km, s.e, s.i_deg * deg, s.raan_deg * deg, s.argp_deg * deg,
+                            s.mean_anomaly_deg * deg};
+  models::Vec3 r0, v0;
+  models::kepler_to_cartesian(el, kernel.mu(), r0, v0);
+  if (c.frame == "moon_equator_epoch") {
+    r0 = m.equator_to_icrf() * r0;
+    v0 = m.equator_to_icrf() * v0;
+  }
+
+  std::optional<models::Liu2022Law> law;
+  if (c.law == "liu2022") {
+    models::Liu2022Law l;
+    const models::OsculatingDetail osc0 =
+        models::cartesian_to_osculating(m.equator_to_icrf().transpose() * r0,
+                                        m.equator_to_icrf().transpose() * v0, kernel.mu());
+    l.target = {osc0.el.a, osc0.el.e, osc0.el.i};
+    l.start_tol = {s.start_a_km, s.start_e, s.start_i_deg * deg};
+    l.stop_tol = {s.stop_a_km, s.stop_e, s.stop_i_deg * deg};
+    l.weights = c.weights_given
+                    ? models::ElementTriple{s.weight_a, s.weight_e, s.weight_i}
+                    : models::ElementTriple{1.0 / (l.start_tol.a_km * l.start_tol.a_km),
+                                            1.0 / (l.start_tol.e * l.start_tol.e),
+                                            1.0 / (l.start_tol.i_rad * l.start_tol.i_rad)};
+    r.control_weights = {l.weights.a_km, l.weights.e, l.weights.i_rad};
+    law = l;
+  }
+  const models::ShadowModel shadow = c.shadow == "none"      ? models::ShadowModel::kNone
+                                     : c.shadow == "conical" ? models::ShadowModel::kConical
+                                                             : models::ShadowModel::kCylindrical;
+  LunarDynamics dyn(kernel, m.environment(), {c.earth, c.earth_j2, c.sun},
+                    m.epoch().tdb_seconds_since_j2000(), craft, law, shadow, m.equator_to_icrf());
+  const State y0 = dyn.initial_state(r0, v0);
+  const double T = dyn.units().time_s;
+  const double t_end = s.max_days * 86400.0 / T;
+
+  models::EventLog log;
+  std::vector<std::unique_ptr<models::LunarDetector>> owned;
+  owned.push_back(std::make_unique<models::ImpactDetector>(dyn, models::constants::kRadiusMoon));
+  if (law) {
+    dyn.mode().fuel_left = s.fuel_kg > 0.0 && s.thrust_mN > 0.0;
+    dyn.mode().engine_commanded =
+        law->deviation_ratio(dyn.osculating_equatorial(y0), law->start_tol) > 1.0;
+    const models::Vec3 sun0 = dyn.sun_km(0.0);
+    if (shadow == models::ShadowModel::kCylindrical) {
+      if (models::cylindrical_shadow_function(dyn.position_km(y0), sun0, models::constants::kRadiusMoon) < 0)
+        dyn.mode().light = models::LightMode::kUmbra;
+      owned.push_back(std::make_unique<models::CylindricalShadowDetector>(dyn, log));
+    } else if (shadow == models::ShadowModel::kConical) {
+      const auto geo = models::conical_geometry(dyn.position_km(y0), sun0, models::constants::kRadiusMoon,
+                                                models::constants::kRadiusSun);
+      if (geo.separation < geo.a_moon - geo.a_sun) dyn.mode().light = models::LightMode::kUmbra;
+      else if (geo.separation < geo.a_sun + geo.a_moon) dyn.mode().light = models::LightMode::kPenumbra;
+      using B = models::ConicalBoundaryDetector::Boundary;
+      owned.push_back(std::make_unique<models::ConicalBoundaryDetector>(dyn, log, B::kPenumbra));
+      owned.push_back(std::make_unique<models::ConicalBoundaryDetector>(dyn, log, B::kUmbra));
+    }
+    owned.push_back(std::make_unique<models::SwitchingDetector>(dyn, log));
+    if (dyn.mode().fuel_left) owned.push_back(std::make_unique<models::FuelDetector>(dyn, log));
+  }
+  std::vector<models::LunarDetector*> detectors;
+  for (auto& d : owned) detectors.push_back(d.get());
+
+  SampleRecorder recorder(c, dyn, t_end, trajectory_length(c));
+  recorder.set_e_bound(s.e_fraction_bound);
+  engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>* handlers[] = {&recorder};
+
+  engine::PropagatorSettings ps;
+  ps.tolerance = s.tolerance;
+  ps.event_time_tol = 1e-3 / T;
+  ps.initial_step = 10.0 / T;
+  engine::Propagator<engine::Rkf78Tableau, LunarDynamics> prop(ps);
+  const auto out = prop.run(dyn, 0.0, y0, t_end, detectors, handlers);
+
+  const double days = T / 86400.0;
+  r.n_steps = out.stats.n_steps;
+  r.n_force_evals = out.stats.n_evals;
+  switch (out.status) {
+    case engine::PropagationStatus::kStoppedByEvent:
+      r.status = SampleStatus::kImpact;
+      r.lifetime_days = out.t * days;
+      break;
+    case engine::PropagationStatus::kReachedEnd:
+      r.status = SampleStatus::kMaxDuration;
+      r.lifetime_days = s.max_days;
+      break;
+    case engine::PropagationStatus::kFailed:
+      r.status = SampleStatus::kFailed;
+      r.lifetime_days = out.t * days;
+      r.message = out.message;
+      break;
+  }
+  r.fuel_depleted_days = log.fuel_depleted_t * days;
+  if (law) {
+    r.maintenance_days = std::isnan(r.fuel_depleted_days) ? r.lifetime_days : r.fuel_depleted_days;
+    r.fuel_used_kg = (1.0 - out.y[6]) * dyn.units().mass_kg;
+  }
+  recorder.finish(r);
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return r;
+}
+
+}  // namespace perilune::campaigns

@@ -1,0 +1,19 @@
+#pragma once
+// Runs one sample end to end: initial state from the elements, dynamics, detectors,
+// propagation to impact or max_days, and the recorder's statistics and trajectory.
+// Thread-safe for distinct samples: all mutable state is local to the call.
+#include "campaigns/campaign.hpp"
+#include "campaigns/campaign_models.hpp"
+#include "io/sample_row.hpp"
+
+namespace perilune::campaigns {
+
+using SampleResult = io::SampleRow;
+using io::SampleStatus;
+
+// Number of trajectory output times for a campaign (0 when trajectories are off).
+std::size_t trajectory_length(const Campaign& c);
+
+SampleResult run_sample(const Campaign& c, const CampaignModels& models, std::size_t index);
+
+}  // namespace perilune::campaigns

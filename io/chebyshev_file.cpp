@@ -1,0 +1,80 @@
+#include "io/chebyshev_file.hpp"
+
+#include <hdf5.h>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace perilune::io {
+namespace {
+
+struct H5Handle {
+  hid_t id;
+  herr_t (*close)(hid_t);
+  ~H5Handle() {
+    if (id >= 0) close(id);
+  }
+};
+
+double read_attr_double(hid_t obj, const char* name, const std::string& file) {
+  if (H5Aexists(obj, name) <= 0) throw std::runtime_error(file + ": missing attribute '" + name + "'");
+  H5Handle a{H5Aopen(obj, name, H5P_DEFAULT), H5Aclose};
+  double v = 0;
+  if (H5Aread(a.id, H5T_NATIVE_DOUBLE, &v) < 0) throw std::runtime_error(file + ": cannot read attribute '" + name + "'");
+  return v;
+}
+
+models::ChebyshevBody read_body(hid_t file, const char* name, int n_records, const std::string& path) {
+  if (H5Lexists(file, name, H5P_DEFAULT) <= 0) throw std::runtime_error(path + ": missing dataset '/" + name + "'");
+  H5Handle ds{H5Dopen2(file, name, H5P_DEFAULT), H5Dclose};
+  models::ChebyshevBody b;
+  b.n_sub = static_cast<int>(read_attr_double(ds.id, "n_sub", path));
+  b.n_coef = static_cast<int>(read_attr_double(ds.id, "n_coef", path));
+  b.n_components = 3;
+  H5Handle sp{H5Dget_space(ds.id), H5Sclose};
+  hsize_t dims[4] = {0, 0, 0, 0};
+  if (H5Sget_simple_extent_ndims(sp.id) != 4) throw std::runtime_error(path + ": /" + std::string(name) + " must be 4-D");
+  H5Sget_simple_extent_dims(sp.id, dims, nullptr);
+  if (static_cast<int>(dims[0]) != n_records || static_cast<int>(dims[1]) != b.n_sub || dims[2] != 3 ||
+      static_cast<int>(dims[3]) != b.n_coef) {
+    throw std::runtime_error(path + ": /" + std::string(name) + " has a shape inconsistent with its attributes");
+  }
+  b.coef.resize(dims[0] * dims[1] * dims[2] * dims[3]);
+  if (H5Dread(ds.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, b.coef.data()) < 0) {
+    throw std::runtime_error(path + ": cannot read /" + std::string(name));
+  }
+  return b;
+}
+
+}  // namespace
+
+std::shared_ptr<const models::De405Data> read_de405(const std::filesystem::path& path) {
+  const std::string p = path.string();
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  H5Handle f{H5Fopen(p.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
+  if (f.id < 0) throw std::runtime_error(p + ": not a readable HDF5 file");
+  auto d = std::make_shared<models::De405Data>();
+  d->jd_start = read_attr_double(f.id, "jd_start", p);
+  d->record_days = read_attr_double(f.id, "record_days", p);
+  d->n_records = static_cast<int>(read_attr_double(f.id, "n_records", p));
+  d->emrat = read_attr_double(f.id, "emrat", p);
+  d->au_km = read_attr_double(f.id, "au_km", p);
+  d->moon = read_body(f.id, "moon", d->n_records, p);
+  d->emb = read_body(f.id, "emb", d->n_records, p);
+  d->sun = read_body(f.id, "sun", d->n_records, p);
+  d->librations = read_body(f.id, "librations", d->n_records, p);
+  d->source = p;
+  return d;
+}
+
+std::shared_ptr<const models::De405Data> load_de405(const DataPath& data) {
+  const auto path = data.require(
+      {kDe405FileName}, "DE405 ephemeris",
+      "Convert it once from Debian's casacore-data-jpl-de405 with tools/convert-de405 "
+      "(needs python3-casacore; scripts/install-deps installs both), or use "
+      "[perturbations] ephemeris = \"erfa\" and orientation = \"iau2009\".");
+  return read_de405(path);
+}
+
+}  // namespace perilune::io

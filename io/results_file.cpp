@@ -1,0 +1,440 @@
+#include "io/results_file.hpp"
+
+#include <hdf5.h>
+#include <hdf5_hl.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+
+namespace perilune::io {
+namespace {
+
+constexpr std::size_t kMessageLength = 256;
+const char* const kScalarResults[][2] = {
+    {"lifetime_days", "day"},        {"fuel_depleted_days", "day"},  {"maintenance_days", "day"},
+    {"fuel_used_kg", "kg"},          {"thrust_time_days", "day"},    {"min_altitude_km", "km"},
+    {"max_altitude_km", "km"},       {"e_below_fraction", "1"},      {"wall_seconds", "s"},
+};
+
+void check(herr_t st, const std::string& what) {
+  if (st < 0) throw std::runtime_error("HDF5: " + what + " failed");
+}
+hid_t checked(hid_t id, const std::string& what) {
+  if (id < 0) throw std::runtime_error("HDF5: " + what + " failed");
+  return id;
+}
+
+void attr_string(hid_t obj, const char* name, const std::string& value) {
+  hid_t t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, H5T_VARIABLE);
+  H5Tset_cset(t, H5T_CSET_UTF8);
+  hid_t sp = H5Screate(H5S_SCALAR);
+  hid_t a = checked(H5Acreate2(obj, name, t, sp, H5P_DEFAULT, H5P_DEFAULT), std::string("attribute ") + name);
+  const char* p = value.c_str();
+  check(H5Awrite(a, t, &p), std::string("write attribute ") + name);
+  H5Aclose(a);
+  H5Sclose(sp);
+  H5Tclose(t);
+}
+
+void attr_double(hid_t obj, const char* name, double v) {
+  hid_t sp = H5Screate(H5S_SCALAR);
+  hid_t a = checked(H5Acreate2(obj, name, H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT), name);
+  H5Awrite(a, H5T_NATIVE_DOUBLE, &v);
+  H5Aclose(a);
+  H5Sclose(sp);
+}
+
+void attr_doubles(hid_t obj, const char* name, const std::vector<double>& v) {
+  const hsize_t n = v.size();
+  hid_t sp = H5Screate_simple(1, &n, nullptr);
+  hid_t a = checked(H5Acreate2(obj, name, H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT), name);
+  H5Awrite(a, H5T_NATIVE_DOUBLE, v.data());
+  H5Aclose(a);
+  H5Sclose(sp);
+}
+
+void attr_strings(hid_t obj, const char* name, const std::vector<std::string>& v) {
+  hid_t t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, H5T_VARIABLE);
+  H5Tset_cset(t, H5T_CSET_UTF8);
+  const hsize_t n = v.size();
+  hid_t sp = n ? H5Screate_simple(1, &n, nullptr) : H5Screate(H5S_NULL);
+  hid_t a = checked(H5Acreate2(obj, name, t, sp, H5P_DEFAULT, H5P_DEFAULT), name);
+  std::vector<const char*> ptrs;
+  for (const auto& s : v) ptrs.push_back(s.c_str());
+  if (n) H5Awrite(a, t, ptrs.data());
+  H5Aclose(a);
+  H5Sclose(sp);
+  H5Tclose(t);
+}
+
+// Chunked dataset with a fill value; compressed when it is large.
+hid_t make_dataset(hid_t group, const char* name, hid_t type, std::vector<hsize_t> dims,
+                   std::vector<hsize_t> chunk, const void* fill, bool compress, const char* unit) {
+  std::vector<hsize_t> maxdims = dims;
+  hid_t sp = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), maxdims.data());
+  hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+  for (std::size_t k = 0; k < chunk.size(); ++k) chunk[k] = std::max<hsize_t>(1, std::min(chunk[k], std::max<hsize_t>(dims[k], 1)));
+  bool any_zero = false;
+  for (auto d : dims) any_zero |= d == 0;
+  if (!any_zero) {
+    H5Pset_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data());
+    if (compress) {
+      H5Pset_shuffle(dcpl);
+      H5Pset_deflate(dcpl, 4);
+    }
+  }
+  if (fill) H5Pset_fill_value(dcpl, type, fill);
+  H5Pset_fill_time(dcpl, H5D_FILL_TIME_ALLOC);
+  hid_t ds = checked(H5Dcreate2(group, name, type, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT), std::string("create dataset ") + name);
+  H5Pclose(dcpl);
+  H5Sclose(sp);
+  if (unit) attr_string(ds, "units", unit);
+  return ds;
+}
+
+void write_all(hid_t ds, hid_t memtype, const void* data) {
+  check(H5Dwrite(ds, memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write");
+}
+
+// Writes `count` elements at row `row` (row-major: one full row of a [n, ...] dataset).
+void write_row(hid_t ds, hid_t memtype, std::size_t row, const void* data) {
+  hid_t fs = H5Dget_space(ds);
+  const int rank = H5Sget_simple_extent_ndims(fs);
+  std::vector<hsize_t> dims(rank), start(rank, 0), count(rank);
+  H5Sget_simple_extent_dims(fs, dims.data(), nullptr);
+  start[0] = row;
+  count = dims;
+  count[0] = 1;
+  hsize_t n = 1;
+  for (int k = 1; k < rank; ++k) n *= dims[k];
+  if (n == 0) {
+    H5Sclose(fs);
+    return;
+  }
+  H5Sselect_hyperslab(fs, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+  hid_t ms = H5Screate_simple(1, &n, nullptr);
+  check(H5Dwrite(ds, memtype, ms, fs, H5P_DEFAULT, data), "write row");
+  H5Sclose(ms);
+  H5Sclose(fs);
+}
+
+hid_t status_enum_type() {
+  hid_t t = H5Tenum_create(H5T_NATIVE_INT8);
+  const char* names[] = {"pending", "impact", "max_duration", "failed"};
+  for (std::int8_t v = 0; v < 4; ++v) H5Tenum_insert(t, names[v], &v);
+  return t;
+}
+
+hid_t message_type() {
+  hid_t t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, kMessageLength);
+  H5Tset_strpad(t, H5T_STR_NULLTERM);
+  return t;
+}
+
+hid_t make_scale(hid_t group, const char* name, const std::vector<double>& values, const char* unit) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  hid_t ds = make_dataset(group, name, H5T_NATIVE_DOUBLE, {values.size()}, {values.size()}, &nan, false, unit);
+  if (!values.empty()) write_all(ds, H5T_NATIVE_DOUBLE, values.data());
+  check(H5DSset_scale(ds, name), "set dimension scale");
+  return ds;
+}
+
+}  // namespace
+
+std::string trajectory_unit(const std::string& v) {
+  if (v == "altitude_km" || v == "a_km" || v == "x_km" || v == "y_km" || v == "z_km") return "km";
+  if (v == "i_deg" || v == "raan_deg" || v == "argp_deg") return "degree";
+  if (v == "mass_kg") return "kg";
+  return "1";
+}
+
+struct ResultsWriter::Impl {
+  hid_t file = -1;
+  ResultsLayout layout;
+  hid_t status_t = -1, msg_t = -1;
+  std::map<std::string, hid_t> ds;  // results datasets by name
+  std::vector<hid_t> traj;
+  std::vector<hid_t> stats;
+  std::vector<SampleRow> kept;  // scalar copies for statistics (trajectories dropped)
+  bool closed = false;
+
+  hid_t d(const std::string& name) { return ds.at(name); }
+};
+
+ResultsWriter::ResultsWriter(const std::filesystem::path& path, const ResultsLayout& L, bool overwrite)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& I = *impl_;
+  I.layout = L;
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
+  I.file = H5Fcreate(path.c_str(), overwrite ? H5F_ACC_TRUNC : H5F_ACC_EXCL, H5P_DEFAULT, fapl);
+  H5Pclose(fapl);
+  if (I.file < 0) throw std::runtime_error("cannot create results file " + path.string());
+  const std::size_t n = L.n_samples;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+
+  for (const auto& [k, v] : L.string_attrs) attr_string(I.file, k.c_str(), v);
+  for (const auto& [k, v] : L.number_attrs) attr_double(I.file, k.c_str(), v);
+
+  std::vector<double> idx(n);
+  for (std::size_t k = 0; k < n; ++k) idx[k] = static_cast<double>(k);
+  hid_t sample = make_scale(I.file, "sample", idx, nullptr);
+  const std::size_t nbins = L.histogram_edges_km.size() - 1;
+  std::vector<double> bin_mid(nbins);
+  for (std::size_t b = 0; b < nbins; ++b) bin_mid[b] = static_cast<double>(b);
+  hid_t bin_scale = make_scale(I.file, "altitude_bin", bin_mid, nullptr);
+  attr_doubles(bin_scale, "bin_edges_km", L.histogram_edges_km);
+  hid_t weight_scale = make_scale(I.file, "weight_component", {0, 1, 2}, nullptr);
+  attr_strings(weight_scale, "names", {"W_a", "W_e", "W_i"});
+
+  // /inputs
+  hid_t gin = H5Gcreate2(I.file, "inputs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  for (const InputColumn& col : L.inputs) {
+    hid_t dsx = make_dataset(gin, col.name.c_str(), H5T_NATIVE_DOUBLE, {n}, {std::min<std::size_t>(n, 65536)}, &nan, n > 4096, col.unit.c_str());
+    write_all(dsx, H5T_NATIVE_DOUBLE, col.values.data());
+    H5DSattach_scale(dsx, sample, 0);
+    H5Dclose(dsx);
+  }
+  {
+    const std::size_t na = L.grid_axes.size();
+    std::vector<std::int32_t> gi(n * std::max<std::size_t>(na, 1), 0);
+    for (std::size_t s = 0; s < n && na; ++s)
+      for (std::size_t a = 0; a < na; ++a) gi[s * na + a] = L.grid_index[s][a];
+    const std::int32_t zero = 0;
+    hid_t g = make_dataset(gin, "grid_index", H5T_NATIVE_INT32, {n, std::max<std::size_t>(na, 1)}, {std::min<std::size_t>(n, 65536), std::max<std::size_t>(na, 1)}, &zero, false, "1");
+    write_all(g, H5T_NATIVE_INT32, gi.data());
+    attr_strings(g, "axes", L.grid_axes);
+    H5DSattach_scale(g, sample, 0);
+    H5Dclose(g);
+  }
+  H5Gclose(gin);
+
+  // /results
+  hid_t gres = H5Gcreate2(I.file, "results", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const hsize_t rchunk = std::min<std::size_t>(std::max<std::size_t>(n, 1), 1024);
+  I.status_t = status_enum_type();
+  I.msg_t = message_type();
+  const std::int8_t pending = 0;
+  I.ds["status"] = make_dataset(gres, "status", I.status_t, {n}, {rchunk}, &pending, false, nullptr);
+  attr_string(I.ds["status"], "description", "pending 0, impact 1, max_duration 2, failed 3; a row is final once not pending");
+  for (const auto& sr : kScalarResults) I.ds[sr[0]] = make_dataset(gres, sr[0], H5T_NATIVE_DOUBLE, {n}, {rchunk}, &nan, false, sr[1]);
+  const std::int32_t zi = 0;
+  const std::int64_t zl = 0;
+  I.ds["burn_count"] = make_dataset(gres, "burn_count", H5T_NATIVE_INT32, {n}, {rchunk}, &zi, false, "1");
+  I.ds["n_steps"] = make_dataset(gres, "n_steps", H5T_NATIVE_INT64, {n}, {rchunk}, &zl, false, "1");
+  I.ds["n_force_evals"] = make_dataset(gres, "n_force_evals", H5T_NATIVE_INT64, {n}, {rchunk}, &zl, false, "1");
+  char empty[kMessageLength] = {};
+  I.ds["message"] = make_dataset(gres, "message", I.msg_t, {n}, {rchunk}, empty, false, nullptr);
+  I.ds["altitude_fraction"] = make_dataset(gres, "altitude_fraction", H5T_NATIVE_DOUBLE, {n, nbins}, {rchunk, nbins}, &nan, false, "1");
+  attr_doubles(I.ds["altitude_fraction"], "bin_edges_km", L.histogram_edges_km);
+  I.ds["control_weights"] = make_dataset(gres, "control_weights", H5T_NATIVE_DOUBLE, {n, 3}, {rchunk, 3}, &nan, false, "km^-2, 1, rad^-2");
+  for (auto& [name, id] : I.ds) H5DSattach_scale(id, sample, 0);
+  H5DSattach_scale(I.ds["altitude_fraction"], bin_scale, 1);
+  H5DSattach_scale(I.ds["control_weights"], weight_scale, 1);
+  H5Gclose(gres);
+
+  // /trajectories
+  hid_t gtr = H5Gcreate2(I.file, "trajectories", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  hid_t time = make_scale(gtr, "time_days", L.time_days, "day");
+  const float fnan = std::numeric_limits<float>::quiet_NaN();
+  for (const std::string& v : L.trajectory_vars) {
+    hid_t t = make_dataset(gtr, v.c_str(), H5T_NATIVE_FLOAT, {n, L.time_days.size()}, {1, L.time_days.size()}, &fnan, true, trajectory_unit(v).c_str());
+    H5DSattach_scale(t, sample, 0);
+    if (!L.time_days.empty()) H5DSattach_scale(t, time, 1);
+    I.traj.push_back(t);
+  }
+  H5Dclose(time);
+  H5Gclose(gtr);
+
+  // /statistics: maps over the grid axes (filled at close).
+  hid_t gst = H5Gcreate2(I.file, "statistics", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  if (!L.grid_axes.empty()) {
+    std::vector<hsize_t> shape;
+    std::vector<hid_t> scales;
+    for (std::size_t a = 0; a < L.grid_axes.size(); ++a) {
+      std::string nm = L.grid_axes[a];
+      std::replace(nm.begin(), nm.end(), '.', '_');
+      scales.push_back(make_scale(gst, nm.c_str(), L.grid_values[a], nullptr));
+      shape.push_back(L.grid_values[a].size());
+    }
+    const char* maps[][2] = {{"lifetime_days", "day"}, {"maintenance_days", "day"}, {"fuel_used_kg", "kg"},
+                             {"impacted_with_fuel_left", "1"}};
+    for (const auto& m : maps) {
+      hid_t sd = make_dataset(gst, m[0], H5T_NATIVE_DOUBLE, shape, shape, &nan, false, m[1]);
+      for (std::size_t a = 0; a < scales.size(); ++a) H5DSattach_scale(sd, scales[a], static_cast<unsigned>(a));
+      I.stats.push_back(sd);
+    }
+    for (hid_t s : scales) H5Dclose(s);
+  }
+  H5Gclose(gst);
+  H5Dclose(sample);
+  H5Dclose(bin_scale);
+  H5Dclose(weight_scale);
+
+  check(H5Fstart_swmr_write(I.file), "start SWMR write mode");
+}
+
+ResultsWriter::~ResultsWriter() {
+  try {
+    close();
+  } catch (...) {
+  }
+}
+
+void ResultsWriter::write(const SampleRow& r) {
+  Impl& I = *impl_;
+  const std::size_t k = r.index;
+  const std::map<std::string, double> scalars = {
+      {"lifetime_days", r.lifetime_days},       {"fuel_depleted_days", r.fuel_depleted_days},
+      {"maintenance_days", r.maintenance_days}, {"fuel_used_kg", r.fuel_used_kg},
+      {"thrust_time_days", r.thrust_time_days}, {"min_altitude_km", r.min_altitude_km},
+      {"max_altitude_km", r.max_altitude_km},   {"e_below_fraction", r.e_below_fraction},
+      {"wall_seconds", r.wall_seconds}};
+  for (const auto& [name, v] : scalars) write_row(I.d(name), H5T_NATIVE_DOUBLE, k, &v);
+  write_row(I.d("burn_count"), H5T_NATIVE_INT32, k, &r.burn_count);
+  write_row(I.d("n_steps"), H5T_NATIVE_INT64, k, &r.n_steps);
+  write_row(I.d("n_force_evals"), H5T_NATIVE_INT64, k, &r.n_force_evals);
+  char msg[kMessageLength] = {};
+  std::strncpy(msg, r.message.c_str(), kMessageLength - 1);
+  write_row(I.d("message"), I.msg_t, k, msg);
+  if (!r.altitude_fraction.empty()) write_row(I.d("altitude_fraction"), H5T_NATIVE_DOUBLE, k, r.altitude_fraction.data());
+  write_row(I.d("control_weights"), H5T_NATIVE_DOUBLE, k, r.control_weights.data());
+  for (std::size_t v = 0; v < I.traj.size() && v < r.trajectory.size(); ++v)
+    write_row(I.traj[v], H5T_NATIVE_FLOAT, k, r.trajectory[v].data());
+  // Status last: a reader that sees a final status sees the whole row.
+  const std::int8_t st = static_cast<std::int8_t>(r.status);
+  for (auto& [name, id] : I.ds) H5Dflush(id);
+  for (hid_t t : I.traj) H5Dflush(t);
+  write_row(I.d("status"), I.status_t, k, &st);
+  SampleRow kept = r;
+  kept.trajectory.clear();
+  kept.message.clear();
+  I.kept.push_back(std::move(kept));
+}
+
+void ResultsWriter::flush() {
+  if (impl_->file >= 0) H5Fflush(impl_->file, H5F_SCOPE_GLOBAL);
+}
+
+void ResultsWriter::close() {
+  Impl& I = *impl_;
+  if (I.closed || I.file < 0) return;
+  I.closed = true;
+  if (!I.stats.empty()) {
+    std::size_t cells = 1;
+    for (const auto& v : I.layout.grid_values) cells *= v.size();
+    std::vector<std::vector<double>> maps(4, std::vector<double>(cells, std::numeric_limits<double>::quiet_NaN()));
+    for (const SampleRow& r : I.kept) {
+      std::size_t cell = 0;
+      for (std::size_t a = 0; a < I.layout.grid_values.size(); ++a)
+        cell = cell * I.layout.grid_values[a].size() + static_cast<std::size_t>(I.layout.grid_index[r.index][a]);
+      maps[0][cell] = r.lifetime_days;
+      maps[1][cell] = r.maintenance_days;
+      maps[2][cell] = r.fuel_used_kg;
+      maps[3][cell] = r.status == SampleStatus::kImpact && r.maintenance_days > 0 && std::isnan(r.fuel_depleted_days) ? 1.0 : 0.0;
+    }
+    for (std::size_t k = 0; k < I.stats.size(); ++k) write_all(I.stats[k], H5T_NATIVE_DOUBLE, maps[k].data());
+  }
+  for (hid_t s : I.stats) H5Dclose(s);
+  for (auto& [name, id] : I.ds) H5Dclose(id);
+  for (hid_t t : I.traj) H5Dclose(t);
+  H5Tclose(I.status_t);
+  H5Tclose(I.msg_t);
+  H5Fclose(I.file);
+  I.file = -1;
+}
+
+ResultsSummary read_results_summary(const std::filesystem::path& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
+  if (f < 0) f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) throw std::runtime_error(path.string() + ": not a readable HDF5 results file");
+  ResultsSummary s;
+  auto read_str_attr = [&](const char* name) -> std::string {
+    if (H5Aexists(f, name) <= 0) return "";
+    hid_t a = H5Aopen(f, name, H5P_DEFAULT);
+    hid_t t = H5Aget_type(a);
+    std::string out;
+    if (H5Tget_class(t) == H5T_STRING) {
+      if (H5Tis_variable_str(t) > 0) {
+        char* p = nullptr;
+        hid_t mt = H5Tcopy(H5T_C_S1);
+        H5Tset_size(mt, H5T_VARIABLE);
+        H5Tset_cset(mt, H5Tget_cset(t));
+        if (H5Aread(a, mt, &p) >= 0 && p) {
+          out = p;
+          H5free_memory(p);
+        }
+        H5Tclose(mt);
+      }
+    } else {
+      double v = 0;
+      H5Aread(a, H5T_NATIVE_DOUBLE, &v);
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.15g", v);
+      out = buf;
+    }
+    H5Tclose(t);
+    H5Aclose(a);
+    return out;
+  };
+  for (const char* k : {"format", "format_version", "software_version", "created_utc", "campaign_name",
+                        "campaign_sha256", "seed", "n_samples", "gravity_model", "gravity_degree", "gravity_sha256"})
+    s.attrs[k] = read_str_attr(k);
+  if (s.attrs["format"] != "perilune-campaign") {
+    H5Fclose(f);
+    throw std::runtime_error(path.string() + ": not a Perilune results file (root attribute format != perilune-campaign)");
+  }
+  s.n_samples = static_cast<std::size_t>(std::stod(s.attrs["n_samples"]));
+  auto read_doubles = [&](const std::string& name) {
+    std::vector<double> v(s.n_samples, std::numeric_limits<double>::quiet_NaN());
+    hid_t d = H5Dopen2(f, name.c_str(), H5P_DEFAULT);
+    if (d >= 0) {
+      if (s.n_samples) H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+      H5Dclose(d);
+    }
+    return v;
+  };
+  hid_t gin = H5Gopen2(f, "inputs", H5P_DEFAULT);
+  H5G_info_t info;
+  H5Gget_info(gin, &info);
+  for (hsize_t k = 0; k < info.nlinks; ++k) {
+    char name[256];
+    H5Lget_name_by_idx(gin, ".", H5_INDEX_NAME, H5_ITER_INC, k, name, sizeof name, H5P_DEFAULT);
+    if (std::string(name) == "grid_index") continue;
+    s.input_names.push_back(name);
+    s.inputs.push_back(read_doubles(std::string("inputs/") + name));
+  }
+  H5Gclose(gin);
+  for (const auto& sr : kScalarResults) s.results[sr[0]] = read_doubles(std::string("results/") + sr[0]);
+  s.results["burn_count"] = read_doubles("results/burn_count");
+  {
+    s.status.assign(s.n_samples, 0);
+    std::vector<std::int8_t> st(s.n_samples, 0);
+    hid_t d = H5Dopen2(f, "results/status", H5P_DEFAULT);
+    if (s.n_samples) H5Dread(d, H5T_NATIVE_INT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, st.data());
+    H5Dclose(d);
+    for (std::size_t k = 0; k < s.n_samples; ++k) s.status[k] = st[k];
+  }
+  {
+    hid_t d = H5Dopen2(f, "results/message", H5P_DEFAULT);
+    hid_t t = message_type();
+    std::vector<char> buf(s.n_samples * kMessageLength, 0);
+    if (s.n_samples) H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data());
+    for (std::size_t k = 0; k < s.n_samples; ++k)
+      s.messages.emplace_back(buf.data() + k * kMessageLength, strnlen(buf.data() + k * kMessageLength, kMessageLength));
+    H5Tclose(t);
+    H5Dclose(d);
+  }
+  H5Fclose(f);
+  return s;
+}
+
+}  // namespace perilune::io
