@@ -106,11 +106,13 @@ class Parser {
   std::string file_;
 };
 
+// Reads t[leaf] into the scenario field registered as `section.name` (name defaults to leaf;
+// nested tables such as start_tolerance pass "start_tolerance.a_km").
 void read_numeric(Parser& p, const toml::table& t, const std::string& section,
-                  const std::string& key, Scenario& s) {
-  const std::string dotted = section + "." + key;
+                  const std::string& leaf, Scenario& s, const std::string& name = "") {
+  const std::string dotted = section + "." + (name.empty() ? leaf : name);
   const NumericKey* nk = find_numeric_key(dotted);
-  const toml::node& n = *t.get(key);
+  const toml::node& n = *t.get(leaf);
   s.*(nk->field) = p.number(n, dotted);
   p.where[dotted] = n.source();
 }
@@ -285,7 +287,7 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& na
         const auto& tt = p.table(*n, sec);
         p.check_keys(tt, sec, {"a_km", "e", "i_deg"});
         for (const char* k : {"a_km", "e", "i_deg"})
-          if (tt.get(k)) read_numeric(p, tt, "control", std::string(tol) + "." + k, s);
+          if (tt.get(k)) read_numeric(p, tt, "control", k, s, std::string(tol) + "." + k);
       }
     }
     if (auto* n = tb.get("weights")) {
@@ -296,7 +298,7 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& na
         p.check_keys(tt, "control.weights", {"a", "e", "i"});
         for (const char* k : {"a", "e", "i"}) {
           if (!tt.get(k)) p.fail(n->source(), "control.weights", "give all of a, e, i (or \"auto\")");
-          read_numeric(p, tt, "control", std::string("weights.") + k, s);
+          read_numeric(p, tt, "control", k, s, std::string("weights.") + k);
         }
         c.weights_given = true;
       }

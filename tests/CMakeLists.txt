@@ -16,3 +16,13 @@ include(GoogleTest)
 
 perilune_test(gravity_test gravity_vs_geographiclib_test.cpp gravity_readers_test.cpp)
 perilune_test(models_test time_frames_ephemeris_test.cpp third_body_shadow_test.cpp integrator_elements_test.cpp)
+perilune_test(campaign_test campaign_test.cpp results_file_test.cpp control_test.cpp)
+
+# The results file as outside tools see it: h5py, pandas and xarray from Debian's
+# /usr/bin/python3 (the first python3 on PATH may lack them).
+find_program(PERILUNE_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT PERILUNE_PYTHON)
+  message(FATAL_ERROR "Debian's /usr/bin/python3 is required for the results-file tests; run scripts/install-deps")
+endif()
+add_test(NAME python_reads_results
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/run_check.sh $<TARGET_FILE:perilune> ${PERILUNE_PYTHON})

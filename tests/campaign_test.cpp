@@ -1,0 +1,72 @@
+// Campaign files: presets parse; bad input gets one error naming file, line and key.
+#include <gtest/gtest.h>
+
+#include "campaigns/campaign.hpp"
+#include "campaigns/campaign_models.hpp"
+#include "test_support.hpp"
+
+using namespace perilune::campaigns;
+
+namespace {
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_campaign(text, "bad.toml");
+  } catch (const CampaignError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Campaign, PresetsParse) {
+  for (const char* p : {"quickstart.toml", "liu2022-uncontrolled-i3.toml", "liu2022-maintained-20mN-i3.toml",
+                        "liu2022-maintained-quick.toml"}) {
+    const Campaign c = load_campaign(perilune::testing::source_root() / "campaigns/presets" / p);
+    EXPECT_EQ(c.sample_count(), 1u) << p;
+  }
+}
+
+TEST(Campaign, UnknownKeysAndImpossibleValuesNameFileLineKey) {
+  const std::string e1 = error_of("[orbit]\na_km = 1788.0\nfrobnicate = 3\n");
+  EXPECT_NE(e1.find("bad.toml:3"), std::string::npos) << e1;
+  EXPECT_NE(e1.find("orbit.frobnicate"), std::string::npos) << e1;
+  EXPECT_NE(e1.find("a_km"), std::string::npos) << e1;  // lists the valid keys
+
+  const std::string e2 = error_of("[orbit]\na_km = 1700.0\n");
+  EXPECT_NE(e2.find("bad.toml:2"), std::string::npos) << e2;
+  EXPECT_NE(e2.find("orbit.a_km"), std::string::npos) << e2;
+
+  EXPECT_NE(error_of("[orbit]\ne = 1.0\n").find("orbit.e"), std::string::npos);
+  EXPECT_NE(error_of("[spacecraft]\nmass_kg = -5.0\n").find("spacecraft.mass_kg"), std::string::npos);
+  EXPECT_NE(error_of("[spacecraft]\nfuel_kg = -1.0\n").find("spacecraft.fuel_kg"), std::string::npos);
+  EXPECT_NE(error_of("[control]\nlaw = \"magic\"\n").find("liu2022"), std::string::npos);
+  EXPECT_NE(error_of("[nonsense]\n").find("unknown section"), std::string::npos);
+  EXPECT_NE(error_of("[orbit\n").find("bad.toml:1"), std::string::npos);
+  EXPECT_NE(error_of("[grid]\n\"orbit.i_deg\" = { start = 0.0, stop = 200.0, step = 10.0 }\n").find("grid.orbit.i_deg"),
+            std::string::npos);
+}
+
+TEST(Campaign, DegreeAboveTheModelIsRejectedWithKey) {
+  const Campaign c = parse_campaign("[gravity]\nmodel = \"LP165P\"\ndegree = 200\n", "deg.toml");
+  try {
+    CampaignModels m(c, perilune::io::DataPath());
+    FAIL();
+  } catch (const CampaignError& e) {
+    EXPECT_NE(std::string(e.what()).find("gravity.degree"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("165"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Campaign, GridIsFullFactorialLastAxisFastest) {
+  const Campaign c = parse_campaign(
+      "[grid]\n\"orbit.i_deg\" = { start = 0.0, stop = 90.0, step = 30.0 }\n\"orbit.raan_deg\" = [0.0, 120.0]\n",
+      "grid.toml");
+  ASSERT_EQ(c.sample_count(), 8u);
+  EXPECT_DOUBLE_EQ(c.sample(0).i_deg, 0.0);
+  EXPECT_DOUBLE_EQ(c.sample(1).raan_deg, 120.0);
+  EXPECT_DOUBLE_EQ(c.sample(2).i_deg, 30.0);
+  EXPECT_DOUBLE_EQ(c.sample(7).i_deg, 90.0);
+  EXPECT_EQ(c.grid_index(7), (std::vector<int>{3, 1}));
+}

@@ -1,0 +1,45 @@
+"""Reads a Perilune results file with h5py, pandas (via h5py) and xarray (h5netcdf) and
+checks the contract of ../shared/spec/interface.md. Usage: check_results.py FILE.h5"""
+import sys
+
+import h5py
+import numpy as np
+
+path = sys.argv[1]
+with h5py.File(path, "r", swmr=True) as f:
+    assert f.attrs["format"] == "perilune-campaign", f.attrs["format"]
+    assert int(f.attrs["format_version"]) == 1
+    n = int(f.attrs["n_samples"])
+    for key in ("software_version", "created_utc", "campaign_name", "campaign_toml", "campaign_sha256",
+                "seed", "gravity_model", "gravity_degree", "gravity_sha256"):
+        assert key in f.attrs, key
+    status = f["results/status"][...]
+    assert status.shape == (n,)
+    assert h5py.check_enum_dtype(f["results/status"].dtype) == {
+        "pending": 0, "impact": 1, "max_duration": 2, "failed": 3}
+    assert (status != 0).all(), "rows still pending after the run"
+    for name in ("lifetime_days", "fuel_depleted_days", "maintenance_days", "fuel_used_kg",
+                 "thrust_time_days", "burn_count", "min_altitude_km", "max_altitude_km",
+                 "n_steps", "n_force_evals", "wall_seconds", "message", "altitude_fraction",
+                 "control_weights"):
+        assert name in f["results"], name
+        assert f["results"][name].shape[0] == n
+    assert f["results/lifetime_days"].attrs["units"] == "day"
+    assert np.isinf(f["results/altitude_fraction"].attrs["bin_edges_km"][[0, -1]]).all()
+    assert "orbit_i_deg" in f["inputs"] and f["inputs/orbit_i_deg"].attrs["units"] == "degree"
+    t = f["trajectories/time_days"][...]
+    alt = f["trajectories/altitude_km"][...]
+    assert alt.shape == (n, t.size) and alt.dtype == np.float32
+    assert np.isfinite(alt[0, 0]) and 10.0 < alt[0, 0] < 100.0
+    # pandas through h5py: one row per sample
+    import pandas as pd
+    df = pd.DataFrame({k: f["results"][k][...] for k in ("lifetime_days", "n_steps", "min_altitude_km")})
+    assert len(df) == n
+
+import xarray as xr
+ds = xr.open_dataset(path, group="results", engine="h5netcdf", phony_dims="access")
+assert "sample" in ds.dims and ds.sizes["sample"] == n, ds
+assert float(ds["lifetime_days"][0]) > 0
+tr = xr.open_dataset(path, group="trajectories", engine="h5netcdf", phony_dims="access")
+assert tr["altitude_km"].dims == ("sample", "time_days"), tr["altitude_km"].dims
+print("results file OK:", n, "samples")
