@@ -3,7 +3,9 @@
 // failed (the rest are kept); 1 anything else.
 #include <CLI/CLI.hpp>
 
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -20,6 +22,9 @@ namespace fs = std::filesystem;
 using namespace perilune;
 
 namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop.store(true); }
 
 io::DataPath data_path(const std::string& dir) {
   return dir.empty() ? io::DataPath() : io::DataPath(fs::path(dir));
@@ -50,21 +55,36 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", PERILUNE_VERSION);
   app.require_subcommand(1);
 
-  std::string campaign_file, out_file, data_dir, progress = "auto", summary_file;
+  std::string campaign_file, out_file, data_dir, progress = "auto", summary_file, shard;
+  std::vector<std::string> shard_files;
   int threads = 0;
-  bool overwrite = false;
+  bool overwrite = false, resume = false;
 
   CLI::App* run = app.add_subcommand("run", "run a campaign and write its results file");
   run->add_option("campaign", campaign_file, "campaign file (TOML)")->required();
   run->add_option("--out", out_file, "results file (default: results/<campaign name>.h5)");
   run->add_option("--threads", threads, "worker threads (default: every CPU this process may use)")->check(CLI::NonNegativeNumber);
-  run->add_flag("--overwrite", overwrite, "replace an existing results file");
+  auto* ow = run->add_flag("--overwrite", overwrite, "replace an existing results file");
+  run->add_flag("--resume", resume, "continue an interrupted run of the same campaign (hash must match)")->excludes(ow);
+  run->add_option("--shard", shard, "run shard K of N (1-based K), a cost-balanced 1/N of the samples")
+      ->check([](const std::string& v) {
+        int k = 0, n = 0;
+        char c = 0;
+        return std::sscanf(v.c_str(), "%d/%d%c", &k, &n, &c) == 2 && n >= 1 && k >= 1 && k <= n
+                   ? std::string()
+                   : std::string("expected K/N with 1 <= K <= N, e.g. 2/8");
+      });
   run->add_option("--data-dir", data_dir, "directory searched first for data files");
   run->add_option("--progress", progress, "progress display")->check(CLI::IsMember({"auto", "bar", "log", "none"}));
 
   CLI::App* validate = app.add_subcommand("validate", "parse and check a campaign; print sample count and cost estimate");
   validate->add_option("campaign", campaign_file, "campaign file (TOML)")->required();
   validate->add_option("--data-dir", data_dir, "directory searched first for data files");
+
+  CLI::App* merge = app.add_subcommand("merge", "merge shard results files into one");
+  merge->add_option("out", out_file, "merged results file")->required();
+  merge->add_option("shards", shard_files, "shard files")->required()->check(CLI::ExistingFile);
+  merge->add_flag("--overwrite", overwrite, "replace an existing output");
 
   CLI::App* summary = app.add_subcommand("summary", "print a results file as a table");
   summary->add_option("file", summary_file, "results file (HDF5)")->required()->check(CLI::ExistingFile);
@@ -81,6 +101,13 @@ int main(int argc, char** argv) {
       apps::print_summary(summary_file, std::cout);
       return 0;
     }
+    if (*merge) {
+      const std::size_t pending = campaigns::merge_results(out_file, {shard_files.begin(), shard_files.end()}, overwrite);
+      std::cout << "merged " << shard_files.size() << " file(s) into " << out_file;
+      if (pending) std::cout << "; " << pending << " sample(s) still pending (missing shards?)";
+      std::cout << "\n";
+      return 0;
+    }
     const campaigns::Campaign c = campaigns::load_campaign(campaign_file);
     const io::DataPath data = data_path(data_dir);
     if (*validate) {
@@ -92,8 +119,8 @@ int main(int argc, char** argv) {
     }
     // run
     fs::path out = out_file.empty() ? fs::path("results") / (c.name + ".h5") : fs::path(out_file);
-    if (fs::exists(out) && !overwrite) {
-      std::cerr << "error: " << out.string() << " exists; pass --overwrite to replace it\n";
+    if (fs::exists(out) && !overwrite && !resume) {
+      std::cerr << "error: " << out.string() << " exists; pass --resume to continue it or --overwrite to replace it\n";
       return 2;
     }
     const fs::path dir = out.has_parent_path() ? out.parent_path() : fs::path(".");
@@ -111,6 +138,14 @@ int main(int argc, char** argv) {
     opt.out = out;
     opt.threads = threads;
     opt.overwrite = overwrite;
+    opt.resume = resume;
+    if (!shard.empty()) {
+      std::sscanf(shard.c_str(), "%d/%d", &opt.shard_index, &opt.shard_count);
+      opt.shard_index -= 1;
+    }
+    opt.cancel = &g_stop;
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
     opt.progress = progress == "bar" ? campaigns::ProgressMode::kBar
                    : progress == "log" ? campaigns::ProgressMode::kLog
                    : progress == "none" ? campaigns::ProgressMode::kNone
@@ -120,7 +155,14 @@ int main(int argc, char** argv) {
     apps::print_summary(out, std::cout, 20);
     std::cout << "\nwall time: " << std::fixed << std::setprecision(2) << s.wall_seconds + setup << " s ("
               << setup << " s set-up) on " << s.threads << " thread(s)\nresults: " << fs::absolute(out).string() << "\n";
+    if (s.interrupted) {
+      std::cerr << "interrupted: " << s.n_pending << " sample(s) left pending; continue with --resume\n";
+      return 130;
+    }
     return s.n_failed > 0 ? 3 : 0;
+  } catch (const campaigns::RunRefused& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
   } catch (const campaigns::CampaignError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <limits>
 #include <ostream>
 
+#include "campaigns/statistics.hpp"
 #include "io/results_file.hpp"
 
 namespace perilune::apps {
@@ -50,6 +52,48 @@ void print_summary(const std::filesystem::path& file, std::ostream& out, std::si
     if (!s.messages[r].empty()) out << "        message: " << s.messages[r] << "\n";
   }
   if (s.n_samples > max_rows) out << "... (" << s.n_samples - max_rows << " more rows; read the file with h5py for all)\n";
+
+  // Campaign-wide statistics with their 95% intervals (per grid point: /statistics).
+  std::vector<std::size_t> ok;
+  for (std::size_t r = 0; r < s.n_samples; ++r)
+    if (s.status[r] == 1 || s.status[r] == 2) ok.push_back(r);
+  if (ok.size() < 2) return;
+  out << "\nstatistics over " << ok.size() << " finished samples (95% intervals):\n";
+  for (const char* m : {"lifetime_days", "maintenance_days", "fuel_used_kg"}) {
+    std::vector<double> x;
+    for (std::size_t r : ok) x.push_back(s.results.at(m)[r]);
+    const auto mi = campaigns::mean_interval(x);
+    const auto q50 = campaigns::quantile_interval(x, 0.5);
+    out << "  " << std::left << std::setw(18) << m << std::right << std::fixed << std::setprecision(3) << " mean "
+        << mi.estimate << " [" << mi.low << ", " << mi.high << "]  median " << q50.estimate << " [" << q50.low << ", "
+        << q50.high << "]  5% " << campaigns::quantile_interval(x, 0.05).estimate << "  95% "
+        << campaigns::quantile_interval(x, 0.95).estimate << std::defaultfloat << "\n";
+  }
+  std::size_t fuel_left = 0;
+  std::vector<double> times;
+  std::vector<bool> events;
+  for (std::size_t r : ok) {
+    const bool impact = s.status[r] == 1;
+    if (impact && s.results.at("maintenance_days")[r] > 0 && std::isnan(s.results.at("fuel_depleted_days")[r])) ++fuel_left;
+    times.push_back(s.results.at("lifetime_days")[r]);
+    events.push_back(impact);
+  }
+  const auto w = campaigns::wilson_interval(fuel_left, ok.size());
+  out << "  impacted with fuel left: " << fuel_left << "/" << ok.size() << " = " << std::fixed << std::setprecision(3)
+      << w.estimate << " [" << w.low << ", " << w.high << "] (Wilson)\n";
+  std::vector<double> grid;
+  for (int k = 0; k <= 3650; ++k) grid.push_back(0.1 * k);
+  const auto km = campaigns::kaplan_meier(times, events, grid);
+  double median = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t k = 0; k < grid.size(); ++k)
+    if (km.survival[k] <= 0.5) {
+      median = grid[k];
+      break;
+    }
+  out << "  Kaplan-Meier median lifetime: ";
+  if (std::isnan(median)) out << "beyond the longest lifetime (more than half censored)\n";
+  else out << median << " days (0.1-day grid)\n";
+  out << std::defaultfloat;
 }
 
 }  // namespace perilune::apps

@@ -2,6 +2,8 @@
 # sample's run, and the parallel campaign runner.
 add_library(perilune_campaigns
   campaign.cpp
+  dispersion.cpp
+  statistics.cpp
   campaign_models.cpp
   sample_runner.cpp
   campaign_runner.cpp

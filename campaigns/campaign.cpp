@@ -25,6 +25,7 @@ const std::vector<NumericKey> kKeys = {
     KEY("gravity", "degree", "1", degree),
     KEY("gravity", "order", "1", order),
     KEY("integrator", "tolerance", "1", tolerance),
+    KEY("integrator", "max_steps", "1", max_steps),
     KEY("spacecraft", "mass_kg", "kg", mass_kg),
     KEY("spacecraft", "fuel_kg", "kg", fuel_kg),
     KEY("spacecraft", "thrust_mN", "mN", thrust_mN),
@@ -168,13 +169,14 @@ std::vector<double> HistogramSpec::edges() const {
   return e;
 }
 
-std::size_t Campaign::sample_count() const {
+std::size_t Campaign::grid_point_count() const {
   std::size_t n = 1;
   for (const GridAxis& a : grid) n *= a.values.size();
   return n;
 }
 
 std::vector<int> Campaign::grid_index(std::size_t k) const {
+  k /= dispersion.samples_per_point;
   std::vector<int> idx(grid.size());
   for (std::size_t ax = grid.size(); ax-- > 0;) {
     idx[ax] = static_cast<int>(k % grid[ax].values.size());
@@ -184,8 +186,15 @@ std::vector<int> Campaign::grid_index(std::size_t k) const {
 }
 
 Scenario Campaign::sample(std::size_t k) const {
+  Scenario s = grid_point(k / dispersion.samples_per_point);
+  const std::size_t nk = dispersion.keys.size();
+  for (std::size_t d = 0; d < nk; ++d) s.*(find_numeric_key(dispersion.keys[d].key)->field) = dispersed[k * nk + d];
+  return s;
+}
+
+Scenario Campaign::grid_point(std::size_t g) const {
   Scenario s = base;
-  const std::vector<int> idx = grid_index(k);
+  const std::vector<int> idx = grid_index(g * dispersion.samples_per_point);
   for (std::size_t ax = 0; ax < grid.size(); ++ax) {
     s.*(find_numeric_key(grid[ax].key)->field) = grid[ax].values[idx[ax]];
     if (grid[ax].key == "gravity.degree" && order_follows_degree) s.order = s.degree;
@@ -264,9 +273,10 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& na
 
   if (auto* t = root.get("integrator")) {
     const auto& tb = p.table(*t, "integrator");
-    p.check_keys(tb, "integrator", {"method", "tolerance"});
+    p.check_keys(tb, "integrator", {"method", "tolerance", "max_steps"});
     if (auto* n = tb.get("method")) c.method = p.string(*n, "integrator.method", {"rkf78"});
     if (tb.get("tolerance")) read_numeric(p, tb, "integrator", "tolerance", s);
+    if (tb.get("max_steps")) read_numeric(p, tb, "integrator", "max_steps", s);
   }
 
   if (auto* t = root.get("spacecraft")) {
@@ -307,9 +317,6 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& na
 
   if (auto* t = root.get("tuning")) {
     p.fail(t->source(), "tuning", "[tuning] (weights = \"optimize\") is not available in this version");
-  }
-  if (auto* t = root.get("dispersion")) {
-    p.fail(t->source(), "dispersion", "[dispersion] is not available in this version; use [grid]");
   }
 
   if (auto* t = root.get("output")) {
@@ -353,6 +360,51 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& na
     }
   }
 
+  if (auto* t = root.get("dispersion")) {
+    const auto& tb = p.table(*t, "dispersion");
+    for (auto&& [k, v] : tb) {
+      const std::string key(k.str());
+      const std::string dotted = "dispersion." + key;
+      if (key == "samples_per_point") {
+        if (!v.is_integer() || *v.value<int64_t>() < 1 || *v.value<int64_t>() > 10'000'000)
+          p.fail(v.source(), dotted, "expected an integer in [1, 1e7]");
+        c.dispersion.samples_per_point = static_cast<std::size_t>(*v.value<int64_t>());
+        continue;
+      }
+      if (key == "sampler") {
+        const std::string sm = p.string(v, dotted, {"random", "lhs", "sobol"});
+        c.dispersion.sampler = sm == "lhs" ? Sampler::kLhs : sm == "sobol" ? Sampler::kSobol : Sampler::kRandom;
+        continue;
+      }
+      if (!find_numeric_key(key)) {
+        p.fail(k.source(), dotted, "not a numeric campaign key (nor samples_per_point or sampler)");
+      }
+      const auto& spec = p.table(v, dotted);
+      if (spec.size() != 1) p.fail(v.source(), dotted, "give exactly one of normal, normal_pct, uniform");
+      DispersionSpec d;
+      d.key = key;
+      if (auto* n = spec.get("normal")) {
+        d.dist = Distribution::kNormal;
+        d.a = p.number(*n, dotted + ".normal");
+        if (!(d.a >= 0)) p.fail(n->source(), dotted + ".normal", "sigma must be >= 0");
+      } else if (auto* n2 = spec.get("normal_pct")) {
+        d.dist = Distribution::kNormalPct;
+        d.a = p.number(*n2, dotted + ".normal_pct");
+        if (!(d.a >= 0)) p.fail(n2->source(), dotted + ".normal_pct", "percentage must be >= 0");
+      } else if (auto* n3 = spec.get("uniform")) {
+        const toml::array* arr = n3->as_array();
+        if (!arr || arr->size() != 2) p.fail(n3->source(), dotted + ".uniform", "expected [low, high] offsets");
+        d.dist = Distribution::kUniform;
+        d.a = p.number(*arr->get(0), dotted + ".uniform");
+        d.b = p.number(*arr->get(1), dotted + ".uniform");
+        if (!(d.b >= d.a)) p.fail(n3->source(), dotted + ".uniform", "needs high >= low");
+      } else {
+        p.fail(v.source(), dotted, "expected { normal = sigma }, { normal_pct = p } or { uniform = [lo, hi] }");
+      }
+      c.dispersion.keys.push_back(d);
+    }
+  }
+
   // Physical checks on the base and on every grid value.
   auto check = [&](const Scenario& x) {
     require(p, x.max_days > 0 && x.max_days <= 36500, "campaign.max_days", "must be in (0, 36500] days");
@@ -388,6 +440,21 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& na
     }
   }
   if (c.sample_count() > 100'000'000) p.fail({}, "grid", "more than 1e8 samples");
+
+  // Dispersed values, drawn once (the input table): value of key d for sample k.
+  const std::size_t nk = c.dispersion.keys.size(), n_points = c.grid_point_count();
+  const std::size_t N = c.dispersion.samples_per_point;
+  c.dispersed.assign(c.sample_count() * nk, 0.0);
+  for (std::size_t d = 0; d < nk; ++d) {
+    const DispersionSpec& spec = c.dispersion.keys[d];
+    const std::vector<double> u = c.dispersion.units(c.seed, spec, n_points);
+    const auto field = find_numeric_key(spec.key)->field;
+    for (std::size_t g = 0; g < n_points; ++g) {
+      const double nominal = c.grid_point(g).*field;
+      for (std::size_t j = 0; j < N; ++j)
+        c.dispersed[(g * N + j) * nk + d] = DispersionSet::value(spec, u[g * N + j], nominal);
+    }
+  }
   return c;
 }
 

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "campaigns/dispersion.hpp"
+
 namespace perilune::campaigns {
 
 class CampaignError : public std::runtime_error {
@@ -29,6 +31,7 @@ struct Scenario {
          mean_anomaly_deg = 0.0;
   double degree = 165, order = 165;
   double tolerance = 1e-10;
+  double max_steps = 5e7;  // a sample taking more steps ends as failed
   double mass_kg = 100.0, fuel_kg = 10.0, thrust_mN = 20.0, isp_s = 1000.0;
   double start_a_km = 3.0, start_e = 0.0015, start_i_deg = 0.5;
   double stop_a_km = 1.0, stop_e = 0.0005, stop_i_deg = 0.1;
@@ -79,10 +82,15 @@ struct Campaign {
   Scenario base;
   bool order_follows_degree = true;  // [gravity] order absent: order = degree
   std::vector<GridAxis> grid;
+  DispersionSet dispersion;        // samples_per_point = 1 and no keys: none
+  std::vector<double> dispersed;   // [sample][dispersion key] values, built at parse time
 
-  std::size_t sample_count() const;
-  // Inputs of sample k (grid in row-major order, last axis fastest).
+  std::size_t grid_point_count() const;
+  std::size_t sample_count() const { return grid_point_count() * dispersion.samples_per_point; }
+  // Inputs of sample k: grid point k / samples_per_point (row-major, last axis fastest),
+  // then that point's dispersion draw k % samples_per_point.
   Scenario sample(std::size_t k) const;
+  Scenario grid_point(std::size_t g) const;
   std::vector<int> grid_index(std::size_t k) const;
 };
 

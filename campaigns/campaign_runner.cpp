@@ -1,10 +1,11 @@
 #include "campaigns/campaign_runner.hpp"
 
+#include <fcntl.h>
 #include <sched.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <tbb/concurrent_queue.h>
-#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -14,15 +15,19 @@
 #include <ctime>
 #include <fstream>
 #include <iomanip>
+#include <map>
 #include <numeric>
 #include <ostream>
+#include <queue>
 #include <sstream>
 #include <thread>
 
 #include "campaigns/sample_runner.hpp"
-#include "models/constants.hpp"
+#include "campaigns/statistics.hpp"
 
 namespace perilune::campaigns {
+
+namespace fs = std::filesystem;
 
 int available_cpus() {
   int n = 0;
@@ -43,7 +48,7 @@ double expected_cost(const Scenario& s) {
   return s.max_days * (s.degree + 2.0) * (s.degree + 2.0) * std::pow(1e-10 / s.tolerance, 0.125);
 }
 
-io::ResultsLayout make_layout(const Campaign& c, const CampaignModels& m) {
+io::ResultsLayout make_layout(const Campaign& c, const std::string& gravity_name, const std::string& gravity_sha256) {
   io::ResultsLayout L;
   const std::size_t n = c.sample_count();
   L.n_samples = n;
@@ -52,8 +57,8 @@ io::ResultsLayout make_layout(const Campaign& c, const CampaignModels& m) {
                     {"campaign_name", c.name},
                     {"campaign_toml", c.text},
                     {"campaign_sha256", c.sha256},
-                    {"gravity_model", m.field().name},
-                    {"gravity_sha256", m.field().sha256},
+                    {"gravity_model", gravity_name},
+                    {"gravity_sha256", gravity_sha256},
                     {"epoch_utc", c.epoch_utc},
                     {"ephemeris", c.ephemeris},
                     {"orientation", c.orientation},
@@ -68,14 +73,17 @@ io::ResultsLayout make_layout(const Campaign& c, const CampaignModels& m) {
                     {"seed", static_cast<double>(c.seed)},
                     {"n_samples", static_cast<double>(n)},
                     {"gravity_degree", c.base.degree},
-                    {"gravity_order", c.base.order}};
+                    {"gravity_order", c.base.order},
+                    {"samples_per_point", static_cast<double>(c.dispersion.samples_per_point)}};
+  std::vector<Scenario> samples(n);
+  for (std::size_t s = 0; s < n; ++s) samples[s] = c.sample(s);
   for (const NumericKey& k : numeric_keys()) {
     io::InputColumn col;
     col.name = k.name;
     std::replace(col.name.begin(), col.name.end(), '.', '_');
     col.unit = k.unit;
     col.values.resize(n);
-    for (std::size_t s = 0; s < n; ++s) col.values[s] = c.sample(s).*(k.field);
+    for (std::size_t s = 0; s < n; ++s) col.values[s] = samples[s].*(k.field);
     L.inputs.push_back(std::move(col));
   }
   for (const GridAxis& ax : c.grid) {
@@ -90,7 +98,31 @@ io::ResultsLayout make_layout(const Campaign& c, const CampaignModels& m) {
     L.trajectory_vars = c.trajectory;
     for (std::size_t k = 0; k < n_out; ++k) L.time_days.push_back(static_cast<double>(k) * c.trajectory_step_min / 1440.0);
   }
+  plan_statistics(c, L);
   return L;
+}
+
+std::vector<std::size_t> shard_samples(const Campaign& c, int k, int n) {
+  const std::size_t total = c.sample_count();
+  std::vector<std::size_t> order(total);
+  std::iota(order.begin(), order.end(), 0);
+  std::vector<double> cost(total);
+  for (std::size_t s = 0; s < total; ++s) cost[s] = expected_cost(c.sample(s));
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
+  // Longest processing time first: each sample to the least-loaded shard (ties: lowest id).
+  using Load = std::pair<double, int>;
+  std::priority_queue<Load, std::vector<Load>, std::greater<>> loads;
+  for (int s = 0; s < n; ++s) loads.push({0.0, s});
+  std::vector<std::size_t> mine;
+  for (std::size_t idx : order) {
+    Load l = loads.top();
+    loads.pop();
+    if (l.second == k) mine.push_back(idx);
+    l.first += cost[idx];
+    loads.push(l);
+  }
+  std::sort(mine.begin(), mine.end());
+  return mine;
 }
 
 namespace {
@@ -104,6 +136,59 @@ std::string format_duration(double s) {
   return o.str();
 }
 
+// An exclusive advisory lock on FILE.lock for the lifetime of the run.
+class FileLock {
+ public:
+  explicit FileLock(const fs::path& out) : path_(out.string() + ".lock") {
+    fd_ = ::open(path_.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw RunRefused("cannot create lock file " + path_ + " (is the directory writable?)");
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd_);
+      fd_ = -1;
+      throw RunRefused("another perilune process is writing " + out.string() + " (lock " + path_ + " is held)");
+    }
+  }
+  ~FileLock() {
+    if (fd_ >= 0) {
+      ::unlink(path_.c_str());
+      ::flock(fd_, LOCK_UN);
+      ::close(fd_);
+    }
+  }
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
+// Final rows of a previous run of the same campaign (the file and a resume source left by
+// an interrupted resume).
+std::vector<io::SampleRow> rows_to_resume(const Campaign& c, const fs::path& out, const fs::path& source) {
+  std::map<std::size_t, io::SampleRow> rows;
+  bool any = false;
+  for (const fs::path& p : {source, out}) {
+    if (!fs::exists(p)) continue;
+    io::ResultsContents prev;
+    try {
+      prev = io::read_results_rows(p);
+    } catch (const std::exception& e) {
+      if (p == out && fs::exists(source)) continue;  // a half-created file from an interrupted resume
+      throw RunRefused("cannot resume from " + p.string() + ": " + e.what());
+    }
+    if (prev.attrs["campaign_sha256"] != c.sha256) {
+      throw RunRefused("cannot resume: " + p.string() + " holds campaign '" + prev.attrs["campaign_name"] +
+                       "' with sha256 " + prev.attrs["campaign_sha256"].substr(0, 12) + ", but " + c.path.string() +
+                       " has sha256 " + c.sha256.substr(0, 12) + "; use --overwrite to start again");
+    }
+    any = true;
+    for (io::SampleRow& r : prev.rows) rows.emplace(r.index, std::move(r));
+  }
+  if (!any) throw RunRefused("cannot resume: " + out.string() + " does not exist");
+  std::vector<io::SampleRow> v;
+  for (auto& [k, r] : rows) v.push_back(std::move(r));
+  return v;
+}
+
 }  // namespace
 
 RunSummary run_campaign(const Campaign& c, const CampaignModels& m, const RunOptions& o, std::ostream& log) {
@@ -112,29 +197,67 @@ RunSummary run_campaign(const Campaign& c, const CampaignModels& m, const RunOpt
   sum.n_samples = c.sample_count();
   sum.threads = o.threads > 0 ? o.threads : available_cpus();
 
-  io::ResultsWriter writer(o.out, make_layout(c, m), o.overwrite);
+  FileLock lock(o.out);
+  const fs::path source = o.out.string() + ".resume-source";
+  std::vector<io::SampleRow> reused;
+  if (o.resume) {
+    reused = rows_to_resume(c, o.out, source);
+    if (!fs::exists(source)) fs::rename(o.out, source);
+  } else if (fs::exists(o.out) && !o.overwrite) {
+    throw RunRefused(o.out.string() + " exists; pass --resume to continue it or --overwrite to replace it");
+  }
 
-  std::vector<std::size_t> order(sum.n_samples);
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return expected_cost(c.sample(a)) > expected_cost(c.sample(b));
-  });
+  io::ResultsWriter writer(o.out, make_layout(c, m.field().name, m.field().sha256), o.resume || o.overwrite);
+  std::vector<io::SampleRow> finals;  // scalar copies of every final row, for /statistics
+  std::vector<char> done(sum.n_samples, 0);
+  auto keep = [&](io::SampleRow r) {
+    done[r.index] = 1;
+    if (r.status == io::SampleStatus::kFailed) ++sum.n_failed;
+    r.trajectory.clear();
+    finals.push_back(std::move(r));
+  };
+  for (io::SampleRow& r : reused) {
+    writer.write(r);
+    keep(std::move(r));
+  }
+  sum.n_reused = reused.size();
+  reused.clear();
+  writer.checkpoint();
+  if (o.resume) fs::remove(source);
+
+  std::vector<std::size_t> todo = o.shard_count > 1 ? shard_samples(c, o.shard_index, o.shard_count)
+                                                    : std::vector<std::size_t>();
+  if (o.shard_count <= 1) {
+    todo.resize(sum.n_samples);
+    std::iota(todo.begin(), todo.end(), 0);
+  }
+  todo.erase(std::remove_if(todo.begin(), todo.end(), [&](std::size_t k) { return done[k] != 0; }), todo.end());
+  {
+    std::vector<double> cost(sum.n_samples, 0.0);
+    for (std::size_t k : todo) cost[k] = expected_cost(c.sample(k));
+    std::stable_sort(todo.begin(), todo.end(), [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
+  }
 
   tbb::concurrent_bounded_queue<SampleResult> queue;
   queue.set_capacity(4 * sum.threads + 4);
   std::thread workers([&] {
     tbb::task_arena arena(sum.threads);
     arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, order.size(), 1), [&](const auto& range) {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, todo.size(), 1), [&](const auto& range) {
         for (std::size_t k = range.begin(); k != range.end(); ++k) {
           SampleResult r;
-          try {
-            r = run_sample(c, m, order[k]);
-          } catch (const std::exception& e) {
-            r = SampleResult{};
-            r.index = order[k];
-            r.status = SampleStatus::kFailed;
-            r.message = e.what();
+          r.index = todo[k];
+          if (o.cancel && o.cancel->load()) {
+            r.status = SampleStatus::kPending;
+          } else {
+            try {
+              r = run_sample(c, m, todo[k], o.cancel);
+            } catch (const std::exception& e) {
+              r = SampleResult{};
+              r.index = todo[k];
+              r.status = SampleStatus::kFailed;
+              r.message = e.what();
+            }
           }
           queue.push(std::move(r));
         }
@@ -145,39 +268,81 @@ RunSummary run_campaign(const Campaign& c, const CampaignModels& m, const RunOpt
   const bool tty = isatty(STDERR_FILENO);
   const ProgressMode mode = o.progress == ProgressMode::kAuto ? (tty ? ProgressMode::kBar : ProgressMode::kLog) : o.progress;
   auto last_log = std::chrono::steady_clock::now();
-  auto last_flush = last_log;
-  for (std::size_t done = 0; done < sum.n_samples; ++done) {
+  auto last_checkpoint = last_log;
+  std::size_t since_checkpoint = 0, finished = 0;
+  for (std::size_t received = 0; received < todo.size(); ++received) {
     SampleResult r;
     queue.pop(r);
-    if (r.status == SampleStatus::kFailed) ++sum.n_failed;
-    if (r.status == SampleStatus::kImpact) ++sum.n_impact;
-    if (r.status == SampleStatus::kMaxDuration) ++sum.n_max_duration;
-    writer.write(r);
     const auto now = std::chrono::steady_clock::now();
-    if (now - last_flush > std::chrono::seconds(2)) {
-      writer.flush();
-      last_flush = now;
+    if (r.status != SampleStatus::kPending) {
+      writer.write(r);
+      keep(std::move(r));
+      ++finished;
+      ++since_checkpoint;
+    }
+    if (since_checkpoint >= 256 || now - last_checkpoint > std::chrono::seconds(2)) {
+      writer.checkpoint();
+      last_checkpoint = now;
+      since_checkpoint = 0;
     }
     const double elapsed = std::chrono::duration<double>(now - t0).count();
-    const std::size_t finished = done + 1;
     const double per_min = elapsed > 0 ? 60.0 * static_cast<double>(finished) / elapsed : 0.0;
-    const double eta = per_min > 0 ? 60.0 * static_cast<double>(sum.n_samples - finished) / per_min : 0.0;
+    const double eta = per_min > 0 ? 60.0 * static_cast<double>(todo.size() - received - 1) / per_min : 0.0;
+    const bool last = received + 1 == todo.size();
     std::ostringstream line;
-    line << finished << "/" << sum.n_samples << " done, " << sum.n_failed << " failed, " << std::fixed
+    line << finished + sum.n_reused << "/" << sum.n_samples << " done, " << sum.n_failed << " failed, " << std::fixed
          << std::setprecision(1) << per_min << " samples/min, elapsed " << format_duration(elapsed) << ", ETA "
          << format_duration(eta);
     if (mode == ProgressMode::kBar) {
       log << "\r" << line.str() << "   " << std::flush;
-      if (finished == sum.n_samples) log << "\n";
-    } else if (mode == ProgressMode::kLog && (now - last_log > std::chrono::seconds(30) || finished == sum.n_samples)) {
+      if (last) log << "\n";
+    } else if (mode == ProgressMode::kLog && (now - last_log > std::chrono::seconds(30) || last)) {
       log << line.str() << "\n" << std::flush;
       last_log = now;
     }
   }
   workers.join();
+  sum.n_run = finished;
+  sum.interrupted = o.cancel && o.cancel->load();
+  sum.n_pending = sum.n_samples - finals.size();
+  writer.write_statistics(compute_statistics(c, finals));
   writer.close();
   sum.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sum;
+}
+
+std::size_t merge_results(const fs::path& out, const std::vector<fs::path>& shards, bool overwrite) {
+  if (shards.empty()) throw RunRefused("merge needs at least one shard file");
+  if (fs::exists(out) && !overwrite) throw RunRefused(out.string() + " exists; pass --overwrite to replace it");
+  std::map<std::size_t, io::SampleRow> rows;
+  std::string sha, toml, grav, grav_sha, name;
+  for (const fs::path& p : shards) {
+    io::ResultsContents sc = io::read_results_rows(p);
+    if (sha.empty()) {
+      sha = sc.attrs["campaign_sha256"];
+      toml = sc.attrs["campaign_toml"];
+      grav = sc.attrs["gravity_model"];
+      grav_sha = sc.attrs["gravity_sha256"];
+      name = sc.attrs["campaign_name"];
+    } else if (sc.attrs["campaign_sha256"] != sha) {
+      throw RunRefused(p.string() + " belongs to another campaign (sha256 " + sc.attrs["campaign_sha256"].substr(0, 12) +
+                       " vs " + sha.substr(0, 12) + ")");
+    }
+    for (io::SampleRow& r : sc.rows) rows.emplace(r.index, std::move(r));
+  }
+  Campaign c = parse_campaign(toml, shards.front());
+  c.name = name;
+  FileLock lock(out);
+  io::ResultsWriter writer(out, make_layout(c, grav, grav_sha), overwrite);
+  std::vector<io::SampleRow> finals;
+  for (auto& [k, r] : rows) {
+    writer.write(r);
+    r.trajectory.clear();
+    finals.push_back(std::move(r));
+  }
+  writer.write_statistics(compute_statistics(c, finals));
+  writer.close();
+  return c.sample_count() - finals.size();
 }
 
 }  // namespace perilune::campaigns

@@ -1,14 +1,22 @@
 #pragma once
-// Runs every sample of a campaign across threads and streams the rows into one results file.
+// Runs the samples of a campaign across threads and streams the rows into one results file.
 //
 // Shape (heyoka's ensembles): one immutable CampaignModels shared by all workers; each sample
 // builds its own dynamics and workspace; workers never touch HDF5 - finished rows travel
-// through a bounded queue to the single writer (this thread). Samples are started longest
-// expected cost first so the last ones to finish are short. Results depend only on the
-// sample's inputs, never on the thread count or order.
+// through a bounded queue to the single writer (the calling thread), which checkpoints at
+// least every 2 s and every 256 rows. Samples start longest expected cost first. Results
+// depend only on each sample's inputs, never on thread count or order.
+//
+// Crash safety: the file is in SWMR mode from the start; --resume reads the final rows of a
+// file left by a killed or interrupted run (the campaign hash must match), writes them into
+// a fresh file and runs only the rest. SIGINT/SIGTERM (RunOptions::cancel) stop new samples,
+// abandon those in flight (they stay pending) and close the file consistently.
+#include <atomic>
 #include <filesystem>
 #include <iosfwd>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "campaigns/campaign.hpp"
 #include "campaigns/campaign_models.hpp"
@@ -18,30 +26,49 @@ namespace perilune::campaigns {
 
 enum class ProgressMode { kAuto, kBar, kLog, kNone };
 
+class RunRefused : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 struct RunOptions {
   std::filesystem::path out;
   int threads = 0;  // 0: every CPU this process may use
   bool overwrite = false;
+  bool resume = false;
+  int shard_index = 0, shard_count = 1;  // --shard K/N (0-based index here)
   ProgressMode progress = ProgressMode::kAuto;
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 struct RunSummary {
-  std::size_t n_samples = 0;
+  std::size_t n_samples = 0;    // in the campaign
+  std::size_t n_run = 0;        // run now
+  std::size_t n_reused = 0;     // taken from the file being resumed
   std::size_t n_failed = 0;
-  std::size_t n_impact = 0;
-  std::size_t n_max_duration = 0;
+  std::size_t n_pending = 0;    // left pending (interrupted, or other shards)
+  bool interrupted = false;
   double wall_seconds = 0.0;
   int threads = 0;
 };
 
-io::ResultsLayout make_layout(const Campaign& c, const CampaignModels& m);
+io::ResultsLayout make_layout(const Campaign& c, const std::string& gravity_name,
+                              const std::string& gravity_sha256);
 RunSummary run_campaign(const Campaign& c, const CampaignModels& m, const RunOptions& o,
                         std::ostream& log);
+
+// The sample indices shard k of n runs: longest-processing-time-first assignment of the
+// samples by expected cost, so shards take about equal time.
+std::vector<std::size_t> shard_samples(const Campaign& c, int k, int n);
+
+// Builds one results file from shard files of the same campaign; returns rows still pending.
+std::size_t merge_results(const std::filesystem::path& out, const std::vector<std::filesystem::path>& shards,
+                          bool overwrite);
 
 // CPUs this process may run on (affinity mask and cgroup CPU quota).
 int available_cpus();
 
-// Rough cost of one sample relative to others (for ordering and estimates).
+// Rough cost of one sample relative to others (for ordering, sharding and estimates).
 double expected_cost(const Scenario& s);
 
 }  // namespace perilune::campaigns

@@ -168,7 +168,8 @@ std::size_t trajectory_length(const Campaign& c) {
   return static_cast<std::size_t>(std::floor(max_days_of(c) * 1440.0 / c.trajectory_step_min + 1e-9)) + 1;
 }
 
-SampleResult run_sample(const Campaign& c, const CampaignModels& m, std::size_t index) {
+SampleResult run_sample(const Campaign& c, const CampaignModels& m, std::size_t index,
+                        const std::atomic<bool>* cancel) {
   const auto wall0 = std::chrono::steady_clock::now();
   const Scenario s = c.sample(index);
   SampleResult r;
@@ -249,6 +250,8 @@ SampleResult run_sample(const Campaign& c, const CampaignModels& m, std::size_t 
   ps.tolerance = s.tolerance;
   ps.event_time_tol = 1e-3 / T;
   ps.initial_step = 10.0 / T;
+  ps.max_steps = static_cast<long>(s.max_steps);
+  ps.cancel = cancel;
   engine::Propagator<engine::Rkf78Tableau, LunarDynamics> prop(ps);
   const auto out = prop.run(dyn, 0.0, y0, t_end, detectors, handlers);
 
@@ -269,6 +272,9 @@ SampleResult run_sample(const Campaign& c, const CampaignModels& m, std::size_t 
       r.lifetime_days = out.t * days;
       r.message = out.message;
       break;
+    case engine::PropagationStatus::kCancelled:
+      r.status = SampleStatus::kPending;
+      return r;
   }
   r.fuel_depleted_days = log.fuel_depleted_t * days;
   if (law) {

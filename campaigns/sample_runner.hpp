@@ -2,6 +2,8 @@
 // Runs one sample end to end: initial state from the elements, dynamics, detectors,
 // propagation to impact or max_days, and the recorder's statistics and trajectory.
 // Thread-safe for distinct samples: all mutable state is local to the call.
+#include <atomic>
+
 #include "campaigns/campaign.hpp"
 #include "campaigns/campaign_models.hpp"
 #include "io/sample_row.hpp"
@@ -14,6 +16,8 @@ using io::SampleStatus;
 // Number of trajectory output times for a campaign (0 when trajectories are off).
 std::size_t trajectory_length(const Campaign& c);
 
-SampleResult run_sample(const Campaign& c, const CampaignModels& models, std::size_t index);
+// A cancelled run (cancel set while it flies) returns status kPending: not a result.
+SampleResult run_sample(const Campaign& c, const CampaignModels& models, std::size_t index,
+                        const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace perilune::campaigns

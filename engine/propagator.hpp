@@ -10,6 +10,7 @@
 // accuracy, never the interpolant's. The detector acts (stop, or change the system's mode)
 // and the integration restarts there with a fresh derivative: nothing is carried across a
 // discontinuity. Output and statistics read the dense segments; they never shorten steps.
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <span>
@@ -47,9 +48,11 @@ struct PropagatorSettings {
   double max_step = std::numeric_limits<double>::infinity();
   double event_time_tol = 1e-6;
   long max_steps = 50'000'000;
+  // Checked every step: when it becomes true the run ends with kCancelled (for SIGINT).
+  const std::atomic<bool>* cancel = nullptr;
 };
 
-enum class PropagationStatus { kReachedEnd, kStoppedByEvent, kFailed };
+enum class PropagationStatus { kReachedEnd, kStoppedByEvent, kFailed, kCancelled };
 
 struct PropagationStats {
   long n_steps = 0;
@@ -98,6 +101,12 @@ class Propagator {
     h *= dir;
     HermiteSegment<N, K> seg;
     while (dir * (t_end - t) > 0.0) {
+      if (settings_.cancel && settings_.cancel->load(std::memory_order_relaxed)) {
+        out.status = PropagationStatus::kCancelled;
+        out.t = t;
+        out.y = y;
+        return out;
+      }
       if (st.n_steps >= settings_.max_steps) {
         return fail(out, t, y, "step limit reached (" + std::to_string(settings_.max_steps) +
                                    " steps) at t = " + std::to_string(t));

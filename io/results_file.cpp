@@ -160,8 +160,8 @@ struct ResultsWriter::Impl {
   hid_t status_t = -1, msg_t = -1;
   std::map<std::string, hid_t> ds;  // results datasets by name
   std::vector<hid_t> traj;
-  std::vector<hid_t> stats;
-  std::vector<SampleRow> kept;  // scalar copies for statistics (trajectories dropped)
+  std::map<std::string, hid_t> stats;
+  std::vector<std::pair<std::size_t, std::int8_t>> unpublished;  // rows whose status waits
   bool closed = false;
 
   hid_t d(const std::string& name) { return ds.at(name); }
@@ -241,7 +241,11 @@ ResultsWriter::ResultsWriter(const std::filesystem::path& path, const ResultsLay
   H5Gclose(gres);
 
   // /trajectories
-  hid_t gtr = H5Gcreate2(I.file, "trajectories", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  // Creation order is tracked so readers get the variables in the campaign's order.
+  hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
+  H5Pset_link_creation_order(gcpl, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
+  hid_t gtr = H5Gcreate2(I.file, "trajectories", H5P_DEFAULT, gcpl, H5P_DEFAULT);
+  H5Pclose(gcpl);
   hid_t time = make_scale(gtr, "time_days", L.time_days, "day");
   const float fnan = std::numeric_limits<float>::quiet_NaN();
   for (const std::string& v : L.trajectory_vars) {
@@ -253,25 +257,23 @@ ResultsWriter::ResultsWriter(const std::filesystem::path& path, const ResultsLay
   H5Dclose(time);
   H5Gclose(gtr);
 
-  // /statistics: maps over the grid axes (filled at close).
+  // /statistics: datasets over their scales, filled by write_statistics().
   hid_t gst = H5Gcreate2(I.file, "statistics", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  if (!L.grid_axes.empty()) {
-    std::vector<hsize_t> shape;
-    std::vector<hid_t> scales;
-    for (std::size_t a = 0; a < L.grid_axes.size(); ++a) {
-      std::string nm = L.grid_axes[a];
-      std::replace(nm.begin(), nm.end(), '.', '_');
-      scales.push_back(make_scale(gst, nm.c_str(), L.grid_values[a], nullptr));
-      shape.push_back(L.grid_values[a].size());
+  {
+    std::map<std::string, hid_t> scales;
+    std::map<std::string, std::size_t> sizes;
+    for (const StatScale& sc : L.stat_scales) {
+      scales[sc.name] = make_scale(gst, sc.name.c_str(), sc.values, sc.unit.c_str());
+      sizes[sc.name] = sc.values.size();
     }
-    const char* maps[][2] = {{"lifetime_days", "day"}, {"maintenance_days", "day"}, {"fuel_used_kg", "kg"},
-                             {"impacted_with_fuel_left", "1"}};
-    for (const auto& m : maps) {
-      hid_t sd = make_dataset(gst, m[0], H5T_NATIVE_DOUBLE, shape, shape, &nan, false, m[1]);
-      for (std::size_t a = 0; a < scales.size(); ++a) H5DSattach_scale(sd, scales[a], static_cast<unsigned>(a));
-      I.stats.push_back(sd);
+    for (const StatSpec& sp : L.stat_specs) {
+      std::vector<hsize_t> shape;
+      for (const std::string& d : sp.dims) shape.push_back(sizes.at(d));
+      hid_t sd = make_dataset(gst, sp.name.c_str(), H5T_NATIVE_DOUBLE, shape, shape, &nan, false, sp.unit.c_str());
+      for (std::size_t a2 = 0; a2 < sp.dims.size(); ++a2) H5DSattach_scale(sd, scales.at(sp.dims[a2]), static_cast<unsigned>(a2));
+      I.stats[sp.name] = sd;
     }
-    for (hid_t s : scales) H5Dclose(s);
+    for (auto& [name, id] : scales) H5Dclose(id);
   }
   H5Gclose(gst);
   H5Dclose(sample);
@@ -308,41 +310,35 @@ void ResultsWriter::write(const SampleRow& r) {
   write_row(I.d("control_weights"), H5T_NATIVE_DOUBLE, k, r.control_weights.data());
   for (std::size_t v = 0; v < I.traj.size() && v < r.trajectory.size(); ++v)
     write_row(I.traj[v], H5T_NATIVE_FLOAT, k, r.trajectory[v].data());
-  // Status last: a reader that sees a final status sees the whole row.
-  const std::int8_t st = static_cast<std::int8_t>(r.status);
-  for (auto& [name, id] : I.ds) H5Dflush(id);
-  for (hid_t t : I.traj) H5Dflush(t);
-  write_row(I.d("status"), I.status_t, k, &st);
-  SampleRow kept = r;
-  kept.trajectory.clear();
-  kept.message.clear();
-  I.kept.push_back(std::move(kept));
+  I.unpublished.emplace_back(k, static_cast<std::int8_t>(r.status));
 }
 
-void ResultsWriter::flush() {
-  if (impl_->file >= 0) H5Fflush(impl_->file, H5F_SCOPE_GLOBAL);
+void ResultsWriter::checkpoint() {
+  Impl& I = *impl_;
+  if (I.file < 0 || I.unpublished.empty()) return;
+  // Data first, then the statuses that make those rows final: a reader never sees a final
+  // status before the row's data.
+  check(H5Fflush(I.file, H5F_SCOPE_GLOBAL), "flush");
+  for (const auto& [row, st] : I.unpublished) write_row(I.d("status"), I.status_t, row, &st);
+  I.unpublished.clear();
+  check(H5Fflush(I.file, H5F_SCOPE_GLOBAL), "flush");
+}
+
+void ResultsWriter::write_statistics(const std::map<std::string, std::vector<double>>& values) {
+  Impl& I = *impl_;
+  for (const auto& [name, v] : values) {
+    auto it = I.stats.find(name);
+    if (it == I.stats.end()) throw std::logic_error("statistic '" + name + "' was not planned");
+    write_all(it->second, H5T_NATIVE_DOUBLE, v.data());
+  }
 }
 
 void ResultsWriter::close() {
   Impl& I = *impl_;
   if (I.closed || I.file < 0) return;
+  checkpoint();
   I.closed = true;
-  if (!I.stats.empty()) {
-    std::size_t cells = 1;
-    for (const auto& v : I.layout.grid_values) cells *= v.size();
-    std::vector<std::vector<double>> maps(4, std::vector<double>(cells, std::numeric_limits<double>::quiet_NaN()));
-    for (const SampleRow& r : I.kept) {
-      std::size_t cell = 0;
-      for (std::size_t a = 0; a < I.layout.grid_values.size(); ++a)
-        cell = cell * I.layout.grid_values[a].size() + static_cast<std::size_t>(I.layout.grid_index[r.index][a]);
-      maps[0][cell] = r.lifetime_days;
-      maps[1][cell] = r.maintenance_days;
-      maps[2][cell] = r.fuel_used_kg;
-      maps[3][cell] = r.status == SampleStatus::kImpact && r.maintenance_days > 0 && std::isnan(r.fuel_depleted_days) ? 1.0 : 0.0;
-    }
-    for (std::size_t k = 0; k < I.stats.size(); ++k) write_all(I.stats[k], H5T_NATIVE_DOUBLE, maps[k].data());
-  }
-  for (hid_t s : I.stats) H5Dclose(s);
+  for (auto& [name, id] : I.stats) H5Dclose(id);
   for (auto& [name, id] : I.ds) H5Dclose(id);
   for (hid_t t : I.traj) H5Dclose(t);
   H5Tclose(I.status_t);
@@ -435,6 +431,155 @@ ResultsSummary read_results_summary(const std::filesystem::path& path) {
   }
   H5Fclose(f);
   return s;
+}
+
+}  // namespace perilune::io
+
+namespace perilune::io {
+namespace {
+
+std::vector<double> read_column(hid_t f, const std::string& name, std::size_t n) {
+  std::vector<double> v(n, std::numeric_limits<double>::quiet_NaN());
+  hid_t d = H5Dopen2(f, name.c_str(), H5P_DEFAULT);
+  if (d < 0) throw std::runtime_error("results file lacks " + name);
+  if (n) H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+  H5Dclose(d);
+  return v;
+}
+
+template <class T>
+std::vector<T> read_typed(hid_t f, const std::string& name, hid_t memtype, std::size_t count) {
+  std::vector<T> v(count);
+  hid_t d = H5Dopen2(f, name.c_str(), H5P_DEFAULT);
+  if (d < 0) throw std::runtime_error("results file lacks " + name);
+  if (count) H5Dread(d, memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+  H5Dclose(d);
+  return v;
+}
+
+std::string attr_text(hid_t f, const char* name) {
+  if (H5Aexists(f, name) <= 0) return "";
+  hid_t a = H5Aopen(f, name, H5P_DEFAULT);
+  hid_t t = H5Aget_type(a);
+  std::string out;
+  if (H5Tget_class(t) == H5T_STRING && H5Tis_variable_str(t) > 0) {
+    char* p = nullptr;
+    hid_t mt = H5Tcopy(H5T_C_S1);
+    H5Tset_size(mt, H5T_VARIABLE);
+    H5Tset_cset(mt, H5Tget_cset(t));
+    if (H5Aread(a, mt, &p) >= 0 && p) {
+      out = p;
+      H5free_memory(p);
+    }
+    H5Tclose(mt);
+  } else if (H5Tget_class(t) == H5T_FLOAT || H5Tget_class(t) == H5T_INTEGER) {
+    double v = 0;
+    H5Aread(a, H5T_NATIVE_DOUBLE, &v);
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    out = buf;
+  }
+  H5Tclose(t);
+  H5Aclose(a);
+  return out;
+}
+
+}  // namespace
+
+ResultsContents read_results_rows(const std::filesystem::path& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
+  if (f < 0) f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) throw std::runtime_error(path.string() + ": not a readable HDF5 results file");
+  ResultsContents c;
+  try {
+    for (const char* k : {"format", "campaign_sha256", "campaign_toml", "gravity_model", "gravity_sha256", "n_samples", "campaign_name"})
+      c.attrs[k] = attr_text(f, k);
+    if (c.attrs["format"] != "perilune-campaign") throw std::runtime_error(path.string() + ": not a Perilune results file");
+    const std::size_t n = static_cast<std::size_t>(std::stod(c.attrs["n_samples"]));
+    c.n_samples = n;
+    const auto status = read_typed<std::int8_t>(f, "results/status", H5T_NATIVE_INT8, n);
+    std::map<std::string, std::vector<double>> cols;
+    for (const auto& sr : kScalarResults) cols[sr[0]] = read_column(f, std::string("results/") + sr[0], n);
+    const auto burns = read_typed<std::int32_t>(f, "results/burn_count", H5T_NATIVE_INT32, n);
+    const auto steps = read_typed<std::int64_t>(f, "results/n_steps", H5T_NATIVE_INT64, n);
+    const auto evals = read_typed<std::int64_t>(f, "results/n_force_evals", H5T_NATIVE_INT64, n);
+    const auto weights = read_typed<double>(f, "results/control_weights", H5T_NATIVE_DOUBLE, n * 3);
+    hid_t msg_t = message_type();
+    const auto msgs = read_typed<char>(f, "results/message", msg_t, n * kMessageLength);
+    H5Tclose(msg_t);
+    hid_t af = H5Dopen2(f, "results/altitude_fraction", H5P_DEFAULT);
+    hid_t afs = H5Dget_space(af);
+    hsize_t afd[2] = {0, 0};
+    H5Sget_simple_extent_dims(afs, afd, nullptr);
+    H5Sclose(afs);
+    H5Dclose(af);
+    const auto alt = read_typed<double>(f, "results/altitude_fraction", H5T_NATIVE_DOUBLE, n * afd[1]);
+    // trajectory variables in creation order (the campaign's order)
+    std::vector<std::string> vars;
+    hid_t gtr = H5Gopen2(f, "trajectories", H5P_DEFAULT);
+    H5G_info_t info;
+    H5Gget_info(gtr, &info);
+    std::size_t n_out = 0;
+    for (hsize_t k = 0; k < info.nlinks; ++k) {
+      char name[256];
+      H5Lget_name_by_idx(gtr, ".", H5_INDEX_CRT_ORDER, H5_ITER_INC, k, name, sizeof name, H5P_DEFAULT);
+      if (std::string(name) == "time_days") continue;
+      vars.push_back(name);
+    }
+    {
+      hid_t t = H5Dopen2(gtr, "time_days", H5P_DEFAULT);
+      hid_t sp = H5Dget_space(t);
+      hsize_t d = 0;
+      H5Sget_simple_extent_dims(sp, &d, nullptr);
+      n_out = d;
+      H5Sclose(sp);
+      H5Dclose(t);
+    }
+    std::vector<hid_t> tds;
+    for (const auto& v : vars) tds.push_back(H5Dopen2(gtr, v.c_str(), H5P_DEFAULT));
+    for (std::size_t k = 0; k < n; ++k) {
+      if (status[k] == 0) continue;
+      SampleRow r;
+      r.index = k;
+      r.status = static_cast<SampleStatus>(status[k]);
+      r.lifetime_days = cols["lifetime_days"][k];
+      r.fuel_depleted_days = cols["fuel_depleted_days"][k];
+      r.maintenance_days = cols["maintenance_days"][k];
+      r.fuel_used_kg = cols["fuel_used_kg"][k];
+      r.thrust_time_days = cols["thrust_time_days"][k];
+      r.min_altitude_km = cols["min_altitude_km"][k];
+      r.max_altitude_km = cols["max_altitude_km"][k];
+      r.e_below_fraction = cols["e_below_fraction"][k];
+      r.wall_seconds = cols["wall_seconds"][k];
+      r.burn_count = burns[k];
+      r.n_steps = steps[k];
+      r.n_force_evals = evals[k];
+      r.control_weights = {weights[3 * k], weights[3 * k + 1], weights[3 * k + 2]};
+      r.message = std::string(msgs.data() + k * kMessageLength, strnlen(msgs.data() + k * kMessageLength, kMessageLength));
+      r.altitude_fraction.assign(alt.begin() + static_cast<long>(k * afd[1]), alt.begin() + static_cast<long>((k + 1) * afd[1]));
+      for (hid_t td : tds) {
+        std::vector<float> row(n_out);
+        hid_t fs = H5Dget_space(td);
+        hsize_t start[2] = {k, 0}, count[2] = {1, n_out};
+        H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, nullptr, count, nullptr);
+        hsize_t m = n_out;
+        hid_t ms = H5Screate_simple(1, &m, nullptr);
+        if (n_out) H5Dread(td, H5T_NATIVE_FLOAT, ms, fs, H5P_DEFAULT, row.data());
+        H5Sclose(ms);
+        H5Sclose(fs);
+        r.trajectory.push_back(std::move(row));
+      }
+      c.rows.push_back(std::move(r));
+    }
+    for (hid_t td : tds) H5Dclose(td);
+    H5Gclose(gtr);
+  } catch (...) {
+    H5Fclose(f);
+    throw;
+  }
+  H5Fclose(f);
+  return c;
 }
 
 }  // namespace perilune::io

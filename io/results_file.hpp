@@ -22,6 +22,18 @@ struct InputColumn {
   std::vector<double> values;  // one per sample
 };
 
+// A dimension scale of /statistics and a dataset over such scales.
+struct StatScale {
+  std::string name;
+  std::vector<double> values;
+  std::string unit;
+};
+struct StatSpec {
+  std::string name;
+  std::string unit;
+  std::vector<std::string> dims;  // StatScale names, outermost first
+};
+
 struct ResultsLayout {
   std::map<std::string, std::string> string_attrs;  // root attributes
   std::map<std::string, double> number_attrs;
@@ -33,6 +45,8 @@ struct ResultsLayout {
   std::vector<double> histogram_edges_km;      // n_bins + 1, -inf/+inf at the ends
   std::vector<std::string> trajectory_vars;
   std::vector<double> time_days;               // trajectory output times
+  std::vector<StatScale> stat_scales;
+  std::vector<StatSpec> stat_specs;
 };
 
 // Unit of a trajectory variable ("km", "deg", "1", ...).
@@ -47,9 +61,13 @@ class ResultsWriter {
   ResultsWriter(const ResultsWriter&) = delete;
   ResultsWriter& operator=(const ResultsWriter&) = delete;
 
+  // Writes a finished row's data; its status becomes visible at the next checkpoint().
   void write(const SampleRow& row);
-  void flush();
-  // Writes /statistics (grid maps) from the rows seen, then closes.
+  // Makes every row written so far final for readers: data flushed first, then statuses.
+  void checkpoint();
+  // Fills /statistics datasets by name (values row-major over their dims).
+  void write_statistics(const std::map<std::string, std::vector<double>>& values);
+  // Checkpoints and closes.
   void close();
 
  private:
@@ -68,5 +86,14 @@ struct ResultsSummary {
   std::vector<std::string> messages;
 };
 ResultsSummary read_results_summary(const std::filesystem::path& path);
+
+// Everything needed to resume or merge: the root attributes and every final row (with its
+// trajectory), read with SWMR-read so a file left by a killed writer is readable.
+struct ResultsContents {
+  std::map<std::string, std::string> attrs;
+  std::size_t n_samples = 0;
+  std::vector<SampleRow> rows;  // final rows only
+};
+ResultsContents read_results_rows(const std::filesystem::path& path);
 
 }  // namespace perilune::io

@@ -17,6 +17,7 @@ include(GoogleTest)
 perilune_test(gravity_test gravity_vs_geographiclib_test.cpp gravity_readers_test.cpp)
 perilune_test(models_test time_frames_ephemeris_test.cpp third_body_shadow_test.cpp integrator_elements_test.cpp)
 perilune_test(campaign_test campaign_test.cpp results_file_test.cpp control_test.cpp)
+perilune_test(campaign_engine_test campaign_engine_test.cpp)
 
 # The results file as outside tools see it: h5py, pandas and xarray from Debian's
 # /usr/bin/python3 (the first python3 on PATH may lack them).
@@ -26,3 +27,5 @@ if(NOT PERILUNE_PYTHON)
 endif()
 add_test(NAME python_reads_results
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/run_check.sh $<TARGET_FILE:perilune> ${PERILUNE_PYTHON})
+add_test(NAME python_reads_running_campaign
+  COMMAND ${PERILUNE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/live_read.py $<TARGET_FILE:perilune>)

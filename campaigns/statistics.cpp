@@ -1,0 +1,269 @@
+#include "campaigns/statistics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+
+namespace perilune::campaigns {
+namespace {
+
+constexpr double kZ = 1.959963984540054;  // 97.5% standard normal quantile
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+const char* const kMetrics[] = {"lifetime_days", "maintenance_days", "fuel_used_kg"};
+
+double metric(const io::SampleRow& r, int k) {
+  return k == 0 ? r.lifetime_days : k == 1 ? r.maintenance_days : r.fuel_used_kg;
+}
+
+bool usable(const io::SampleRow& r) {
+  return r.status == io::SampleStatus::kImpact || r.status == io::SampleStatus::kMaxDuration;
+}
+
+bool impacted_with_fuel_left(const io::SampleRow& r) {
+  return r.status == io::SampleStatus::kImpact && r.maintenance_days > 0 && std::isnan(r.fuel_depleted_days);
+}
+
+double quantile_sorted(const std::vector<double>& x, double q) {
+  if (x.empty()) return kNaN;
+  const double h = (static_cast<double>(x.size()) - 1.0) * q;
+  const std::size_t lo = static_cast<std::size_t>(std::floor(h));
+  const std::size_t hi = std::min(lo + 1, x.size() - 1);
+  return x[lo] + (h - static_cast<double>(lo)) * (x[hi] - x[lo]);
+}
+
+std::vector<double> survival_grid(const Campaign& c) {
+  double max_days = c.base.max_days;
+  for (const GridAxis& ax : c.grid)
+    if (ax.key == "campaign.max_days")
+      for (double v : ax.values) max_days = std::max(max_days, v);
+  const int n = 366;
+  std::vector<double> g(n);
+  for (int k = 0; k < n; ++k) g[k] = max_days * k / (n - 1);
+  return g;
+}
+
+std::vector<double> thrust_levels(const Campaign& c) {
+  std::set<double> levels;
+  for (std::size_t k = 0; k < c.sample_count(); ++k) levels.insert(c.sample(k).thrust_mN);
+  return {levels.begin(), levels.end()};
+}
+
+std::vector<std::string> grid_dims(const Campaign& c) {
+  std::vector<std::string> dims;
+  for (const GridAxis& ax : c.grid) {
+    std::string nm = ax.key;
+    std::replace(nm.begin(), nm.end(), '.', '_');
+    dims.push_back(nm);
+  }
+  if (dims.empty()) dims.push_back("grid_point");
+  return dims;
+}
+
+}  // namespace
+
+Interval mean_interval(const std::vector<double>& x) {
+  if (x.empty()) return {kNaN, kNaN, kNaN};
+  double m = 0;
+  for (double v : x) m += v;
+  m /= static_cast<double>(x.size());
+  const double half = x.size() > 1 ? kZ * standard_deviation(x) / std::sqrt(static_cast<double>(x.size())) : kNaN;
+  return {m, m - half, m + half};
+}
+
+double standard_deviation(const std::vector<double>& x) {
+  if (x.size() < 2) return kNaN;
+  double m = 0, s = 0;
+  for (double v : x) m += v;
+  m /= static_cast<double>(x.size());
+  for (double v : x) s += (v - m) * (v - m);
+  return std::sqrt(s / static_cast<double>(x.size() - 1));
+}
+
+Interval quantile_interval(std::vector<double> x, double q) {
+  if (x.empty()) return {kNaN, kNaN, kNaN};
+  std::sort(x.begin(), x.end());
+  const double n = static_cast<double>(x.size());
+  const double half = kZ * std::sqrt(n * q * (1 - q));
+  const long lo = static_cast<long>(std::floor(n * q - half));
+  const long hi = static_cast<long>(std::ceil(n * q + half));
+  const double low = lo >= 1 ? x[static_cast<std::size_t>(lo - 1)] : kNaN;
+  const double high = hi <= static_cast<long>(x.size()) ? x[static_cast<std::size_t>(hi - 1)] : kNaN;
+  return {quantile_sorted(x, q), low, high};
+}
+
+Interval wilson_interval(std::size_t k, std::size_t n) {
+  if (n == 0) return {kNaN, kNaN, kNaN};
+  const double p = static_cast<double>(k) / static_cast<double>(n), nn = static_cast<double>(n);
+  const double denom = 1 + kZ * kZ / nn;
+  const double centre = (p + kZ * kZ / (2 * nn)) / denom;
+  const double half = kZ * std::sqrt(p * (1 - p) / nn + kZ * kZ / (4 * nn * nn)) / denom;
+  return {p, std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+SurvivalCurve kaplan_meier(const std::vector<double>& times, const std::vector<bool>& event,
+                           const std::vector<double>& grid) {
+  std::vector<std::size_t> order(times.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return times[a] < times[b]; });
+  // Step function: (time, S, Greenwood sum) after each distinct event time.
+  std::vector<double> t_step, s_step, v_step;
+  double s = 1.0, greenwood = 0.0;
+  std::size_t at_risk = times.size(), k = 0;
+  while (k < order.size()) {
+    const double t = times[order[k]];
+    std::size_t deaths = 0, leaving = 0;
+    while (k < order.size() && times[order[k]] == t) {
+      if (event[order[k]]) ++deaths;
+      ++leaving;
+      ++k;
+    }
+    if (deaths > 0 && at_risk > 0) {
+      const double d = static_cast<double>(deaths), n = static_cast<double>(at_risk);
+      s *= 1.0 - d / n;
+      if (n > d) greenwood += d / (n * (n - d));
+      t_step.push_back(t);
+      s_step.push_back(s);
+      v_step.push_back(greenwood);
+    }
+    at_risk -= leaving;
+  }
+  SurvivalCurve out;
+  for (double g : grid) {
+    const auto it = std::upper_bound(t_step.begin(), t_step.end(), g);
+    const std::size_t i = static_cast<std::size_t>(it - t_step.begin());
+    const double sv = i == 0 ? 1.0 : s_step[i - 1];
+    const double var = i == 0 ? 0.0 : sv * sv * v_step[i - 1];
+    const double half = times.empty() ? kNaN : kZ * std::sqrt(var);
+    out.survival.push_back(times.empty() ? kNaN : sv);
+    out.low.push_back(std::max(0.0, sv - half));
+    out.high.push_back(std::min(1.0, sv + half));
+  }
+  return out;
+}
+
+void plan_statistics(const Campaign& c, io::ResultsLayout& L) {
+  const std::vector<std::string> dims = grid_dims(c);
+  if (c.grid.empty()) {
+    L.stat_scales.push_back({"grid_point", {0.0}, "1"});
+  } else {
+    for (std::size_t a = 0; a < c.grid.size(); ++a) {
+      const NumericKey* k = find_numeric_key(c.grid[a].key);
+      L.stat_scales.push_back({dims[a], c.grid[a].values, k->unit});
+    }
+  }
+  const bool dispersed = c.dispersion.samples_per_point > 1;
+  const char* units[] = {"day", "day", "kg"};
+  for (int m = 0; m < 3; ++m) {
+    const std::string name = kMetrics[m];
+    L.stat_specs.push_back({name, units[m], dims});
+    if (dispersed) {
+      for (const char* suffix : {"_std", "_q05", "_q50", "_q95", "_mean_ci_low", "_mean_ci_high", "_q50_ci_low", "_q50_ci_high"})
+        L.stat_specs.push_back({name + suffix, units[m], dims});
+    }
+  }
+  L.stat_specs.push_back({"impacted_with_fuel_left", "1", dims});
+  if (dispersed) {
+    L.stat_specs.push_back({"impacted_with_fuel_left_wilson_low", "1", dims});
+    L.stat_specs.push_back({"impacted_with_fuel_left_wilson_high", "1", dims});
+  }
+  L.stat_scales.push_back({"survival_time_days", survival_grid(c), "day"});
+  for (const char* s : {"survival", "survival_ci_low", "survival_ci_high"})
+    L.stat_specs.push_back({s, "1", {"survival_time_days"}});
+  const std::vector<double> levels = thrust_levels(c);
+  if (levels.size() > 1) {
+    L.stat_scales.push_back({"thrust_level_mN", levels, "mN"});
+    L.stat_specs.push_back({"survival_by_thrust", "1", {"thrust_level_mN", "survival_time_days"}});
+  }
+}
+
+std::map<std::string, std::vector<double>> compute_statistics(const Campaign& c,
+                                                              const std::vector<io::SampleRow>& rows) {
+  std::map<std::string, std::vector<double>> out;
+  const std::size_t points = c.grid_point_count(), N = c.dispersion.samples_per_point;
+  const bool dispersed = N > 1;
+  // rows indexed by sample
+  std::vector<const io::SampleRow*> by_index(c.sample_count(), nullptr);
+  for (const io::SampleRow& r : rows)
+    if (r.index < by_index.size()) by_index[r.index] = &r;
+
+  for (int m = 0; m < 3; ++m) {
+    const std::string name = kMetrics[m];
+    auto& mean = out[name];
+    mean.assign(points, kNaN);
+    const char* suffixes[] = {"_std", "_q05", "_q50", "_q95", "_mean_ci_low", "_mean_ci_high", "_q50_ci_low", "_q50_ci_high"};
+    if (dispersed)
+      for (const char* sfx : suffixes) out[name + sfx].assign(points, kNaN);
+    for (std::size_t g = 0; g < points; ++g) {
+      std::vector<double> x;
+      for (std::size_t j = 0; j < N; ++j) {
+        const io::SampleRow* r = by_index[g * N + j];
+        if (r && usable(*r)) x.push_back(metric(*r, m));
+      }
+      const Interval mi = mean_interval(x);
+      mean[g] = mi.estimate;
+      if (!dispersed) continue;
+      out[name + "_std"][g] = standard_deviation(x);
+      out[name + "_q05"][g] = quantile_interval(x, 0.05).estimate;
+      const Interval q50 = quantile_interval(x, 0.5);
+      out[name + "_q50"][g] = q50.estimate;
+      out[name + "_q95"][g] = quantile_interval(x, 0.95).estimate;
+      out[name + "_mean_ci_low"][g] = mi.low;
+      out[name + "_mean_ci_high"][g] = mi.high;
+      out[name + "_q50_ci_low"][g] = q50.low;
+      out[name + "_q50_ci_high"][g] = q50.high;
+    }
+  }
+  auto& fuel = out["impacted_with_fuel_left"];
+  fuel.assign(points, kNaN);
+  if (dispersed) {
+    out["impacted_with_fuel_left_wilson_low"].assign(points, kNaN);
+    out["impacted_with_fuel_left_wilson_high"].assign(points, kNaN);
+  }
+  for (std::size_t g = 0; g < points; ++g) {
+    std::size_t n = 0, k = 0;
+    for (std::size_t j = 0; j < N; ++j) {
+      const io::SampleRow* r = by_index[g * N + j];
+      if (!r || !usable(*r)) continue;
+      ++n;
+      if (impacted_with_fuel_left(*r)) ++k;
+    }
+    const Interval w = wilson_interval(k, n);
+    fuel[g] = w.estimate;
+    if (dispersed) {
+      out["impacted_with_fuel_left_wilson_low"][g] = w.low;
+      out["impacted_with_fuel_left_wilson_high"][g] = w.high;
+    }
+  }
+  const std::vector<double> grid = survival_grid(c);
+  std::vector<double> times;
+  std::vector<bool> events;
+  for (const io::SampleRow* r : by_index) {
+    if (!r || !usable(*r)) continue;
+    times.push_back(r->lifetime_days);
+    events.push_back(r->status == io::SampleStatus::kImpact);
+  }
+  const SurvivalCurve km = kaplan_meier(times, events, grid);
+  out["survival"] = km.survival;
+  out["survival_ci_low"] = km.low;
+  out["survival_ci_high"] = km.high;
+  const std::vector<double> levels = thrust_levels(c);
+  if (levels.size() > 1) {
+    auto& by = out["survival_by_thrust"];
+    for (double level : levels) {
+      std::vector<double> t;
+      std::vector<bool> e;
+      for (std::size_t k = 0; k < by_index.size(); ++k) {
+        const io::SampleRow* r = by_index[k];
+        if (!r || !usable(*r) || c.sample(k).thrust_mN != level) continue;
+        t.push_back(r->lifetime_days);
+        e.push_back(r->status == io::SampleStatus::kImpact);
+      }
+      const SurvivalCurve s = kaplan_meier(t, e, grid);
+      by.insert(by.end(), s.survival.begin(), s.survival.end());
+    }
+  }
+  return out;
+}
+
+}  // namespace perilune::campaigns

@@ -1,0 +1,41 @@
+#pragma once
+// Reductions of a campaign's rows (/statistics), and the estimators behind them, with their
+// uncertainty so a user can tell whether enough samples were run:
+//   - mean with a normal-theory 95% interval (mean +- 1.96 s / sqrt(n));
+//   - quantiles (type 7, linear interpolation) with the distribution-free 95% interval from
+//     order statistics (ranks n q -+ 1.96 sqrt(n q (1 - q)), Conover 1999, sec. 3.2);
+//   - proportions with the Wilson score interval (Wilson 1927);
+//   - the Kaplan-Meier survival curve of lifetime (impact = event, max_duration = censored)
+//     with Greenwood's variance (95% pointwise band, clipped to [0, 1]).
+#include <map>
+#include <string>
+#include <vector>
+
+#include "campaigns/campaign.hpp"
+#include "io/results_file.hpp"
+
+namespace perilune::campaigns {
+
+struct Interval {
+  double estimate, low, high;
+};
+
+Interval mean_interval(const std::vector<double>& x);
+double standard_deviation(const std::vector<double>& x);
+Interval quantile_interval(std::vector<double> x, double q);
+Interval wilson_interval(std::size_t successes, std::size_t n);
+
+struct SurvivalCurve {
+  std::vector<double> survival, low, high;  // on the given time grid
+};
+// times: lifetimes; event[k]: true if sample k impacted (false: censored at times[k]).
+SurvivalCurve kaplan_meier(const std::vector<double>& times, const std::vector<bool>& event,
+                           const std::vector<double>& grid);
+
+// Datasets and scales /statistics will hold (known before the run, as SWMR requires).
+void plan_statistics(const Campaign& c, io::ResultsLayout& layout);
+// Their values from the final rows (indexed by sample; pending or failed rows are skipped).
+std::map<std::string, std::vector<double>> compute_statistics(const Campaign& c,
+                                                              const std::vector<io::SampleRow>& rows);
+
+}  // namespace perilune::campaigns

@@ -1,0 +1,223 @@
+// The campaign engine: dispersions and their random streams, thread-count independence,
+// crash safety (SIGKILL + resume, SIGINT), refusals, failures, sharding and bounded memory.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <thread>
+
+#include "campaigns/campaign.hpp"
+#include "campaigns/statistics.hpp"
+#include "io/results_file.hpp"
+#include "process_support.hpp"
+#include "test_support.hpp"
+
+using namespace perilune;
+using perilune::testing::run_perilune;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string campaign_text(double max_days, int degree, const std::string& extra = "") {
+  return "[campaign]\nname = \"engine\"\nseed = 99\nmax_days = " + std::to_string(max_days) +
+         "\n[orbit]\na_km = 1788.0\ne = 0.001\nraan_deg = 240.0\n[gravity]\ndegree = " + std::to_string(degree) +
+         "\n[control]\nlaw = \"liu2022\"\n[grid]\n\"orbit.i_deg\" = { start = 0.0, stop = 90.0, step = 10.0 }\n"
+         "\"spacecraft.thrust_mN\" = [10.0, 20.0]\n[dispersion]\nsamples_per_point = 2\n\"orbit.a_km\" = { normal = 0.1 }\n"
+         "[output]\ntrajectory_step_min = 120.0\n" + extra;
+}
+
+fs::path write(const fs::path& dir, const std::string& name, const std::string& text) {
+  std::ofstream(dir / name) << text;
+  return dir / name;
+}
+
+// /inputs and /results equal (wall_seconds aside), trajectories too.
+void expect_same_rows(const fs::path& a, const fs::path& b) {
+  const auto x = io::read_results_rows(a), y = io::read_results_rows(b);
+  ASSERT_EQ(x.rows.size(), y.rows.size());
+  for (std::size_t k = 0; k < x.rows.size(); ++k) {
+    const auto &p = x.rows[k], &q = y.rows[k];
+    ASSERT_EQ(p.index, q.index);
+    EXPECT_EQ(p.status, q.status);
+    EXPECT_EQ(p.n_steps, q.n_steps);
+    EXPECT_EQ(p.n_force_evals, q.n_force_evals);
+    EXPECT_TRUE(p.lifetime_days == q.lifetime_days || (std::isnan(p.lifetime_days) && std::isnan(q.lifetime_days)));
+    EXPECT_EQ(p.fuel_used_kg, q.fuel_used_kg);
+    EXPECT_EQ(p.min_altitude_km, q.min_altitude_km);
+    EXPECT_EQ(p.burn_count, q.burn_count);
+    EXPECT_EQ(p.message, q.message);
+    ASSERT_EQ(p.trajectory.size(), q.trajectory.size());
+    for (std::size_t v = 0; v < p.trajectory.size(); ++v)
+      for (std::size_t t = 0; t < p.trajectory[v].size(); ++t) {
+        const float u = p.trajectory[v][t], w = q.trajectory[v][t];
+        ASSERT_TRUE(u == w || (std::isnan(u) && std::isnan(w))) << "row " << k;
+      }
+  }
+  const auto s = io::read_results_summary(a), t = io::read_results_summary(b);
+  ASSERT_EQ(s.inputs.size(), t.inputs.size());
+  for (std::size_t c = 0; c < s.inputs.size(); ++c) EXPECT_EQ(s.inputs[c], t.inputs[c]) << s.input_names[c];
+}
+
+std::size_t final_rows(const fs::path& p) {
+  try {
+    return io::read_results_rows(p).rows.size();
+  } catch (...) {
+    return 0;
+  }
+}
+
+}  // namespace
+
+TEST(Dispersion, DrawsDependOnlyOnSeedKeyAndSample) {
+  const std::string base = "[campaign]\nseed = 5\n[dispersion]\nsamples_per_point = 64\nsampler = \"random\"\n";
+  const auto one = campaigns::parse_campaign(base + "\"orbit.a_km\" = { normal = 0.1 }\n", "a.toml");
+  const auto two = campaigns::parse_campaign(
+      base + "\"spacecraft.thrust_mN\" = { normal_pct = 2.0 }\n\"orbit.a_km\" = { normal = 0.1 }\n", "b.toml");
+  ASSERT_EQ(one.sample_count(), 64u);
+  double mean = 0;
+  for (std::size_t k = 0; k < 64; ++k) {
+    EXPECT_EQ(one.sample(k).a_km, two.sample(k).a_km);  // adding a dispersion changes nothing else
+    mean += one.sample(k).a_km - 1788.0;
+  }
+  EXPECT_LT(std::abs(mean / 64), 4 * 0.1 / 8);  // 4 sigma of the mean
+  const auto seed2 = campaigns::parse_campaign("[campaign]\nseed = 6\n[dispersion]\nsamples_per_point = 64\n\"orbit.a_km\" = { normal = 0.1 }\n", "c.toml");
+  EXPECT_NE(one.sample(0).a_km, seed2.sample(0).a_km);
+}
+
+TEST(Dispersion, LatinHypercubeAndSobolFillStrata) {
+  for (const char* sampler : {"lhs", "sobol"}) {
+    const auto c = campaigns::parse_campaign(std::string("[dispersion]\nsamples_per_point = 32\nsampler = \"") + sampler +
+                                                 "\"\n\"orbit.i_deg\" = { uniform = [0.0, 32.0] }\n",
+                                             "s.toml");
+    std::set<int> strata;
+    for (std::size_t k = 0; k < 32; ++k) strata.insert(static_cast<int>(std::floor(c.sample(k).i_deg)));
+    EXPECT_EQ(strata.size(), 32u) << sampler;  // one draw per stratum of width 1 deg
+  }
+}
+
+TEST(Statistics, EstimatorsAgainstHandValues) {
+  // Wilson 95% for 0/10: [0, 0.2775] (z = 1.96); for 5/10: [0.2366, 0.7634].
+  const auto w0 = campaigns::wilson_interval(0, 10);
+  EXPECT_NEAR(w0.high, 0.27754, 1e-4);
+  const auto w5 = campaigns::wilson_interval(5, 10);
+  EXPECT_NEAR(w5.low, 0.23659, 1e-4);
+  EXPECT_NEAR(w5.high, 0.76341, 1e-4);
+  // Kaplan-Meier: times 1, 2(censored), 3, 4 -> S = 3/4 after 1, 3/4 * 1/2 after 3, 0 after 4.
+  const auto km = campaigns::kaplan_meier({1, 2, 3, 4}, {true, false, true, true}, {0.5, 1.5, 2.5, 3.5, 4.5});
+  EXPECT_DOUBLE_EQ(km.survival[0], 1.0);
+  EXPECT_DOUBLE_EQ(km.survival[1], 0.75);
+  EXPECT_DOUBLE_EQ(km.survival[2], 0.75);
+  EXPECT_DOUBLE_EQ(km.survival[3], 0.375);
+  EXPECT_DOUBLE_EQ(km.survival[4], 0.0);
+  const auto q = campaigns::quantile_interval({1, 2, 3, 4, 5, 6, 7, 8, 9, 10}, 0.5);
+  EXPECT_DOUBLE_EQ(q.estimate, 5.5);
+  EXPECT_LE(q.low, 5.5);
+  EXPECT_GE(q.high, 5.5);
+}
+
+TEST(CampaignEngine, OneAndTwoThreadsGiveIdenticalFiles) {
+  const fs::path dir = perilune::testing::temp_dir("threads");
+  const fs::path c = write(dir, "c.toml", campaign_text(0.5, 12));
+  ASSERT_EQ(run_perilune({"run", c, "--out", dir / "t1.h5", "--threads", "1"}).exit_status, 0);
+  ASSERT_EQ(run_perilune({"run", c, "--out", dir / "t2.h5", "--threads", "2"}).exit_status, 0);
+  expect_same_rows(dir / "t1.h5", dir / "t2.h5");
+}
+
+TEST(CampaignEngine, KillThenResumeEqualsUninterrupted) {
+  const fs::path dir = perilune::testing::temp_dir("kill");
+  const fs::path c = write(dir, "c.toml", campaign_text(6.0, 30));
+  ASSERT_EQ(run_perilune({"run", c, "--out", dir / "full.h5"}).exit_status, 0);
+  const pid_t pid = perilune::testing::spawn({"run", c, "--out", dir / "k.h5"});
+  // Wait until some rows are final (a checkpoint has happened), then kill hard.
+  for (int i = 0; i < 400 && final_rows(dir / "k.h5") == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  kill(pid, SIGKILL);
+  const auto killed = perilune::testing::wait_child(pid);
+  const std::size_t before = final_rows(dir / "k.h5");
+  RecordProperty("rows_final_at_kill", std::to_string(before));
+  EXPECT_EQ(killed.exit_status, 128 + SIGKILL);
+  EXPECT_GT(before, 0u);
+  EXPECT_LT(before, 40u);
+  ASSERT_EQ(run_perilune({"run", c, "--out", dir / "k.h5", "--resume"}).exit_status, 0);
+  expect_same_rows(dir / "full.h5", dir / "k.h5");
+}
+
+TEST(CampaignEngine, SigintStopsConsistentlyWith130AndResumes) {
+  const fs::path dir = perilune::testing::temp_dir("sigint");
+  const fs::path c = write(dir, "c.toml", campaign_text(6.0, 30));
+  const pid_t pid = perilune::testing::spawn({"run", c, "--out", dir / "i.h5"});
+  for (int i = 0; i < 400 && final_rows(dir / "i.h5") == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  kill(pid, SIGINT);
+  EXPECT_EQ(perilune::testing::wait_child(pid).exit_status, 130);
+  const auto s = io::read_results_summary(dir / "i.h5");  // a closed, consistent file
+  EXPECT_EQ(s.n_samples, 40u);
+  ASSERT_EQ(run_perilune({"run", c, "--out", dir / "i.h5", "--resume"}).exit_status, 0);
+  EXPECT_EQ(final_rows(dir / "i.h5"), 40u);
+}
+
+TEST(CampaignEngine, RefusalsBeforeAnyWork) {
+  const fs::path dir = perilune::testing::temp_dir("refuse");
+  const fs::path c = write(dir, "c.toml", campaign_text(0.2, 4));
+  ASSERT_EQ(run_perilune({"run", c, "--out", dir / "r.h5"}).exit_status, 0);
+  EXPECT_EQ(run_perilune({"run", c, "--out", dir / "r.h5"}).exit_status, 2);  // exists
+  const fs::path other = write(dir, "o.toml", campaign_text(0.3, 4));
+  EXPECT_EQ(run_perilune({"run", other, "--out", dir / "r.h5", "--resume"}).exit_status, 2);  // hash differs
+  fs::create_directories(dir / "ro");
+  fs::permissions(dir / "ro", fs::perms::owner_read | fs::perms::owner_exec);
+  if (access((dir / "ro").c_str(), W_OK) != 0) {  // root can write anywhere; skip that check then
+    EXPECT_EQ(run_perilune({"run", c, "--out", dir / "ro" / "x.h5"}).exit_status, 2);
+  }
+  // A second process on the same file while the first runs.
+  const fs::path slow = write(dir, "slow.toml", campaign_text(6.0, 30));
+  const pid_t pid = perilune::testing::spawn({"run", slow, "--out", dir / "busy.h5"});
+  for (int i = 0; i < 400 && !fs::exists(dir / "busy.h5.lock"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  EXPECT_EQ(run_perilune({"run", slow, "--out", dir / "busy.h5", "--overwrite"}).exit_status, 2);
+  kill(pid, SIGTERM);
+  EXPECT_EQ(perilune::testing::wait_child(pid).exit_status, 130);
+}
+
+TEST(CampaignEngine, FailedSamplesAreRecordedAndExitIs3) {
+  const fs::path dir = perilune::testing::temp_dir("fail");
+  const fs::path c = write(dir, "c.toml",
+                           "[campaign]\nmax_days = 1.0\n[gravity]\ndegree = 4\n[integrator]\nmax_steps = 50\n"
+                           "[grid]\n\"orbit.i_deg\" = [10.0, 20.0]\n");
+  EXPECT_EQ(run_perilune({"run", c, "--out", dir / "f.h5"}).exit_status, 3);
+  const auto s = io::read_results_summary(dir / "f.h5");
+  ASSERT_EQ(s.n_samples, 2u);
+  EXPECT_EQ(s.status[0], 3);
+  EXPECT_NE(s.messages[0].find("step limit"), std::string::npos) << s.messages[0];
+}
+
+TEST(CampaignEngine, ShardsMergeIntoTheUnshardedFile) {
+  const fs::path dir = perilune::testing::temp_dir("shard");
+  const fs::path c = write(dir, "c.toml", campaign_text(0.5, 8));
+  ASSERT_EQ(run_perilune({"run", c, "--out", dir / "all.h5"}).exit_status, 0);
+  for (const char* k : {"1", "2", "3"}) {
+    std::string file = "s", shard = k;
+    file += k;
+    file += ".h5";
+    shard += "/3";
+    ASSERT_EQ(run_perilune({"run", c, "--out", dir / file, "--shard", shard}).exit_status, 0);
+  }
+  const std::size_t n1 = final_rows(dir / "s1.h5"), n2 = final_rows(dir / "s2.h5"), n3 = final_rows(dir / "s3.h5");
+  EXPECT_EQ(n1 + n2 + n3, 40u);
+  EXPECT_GE(std::min({n1, n2, n3}), 12u);  // cost-balanced
+  ASSERT_EQ(run_perilune({"merge", dir / "m.h5", dir / "s1.h5", dir / "s2.h5", dir / "s3.h5"}).exit_status, 0);
+  expect_same_rows(dir / "all.h5", dir / "m.h5");
+}
+
+// 20,000 tiny samples: memory must not grow with the sample count beyond the input tables
+// (about 30 numeric inputs x 8 bytes x 20,000 = 5 MB, plus the per-row scalars for statistics).
+TEST(CampaignEngine, TwentyThousandSamplesStayInBoundedMemory) {
+  const fs::path dir = perilune::testing::temp_dir("rss");
+  const fs::path c = write(dir, "c.toml",
+                           "[campaign]\nmax_days = 0.002\n[gravity]\ndegree = 2\n[perturbations]\nearth = false\nsun = false\n"
+                           "[grid]\n\"orbit.i_deg\" = { start = 0.0, stop = 99.5, step = 0.5 }\n"
+                           "\"orbit.raan_deg\" = { start = 0.0, stop = 99.0, step = 1.0 }\n[output]\ntrajectory_step_min = 0.0\n");
+  const auto r = run_perilune({"run", c, "--out", dir / "big.h5", "--progress", "none"});
+  ASSERT_EQ(r.exit_status, 0);
+  RecordProperty("peak_rss_mb", std::to_string(r.max_rss_kb / 1024.0));
+  EXPECT_EQ(io::read_results_summary(dir / "big.h5").n_samples, 20000u);
+  EXPECT_LT(r.max_rss_kb, 200 * 1024);
+}

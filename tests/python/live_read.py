@@ -1,0 +1,44 @@
+"""While a campaign runs, h5py with swmr=True must see finished rows (status != pending).
+Usage: live_read.py PERILUNE_BINARY"""
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+import h5py
+import numpy as np
+
+binary = sys.argv[1]
+with tempfile.TemporaryDirectory() as d:
+    toml = os.path.join(d, "live.toml")
+    with open(toml, "w") as f:
+        f.write('[campaign]\nname = "live"\nmax_days = 6.0\n[orbit]\na_km = 1788.0\ne = 0.001\nraan_deg = 240.0\n'
+                '[gravity]\ndegree = 30\n[control]\nlaw = "liu2022"\n'
+                '[grid]\n"orbit.i_deg" = { start = 0.0, stop = 90.0, step = 5.0 }\n"spacecraft.thrust_mN" = [10.0, 20.0]\n')
+    out = os.path.join(d, "live.h5")
+    proc = subprocess.Popen([binary, "run", toml, "--out", out, "--progress", "none"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    seen, total, deadline = 0, 0, time.time() + 120
+    while time.time() < deadline and proc.poll() is None:
+        try:
+            with h5py.File(out, "r", swmr=True) as f:
+                st = f["results/status"]
+                st.refresh()
+                s = st[...]
+                total = s.size
+                final = s != 0
+                seen = int(final.sum())
+                if 0 < seen < total:
+                    life = f["results/lifetime_days"]
+                    life.refresh()
+                    assert np.isfinite(life[...][final]).all(), "a final row without its data"
+                    break
+        except (OSError, KeyError):
+            pass
+        time.sleep(0.1)
+    running = proc.poll() is None
+    proc.wait()
+    assert proc.returncode == 0, proc.returncode
+    assert running and 0 < seen < total, f"saw {seen}/{total} final rows while running={running}"
+    print(f"live reader saw {seen}/{total} final rows while the campaign ran")
