@@ -1,1 +1,13 @@
+find_package(benchmark REQUIRED)
+find_package(GeographicLib REQUIRED)
 
+# Exact gravity kernel against GeographicLib's SphericalHarmonic at the same points.
+add_executable(gravity_bench gravity_bench.cpp)
+target_link_libraries(gravity_bench PRIVATE perilune_campaigns benchmark::benchmark ${GeographicLib_LIBRARIES})
+target_include_directories(gravity_bench PRIVATE ${GeographicLib_INCLUDE_DIRS})
+target_compile_options(gravity_bench PRIVATE ${PERILUNE_WARNINGS})
+
+if(PERILUNE_BUILD_TESTS)
+  # Benches build and run in CI in a quick mode (no timing assertions).
+  add_test(NAME bench_gravity_quick COMMAND gravity_bench --benchmark_min_time=0.01 --benchmark_filter=/20$)
+endif()
