@@ -21,10 +21,6 @@ double k3_factor(int n, int m) {
   const double f = m == 0 ? 0.5 : 1.0;
   return std::sqrt(f * (n - m) * static_cast<double>(n + m + 1));
 }
-double k4_factor(int n, int m) {
-  const double f = m == 0 ? 0.5 : 1.0;
-  return std::sqrt(f * (2.0 * n + 1.0) / (2.0 * n + 3.0) * (n + m + 1.0) * (n + m + 2.0));
-}
 
 }  // namespace
 
@@ -62,7 +58,6 @@ SphericalHarmonicGravity::SphericalHarmonicGravity(const GravityField& field, in
         row.a1[j] = rec_a(n + 1, m + 1);
         row.b1[j] = rec_b(n + 1, m + 1);
         row.k3[j] = k3_factor(n, m);
-        row.k4[j] = k4_factor(n, m);
       }
       rows_.push_back(row);
     }
@@ -77,6 +72,11 @@ SphericalHarmonicGravity::Workspace SphericalHarmonicGravity::make_workspace() c
   return ws;
 }
 
+// Compiled for x86-64-v3 (AVX2 + FMA) and the baseline; the loader picks the best the CPU
+// runs, so the portable build still uses FMA where it exists (GCC function multiversioning).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(PERILUNE_NO_CLONES)
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+#endif
 Eigen::Vector3d SphericalHarmonicGravity::acceleration(const Eigen::Vector3d& r, Workspace& ws,
                                                        double* potential) const {
   constexpr int L = kLanes;
@@ -99,55 +99,43 @@ Eigen::Vector3d SphericalHarmonicGravity::acceleration(const Eigen::Vector3d& r,
   }
 
   double pot = 0.0, a1 = 0.0, a2 = 0.0, a3 = 0.0, a4 = 0.0;
-  // rho^m0 for the current block's first order
-  double rho_m0 = 1.0;
-  double rho_pow_lane[L];
+  const Lanes U = {urho, urho, urho, urho}, R2 = {rho2, rho2, rho2, rho2};
+  double rho_m0 = 1.0;  // rho^m0 for the current block's first order
   for (const Block& blk : blocks_) {
     const int m0 = blk.m0;
-    double vp[L], vc[L], wn[L], wn1[L];
-    double s1c[L], s1s[L], s3c[L], s3s[L], s4c[L], s4s[L];
+    Lanes vc, wn1, f;
     double rp = rho_m0;
-    for (int j = 0; j < L; ++j) {
-      rho_pow_lane[j] = rp;
-      rp *= rho;
-    }
     for (int j = 0; j < L; ++j) {
       const int m = m0 + j;
       const bool live = m <= M;
-      vp[j] = 0.0;
-      vc[j] = live ? rho_pow_lane[j] * sectoral_[m] : 0.0;
-      wn[j] = 0.0;
-      wn1[j] = live ? rho_pow_lane[j] * rho * sectoral_[m + 1] : 0.0;
+      vc[j] = live ? rp * sectoral_[m] : 0.0;
+      wn1[j] = live ? rp * rho * sectoral_[m + 1] : 0.0;
+      f[j] = 2.0 * m + 1.0;  // n + m + 1 at n = m
+      rp *= rho;
     }
+    Lanes vp = {0, 0, 0, 0}, wn = {0, 0, 0, 0};
     const Row* row = rows_.data() + blk.first;
-    for (int j = 0; j < L; ++j) {
-      s1c[j] = row->c[j] * vc[j];
-      s1s[j] = row->s[j] * vc[j];
-      s3c[j] = 0.0;
-      s3s[j] = 0.0;
-      const double w4 = row->k4[j] * wn1[j];
-      s4c[j] = row->c[j] * w4;
-      s4s[j] = row->s[j] * w4;
-    }
+    Lanes s1c = row->c * vc, s1s = row->s * vc;
+    Lanes s3c = {0, 0, 0, 0}, s3s = {0, 0, 0, 0};
+    Lanes s4c = f * s1c, s4s = f * s1s;
+    const Lanes one = {1, 1, 1, 1};
     for (int k = 1; k < blk.steps; ++k) {
       const Row& q = row[k];
-#pragma GCC ivdep
-      for (int j = 0; j < L; ++j) {
-        const double vnew = q.a0[j] * urho * vc[j] - q.b0[j] * rho2 * vp[j];
-        vp[j] = vc[j];
-        vc[j] = vnew;
-        const double wnew = q.a1[j] * urho * wn1[j] - q.b1[j] * rho2 * wn[j];
-        wn[j] = wn1[j];
-        wn1[j] = wnew;
-        s1c[j] += q.c[j] * vnew;
-        s1s[j] += q.s[j] * vnew;
-        const double w3 = q.k3[j] * wn[j];
-        s3c[j] += q.c[j] * w3;
-        s3s[j] += q.s[j] * w3;
-        const double w4 = q.k4[j] * wnew;
-        s4c[j] += q.c[j] * w4;
-        s4s[j] += q.s[j] * w4;
-      }
+      const Lanes vnew = q.a0 * U * vc - q.b0 * R2 * vp;
+      vp = vc;
+      vc = vnew;
+      const Lanes wnew = q.a1 * U * wn1 - q.b1 * R2 * wn;
+      wn = wn1;
+      wn1 = wnew;
+      f += one;
+      s1c += q.c * vnew;
+      s1s += q.s * vnew;
+      const Lanes w3 = q.k3 * wn;
+      s3c += q.c * w3;
+      s3s += q.s * w3;
+      const Lanes fv = f * vnew;
+      s4c += q.c * fv;
+      s4s += q.s * fv;
     }
     for (int j = 0; j < L; ++j) {
       const int m = m0 + j;
@@ -164,7 +152,7 @@ Eigen::Vector3d SphericalHarmonicGravity::acceleration(const Eigen::Vector3d& r,
     }
     rho_m0 = rp;
   }
-  a4 /= rho;
+  a4 -= u * a3;
   const double g = mu_ * inv_r * inv_r;
   if (potential) *potential = mu_ * inv_r * pot;
   return {g * (a1 + s * a4), g * (a2 + t * a4), g * (a3 + u * a4)};

@@ -9,18 +9,18 @@
 // polynomials in u and therefore finite at the poles. The gradient is (Pines):
 //   a = mu/r^2 (a1 + s a4, a2 + t a4, a3 + u a4),
 //   a1 = sum rho^n m Abar_nm (C r_{m-1} + S i_{m-1}),  a2 = sum rho^n m Abar_nm (S r_{m-1} - C i_{m-1})
-//   a3 = sum rho^n k3_nm Abar_{n,m+1} D_nm,           a4 = -sum rho^n k4_nm Abar_{n+1,m+1} D_nm
-// where D_nm = C r_m + S i_m and k3, k4 are the normalization ratios
-//   k3 = sqrt((2-d_m0)/2 (n-m)(n+m+1)),  k4 = sqrt((2-d_m0)/2 (2n+1)/(2n+3) (n+m+1)(n+m+2)).
-// (Derivation: differentiate the homogeneous form; uses (n+m+1) A_nm + u A_{n,m+1} =
-// A_{n+1,m+1} for the unnormalized A_nm = d^m P_n / du^m.)
+//   a3 = sum rho^n k3_nm Abar_{n,m+1} D_nm,           a4 = -sum rho^n (n+m+1) Abar_nm D_nm - u a3
+// where D_nm = C r_m + S i_m and k3 = sqrt((2-d_m0)/2 (n-m)(n+m+1)) is the normalization ratio
+// Nbar_nm / Nbar_{n,m+1}. (Derivation: differentiate the homogeneous form; Pines' a4 term
+// -sum rho^n A_{n+1,m+1} D_nm is rewritten with (n+m+1) A_nm + u A_{n,m+1} = A_{n+1,m+1} for
+// the unnormalized A_nm = d^m P_n / du^m, so column m+1 is needed at degree n only.)
 //
 // Algorithm: forward column recursion in n for rho^n Abar_nm (the standard normalized
 // three-term recursion, stable to high degree), run for blocks of kLanes consecutive orders
-// at once so the sequential dependency of one column is hidden behind the others and the
-// inner loops vectorize. Coefficients (C, S, recursion factors, k3, k4) are laid out per
-// block in exactly the order the loop reads them. No allocation, no division, no branch
-// in the inner loop.
+// at once in one SIMD vector (GCC vector extensions: 4 doubles, one AVX register or two SSE2
+// registers), so the sequential dependency of one column is hidden behind the others.
+// Coefficients (C, S, recursion factors, k3) are laid out per block in exactly the order the
+// loop reads them. No allocation, no division, no branch in the inner loop.
 //
 // Range: Abar_nm at the poles grows like sqrt((n+m)!/(n-m)!) / (2^m m!), about 1e251 at
 // degree 1200 and beyond double range near degree 1450; models up to degree ~1400 are
@@ -58,11 +58,12 @@ class SphericalHarmonicGravity {
                                double* potential = nullptr) const;
 
  private:
+  typedef double Lanes __attribute__((vector_size(kLanes * sizeof(double))));
   struct alignas(32) Row {  // one recursion step k of one block, for all lanes
-    double c[kLanes], s[kLanes];
-    double a0[kLanes], b0[kLanes];  // column m recursion at degree n = m + k
-    double a1[kLanes], b1[kLanes];  // column m + 1 recursion at degree n + 1
-    double k3[kLanes], k4[kLanes];
+    Lanes c, s;
+    Lanes a0, b0;  // column m recursion at degree n = m + k
+    Lanes a1, b1;  // column m + 1 recursion at degree n + 1
+    Lanes k3;
   };
   struct Block {
     int m0 = 0;
