@@ -31,14 +31,15 @@ io::DataPath data_path(const std::string& dir) {
 }
 
 void print_estimate(const campaigns::Campaign& c, std::ostream& out) {
-  // Force evaluations per simulated day at 50 km: about 1000 per revolution, 13 revolutions
-  // per day, scaled with the tolerance like an 8th-order method. Cost per evaluation grows
-  // with (degree + 2)^2; 20 ns per coefficient pair measured on the reference machine.
+  // Force evaluations per simulated day at 50 km: ~15,000 at tolerance 1e-10 (measured on the
+  // maintained 20 mN preset: 1.75e6 evaluations in 114 days), scaled with the tolerance like an
+  // 8th-order method. Cost per evaluation: ~0.7 ns per coefficient pair (degree 165: 9.9 us,
+  // bench/gravity_bench) plus ~3 us for the rest of the force model and the control law.
   double core_seconds = 0.0;
   for (std::size_t k = 0; k < c.sample_count(); ++k) {
     const campaigns::Scenario s = c.sample(k);
-    const double evals = s.max_days * 13.0 * 1000.0 * std::pow(1e-10 / s.tolerance, 0.125);
-    const double per_eval = 2.0e-9 * (s.degree + 2.0) * (s.degree + 3.0) / 2.0 + 1.0e-6;
+    const double evals = s.max_days * 15000.0 * std::pow(1e-10 / s.tolerance, 0.125);
+    const double per_eval = 0.7e-9 * (s.degree + 2.0) * (s.degree + 3.0) / 2.0 + 3.0e-6;
     core_seconds += evals * per_eval;
   }
   const int cpus = campaigns::available_cpus();

@@ -1,5 +1,7 @@
 #include "campaigns/sample_runner.hpp"
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -63,6 +65,13 @@ class SampleRecorder final : public engine::StepHandler<LunarDynamics::kDim, Lun
     if (producing) thrust_time_ += dt;
     note_altitude(seg.y0);
     note_altitude(seg.y1);
+    // Mass is linear within a step (constant thrust between events): exact crossing times.
+    const double burnt0 = 1.0 - seg.y0[6], burnt1 = 1.0 - seg.y1[6];
+    while (next_fuel_ < 10 && burnt1 >= 0.01 * (next_fuel_ + 1) - 1e-12) {
+      const double target = 0.01 * (next_fuel_ + 1);
+      const double w = burnt1 > burnt0 ? std::clamp((target - burnt0) / (burnt1 - burnt0), 0.0, 1.0) : 1.0;
+      fuel_t_[next_fuel_++] = seg.t0 + w * dt;
+    }
     const double h = dt / kSubSamples;
     for (int k = 0; k < kSubSamples; ++k) {
       const State y = seg(seg.t0 + (k + 0.5) * h);
@@ -104,6 +113,7 @@ class SampleRecorder final : public engine::StepHandler<LunarDynamics::kDim, Lun
       for (std::size_t k = 0; k < hist_.size(); ++k) r.altitude_fraction[k] = hist_[k] / maint_time_;
     r.e_below_fraction = maint_time_ > 0 ? e_below_ / maint_time_ : std::numeric_limits<double>::quiet_NaN();
     r.trajectory = traj_;
+    for (std::size_t q = 0; q < next_fuel_; ++q) r.days_at_fuel_fraction[q] = fuel_t_[q] * T;
   }
 
  private:
@@ -159,6 +169,8 @@ class SampleRecorder final : public engine::StepHandler<LunarDynamics::kDim, Lun
   double thrust_time_ = 0.0, maint_time_ = 0.0, e_below_ = 0.0;
   long burns_ = 0;
   bool was_producing_ = false;
+  std::array<double, 10> fuel_t_{};
+  std::size_t next_fuel_ = 0;
 };
 
 }  // namespace
@@ -217,7 +229,11 @@ SampleResult run_sample(const Campaign& c, const CampaignModels& m, std::size_t 
 
   models::EventLog log;
   std::vector<std::unique_ptr<models::LunarDetector>> owned;
-  owned.push_back(std::make_unique<models::ImpactDetector>(dyn, models::constants::kRadiusMoon));
+  {
+    auto impact = std::make_unique<models::ImpactDetector>(dyn, models::constants::kRadiusMoon);
+    impact->set_max_check(10.0 / T);
+    owned.push_back(std::move(impact));
+  }
   if (law) {
     dyn.mode().fuel_left = s.fuel_kg > 0.0 && s.thrust_mN > 0.0;
     dyn.mode().engine_commanded =

@@ -33,6 +33,9 @@ class EventDetector {
   virtual double g(double t, const Vec<N>& y) = 0;
   // Called at the located event with the exact state; may change the system's mode.
   virtual EventAction on_event(double t, const Vec<N>& y) = 0;
+  // Longest interval between two evaluations of g inside a step (Orekit's maxCheck): a sign
+  // change and change back within a step shorter than this can be missed, a longer one cannot.
+  virtual double max_check() const { return std::numeric_limits<double>::infinity(); }
 };
 
 template <int N, int K>
@@ -143,18 +146,31 @@ class Propagator {
       int hit = -1;
       double t_hit = t1;
       for (std::size_t k = 0; k < detectors.size(); ++k) {
-        const double g1 = detectors[k]->g(t1, y1);
-        const int s1 = sign_of(g1);
-        if (s1 == 0 || s1 == signs_[k] || signs_[k] == 0) continue;
+        if (signs_[k] == 0) continue;
         auto gk = [&](double tt) { return detectors[k]->g(tt, seg(tt)); };
-        const double g0 = detectors[k]->g(t, y);
-        // g0 may carry the wrong sign by round-off just after this detector's last event;
-        // the stored sign is authoritative, so bracket from it.
-        const double g0b = sign_of(g0) == signs_[k] ? g0 : signs_[k] * 1e-300;
-        const double root = locate_root(gk, t, t1, g0b, g1, settings_.event_time_tol);
-        if (dir * (root - t_hit) < 0.0 || hit < 0) {
-          hit = static_cast<int>(k);
-          t_hit = root;
+        // Scan the step at most max_check apart for the first sign change (the end point
+        // always counts), so a double crossing inside a long step is not missed.
+        const double span = t1 - t;
+        const double mc = detectors[k]->max_check();
+        const int pieces = std::isfinite(mc) && mc > 0 ? std::max(1, static_cast<int>(std::ceil(std::abs(span) / mc))) : 1;
+        double ta = t, ga = detectors[k]->g(t, y);
+        // g at the start may carry the wrong sign by round-off just after this detector's
+        // last event; the stored sign is authoritative, so bracket from it.
+        if (sign_of(ga) != signs_[k]) ga = signs_[k] * 1e-300;
+        for (int p = 1; p <= pieces; ++p) {
+          const double tb = p == pieces ? t1 : t + span * p / pieces;
+          const double gb = p == pieces ? detectors[k]->g(t1, y1) : gk(tb);
+          const int sb = sign_of(gb);
+          if (sb != 0 && sb != signs_[k]) {
+            const double root = locate_root(gk, ta, tb, ga, gb, settings_.event_time_tol);
+            if (hit < 0 || dir * (root - t_hit) < 0.0) {
+              hit = static_cast<int>(k);
+              t_hit = root;
+            }
+            break;
+          }
+          ta = tb;
+          ga = gb;
         }
       }
 

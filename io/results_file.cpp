@@ -192,6 +192,7 @@ ResultsWriter::ResultsWriter(const std::filesystem::path& path, const ResultsLay
   hid_t bin_scale = make_scale(I.file, "altitude_bin", bin_mid, nullptr);
   attr_doubles(bin_scale, "bin_edges_km", L.histogram_edges_km);
   hid_t weight_scale = make_scale(I.file, "weight_component", {0, 1, 2}, nullptr);
+  hid_t fuel_scale = make_scale(I.file, "fuel_fraction_pct", {1, 2, 3, 4, 5, 6, 7, 8, 9, 10}, "percent");
   attr_strings(weight_scale, "names", {"W_a", "W_e", "W_i"});
 
   // /inputs
@@ -235,9 +236,12 @@ ResultsWriter::ResultsWriter(const std::filesystem::path& path, const ResultsLay
   I.ds["altitude_fraction"] = make_dataset(gres, "altitude_fraction", H5T_NATIVE_DOUBLE, {n, nbins}, {rchunk, nbins}, &nan, false, "1");
   attr_doubles(I.ds["altitude_fraction"], "bin_edges_km", L.histogram_edges_km);
   I.ds["control_weights"] = make_dataset(gres, "control_weights", H5T_NATIVE_DOUBLE, {n, 3}, {rchunk, 3}, &nan, false, "km^-2, 1, rad^-2");
+  I.ds["days_at_fuel_fraction"] = make_dataset(gres, "days_at_fuel_fraction", H5T_NATIVE_DOUBLE, {n, 10}, {rchunk, 10}, &nan, false, "day");
+  attr_string(I.ds["days_at_fuel_fraction"], "description", "column k: day at which (k+1)% of the initial mass had been burnt");
   for (auto& [name, id] : I.ds) H5DSattach_scale(id, sample, 0);
   H5DSattach_scale(I.ds["altitude_fraction"], bin_scale, 1);
   H5DSattach_scale(I.ds["control_weights"], weight_scale, 1);
+  H5DSattach_scale(I.ds["days_at_fuel_fraction"], fuel_scale, 1);
   H5Gclose(gres);
 
   // /trajectories
@@ -279,6 +283,7 @@ ResultsWriter::ResultsWriter(const std::filesystem::path& path, const ResultsLay
   H5Dclose(sample);
   H5Dclose(bin_scale);
   H5Dclose(weight_scale);
+  H5Dclose(fuel_scale);
 
   check(H5Fstart_swmr_write(I.file), "start SWMR write mode");
 }
@@ -308,6 +313,7 @@ void ResultsWriter::write(const SampleRow& r) {
   write_row(I.d("message"), I.msg_t, k, msg);
   if (!r.altitude_fraction.empty()) write_row(I.d("altitude_fraction"), H5T_NATIVE_DOUBLE, k, r.altitude_fraction.data());
   write_row(I.d("control_weights"), H5T_NATIVE_DOUBLE, k, r.control_weights.data());
+  write_row(I.d("days_at_fuel_fraction"), H5T_NATIVE_DOUBLE, k, r.days_at_fuel_fraction.data());
   for (std::size_t v = 0; v < I.traj.size() && v < r.trajectory.size(); ++v)
     write_row(I.traj[v], H5T_NATIVE_FLOAT, k, r.trajectory[v].data());
   I.unpublished.emplace_back(k, static_cast<std::int8_t>(r.status));
@@ -505,6 +511,7 @@ ResultsContents read_results_rows(const std::filesystem::path& path) {
     const auto steps = read_typed<std::int64_t>(f, "results/n_steps", H5T_NATIVE_INT64, n);
     const auto evals = read_typed<std::int64_t>(f, "results/n_force_evals", H5T_NATIVE_INT64, n);
     const auto weights = read_typed<double>(f, "results/control_weights", H5T_NATIVE_DOUBLE, n * 3);
+    const auto fuel_days = read_typed<double>(f, "results/days_at_fuel_fraction", H5T_NATIVE_DOUBLE, n * 10);
     hid_t msg_t = message_type();
     const auto msgs = read_typed<char>(f, "results/message", msg_t, n * kMessageLength);
     H5Tclose(msg_t);
@@ -556,6 +563,7 @@ ResultsContents read_results_rows(const std::filesystem::path& path) {
       r.n_steps = steps[k];
       r.n_force_evals = evals[k];
       r.control_weights = {weights[3 * k], weights[3 * k + 1], weights[3 * k + 2]};
+      for (std::size_t q = 0; q < 10; ++q) r.days_at_fuel_fraction[q] = fuel_days[10 * k + q];
       r.message = std::string(msgs.data() + k * kMessageLength, strnlen(msgs.data() + k * kMessageLength, kMessageLength));
       r.altitude_fraction.assign(alt.begin() + static_cast<long>(k * afd[1]), alt.begin() + static_cast<long>((k + 1) * afd[1]));
       for (hid_t td : tds) {

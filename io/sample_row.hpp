@@ -25,6 +25,13 @@ struct SampleRow {
   double e_below_fraction = std::numeric_limits<double>::quiet_NaN();  // during maintenance
   std::vector<double> altitude_fraction;  // during maintenance, per histogram bin
   std::array<double, 3> control_weights = {0.0, 0.0, 0.0};
+  // Day at which 1%, 2%, ..., 10% of the initial mass had been burnt (NaN if never).
+  std::array<double, 10> days_at_fuel_fraction = {
+      std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN(),
+      std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN(),
+      std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN(),
+      std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN(),
+      std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
   std::int64_t n_steps = 0;
   std::int64_t n_force_evals = 0;
   double wall_seconds = 0.0;

@@ -30,9 +30,14 @@ class ImpactDetector final : public LunarDetector {
   ImpactDetector(const LunarDynamics& d, double radius_km) : r_(radius_km / d.units().length_km) {}
   double g(double, const LunarState& y) override { return y.segment<3>(0).norm() - r_; }
   engine::EventAction on_event(double, const LunarState&) override { return engine::EventAction::kStop; }
+  // A grazing impact can dip below the surface and back within one step; at 1.6 km/s a
+  // 10 s check interval keeps any missed excursion to a few metres of depth.
+  double max_check() const override { return max_check_; }
+  void set_max_check(double t) { max_check_ = t; }
 
  private:
   double r_;
+  double max_check_ = std::numeric_limits<double>::infinity();
 };
 
 class SwitchingDetector final : public LunarDetector {

@@ -169,3 +169,39 @@ TEST(Elements, RoundTripsAtSingularCorners) {
     }
   }
 }
+
+// A brief excursion inside one step (g > 0 only near the orbit's highest point) is found when
+// the detector's max_check is shorter than the excursion, as the impact detector's is.
+TEST(Integrator, MaxCheckFindsDoubleCrossingInsideOneStep) {
+  struct TopCrossing final : engine::EventDetector<6> {
+    double level, check, t_hit = -1;
+    TopCrossing(double l, double c) : level(l), check(c) {}
+    double g(double, const Vec<6>& y) override { return y[2] - level; }
+    engine::EventAction on_event(double t, const Vec<6>&) override {
+      t_hit = t;
+      return engine::EventAction::kStop;
+    }
+    double max_check() const override { return check; }
+  };
+  const models::KeplerElements el{1.05, 0.0, 0.5, 0.0, 0.0, 0.0};
+  const double zmax = el.a * std::sin(el.i), n = std::pow(el.a, -1.5);
+  const double level = zmax * (1.0 - 1e-4);  // above it for ~0.9% of a revolution
+  engine::PropagatorSettings ps;
+  ps.tolerance = 1e-6;  // long steps (~5% of a revolution)
+  ps.event_time_tol = 1e-9;
+  for (double check : {std::numeric_limits<double>::infinity(), 0.02}) {
+    J2System sys;
+    TopCrossing det(level, check);
+    engine::Propagator<engine::Rkf78Tableau, J2System> prop(ps);
+    engine::EventDetector<6>* dets[] = {&det};
+    const auto out = prop.run(sys, 0.0, state_of(el), 0.9 * 2 * M_PI / n, dets, {});
+    if (std::isfinite(check)) {
+      ASSERT_EQ(out.status, engine::PropagationStatus::kStoppedByEvent);
+      // u = pi/2 - acos(level/zmax) at the crossing (circular orbit).
+      // Position error ~1e-7 at tol 1e-6 moves this shallow crossing (dz/dt ~ 0.007) by ~1e-5.
+      EXPECT_NEAR(det.t_hit, (M_PI / 2 - std::acos(level / zmax)) / n, 1e-4);
+    } else {
+      RecordProperty("missed_without_max_check", out.status == engine::PropagationStatus::kReachedEnd ? "yes" : "no");
+    }
+  }
+}

@@ -4,10 +4,13 @@
                                                               by engine state (thrusting /
                                                               commanded but in shadow / coasting)
     perilune-plot histogram FILE.h5 [--sample K] --out PNG    altitude histogram during maintenance
-    perilune-plot lifetime-map FILE.h5 [--value lifetime_days] --out PNG
-                                                              map over two grid axes, logarithmic
-                                                              colour, 365-day cap, hatching where
-                                                              the sample impacted with fuel left
+    perilune-plot lifetime-map FILE.h5 [--value lifetime_days] [--select AXIS=VALUE ...] --out PNG
+                                                              map over two grid axes (fix the others
+                                                              with --select), logarithmic colour,
+                                                              365-day cap, hatching where the sample
+                                                              impacted with fuel left
+    perilune-plot inclination-scan FILE.h5 --out PNG          maintained days against inclination,
+                                                              one line per burnt fuel fraction
 """
 import argparse
 import sys
@@ -79,24 +82,68 @@ def plot_map(args):
         if args.value not in st:
             sys.exit(f"error: /statistics/{args.value} not found (is this a grid campaign?)")
         v = st[args.value]
-        axes = [h5py.h5ds.get_scale_name(d[0].id).decode() if hasattr(d[0], "id") else d.label for d in v.dims]
+        names = [h5py.h5ds.get_scale_name(v.dims[k][0].id).decode() for k in range(v.ndim)]
         scales = [v.dims[k][0][...] for k in range(v.ndim)]
-        if v.ndim != 2:
-            sys.exit("error: lifetime-map needs a campaign with exactly two grid axes")
-        z = np.minimum(v[...], 365.0)
-        fuel_left = st["impacted_with_fuel_left"][...] if "impacted_with_fuel_left" in st else np.zeros_like(z)
-        fig, ax = plt.subplots(figsize=(10, 5))
+        data = v[...]
+        fuel_left = st["impacted_with_fuel_left"][...] if "impacted_with_fuel_left" in st else np.zeros_like(data)
+        fixed = dict(sel.split("=", 1) for sel in args.select)
+        title_extra = []
+        for k in reversed(range(v.ndim)):
+            if names[k] in fixed:
+                idx = int(np.argmin(np.abs(scales[k] - float(fixed[names[k]]))))
+                data = np.take(data, idx, axis=k)
+                fuel_left = np.take(fuel_left, idx, axis=k)
+                title_extra.append(f"{names[k]} = {scales[k][idx]:g}")
+                del names[k], scales[k]
+        if data.ndim != 2:
+            sys.exit(f"error: the map has axes {names}; fix all but two with --select AXIS=VALUE")
+        # inclination on the vertical axis when present, like the study's figures
+        if "orbit_i_deg" in names and names.index("orbit_i_deg") == 1:
+            data, fuel_left, names, scales = data.T, fuel_left.T, names[::-1], scales[::-1]
+        z = np.minimum(data, 365.0)
+        fig, ax = plt.subplots(figsize=(10, 6))
         x, y = scales[1], scales[0]
-        mesh = ax.pcolormesh(x, y, np.maximum(z, 0.1), norm=LogNorm(vmin=max(0.1, np.nanmin(z)), vmax=365.0),
+        finite = z[np.isfinite(z)]
+        vmin = max(0.1, float(finite.min())) if finite.size else 0.1
+        mesh = ax.pcolormesh(x, y, np.maximum(z, 0.1), norm=LogNorm(vmin=vmin, vmax=max(vmin * 1.01, 365.0)),
                              shading="nearest", cmap="viridis")
-        hatch = np.where(fuel_left > 0.5, 1.0, np.nan)
-        if np.isfinite(hatch).any():
-            ax.pcolor(x, y, hatch, hatch="///", alpha=0.0, shading="nearest")
+        ys, xs = np.nonzero(fuel_left > 0.5)
+        if ys.size:
+            dx = np.diff(x).min() if x.size > 1 else 1.0
+            dy = np.diff(y).min() if y.size > 1 else 1.0
+            for yi, xi in zip(ys, xs):
+                ax.add_patch(plt.Rectangle((x[xi] - dx / 2, y[yi] - dy / 2), dx, dy, fill=False, hatch="///",
+                                           edgecolor="white", linewidth=0))
         cb = fig.colorbar(mesh, ax=ax)
-        cb.set_label(f"{args.value} [days, capped at 365]")
-        ax.set_xlabel(axes[1])
-        ax.set_ylabel(axes[0])
-        ax.set_title(title_of(f, f": {args.value} (hatched: impacted with fuel left)"))
+        cb.set_label(f"{args.value} [days, log scale, capped at 365]")
+        units = {n: st[n].attrs.get("units", "") for n in names}
+        units = {n: (u.decode() if isinstance(u, bytes) else u) for n, u in units.items()}
+        ax.set_xlabel(f"{names[1]} [{units[names[1]]}]")
+        ax.set_ylabel(f"{names[0]} [{units[names[0]]}]")
+        extra = (" (" + ", ".join(title_extra) + ")") if title_extra else ""
+        ax.set_title(title_of(f, f": {args.value}{extra}; hatched: impacted with fuel left"))
+        fig.tight_layout()
+        fig.savefig(args.out, dpi=110)
+
+
+def plot_inclination_scan(args):
+    with h5py.File(args.file, "r", swmr=True) as f:
+        i = f["inputs/orbit_i_deg"][...]
+        order = np.argsort(i)
+        days = f["results/days_at_fuel_fraction"][...]
+        maint = f["results/maintenance_days"][...]
+        fig, ax = plt.subplots(figsize=(10, 5.5))
+        cmap = plt.get_cmap("viridis")
+        for k in range(days.shape[1]):
+            ax.plot(i[order], days[order, k], "-", color=cmap(k / max(1, days.shape[1] - 1)), lw=1.2,
+                    label=f"{k + 1}% of mass burnt")
+        ax.plot(i[order], maint[order], "k--", lw=1.5, label="maintained (fuel depleted or end)")
+        ax.set_xlabel("inclination [deg]")
+        ax.set_ylabel("time since start [days]")
+        ax.set_yscale("log")
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=7, ncol=2)
+        ax.set_title(title_of(f, ": maintained time and fuel use against inclination"))
         fig.tight_layout()
         fig.savefig(args.out, dpi=110)
 
@@ -104,14 +151,16 @@ def plot_map(args):
 def main():
     p = argparse.ArgumentParser(prog="perilune-plot", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = p.add_subparsers(dest="kind", required=True)
-    for name in ("elements", "histogram", "lifetime-map"):
+    for name in ("elements", "histogram", "lifetime-map", "inclination-scan"):
         s = sub.add_parser(name)
         s.add_argument("file")
         s.add_argument("--out", required=True)
         s.add_argument("--sample", type=int, default=0)
         s.add_argument("--value", default="lifetime_days")
+        s.add_argument("--select", action="append", default=[], help="AXIS=VALUE fixing an extra grid axis")
     args = p.parse_args()
-    {"elements": plot_elements, "histogram": plot_histogram, "lifetime-map": plot_map}[args.kind](args)
+    {"elements": plot_elements, "histogram": plot_histogram, "lifetime-map": plot_map,
+     "inclination-scan": plot_inclination_scan}[args.kind](args)
     print(f"wrote {args.out}")
 
 

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Runs every quick reproduction preset and renders each plot kind from their files; each PNG
+# must exist and carry real content (> 15 kB).
+set -euo pipefail
+bin="$1"; root=$(cd "$(dirname "$0")/../.." && pwd)
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+for p in fig2-uncontrolled-map fig11-inclination-scan fig13-14-lifetime-maps fig15-18-lower-orbits; do
+  "$bin" run "$root/campaigns/presets/liu2022-$p-quick.toml" --out "$dir/$p.h5" --progress none > /dev/null 2>&1
+done
+plot="$root/tools/perilune-plot"
+"$plot" lifetime-map "$dir/fig2-uncontrolled-map.h5" --out "$dir/map.png"
+"$plot" lifetime-map "$dir/fig13-14-lifetime-maps.h5" --select spacecraft_thrust_mN=20 --out "$dir/map20.png"
+"$plot" lifetime-map "$dir/fig15-18-lower-orbits.h5" --select orbit_a_km=1748 --out "$dir/lower.png"
+"$plot" inclination-scan "$dir/fig11-inclination-scan.h5" --out "$dir/scan.png"
+"$plot" elements "$dir/fig13-14-lifetime-maps.h5" --sample 3 --out "$dir/elements.png"
+"$plot" histogram "$dir/fig13-14-lifetime-maps.h5" --sample 3 --out "$dir/hist.png"
+for png in map map20 lower scan elements hist; do
+  size=$(stat -c %s "$dir/$png.png")
+  [ "$size" -gt 15000 ] || { echo "$png.png too small ($size bytes)"; exit 1; }
+done
+echo "6 plots rendered"
