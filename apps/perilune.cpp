@@ -26,6 +26,12 @@ namespace {
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop.store(true); }
 
+// Usage, campaign-file and data errors: one message, exit status 2, nothing written.
+int input_error(const std::exception& e) {
+  std::cerr << "error: " << e.what() << "\n";
+  return 2;
+}
+
 io::DataPath data_path(const std::string& dir) {
   return dir.empty() ? io::DataPath() : io::DataPath(fs::path(dir));
 }
@@ -162,17 +168,13 @@ int main(int argc, char** argv) {
     }
     return s.n_failed > 0 ? 3 : 0;
   } catch (const campaigns::RunRefused& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
+    return input_error(e);
   } catch (const campaigns::CampaignError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
+    return input_error(e);
   } catch (const io::DataNotFound& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
+    return input_error(e);
   } catch (const io::GravityFileError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
+    return input_error(e);
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 1;

@@ -130,6 +130,9 @@ hid_t status_enum_type() {
   return t;
 }
 
+// A root attribute as text (strings as they are, numbers with %.17g); "" when absent.
+std::string attr_text(hid_t f, const char* name);
+
 hid_t message_type() {
   hid_t t = H5Tcopy(H5T_C_S1);
   H5Tset_size(t, kMessageLength);
@@ -359,34 +362,7 @@ ResultsSummary read_results_summary(const std::filesystem::path& path) {
   if (f < 0) f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0) throw std::runtime_error(path.string() + ": not a readable HDF5 results file");
   ResultsSummary s;
-  auto read_str_attr = [&](const char* name) -> std::string {
-    if (H5Aexists(f, name) <= 0) return "";
-    hid_t a = H5Aopen(f, name, H5P_DEFAULT);
-    hid_t t = H5Aget_type(a);
-    std::string out;
-    if (H5Tget_class(t) == H5T_STRING) {
-      if (H5Tis_variable_str(t) > 0) {
-        char* p = nullptr;
-        hid_t mt = H5Tcopy(H5T_C_S1);
-        H5Tset_size(mt, H5T_VARIABLE);
-        H5Tset_cset(mt, H5Tget_cset(t));
-        if (H5Aread(a, mt, &p) >= 0 && p) {
-          out = p;
-          H5free_memory(p);
-        }
-        H5Tclose(mt);
-      }
-    } else {
-      double v = 0;
-      H5Aread(a, H5T_NATIVE_DOUBLE, &v);
-      char buf[64];
-      std::snprintf(buf, sizeof buf, "%.15g", v);
-      out = buf;
-    }
-    H5Tclose(t);
-    H5Aclose(a);
-    return out;
-  };
+  auto read_str_attr = [&](const char* name) { return attr_text(f, name); };
   for (const char* k : {"format", "format_version", "software_version", "created_utc", "campaign_name",
                         "campaign_sha256", "seed", "n_samples", "gravity_model", "gravity_degree", "gravity_sha256"})
     s.attrs[k] = read_str_attr(k);
