@@ -8,13 +8,16 @@
 #include <csignal>
 #include <filesystem>
 #include <iomanip>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <unistd.h>
 
 #include "apps/summary_printer.hpp"
 #include "campaigns/campaign.hpp"
 #include "campaigns/campaign_models.hpp"
 #include "campaigns/campaign_runner.hpp"
+#include "campaigns/tuning.hpp"
 #include "io/data_path.hpp"
 #include "io/gravity_readers.hpp"
 
@@ -88,6 +91,13 @@ int main(int argc, char** argv) {
   validate->add_option("campaign", campaign_file, "campaign file (TOML)")->required();
   validate->add_option("--data-dir", data_dir, "directory searched first for data files");
 
+  std::string tuned_out;
+  CLI::App* tune = app.add_subcommand("tune", "tune the liu2022 weights of a one-orbit campaign; print them and write a campaign with them");
+  tune->add_option("campaign", campaign_file, "campaign file with [control] weights = \"optimize\"")->required();
+  tune->add_option("--out", tuned_out, "campaign file to write (default: <campaign>-tuned.toml)");
+  tune->add_option("--threads", threads, "worker threads (default: every CPU this process may use)")->check(CLI::NonNegativeNumber);
+  tune->add_option("--data-dir", data_dir, "directory searched first for data files");
+
   CLI::App* merge = app.add_subcommand("merge", "merge shard results files into one");
   merge->add_option("out", out_file, "merged results file")->required();
   merge->add_option("shards", shard_files, "shard files")->required()->check(CLI::ExistingFile);
@@ -103,6 +113,8 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
 
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
   try {
     if (*summary) {
       apps::print_summary(summary_file, std::cout);
@@ -115,8 +127,35 @@ int main(int argc, char** argv) {
       std::cout << "\n";
       return 0;
     }
-    const campaigns::Campaign c = campaigns::load_campaign(campaign_file);
+    campaigns::Campaign c = campaigns::load_campaign(campaign_file);
     const io::DataPath data = data_path(data_dir);
+    if (*tune) {
+      if (!c.tuning.enabled) throw campaigns::CampaignError(campaign_file + ": key 'control.weights': set weights = \"optimize\" (and optionally [tuning]) to tune");
+      if (c.grid_point_count() != 1) throw campaigns::CampaignError(campaign_file + ": perilune tune takes a one-orbit campaign (no [grid]); for grids use weights = \"optimize\" with perilune run");
+      const campaigns::CampaignModels models(c, data);
+      const int n = threads > 0 ? threads : campaigns::available_cpus();
+      const campaigns::TuningOutcome o = campaigns::tune_sample(c, models, 0, n);
+      std::cout << std::setprecision(10) << "best weights: a = " << o.best_weights[0] << ", e = " << o.best_weights[1]
+                << ", i = " << o.best_weights[2] << "\nobjective: " << o.default_objective << " (default weights) -> "
+                << o.best_objective << " in " << o.history.size() << " evaluations, " << std::setprecision(4)
+                << o.core_seconds << " core-seconds\n";
+      std::string text = c.text;
+      const std::size_t w = text.find("weights = \"optimize\"");
+      std::ostringstream repl;
+      repl << std::setprecision(17) << "weights = { a = " << o.best_weights[0] << ", e = " << o.best_weights[1]
+           << ", i = " << o.best_weights[2] << " }";
+      if (w != std::string::npos) text.replace(w, std::string("weights = \"optimize\"").size(), repl.str());
+      const std::size_t t = text.find("[tuning]");
+      if (t != std::string::npos) {
+        const std::size_t next = text.find("\n[", t + 1);
+        text.erase(t, next == std::string::npos ? std::string::npos : next + 1 - t);
+      }
+      const fs::path out = tuned_out.empty() ? fs::path(fs::path(campaign_file).replace_extension("").string() + "-tuned.toml")
+                                             : fs::path(tuned_out);
+      std::ofstream(out) << text;
+      std::cout << "wrote " << out.string() << "\n";
+      return 0;
+    }
     if (*validate) {
       const campaigns::CampaignModels models(c, data);  // checks data files and degrees too
       for (const auto& w : models.warnings) std::cout << "warning: " << w << "\n";
@@ -140,6 +179,11 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     const campaigns::CampaignModels models(c, data);
     for (const auto& w : models.warnings) std::cerr << "warning: " << w << "\n";
+    std::vector<io::FixedDataset> tuning_tables;
+    if (c.tuning.enabled) {
+      const int n = threads > 0 ? threads : campaigns::available_cpus();
+      tuning_tables = campaigns::tuning_datasets(campaigns::tune_campaign(c, models, n, std::cerr, &g_stop));
+    }
     const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     campaigns::RunOptions opt;
     opt.out = out;
@@ -151,6 +195,7 @@ int main(int argc, char** argv) {
       opt.shard_index -= 1;
     }
     opt.cancel = &g_stop;
+    opt.extra = tuning_tables;
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     opt.progress = progress == "bar" ? campaigns::ProgressMode::kBar

@@ -189,6 +189,11 @@ Scenario Campaign::sample(std::size_t k) const {
   Scenario s = grid_point(k / dispersion.samples_per_point);
   const std::size_t nk = dispersion.keys.size();
   for (std::size_t d = 0; d < nk; ++d) s.*(find_numeric_key(dispersion.keys[d].key)->field) = dispersed[k * nk + d];
+  if (!tuned_weights.empty()) {
+    s.weight_a = tuned_weights[k][0];
+    s.weight_e = tuned_weights[k][1];
+    s.weight_i = tuned_weights[k][2];
+  }
   return s;
 }
 
@@ -302,7 +307,7 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& na
     }
     if (auto* n = tb.get("weights")) {
       if (n->is_string()) {
-        p.string(*n, "control.weights", {"auto"});
+        c.tuning.enabled = p.string(*n, "control.weights", {"auto", "optimize"}) == "optimize";
       } else {
         const auto& tt = p.table(*n, "control.weights");
         p.check_keys(tt, "control.weights", {"a", "e", "i"});
@@ -316,8 +321,26 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& na
   }
 
   if (auto* t = root.get("tuning")) {
-    p.fail(t->source(), "tuning", "[tuning] (weights = \"optimize\") is not available in this version");
+    const auto& tb = p.table(*t, "tuning");
+    p.check_keys(tb, "tuning", {"horizon_days", "budget", "optimizer", "per", "log10_range"});
+    if (auto* n = tb.get("horizon_days")) {
+      c.tuning.horizon_days = p.number(*n, "tuning.horizon_days");
+      if (!(c.tuning.horizon_days > 0)) p.fail(n->source(), "tuning.horizon_days", "must be positive");
+    }
+    if (auto* n = tb.get("budget")) {
+      if (!n->is_integer() || *n->value<int64_t>() < 4 || *n->value<int64_t>() > 100000)
+        p.fail(n->source(), "tuning.budget", "expected an integer number of evaluations in [4, 100000]");
+      c.tuning.budget = static_cast<int>(*n->value<int64_t>());
+    }
+    if (auto* n = tb.get("optimizer")) c.tuning.optimizer = p.string(*n, "tuning.optimizer", {"pso", "cmaes"});
+    if (auto* n = tb.get("per")) c.tuning.per = p.string(*n, "tuning.per", {"orbit", "sample"});
+    if (auto* n = tb.get("log10_range")) {
+      c.tuning.log10_range = p.number(*n, "tuning.log10_range");
+      if (!(c.tuning.log10_range > 0 && c.tuning.log10_range <= 6)) p.fail(n->source(), "tuning.log10_range", "must be in (0, 6]");
+    }
+    if (!c.tuning.enabled) p.fail(t->source(), "tuning", "[tuning] needs [control] weights = \"optimize\"");
   }
+  if (c.tuning.enabled && c.law != "liu2022") p.fail({}, "control.weights", "\"optimize\" needs law = \"liu2022\"");
 
   if (auto* t = root.get("output")) {
     const auto& tb = p.table(*t, "output");

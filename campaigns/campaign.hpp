@@ -6,6 +6,7 @@
 // its dotted name, so [grid] can vary any of them and /inputs records all of them.
 // Errors name the file, line and key and say what would be valid (CampaignError).
 #include <array>
+#include <string>
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -59,6 +60,16 @@ struct HistogramSpec {
   std::vector<double> edges() const;
 };
 
+// [tuning]: used when [control] weights = "optimize" (campaigns/tuning.hpp).
+struct TuningSpec {
+  bool enabled = false;
+  double horizon_days = 30.0;  // objective: fuel used per day over this horizon
+  int budget = 60;             // candidate evaluations per tuned orbit
+  std::string optimizer = "pso";  // "pso" (generations evaluated in parallel) or "cmaes"
+  std::string per = "orbit";      // once per grid point ("orbit") or per "sample"
+  double log10_range = 2.0;    // search log10(W_k / W_k,auto) in [-range, +range]
+};
+
 struct Campaign {
   std::filesystem::path path;
   std::string text;    // the file as read
@@ -74,6 +85,8 @@ struct Campaign {
   std::string method = "rkf78";
   std::string law = "none";
   bool weights_given = false;
+  TuningSpec tuning;
+  std::vector<std::array<double, 3>> tuned_weights;  // per sample, filled by the tuner
   std::string shadow = "cylindrical";
   double trajectory_step_min = 60.0;
   std::vector<std::string> trajectory = {"altitude_km", "a_km", "e", "i_deg", "raan_deg",

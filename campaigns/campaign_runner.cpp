@@ -207,7 +207,9 @@ RunSummary run_campaign(const Campaign& c, const CampaignModels& m, const RunOpt
     throw RunRefused(o.out.string() + " exists; pass --resume to continue it or --overwrite to replace it");
   }
 
-  io::ResultsWriter writer(o.out, make_layout(c, m.field().name, m.field().sha256), o.resume || o.overwrite);
+  io::ResultsLayout layout = make_layout(c, m.field().name, m.field().sha256);
+  layout.fixed = o.extra;
+  io::ResultsWriter writer(o.out, layout, o.resume || o.overwrite);
   std::vector<io::SampleRow> finals;  // scalar copies of every final row, for /statistics
   std::vector<char> done(sum.n_samples, 0);
   auto keep = [&](io::SampleRow r) {

@@ -39,6 +39,7 @@ struct RunOptions {
   int shard_index = 0, shard_count = 1;  // --shard K/N (0-based index here)
   ProgressMode progress = ProgressMode::kAuto;
   const std::atomic<bool>* cancel = nullptr;
+  std::vector<io::FixedDataset> extra;  // e.g. /tuning, written with the layout
 };
 
 struct RunSummary {

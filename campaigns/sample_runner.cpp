@@ -79,7 +79,9 @@ class SampleRecorder final : public engine::StepHandler<LunarDynamics::kDim, Lun
       if (maintaining) {
         maint_time_ += h;
         hist_[bin_of(alt)] += h;
-        if (d_.osculating_equatorial(y).el.e < e_bound_) e_below_ += h;
+        const models::OsculatingDetail osc = d_.osculating_equatorial(y);
+        if (osc.el.e < e_bound_) e_below_ += h;
+        if (d_.law()->deviation_ratio(osc, d_.law()->start_tol) > 1.0) out_of_band_ += h;
       }
     }
     // Trajectory samples in (t0, t1], plus t = 0 on the first step.
@@ -112,6 +114,7 @@ class SampleRecorder final : public engine::StepHandler<LunarDynamics::kDim, Lun
     if (maint_time_ > 0)
       for (std::size_t k = 0; k < hist_.size(); ++k) r.altitude_fraction[k] = hist_[k] / maint_time_;
     r.e_below_fraction = maint_time_ > 0 ? e_below_ / maint_time_ : std::numeric_limits<double>::quiet_NaN();
+    r.out_of_band_fraction = maint_time_ > 0 ? out_of_band_ / maint_time_ : std::numeric_limits<double>::quiet_NaN();
     r.trajectory = traj_;
     for (std::size_t q = 0; q < next_fuel_; ++q) r.days_at_fuel_fraction[q] = fuel_t_[q] * T;
   }
@@ -166,7 +169,7 @@ class SampleRecorder final : public engine::StepHandler<LunarDynamics::kDim, Lun
   std::size_t n_out_ = 0, next_out_ = 0;
   double min_alt_ = std::numeric_limits<double>::quiet_NaN();
   double max_alt_ = std::numeric_limits<double>::quiet_NaN();
-  double thrust_time_ = 0.0, maint_time_ = 0.0, e_below_ = 0.0;
+  double thrust_time_ = 0.0, maint_time_ = 0.0, e_below_ = 0.0, out_of_band_ = 0.0;
   long burns_ = 0;
   bool was_producing_ = false;
   std::array<double, 10> fuel_t_{};
@@ -182,8 +185,12 @@ std::size_t trajectory_length(const Campaign& c) {
 
 SampleResult run_sample(const Campaign& c, const CampaignModels& m, std::size_t index,
                         const std::atomic<bool>* cancel) {
+  return run_scenario(c, m, c.sample(index), index, cancel, true);
+}
+
+SampleResult run_scenario(const Campaign& c, const CampaignModels& m, const Scenario& s, std::size_t index,
+                          const std::atomic<bool>* cancel, bool trajectories) {
   const auto wall0 = std::chrono::steady_clock::now();
-  const Scenario s = c.sample(index);
   SampleResult r;
   r.index = index;
 
@@ -210,7 +217,7 @@ SampleResult run_sample(const Campaign& c, const CampaignModels& m, std::size_t 
     l.target = {osc0.el.a, osc0.el.e, osc0.el.i};
     l.start_tol = {s.start_a_km, s.start_e, s.start_i_deg * deg};
     l.stop_tol = {s.stop_a_km, s.stop_e, s.stop_i_deg * deg};
-    l.weights = c.weights_given
+    l.weights = s.weight_a > 0 && s.weight_e > 0 && s.weight_i > 0
                     ? models::ElementTriple{s.weight_a, s.weight_e, s.weight_i}
                     : models::ElementTriple{1.0 / (l.start_tol.a_km * l.start_tol.a_km),
                                             1.0 / (l.start_tol.e * l.start_tol.e),
@@ -258,7 +265,7 @@ SampleResult run_sample(const Campaign& c, const CampaignModels& m, std::size_t 
   std::vector<models::LunarDetector*> detectors;
   for (auto& d : owned) detectors.push_back(d.get());
 
-  SampleRecorder recorder(c, dyn, t_end, trajectory_length(c));
+  SampleRecorder recorder(c, dyn, t_end, trajectories ? trajectory_length(c) : 0);
   recorder.set_e_bound(s.e_fraction_bound);
   engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>* handlers[] = {&recorder};
 

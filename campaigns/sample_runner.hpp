@@ -20,4 +20,9 @@ std::size_t trajectory_length(const Campaign& c);
 SampleResult run_sample(const Campaign& c, const CampaignModels& models, std::size_t index,
                         const std::atomic<bool>* cancel = nullptr);
 
+// The same for explicit inputs (tuning evaluates candidate weights this way). Weights in the
+// scenario are used when all three are positive, else the automatic 1/delta_start^2.
+SampleResult run_scenario(const Campaign& c, const CampaignModels& models, const Scenario& s,
+                          std::size_t index, const std::atomic<bool>* cancel, bool trajectories);
+
 }  // namespace perilune::campaigns

@@ -17,6 +17,7 @@ const char* const kScalarResults[][2] = {
     {"lifetime_days", "day"},        {"fuel_depleted_days", "day"},  {"maintenance_days", "day"},
     {"fuel_used_kg", "kg"},          {"thrust_time_days", "day"},    {"min_altitude_km", "km"},
     {"max_altitude_km", "km"},       {"e_below_fraction", "1"},      {"wall_seconds", "s"},
+    {"out_of_band_fraction", "1"},
 };
 
 void check(herr_t st, const std::string& what) {
@@ -288,6 +289,18 @@ ResultsWriter::ResultsWriter(const std::filesystem::path& path, const ResultsLay
   H5Dclose(weight_scale);
   H5Dclose(fuel_scale);
 
+  std::map<std::string, hid_t> fixed_groups;
+  for (const FixedDataset& fx : L.fixed) {
+    if (!fixed_groups.count(fx.group))
+      fixed_groups[fx.group] = H5Gcreate2(I.file, fx.group.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    std::vector<hsize_t> dims(fx.dims.begin(), fx.dims.end());
+    hid_t d = make_dataset(fixed_groups[fx.group], fx.name.c_str(), H5T_NATIVE_DOUBLE, dims, dims, &nan, false, fx.unit.c_str());
+    if (!fx.values.empty()) write_all(d, H5T_NATIVE_DOUBLE, fx.values.data());
+    if (!fx.description.empty()) attr_string(d, "description", fx.description);
+    H5Dclose(d);
+  }
+  for (auto& [name, g] : fixed_groups) H5Gclose(g);
+
   check(H5Fstart_swmr_write(I.file), "start SWMR write mode");
 }
 
@@ -306,7 +319,7 @@ void ResultsWriter::write(const SampleRow& r) {
       {"maintenance_days", r.maintenance_days}, {"fuel_used_kg", r.fuel_used_kg},
       {"thrust_time_days", r.thrust_time_days}, {"min_altitude_km", r.min_altitude_km},
       {"max_altitude_km", r.max_altitude_km},   {"e_below_fraction", r.e_below_fraction},
-      {"wall_seconds", r.wall_seconds}};
+      {"wall_seconds", r.wall_seconds},         {"out_of_band_fraction", r.out_of_band_fraction}};
   for (const auto& [name, v] : scalars) write_row(I.d(name), H5T_NATIVE_DOUBLE, k, &v);
   write_row(I.d("burn_count"), H5T_NATIVE_INT32, k, &r.burn_count);
   write_row(I.d("n_steps"), H5T_NATIVE_INT64, k, &r.n_steps);
@@ -535,6 +548,7 @@ ResultsContents read_results_rows(const std::filesystem::path& path) {
       r.max_altitude_km = cols["max_altitude_km"][k];
       r.e_below_fraction = cols["e_below_fraction"][k];
       r.wall_seconds = cols["wall_seconds"][k];
+      r.out_of_band_fraction = cols["out_of_band_fraction"][k];
       r.burn_count = burns[k];
       r.n_steps = steps[k];
       r.n_force_evals = evals[k];

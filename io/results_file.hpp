@@ -34,6 +34,16 @@ struct StatSpec {
   std::vector<std::string> dims;  // StatScale names, outermost first
 };
 
+// A dataset fully known before the run (written before SWMR starts), e.g. /tuning/history.
+struct FixedDataset {
+  std::string group;  // e.g. "tuning"
+  std::string name;
+  std::string unit;
+  std::string description;
+  std::vector<std::size_t> dims;
+  std::vector<double> values;  // row-major
+};
+
 struct ResultsLayout {
   std::map<std::string, std::string> string_attrs;  // root attributes
   std::map<std::string, double> number_attrs;
@@ -47,6 +57,7 @@ struct ResultsLayout {
   std::vector<double> time_days;               // trajectory output times
   std::vector<StatScale> stat_scales;
   std::vector<StatSpec> stat_specs;
+  std::vector<FixedDataset> fixed;
 };
 
 // Unit of a trajectory variable ("km", "deg", "1", ...).

@@ -23,6 +23,8 @@ struct SampleRow {
   double min_altitude_km = std::numeric_limits<double>::quiet_NaN();
   double max_altitude_km = std::numeric_limits<double>::quiet_NaN();
   double e_below_fraction = std::numeric_limits<double>::quiet_NaN();  // during maintenance
+  // Time fraction of maintenance with some |Delta_k| above its start tolerance.
+  double out_of_band_fraction = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> altitude_fraction;  // during maintenance, per histogram bin
   std::array<double, 3> control_weights = {0.0, 0.0, 0.0};
   // Day at which 1%, 2%, ..., 10% of the initial mass had been burnt (NaN if never).
