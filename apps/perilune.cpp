@@ -13,6 +13,7 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "apps/bench_command.hpp"
 #include "apps/summary_printer.hpp"
 #include "campaigns/campaign.hpp"
 #include "campaigns/campaign_models.hpp"
@@ -98,6 +99,13 @@ int main(int argc, char** argv) {
   tune->add_option("--threads", threads, "worker threads (default: every CPU this process may use)")->check(CLI::NonNegativeNumber);
   tune->add_option("--data-dir", data_dir, "directory searched first for data files");
 
+  bool quick = false;
+  std::string json_file;
+  CLI::App* bench = app.add_subcommand("bench", "measure this machine's throughput (gravity vs GeographicLib, days per core-second, parallel efficiency)");
+  bench->add_flag("--quick", quick, "a short run (about a minute)");
+  bench->add_option("--json", json_file, "also write the figures as JSON");
+  bench->add_option("--data-dir", data_dir, "directory searched first for data files");
+
   CLI::App* merge = app.add_subcommand("merge", "merge shard results files into one");
   merge->add_option("out", out_file, "merged results file")->required();
   merge->add_option("shards", shard_files, "shard files")->required()->check(CLI::ExistingFile);
@@ -120,6 +128,7 @@ int main(int argc, char** argv) {
       apps::print_summary(summary_file, std::cout);
       return 0;
     }
+    if (*bench) return apps::run_bench(quick, json_file, data_path(data_dir), std::cout);
     if (*merge) {
       const std::size_t pending = campaigns::merge_results(out_file, {shard_files.begin(), shard_files.end()}, overwrite);
       std::cout << "merged " << shard_files.size() << " file(s) into " << out_file;

@@ -32,3 +32,5 @@ add_test(NAME python_reads_running_campaign
   COMMAND ${PERILUNE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/live_read.py $<TARGET_FILE:perilune>)
 add_test(NAME plots_from_quick_presets
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/plots_test.sh $<TARGET_FILE:perilune>)
+add_test(NAME bench_quick_json
+  COMMAND ${PERILUNE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/check_bench_json.py $<TARGET_FILE:perilune>)

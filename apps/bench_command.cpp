@@ -1,0 +1,190 @@
+#include "apps/bench_command.hpp"
+
+#include <GeographicLib/SphericalHarmonic.hpp>
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <ostream>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "campaigns/campaign.hpp"
+#include "campaigns/campaign_models.hpp"
+#include "campaigns/campaign_runner.hpp"
+#include "campaigns/sample_runner.hpp"
+#include "io/gravity_readers.hpp"
+#include "models/spherical_harmonic_gravity.hpp"
+
+namespace perilune::apps {
+namespace {
+
+namespace fs = std::filesystem;
+
+double cpu_seconds() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+}
+
+double peak_rss_mb() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return static_cast<double>(ru.ru_maxrss) / 1024.0;
+}
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  return "unknown";
+}
+
+// CPU time of this thread: on a shared machine wall time would count other jobs' time slices.
+double thread_cpu_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e9 * static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec);
+}
+
+template <class F>
+double best_ns_per_call(F&& f, int calls, int repeats) {
+  double best = 1e300;
+  for (int r = 0; r < repeats; ++r) {
+    const double t0 = thread_cpu_ns();
+    for (int k = 0; k < calls; ++k) f(k);
+    best = std::min(best, (thread_cpu_ns() - t0) / calls);
+  }
+  return best;
+}
+
+std::string campaign_text(double days, int degree, const std::string& law, int samples) {
+  std::ostringstream o;
+  o << "[campaign]\nname = \"bench\"\nmax_days = " << days << "\n[orbit]\na_km = 1788.0\ne = 0.0005\nraan_deg = 240.0\n"
+    << "[gravity]\ndegree = " << degree << "\n[control]\nlaw = \"" << law << "\"\n[output]\ntrajectory_step_min = 0.0\n";
+  if (samples > 1) o << "[grid]\n\"orbit.i_deg\" = { start = 1.0, stop = " << samples << ".0, step = 1.0 }\n";
+  return o.str();
+}
+
+}  // namespace
+
+int run_bench(bool quick, const std::string& json_path, const io::DataPath& data, std::ostream& out) {
+  const models::GravityField field = io::load_gravity_model("LP165P", data);
+  std::mt19937_64 rng(2024);
+  std::normal_distribution<double> G(0, 1);
+  std::uniform_real_distribution<double> H(10.0, 100.0);
+  std::vector<Eigen::Vector3d> pts;
+  for (int k = 0; k < 1000; ++k) pts.push_back(Eigen::Vector3d(G(rng), G(rng), G(rng)).normalized() * (1738.0 + H(rng)));
+
+  const int calls = quick ? 500 : 5000, repeats = quick ? 3 : 5;
+  std::map<int, double> ours, geolib;
+  out << "machine: " << cpu_model() << ", " << campaigns::available_cpus() << " CPU(s) usable\n\n"
+      << "gravity, LP165P, ns per evaluation (same 1000 points, 10-100 km):\n"
+      << "  degree    Perilune  GeographicLib   ratio\n";
+  for (int n : {20, 50, 100, 165}) {
+    models::SphericalHarmonicGravity kernel(field, n, n);
+    auto ws = kernel.make_workspace();
+    volatile double sink = 0;
+    ours[n] = best_ns_per_call([&](int k) { sink = sink + kernel.acceleration(pts[static_cast<std::size_t>(k) % 1000], ws).x(); }, calls, repeats);
+    std::vector<double> C, S;
+    for (int m = 0; m <= n; ++m)
+      for (int d = m; d <= n; ++d) C.push_back(field.c(d, m));
+    for (int m = 1; m <= n; ++m)
+      for (int d = m; d <= n; ++d) S.push_back(field.s(d, m));
+    const GeographicLib::SphericalHarmonic sh(C, S, n, field.radius_km, GeographicLib::SphericalHarmonic::FULL);
+    const int gcalls = std::max(100, calls / 4);
+    geolib[n] = best_ns_per_call([&](int k) {
+      double gx, gy, gz;
+      const auto& p = pts[static_cast<std::size_t>(k) % 1000];
+      sink = sink + sh(p.x(), p.y(), p.z(), gx, gy, gz) + gx;
+    }, gcalls, repeats);
+    out << "  " << std::setw(6) << n << std::setw(12) << std::fixed << std::setprecision(0) << ours[n] << std::setw(15)
+        << geolib[n] << std::setw(8) << std::setprecision(2) << geolib[n] / ours[n] << "x\n";
+  }
+
+  std::string dirname = "perilune-bench-";
+  dirname += std::to_string(getpid());
+  const fs::path dir = fs::temp_directory_path() / dirname;
+  fs::create_directories(dir);
+  // Simulated days per core-second, one uncontrolled orbit per degree.
+  std::map<int, double> days_per_cs;
+  const double days = quick ? 0.25 : 1.0;
+  out << "\npropagation, one uncontrolled 50 km orbit, " << days << " day(s):\n";
+  for (int n : {50, 165}) {
+    const campaigns::Campaign c = campaigns::parse_campaign(campaign_text(days, n, "none", 1), "bench.toml");
+    const campaigns::CampaignModels m(c, data);
+    const double c0 = cpu_seconds();
+    const auto r = campaigns::run_sample(c, m, 0);
+    const double cs = cpu_seconds() - c0;
+    days_per_cs[n] = r.lifetime_days / cs;
+    out << "  degree " << std::setw(3) << n << ": " << std::setprecision(2) << days_per_cs[n] << " simulated days per core-second ("
+        << r.n_force_evals << " force evaluations)\n";
+  }
+  // Parallel efficiency and samples per minute on a small maintained campaign.
+  const int cpus = campaigns::available_cpus();
+  const int samples = std::max(8, 8 * cpus);
+  const campaigns::Campaign pc = campaigns::parse_campaign(campaign_text(quick ? 1.0 : 5.0, 20, "liu2022", samples), "bench.toml");
+  const campaigns::CampaignModels pm(pc, data);
+  std::map<int, double> wall, eff;
+  std::ostringstream sink_log;
+  for (int t = 1; t <= cpus; ++t) {
+    campaigns::RunOptions o;
+    std::string file = "p";  // (built stepwise: GCC 12 warns falsely on a + chain here)
+    file += std::to_string(t);
+    file += ".h5";
+    o.out = dir / file;
+    o.threads = t;
+    o.overwrite = true;
+    o.progress = campaigns::ProgressMode::kNone;
+    wall[t] = campaigns::run_campaign(pc, pm, o, sink_log).wall_seconds;
+    eff[t] = wall[1] / (t * wall[t]);
+  }
+  out << "\ncampaign, " << samples << " maintained samples (degree 20):\n";
+  for (int t = 1; t <= cpus; ++t)
+    out << "  " << t << " thread(s): " << std::setprecision(2) << wall[t] << " s, " << 60.0 * samples / wall[t]
+        << " samples/min, parallel efficiency " << eff[t] << "\n";
+  fs::remove_all(dir);
+  const double rss = peak_rss_mb();
+  out << "\npeak RSS: " << std::setprecision(1) << rss << " MB\n"
+      << "not measured yet (reported as null in JSON): integrator ratio vs Odeint, gravity surrogate, peer pipeline\n";
+
+  if (!json_path.empty()) {
+    std::ofstream j(json_path);
+    auto obj = [&](const std::map<int, double>& m) {
+      std::ostringstream o;
+      o << "{";
+      bool first = true;
+      for (const auto& [k, v] : m) {
+        o << (first ? "" : ", ") << "\"" << k << "\": " << std::setprecision(6) << v;
+        first = false;
+      }
+      o << "}";
+      return o.str();
+    };
+    j << "{\n  \"machine\": {\"cpu\": \"" << cpu_model() << "\", \"cpus\": " << cpus << "},\n"
+      << "  \"quick\": " << (quick ? "true" : "false") << ",\n"
+      << "  \"gravity_ns_per_eval\": " << obj(ours) << ",\n"
+      << "  \"geographiclib_ns_per_eval\": " << obj(geolib) << ",\n"
+      << "  \"integrator_evals_ratio_vs_odeint_rkf78\": null,\n"
+      << "  \"surrogate_speedup_165\": null,\n"
+      << "  \"surrogate_max_accel_error_mps2\": null,\n"
+      << "  \"days_per_core_second\": " << obj(days_per_cs) << ",\n"
+      << "  \"samples_per_minute\": " << std::setprecision(6) << 60.0 * samples / wall[cpus] << ",\n"
+      << "  \"parallel_efficiency\": " << obj(eff) << ",\n"
+      << "  \"peer_pipeline_ratio\": null,\n"
+      << "  \"peak_rss_mb\": " << rss << "\n}\n";
+    out << "wrote " << json_path << "\n";
+  }
+  return 0;
+}
+
+}  // namespace perilune::apps

@@ -1,0 +1,19 @@
+"""Runs `perilune bench --quick --json` and checks the JSON has the documented keys (no timing
+assertions: machines are shared and noisy). Usage: check_bench_json.py PERILUNE_BINARY"""
+import json
+import subprocess
+import sys
+import tempfile
+
+with tempfile.NamedTemporaryFile(suffix=".json") as tmp:
+    subprocess.run([sys.argv[1], "bench", "--quick", "--json", tmp.name], check=True, stdout=subprocess.DEVNULL)
+    data = json.load(open(tmp.name))
+for key in ("gravity_ns_per_eval", "geographiclib_ns_per_eval"):
+    assert set(data[key]) == {"20", "50", "100", "165"}, data[key]
+    assert all(v > 0 for v in data[key].values())
+for key in ("integrator_evals_ratio_vs_odeint_rkf78", "surrogate_speedup_165", "surrogate_max_accel_error_mps2",
+            "days_per_core_second", "parallel_efficiency", "peer_pipeline_ratio", "peak_rss_mb", "machine"):
+    assert key in data, key
+assert set(data["days_per_core_second"]) == {"50", "165"}
+assert "1" in data["parallel_efficiency"]
+print("bench JSON OK")
