@@ -73,7 +73,15 @@ struct PropagationOutcome {
   std::string message;
 };
 
+// Stepper concept: attempt(sys, t, y, f0, h, tol, y1) -> error norm (<= 1 accepts),
+// step_factor(err), last_evals(), reset() (history invalid: start, after every event) and
+// on_accept(t1, h, f0, f1). EmbeddedRk<Tableau> is one; AdamsStepper a multistep one.
 template <class Tableau, OdeSystem System>
+struct DefaultStepper {
+  using type = EmbeddedRk<Tableau, System>;
+};
+
+template <class Tableau, OdeSystem System, class Stepper = typename DefaultStepper<Tableau, System>::type>
 class Propagator {
  public:
   static constexpr int N = System::kDim;
@@ -96,6 +104,7 @@ class Propagator {
       ++st.n_evals;
     };
     eval(t, y, f0);
+    stepper_.reset();
     signs_.assign(detectors.size(), 0);
     for (std::size_t k = 0; k < detectors.size(); ++k) signs_[k] = sign_of(detectors[k]->g(t, y));
 
@@ -120,7 +129,7 @@ class Propagator {
         last = true;
       }
       const double err = stepper_.attempt(sys, t, y, f0, h, settings_.tolerance, y1);
-      st.n_evals += stepper_.kEvalsPerAttempt;
+      st.n_evals += stepper_.last_evals();
       if (!(err <= 1.0)) {
         ++st.n_rejected;
         h *= stepper_.step_factor(err);
@@ -135,6 +144,7 @@ class Propagator {
       const double t1 = last ? t_end : t + h;
       eval(t1, y1, f1);
       ++st.n_steps;
+      stepper_.on_accept(t1, t1 - t, f0, f1);
       seg.t0 = t;
       seg.t1 = t1;
       seg.y0 = y;
@@ -194,7 +204,7 @@ class Propagator {
       if (t_hit != t1) {
         if (h_event != 0.0) {
           stepper_.attempt(sys, t, y, f0, h_event, settings_.tolerance, y_event);
-          st.n_evals += stepper_.kEvalsPerAttempt;
+          st.n_evals += stepper_.last_evals();
         } else {
           y_event = y;
         }
@@ -214,8 +224,10 @@ class Propagator {
         out.y = y;
         return out;
       }
-      // The mode may have changed: fresh derivative, fresh signs for the other detectors.
+      // The mode may have changed: fresh derivative, fresh signs for the other detectors, and
+      // no history across the discontinuity.
       eval(t, y, f0);
+      stepper_.reset();
       for (std::size_t k = 0; k < detectors.size(); ++k) {
         if (static_cast<int>(k) == hit) continue;
         const int s = sign_of(detectors[k]->g(t, y));
@@ -243,7 +255,7 @@ class Propagator {
   }
 
   PropagatorSettings settings_;
-  EmbeddedRk<Tableau, System> stepper_;
+  Stepper stepper_;
   std::vector<int> signs_;
 };
 
