@@ -93,16 +93,7 @@ class SampleRecorder final : public engine::StepHandler<LunarDynamics::kDim, Lun
     }
   }
 
-  double light_fraction(double t, const State& y) const {
-    switch (d_.mode().light) {
-      case models::LightMode::kLit: return 1.0;
-      case models::LightMode::kUmbra: return 0.0;
-      case models::LightMode::kPenumbra:
-        return models::conical_lit_fraction(models::conical_geometry(
-            d_.position_km(y), d_.sun_km(t), models::constants::kRadiusMoon, models::constants::kRadiusSun));
-    }
-    return 1.0;
-  }
+  double light_fraction(double t, const State& y) const { return d_.lit_fraction(d_.position_km(y), d_.sun_km(t)); }
 
   void finish(SampleResult& r) const {
     const double T = d_.units().time_s / 86400.0;

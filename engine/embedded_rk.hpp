@@ -26,8 +26,6 @@ class EmbeddedRk {
   // One-step methods keep no history: the propagator's restart and acceptance hooks are no-ops.
   void reset() {}
   void on_accept(double /*t1*/, double /*h*/, const State& /*f0*/, const State& /*f1*/) {}
-  // True when a step of size h is what the stepper wants next (multistep methods only).
-  static constexpr bool kFixedStep = false;
 
   // Attempts (t, y) -> (t + h, y1) given f0 = f(t, y). Returns the scaled error norm
   // (<= 1 accepts) and leaves y1. Allocation-free: the stage vectors live in the object.

@@ -53,11 +53,6 @@ double LunarDynamics::lit_fraction(const Vec3& r_km, const Vec3& sun_km) const {
   return 1.0;
 }
 
-double LunarDynamics::thrust_fraction(double t, const State& y) const {
-  if (!law_ || !mode_.engine_commanded || !mode_.fuel_left) return 0.0;
-  return lit_fraction(position_km(y), sun_km(t));
-}
-
 void LunarDynamics::derivative(double t, const State& y, State& dy) {
   const double t_sec = tdb_seconds(t);
   const EnvironmentState env = env_.at(t_sec);

@@ -68,9 +68,9 @@ class LunarDynamics {
   const LunarEnvironment& environment() const { return env_; }
   const Mat3& equator_to_icrf() const { return eq_to_icrf_; }
 
-  // Fraction of full thrust produced at (t, y): 0 when off, out of fuel or in umbra, the lit
-  // fraction of the Sun's disc in penumbra (conical model), else 1.
-  double thrust_fraction(double t, const State& y) const;
+  // Lit fraction of the Sun's disc in the current light mode: 1 lit, 0 umbra, the conical
+  // overlap formula in penumbra (the thrust is scaled by it).
+  double lit_fraction(const Vec3& r_km, const Vec3& sun_km) const;
   // Osculating elements in the lunar-equator-of-epoch frame (km, km/s units).
   OsculatingDetail osculating_equatorial(const State& y) const;
   // Physical position (km) and velocity (km/s), ICRF.
@@ -83,7 +83,6 @@ class LunarDynamics {
   State initial_state(const Vec3& r_km, const Vec3& v_kms) const;
 
  private:
-  double lit_fraction(const Vec3& r_km, const Vec3& sun_km) const;
   const SphericalHarmonicGravity& gravity_;
   const LunarEnvironment& env_;
   SphericalHarmonicGravity::Workspace ws_;
