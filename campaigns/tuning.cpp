@@ -73,7 +73,14 @@ struct WeightProblem {
     std::vector<double> J(n), sec(n);
     tbb::task_arena arena(std::max(1, sh->threads));
     arena.execute([&] {
-      tbb::parallel_for(std::size_t(0), n, [&](std::size_t k) { J[k] = evaluate(*sh, &dvs[3 * k], sec[k]); });
+      // One candidate per task: their costs differ by orders of magnitude (an early impact
+      // versus a full horizon), so chunks of several would leave a thread idle.
+      tbb::parallel_for(
+          tbb::blocked_range<std::size_t>(0, n, 1),
+          [&](const tbb::blocked_range<std::size_t>& r) {
+            for (std::size_t k = r.begin(); k != r.end(); ++k) J[k] = evaluate(*sh, &dvs[3 * k], sec[k]);
+          },
+          tbb::simple_partitioner());
     });
     std::lock_guard<std::mutex> lock(sh->mu);
     for (std::size_t k = 0; k < n; ++k) {  // recorded in candidate order: reproducible
