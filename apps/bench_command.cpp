@@ -96,10 +96,7 @@ int run_bench(bool quick, const std::string& json_path, const io::DataPath& data
     volatile double sink = 0;
     ours[n] = best_ns_per_call([&](int k) { sink = sink + kernel.acceleration(pts[static_cast<std::size_t>(k) % 1000], ws).x(); }, calls, repeats);
     std::vector<double> C, S;
-    for (int m = 0; m <= n; ++m)
-      for (int d = m; d <= n; ++d) C.push_back(field.c(d, m));
-    for (int m = 1; m <= n; ++m)
-      for (int d = m; d <= n; ++d) S.push_back(field.s(d, m));
+    field.column_major(n, C, S);
     const GeographicLib::SphericalHarmonic sh(C, S, n, field.radius_km, GeographicLib::SphericalHarmonic::FULL);
     const int gcalls = std::max(100, calls / 4);
     geolib[n] = best_ns_per_call([&](int k) {

@@ -50,10 +50,7 @@ void BM_GeographicLib(benchmark::State& state) {
   const int N = static_cast<int>(state.range(0));
   const GravityField& f = field();
   std::vector<double> C, S;
-  for (int m = 0; m <= N; ++m)
-    for (int n = m; n <= N; ++n) C.push_back(f.c(n, m));
-  for (int m = 1; m <= N; ++m)
-    for (int n = m; n <= N; ++n) S.push_back(f.s(n, m));
+  f.column_major(N, C, S);
   const GeographicLib::SphericalHarmonic sh(C, S, N, f.radius_km, GeographicLib::SphericalHarmonic::FULL);
   const auto& pts = points();
   std::size_t k = 0;

@@ -134,6 +134,19 @@ hid_t status_enum_type() {
 // A root attribute as text (strings as they are, numbers with %.17g); "" when absent.
 std::string attr_text(hid_t f, const char* name);
 
+// float64 dataset `name` of n elements.
+std::vector<double> read_column(hid_t f, const std::string& name, std::size_t n);
+
+// Opens a results file for reading, as a SWMR reader when it is being (or was last) written
+// in SWMR mode, so a file left by a killed writer is readable.
+hid_t open_for_reading(const std::filesystem::path& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
+  if (f < 0) f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) throw std::runtime_error(path.string() + ": not a readable HDF5 results file");
+  return f;
+}
+
 hid_t message_type() {
   hid_t t = H5Tcopy(H5T_C_S1);
   H5Tset_size(t, kMessageLength);
@@ -370,10 +383,7 @@ void ResultsWriter::close() {
 }
 
 ResultsSummary read_results_summary(const std::filesystem::path& path) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
-  if (f < 0) f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (f < 0) throw std::runtime_error(path.string() + ": not a readable HDF5 results file");
+  const hid_t f = open_for_reading(path);
   ResultsSummary s;
   auto read_str_attr = [&](const char* name) { return attr_text(f, name); };
   for (const char* k : {"format", "format_version", "software_version", "created_utc", "campaign_name",
@@ -384,15 +394,7 @@ ResultsSummary read_results_summary(const std::filesystem::path& path) {
     throw std::runtime_error(path.string() + ": not a Perilune results file (root attribute format != perilune-campaign)");
   }
   s.n_samples = static_cast<std::size_t>(std::stod(s.attrs["n_samples"]));
-  auto read_doubles = [&](const std::string& name) {
-    std::vector<double> v(s.n_samples, std::numeric_limits<double>::quiet_NaN());
-    hid_t d = H5Dopen2(f, name.c_str(), H5P_DEFAULT);
-    if (d >= 0) {
-      if (s.n_samples) H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
-      H5Dclose(d);
-    }
-    return v;
-  };
+  auto read_doubles = [&](const std::string& name) { return read_column(f, name, s.n_samples); };
   hid_t gin = H5Gopen2(f, "inputs", H5P_DEFAULT);
   H5G_info_t info;
   H5Gget_info(gin, &info);
@@ -482,10 +484,7 @@ std::string attr_text(hid_t f, const char* name) {
 }  // namespace
 
 ResultsContents read_results_rows(const std::filesystem::path& path) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
-  if (f < 0) f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (f < 0) throw std::runtime_error(path.string() + ": not a readable HDF5 results file");
+  const hid_t f = open_for_reading(path);
   ResultsContents c;
   try {
     for (const char* k : {"format", "campaign_sha256", "campaign_toml", "gravity_model", "gravity_sha256", "n_samples", "campaign_name"})

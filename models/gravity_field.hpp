@@ -26,6 +26,17 @@ struct GravityField {
   double c(int n, int m) const { return C[index(n, m)]; }
   double s(int n, int m) const { return S[index(n, m)]; }
 
+  // C and S up to degree n in GeographicLib's SphericalHarmonic layout (column-major over m;
+  // S without its m = 0 column), for comparisons against that independent implementation.
+  void column_major(int n, std::vector<double>& c_out, std::vector<double>& s_out) const {
+    c_out.clear();
+    s_out.clear();
+    for (int m = 0; m <= n; ++m)
+      for (int d = m; d <= n; ++d) c_out.push_back(c(d, m));
+    for (int m = 1; m <= n; ++m)
+      for (int d = m; d <= n; ++d) s_out.push_back(s(d, m));
+  }
+
   // Storage for degree N with every coefficient zero except C_00 = 1.
   void resize(int n_max) {
     degree = order = n_max;

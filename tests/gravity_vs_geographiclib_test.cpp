@@ -24,10 +24,7 @@ struct Reference {
   GeographicLib::SphericalHarmonic sh;
   double mu, a;
   Reference(const GravityField& f, int N) : mu(f.mu_km3s2), a(f.radius_km) {
-    for (int m = 0; m <= N; ++m)
-      for (int n = m; n <= N; ++n) C.push_back(f.c(n, m));
-    for (int m = 1; m <= N; ++m)
-      for (int n = m; n <= N; ++n) S.push_back(f.s(n, m));
+    f.column_major(N, C, S);
     sh = GeographicLib::SphericalHarmonic(C, S, N, a, GeographicLib::SphericalHarmonic::FULL);
   }
   Eigen::Vector3d accel(const Eigen::Vector3d& r, double* pot) const {
