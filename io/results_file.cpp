@@ -134,7 +134,7 @@ hid_t status_enum_type() {
 // A root attribute as text (strings as they are, numbers with %.17g); "" when absent.
 std::string attr_text(hid_t f, const char* name);
 
-// float64 dataset `name` of n elements.
+// float64 dataset `name` of n elements (NaN-filled when the file predates it).
 std::vector<double> read_column(hid_t f, const std::string& name, std::size_t n);
 
 // Opens a results file for reading, as a SWMR reader when it is being (or was last) written
@@ -437,8 +437,10 @@ namespace {
 
 std::vector<double> read_column(hid_t f, const std::string& name, std::size_t n) {
   std::vector<double> v(n, std::numeric_limits<double>::quiet_NaN());
+  // A column added after a file was written (format 1 has grown) reads as unknown.
+  if (H5Lexists(f, name.c_str(), H5P_DEFAULT) <= 0) return v;
   hid_t d = H5Dopen2(f, name.c_str(), H5P_DEFAULT);
-  if (d < 0) throw std::runtime_error("results file lacks " + name);
+  if (d < 0) throw std::runtime_error("results file: cannot open " + name);
   if (n) H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
   H5Dclose(d);
   return v;
