@@ -10,6 +10,7 @@
 // accuracy, never the interpolant's. The detector acts (stop, or change the system's mode)
 // and the integration restarts there with a fresh derivative: nothing is carried across a
 // discontinuity. Output and statistics read the dense segments; they never shorten steps.
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -106,6 +107,12 @@ class Propagator {
     eval(t, y, f0);
     stepper_.reset();
     signs_.assign(detectors.size(), 0);
+    // g at the current step's start and end, so each is evaluated once per step (a switching
+    // function may cost an orbital-element conversion).
+    g_start_.assign(detectors.size(), 0.0);
+    g_end_.assign(detectors.size(), 0.0);
+    start_known_.assign(detectors.size(), 0);
+    end_known_.assign(detectors.size(), 0);
     for (std::size_t k = 0; k < detectors.size(); ++k) signs_[k] = sign_of(detectors[k]->g(t, y));
 
     double h = std::min(settings_.initial_step, settings_.max_step);
@@ -156,6 +163,7 @@ class Propagator {
       int hit = -1;
       double t_hit = t1;
       for (std::size_t k = 0; k < detectors.size(); ++k) {
+        end_known_[k] = 0;
         if (signs_[k] == 0) continue;
         auto gk = [&](double tt) { return detectors[k]->g(tt, seg(tt)); };
         // Scan the step at most max_check apart for the first sign change (the end point
@@ -163,13 +171,17 @@ class Propagator {
         const double span = t1 - t;
         const double mc = detectors[k]->max_check();
         const int pieces = std::isfinite(mc) && mc > 0 ? std::max(1, static_cast<int>(std::ceil(std::abs(span) / mc))) : 1;
-        double ta = t, ga = detectors[k]->g(t, y);
+        double ta = t, ga = start_known_[k] ? g_start_[k] : detectors[k]->g(t, y);
         // g at the start may carry the wrong sign by round-off just after this detector's
         // last event; the stored sign is authoritative, so bracket from it.
         if (sign_of(ga) != signs_[k]) ga = signs_[k] * 1e-300;
         for (int p = 1; p <= pieces; ++p) {
           const double tb = p == pieces ? t1 : t + span * p / pieces;
           const double gb = p == pieces ? detectors[k]->g(t1, y1) : gk(tb);
+          if (p == pieces) {
+            g_end_[k] = gb;
+            end_known_[k] = 1;
+          }
           const int sb = sign_of(gb);
           if (sb != 0 && sb != signs_[k]) {
             const double root = locate_root(gk, ta, tb, ga, gb, settings_.event_time_tol);
@@ -187,7 +199,13 @@ class Propagator {
       if (hit < 0) {
         for (Handler* hd : handlers) hd->on_step(seg);
         for (std::size_t k = 0; k < detectors.size(); ++k) {
-          const int s1 = sign_of(detectors[k]->g(t1, y1));
+          if (!end_known_[k]) {
+            g_end_[k] = detectors[k]->g(t1, y1);
+            end_known_[k] = 1;
+          }
+          g_start_[k] = g_end_[k];
+          start_known_[k] = 1;
+          const int s1 = sign_of(g_end_[k]);
           if (s1 != 0) signs_[k] = s1;
         }
         t = t1;
@@ -228,6 +246,7 @@ class Propagator {
       // no history across the discontinuity.
       eval(t, y, f0);
       stepper_.reset();
+      std::fill(start_known_.begin(), start_known_.end(), 0);
       for (std::size_t k = 0; k < detectors.size(); ++k) {
         if (static_cast<int>(k) == hit) continue;
         const int s = sign_of(detectors[k]->g(t, y));
@@ -257,6 +276,8 @@ class Propagator {
   PropagatorSettings settings_;
   Stepper stepper_;
   std::vector<int> signs_;
+  std::vector<double> g_start_, g_end_;
+  std::vector<char> start_known_, end_known_;
 };
 
 }  // namespace perilune::engine
