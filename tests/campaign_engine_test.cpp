@@ -127,10 +127,12 @@ TEST(CampaignEngine, OneAndTwoThreadsGiveIdenticalFiles) {
 
 TEST(CampaignEngine, KillThenResumeEqualsUninterrupted) {
   const fs::path dir = perilune::testing::temp_dir("kill");
-  const fs::path c = write(dir, "c.toml", campaign_text(6.0, 30));
+  const fs::path c = write(dir, "c.toml", campaign_text(20.0, 30));
   ASSERT_EQ(run_perilune({"run", c, "--out", dir / "full.h5"}).exit_status, 0);
   const pid_t pid = perilune::testing::spawn({"run", c, "--out", dir / "k.h5"});
-  // Wait until some rows are final (a checkpoint has happened), then kill hard.
+  // Wait until some rows are final (a checkpoint has happened), then kill hard. The campaign
+  // runs several checkpoint intervals (2 s) even on a fast, idle machine, so it cannot finish
+  // before the kill.
   for (int i = 0; i < 400 && final_rows(dir / "k.h5") == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(25));
   kill(pid, SIGKILL);
   const auto killed = perilune::testing::wait_child(pid);
@@ -145,7 +147,7 @@ TEST(CampaignEngine, KillThenResumeEqualsUninterrupted) {
 
 TEST(CampaignEngine, SigintStopsConsistentlyWith130AndResumes) {
   const fs::path dir = perilune::testing::temp_dir("sigint");
-  const fs::path c = write(dir, "c.toml", campaign_text(6.0, 30));
+  const fs::path c = write(dir, "c.toml", campaign_text(20.0, 30));
   const pid_t pid = perilune::testing::spawn({"run", c, "--out", dir / "i.h5"});
   for (int i = 0; i < 400 && final_rows(dir / "i.h5") == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(25));
   kill(pid, SIGINT);
@@ -169,7 +171,7 @@ TEST(CampaignEngine, RefusalsBeforeAnyWork) {
     EXPECT_EQ(run_perilune({"run", c, "--out", dir / "ro" / "x.h5"}).exit_status, 2);
   }
   // A second process on the same file while the first runs.
-  const fs::path slow = write(dir, "slow.toml", campaign_text(6.0, 30));
+  const fs::path slow = write(dir, "slow.toml", campaign_text(20.0, 30));
   const pid_t pid = perilune::testing::spawn({"run", slow, "--out", dir / "busy.h5"});
   for (int i = 0; i < 400 && !fs::exists(dir / "busy.h5.lock"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   EXPECT_EQ(run_perilune({"run", slow, "--out", dir / "busy.h5", "--overwrite"}).exit_status, 2);
