@@ -166,8 +166,9 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*validate) {
-      const campaigns::CampaignModels models(c, data);  // checks data files and degrees too
+      const campaigns::CampaignModels models(c, data, false);  // checks data files and degrees too
       for (const auto& w : models.warnings) std::cout << "warning: " << w << "\n";
+      for (const auto& w : models.notes) std::cout << "note: " << w << "\n";
       std::cout << campaign_file << ": valid\n";
       print_estimate(c, std::cout);
       return 0;
@@ -188,6 +189,7 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     const campaigns::CampaignModels models(c, data);
     for (const auto& w : models.warnings) std::cerr << "warning: " << w << "\n";
+    for (const auto& w : models.notes) std::cerr << "note: " << w << "\n";
     std::vector<io::FixedDataset> tuning_tables;
     if (c.tuning.enabled) {
       const int n = threads > 0 ? threads : campaigns::available_cpus();

@@ -21,3 +21,11 @@ target_compile_options(integrator_bench PRIVATE ${PERILUNE_WARNINGS})
 if(PERILUNE_BUILD_TESTS)
   add_test(NAME bench_integrator_quick COMMAND integrator_bench --quick)
 endif()
+
+# Gravity surrogate against the exact kernel: build cost, worst error in the shell, speed.
+add_executable(surrogate_bench surrogate_bench.cpp)
+target_link_libraries(surrogate_bench PRIVATE perilune_campaigns)
+target_compile_options(surrogate_bench PRIVATE ${PERILUNE_WARNINGS})
+if(PERILUNE_BUILD_TESTS)
+  add_test(NAME bench_surrogate_quick COMMAND surrogate_bench --quick)
+endif()

@@ -255,8 +255,20 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& na
 
   if (auto* t = root.get("gravity")) {
     const auto& tb = p.table(*t, "gravity");
-    p.check_keys(tb, "gravity", {"model", "degree", "order"});
+    p.check_keys(tb, "gravity", {"model", "degree", "order", "surrogate", "surrogate_altitude_km", "surrogate_cache"});
     if (auto* n = tb.get("model")) c.gravity_model = p.string(*n, "gravity.model");
+    if (auto* n = tb.get("surrogate")) c.surrogate = p.string(*n, "gravity.surrogate", {"none", "grid"});
+    if (auto* n = tb.get("surrogate_cache")) c.surrogate_cache = p.string(*n, "gravity.surrogate_cache");
+    if (auto* n = tb.get("surrogate_altitude_km")) {
+      const toml::array* arr = n->as_array();
+      if (!arr || arr->size() != 2)
+        p.fail(n->source(), "gravity.surrogate_altitude_km", "expected [lowest, highest] altitude in km, e.g. [20.0, 90.0]");
+      const double lo = p.number((*arr)[0], "gravity.surrogate_altitude_km");
+      const double hi = p.number((*arr)[1], "gravity.surrogate_altitude_km");
+      if (!(lo >= -50.0 && hi > lo && hi <= 5000.0))
+        p.fail(n->source(), "gravity.surrogate_altitude_km", "need -50 <= lowest < highest <= 5000 km");
+      c.surrogate_altitude_km = {lo, hi};
+    }
     if (tb.get("degree")) read_numeric(p, tb, "gravity", "degree", s);
     if (tb.get("order")) {
       read_numeric(p, tb, "gravity", "order", s);

@@ -79,6 +79,12 @@ struct Campaign {
   std::string epoch_utc = "2030-01-01T00:00:00";
   std::string frame = "moon_equator_epoch";
   std::string gravity_model = "LP165P";
+  // [gravity] surrogate = "grid": models/gravity_surrogate.hpp over the altitude band
+  // (default: 20 km to the highest initial apoapsis + 30 km), cached in surrogate_cache
+  // (default io::default_surrogate_cache_dir()).
+  std::string surrogate = "none";
+  std::optional<std::array<double, 2>> surrogate_altitude_km;
+  std::string surrogate_cache;
   bool earth = true, earth_j2 = true, sun = true;
   std::string ephemeris = "erfa";
   std::string orientation = "iau2009";

@@ -1,13 +1,17 @@
 #include "campaigns/campaign_models.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "io/chebyshev_file.hpp"
 #include "io/gravity_readers.hpp"
+#include "io/surrogate_cache.hpp"
+
+#include <sstream>
 
 namespace perilune::campaigns {
 
-CampaignModels::CampaignModels(const Campaign& c, const io::DataPath& data)
+CampaignModels::CampaignModels(const Campaign& c, const io::DataPath& data, bool build_surrogates)
     : field_(io::load_gravity_model(c.gravity_model, data)) {
   try {
     epoch_ = engine::epoch_from_utc_iso(c.epoch_utc);
@@ -28,11 +32,57 @@ CampaignModels::CampaignModels(const Campaign& c, const io::DataPath& data)
       kernels_[{n, m}] = std::make_unique<models::SphericalHarmonicGravity>(field_, n, m);
   };
   double max_days = c.base.max_days;
+  double max_apoapsis_km = c.base.a_km * (1.0 + c.base.e);
   add_kernel(c.base);
-  for (std::size_t k = 0; k < c.sample_count() && !c.grid.empty(); ++k) {
+  for (std::size_t k = 0; k < c.sample_count() && (!c.grid.empty() || !c.dispersion.keys.empty()); ++k) {
     const Scenario s = c.sample(k);
     max_days = std::max(max_days, s.max_days);
+    max_apoapsis_km = std::max(max_apoapsis_km, s.a_km * (1.0 + s.e));
     add_kernel(s);
+  }
+  if (c.surrogate == "grid") {
+    const std::array<double, 2> band = c.surrogate_altitude_km.value_or(
+        std::array<double, 2>{20.0, std::max(40.0, max_apoapsis_km - field_.radius_km + 30.0)});
+    const std::filesystem::path dir = c.surrogate_cache.empty() ? io::default_surrogate_cache_dir()
+                                                                : std::filesystem::path(c.surrogate_cache);
+    for (const auto& [key, kernel] : kernels_) {
+      const models::SurrogateSpec spec =
+          models::default_surrogate_spec(field_.radius_km, band[0], band[1], kernel->degree());
+      if (!build_surrogates) {
+        std::size_t floats = 0;
+        models::GravitySurrogate::layout(spec, floats);
+        const std::filesystem::path file = io::surrogate_cache_file(dir, field_, *kernel, spec);
+        // Build cost: one exact evaluation per node, about 10 us at degree 165 on this
+        // class of machine and quadratic in the degree (docs/performance.md).
+        const double core_s = floats / 3.0 * 10e-6 * std::pow((kernel->degree() + 2.0) / 167.0, 2);
+        std::ostringstream o;
+        o.precision(3);
+        o << "gravity surrogate " << key.first << "x" << key.second << ", altitude " << band[0] << "-" << band[1]
+          << " km: " << floats * sizeof(float) / 1e6 << " MB, ";
+        if (std::filesystem::exists(file)) {
+          o << "cached in " << file.string();
+        } else {
+          o << "to be built (about " << static_cast<long>(core_s + 0.5) << " core-seconds) into " << file.string();
+        }
+        notes.push_back(o.str());
+        continue;
+      }
+      io::SurrogateLoad got = io::load_or_build_surrogate(dir, field_, *kernel, spec);
+      std::ostringstream o;
+      o.precision(3);
+      o << "gravity surrogate " << key.first << "x" << key.second << ", altitude " << band[0] << "-" << band[1]
+        << " km, " << spec.levels() << " levels, " << got.surrogate->bytes() / 1e6 << " MB, ";
+      if (got.built) {
+        o << "built in " << static_cast<int>(got.surrogate->build_seconds + 0.5) << " s";
+      } else {
+        o << "read";
+      }
+      o << " (" << got.file.string() << "), worst error at 20000 random points " << got.max_error_kms2 * 1e3 << " m/s^2";
+      notes.push_back(o.str());
+      if (!surrogate_summary.empty()) surrogate_summary += '\n';
+      surrogate_summary += o.str();
+      surrogates_[key] = std::move(got.surrogate);
+    }
   }
 
   const bool need_de405 = c.ephemeris == "de405" || c.orientation == "de405";
@@ -54,6 +104,11 @@ CampaignModels::CampaignModels(const Campaign& c, const io::DataPath& data)
   env_ = std::make_unique<models::LunarEnvironment>(*ephemeris_, orientation, de405_eph.get(),
                                                     t0 - margin, t0 + max_days * 86400.0 + margin);
   eq_to_icrf_ = models::equator_of_epoch_to_icrf(env_->icrf_to_body(t0));
+}
+
+const models::GravitySurrogate* CampaignModels::surrogate(int degree, int order) const {
+  const auto it = surrogates_.find({degree, order});
+  return it == surrogates_.end() ? nullptr : it->second.get();
 }
 
 const models::SphericalHarmonicGravity& CampaignModels::kernel(int degree, int order) const {

@@ -10,6 +10,7 @@
 #include "engine/time_scales.hpp"
 #include "io/data_path.hpp"
 #include "models/gravity_field.hpp"
+#include "models/gravity_surrogate.hpp"
 #include "models/lunar_environment.hpp"
 #include "models/spherical_harmonic_gravity.hpp"
 
@@ -17,18 +18,25 @@ namespace perilune::campaigns {
 
 class CampaignModels {
  public:
-  CampaignModels(const Campaign& c, const io::DataPath& data);
+  // build_surrogates = false (perilune validate): only describe what a run would build.
+  CampaignModels(const Campaign& c, const io::DataPath& data, bool build_surrogates = true);
 
   const models::GravityField& field() const { return field_; }
   const models::SphericalHarmonicGravity& kernel(int degree, int order) const;
+  // The surrogate of that kernel when [gravity] surrogate is set, else nullptr.
+  const models::GravitySurrogate* surrogate(int degree, int order) const;
   const models::LunarEnvironment& environment() const { return *env_; }
   const engine::Epoch& epoch() const { return epoch_; }
   const models::Mat3& equator_to_icrf() const { return eq_to_icrf_; }
   std::vector<std::string> warnings;
+  std::vector<std::string> notes;  // what set-up did (surrogate built or read, its error)
+  // One line per surrogate for the results file: spec, cache file, measured error.
+  std::string surrogate_summary;
 
  private:
   models::GravityField field_;
   std::map<std::pair<int, int>, std::unique_ptr<models::SphericalHarmonicGravity>> kernels_;
+  std::map<std::pair<int, int>, std::unique_ptr<models::GravitySurrogate>> surrogates_;
   std::shared_ptr<const models::De405Data> de405_;
   std::unique_ptr<models::EphemerisSource> ephemeris_;
   std::unique_ptr<models::LunarEnvironment> env_;

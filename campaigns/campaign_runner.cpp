@@ -208,6 +208,7 @@ RunSummary run_campaign(const Campaign& c, const CampaignModels& m, const RunOpt
   }
 
   io::ResultsLayout layout = make_layout(c, m.field().name, m.field().sha256);
+  layout.string_attrs["gravity_surrogate"] = m.surrogate_summary.empty() ? "none" : m.surrogate_summary;
   layout.fixed = o.extra;
   io::ResultsWriter writer(o.out, layout, o.resume || o.overwrite);
   std::vector<io::SampleRow> finals;  // scalar copies of every final row, for /statistics

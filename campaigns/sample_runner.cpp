@@ -221,6 +221,7 @@ SampleResult run_scenario(const Campaign& c, const CampaignModels& m, const Scen
                                                              : models::ShadowModel::kCylindrical;
   LunarDynamics dyn(kernel, m.environment(), {c.earth, c.earth_j2, c.sun},
                     m.epoch().tdb_seconds_since_j2000(), craft, law, shadow, m.equator_to_icrf());
+  dyn.use_surrogate(m.surrogate(static_cast<int>(s.degree), static_cast<int>(s.order)));
   const State y0 = dyn.initial_state(r0, v0);
   const double T = dyn.units().time_s;
   const double t_end = s.max_days * 86400.0 / T;

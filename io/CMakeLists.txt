@@ -4,6 +4,7 @@ find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 add_library(perilune_io
   data_path.cpp
   sha256.cpp
+  surrogate_cache.cpp
   gravity_readers.cpp
   chebyshev_file.cpp
   results_file.cpp

@@ -2,6 +2,7 @@
 # control laws, orbital elements, and their composition into lunar dynamics.
 add_library(perilune_models
   spherical_harmonic_gravity.cpp
+  gravity_surrogate.cpp
   lunar_orientation.cpp
   ephemeris.cpp
   lunar_environment.cpp

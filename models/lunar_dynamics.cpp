@@ -57,7 +57,9 @@ void LunarDynamics::derivative(double t, const State& y, State& dy) {
   const double t_sec = tdb_seconds(t);
   const EnvironmentState env = env_.at(t_sec);
   const Vec3 r = position_km(y);
-  Vec3 acc = env.icrf_to_body.transpose() * gravity_.acceleration(env.icrf_to_body * r, ws_);
+  const Vec3 r_body = env.icrf_to_body * r;
+  Vec3 acc = env.icrf_to_body.transpose() *
+             (surrogate_ ? surrogate_->acceleration(r_body, ws_) : gravity_.acceleration(r_body, ws_));
   if (pert_.earth) {
     acc += pert_.earth_j2 ? third_body_oblate(constants::kMuEarth, constants::kJ2Earth,
                                               constants::kRadiusEarth, env.earth_pole, r,

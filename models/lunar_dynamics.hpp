@@ -13,6 +13,7 @@
 
 #include "engine/ode_types.hpp"
 #include "models/control_liu2022.hpp"
+#include "models/gravity_surrogate.hpp"
 #include "models/lunar_environment.hpp"
 #include "models/shadow.hpp"
 #include "models/spacecraft.hpp"
@@ -55,6 +56,9 @@ class LunarDynamics {
 
   void derivative(double t, const State& y, State& dy);
 
+  // Evaluate the field through this surrogate of the same kernel (nullptr: the exact kernel).
+  void use_surrogate(const GravitySurrogate* s) { surrogate_ = s; }
+
   const NormalizedUnits& units() const { return units_; }
   double epoch_seconds() const { return epoch_; }
   double tdb_seconds(double t) const { return epoch_ + t * units_.time_s; }
@@ -84,6 +88,7 @@ class LunarDynamics {
 
  private:
   const SphericalHarmonicGravity& gravity_;
+  const GravitySurrogate* surrogate_ = nullptr;
   const LunarEnvironment& env_;
   SphericalHarmonicGravity::Workspace ws_;
   PerturbationSwitches pert_;

@@ -19,6 +19,7 @@ perilune_test(models_test time_frames_ephemeris_test.cpp third_body_shadow_test.
 perilune_test(campaign_test campaign_test.cpp results_file_test.cpp control_test.cpp)
 perilune_test(campaign_engine_test campaign_engine_test.cpp)
 perilune_test(tuning_test tuning_test.cpp)
+perilune_test(surrogate_test surrogate_test.cpp)
 
 # The results file as outside tools see it: h5py, pandas and xarray from Debian's
 # /usr/bin/python3 (the first python3 on PATH may lack them).

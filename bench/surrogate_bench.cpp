@@ -1,0 +1,161 @@
+// Gravity surrogate against the exact kernel it replaces, in the same run: build time and
+// memory, the largest acceleration error over a dense random sample of the shell (reported
+// per altitude band), and the CPU time per evaluation of each along a trajectory-like walk
+// (consecutive points 10 s of flight apart, as a propagation reads them) and at scattered
+// points (the worst case for caches).
+// Usage: surrogate_bench [--quick] [--degree N] [--alt LO:HI] [--points N] [--json FILE]
+//                        [--uniform DR_KM:LAT_CELLS]
+// The default levels for the shell (models/gravity_surrogate.cpp) unless --uniform gives
+// one spacing for every level (how the default spacing was measured).
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+
+#include "io/data_path.hpp"
+#include "io/gravity_readers.hpp"
+#include "models/gravity_surrogate.hpp"
+
+using namespace perilune;
+
+namespace {
+
+double cpu_seconds() {
+  return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+}
+
+[[noreturn]] void usage(const std::string& why) {
+  std::fprintf(stderr, "surrogate_bench: %s\nusage: surrogate_bench [--quick] [--degree N] [--alt LO:HI] [--points N] [--uniform DR_KM:LAT_CELLS] [--json FILE]\n", why.c_str());
+  std::exit(2);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int degree = 165;
+  double alt_lo = 0.0, alt_hi = 150.0;
+  std::size_t points = 200000;
+  bool quick = false;
+  std::string json;
+  double uniform_dr = 0.0;
+  int uniform_cells = 0;
+  const double R = 1738.0;
+  for (int k = 1; k < argc; ++k) {
+    const std::string a = argv[k];
+    auto next = [&]() -> std::string {
+      if (k + 1 >= argc) usage(a + " needs a value");
+      return argv[++k];
+    };
+    if (a == "--quick") {
+      quick = true;
+    } else if (a == "--degree") {
+      degree = std::stoi(next());
+    } else if (a == "--points") {
+      points = std::stoul(next());
+    } else if (a == "--json") {
+      json = next();
+    } else if (a == "--alt") {
+      if (std::sscanf(next().c_str(), "%lf:%lf", &alt_lo, &alt_hi) != 2) usage("--alt wants LO:HI (km)");
+    } else if (a == "--uniform") {
+      if (std::sscanf(next().c_str(), "%lf:%d", &uniform_dr, &uniform_cells) != 2)
+        usage("--uniform wants DR_KM:LAT_CELLS");
+    } else {
+      usage("unknown argument '" + a + "'");
+    }
+  }
+  if (quick) {  // CI: a small field and a thin shell, a uniform spacing that suffices for it
+    degree = 40;
+    alt_lo = 40.0;
+    alt_hi = 60.0;
+    points = 5000;
+    uniform_dr = 5.0;
+    uniform_cells = 420;
+  }
+
+  const models::GravityField field = io::load_gravity_model("LP165P", io::DataPath());
+  const models::SphericalHarmonicGravity exact(field, degree, degree);
+  const models::SurrogateSpec spec =
+      uniform_dr > 0.0 ? models::uniform_surrogate_spec(field.radius_km, alt_lo, alt_hi, uniform_dr, uniform_cells)
+                       : models::default_surrogate_spec(field.radius_km, alt_lo, alt_hi, degree);
+  const models::GravitySurrogate sur(exact, spec);
+  std::printf("LP165P %dx%d, altitude %.0f-%.0f km, dr %.2f km, %d levels, latitude cells %d (lowest) .. %d (highest)\n", degree, degree,
+              spec.r_lo_km - R, spec.r_hi_km - R, spec.dr_km, spec.levels(), spec.lat_cells.front(), spec.lat_cells.back());
+  std::printf("build: %.1f s wall, %.1f MB\n", sur.build_seconds, sur.bytes() / 1e6);
+
+  // Worst error per 10 km altitude band over uniform random points of the whole shell.
+  const double shell_lo = spec.r_lo_km, shell_hi = spec.r_hi_km;
+  const int bands = static_cast<int>(std::ceil((shell_hi - shell_lo) / 10.0));
+  const std::size_t chunk = 1024, chunks = (points + chunk - 1) / chunk;
+  const std::vector<double> band_err = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, chunks), std::vector<double>(static_cast<std::size_t>(bands), 0.0),
+      [&](const tbb::blocked_range<std::size_t>& rg, std::vector<double> acc) {
+        auto ws = exact.make_workspace();
+        for (std::size_t ch = rg.begin(); ch != rg.end(); ++ch) {
+          std::mt19937_64 rng(77 + ch);
+          std::normal_distribution<double> n(0.0, 1.0);
+          std::uniform_real_distribution<double> u(shell_lo, shell_hi);
+          for (std::size_t p = ch * chunk; p < std::min(points, (ch + 1) * chunk); ++p) {
+            const Eigen::Vector3d x = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized() * u(rng);
+            const double e = (sur.acceleration(x, ws) - exact.acceleration(x, ws)).norm();
+            const auto b = static_cast<std::size_t>(std::min(bands - 1, static_cast<int>((x.norm() - shell_lo) / 10.0)));
+            acc[b] = std::max(acc[b], e);
+          }
+        }
+        return acc;
+      },
+      [](std::vector<double> a, const std::vector<double>& b) {
+        for (std::size_t k = 0; k < a.size(); ++k) a[k] = std::max(a[k], b[k]);
+        return a;
+      });
+  double worst = 0.0;
+  std::printf("max |a_surrogate - a_exact| over %zu random points, by altitude band:\n", points);
+  for (int b = 0; b < bands; ++b) {
+    std::printf("  %5.0f-%5.0f km: %.3e m/s^2\n", shell_lo - R + 10.0 * b, std::min(shell_hi, shell_lo + 10.0 * (b + 1)) - R, band_err[b] * 1e3);
+    worst = std::max(worst, band_err[b]);
+  }
+
+  // Timing: the same points through both, in this run.
+  std::vector<Eigen::Vector3d> walk, scattered;
+  {
+    std::mt19937_64 rng(5);
+    std::normal_distribution<double> n(0.0, 1.0);
+    std::uniform_real_distribution<double> u(shell_lo, shell_hi);
+    const double r = 0.5 * (shell_lo + shell_hi);
+    const double w = std::sqrt(field.mu_km3s2 / (r * r * r));  // circular orbit, 10 s steps
+    const Eigen::Vector3d e1(1, 0, 0), e2 = Eigen::Vector3d(0, 1, 1).normalized();
+    for (int k = 0; k < 4000; ++k) {
+      walk.push_back(r * (std::cos(w * 10.0 * k) * e1 + std::sin(w * 10.0 * k) * e2));
+      scattered.push_back(Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized() * u(rng));
+    }
+  }
+  auto ws = exact.make_workspace();
+  auto time_it = [&](const std::vector<Eigen::Vector3d>& pts, bool use_sur) {
+    const int reps = quick ? 2 : 20;
+    Eigen::Vector3d sink = Eigen::Vector3d::Zero();
+    const double t0 = cpu_seconds();
+    for (int rep = 0; rep < reps; ++rep)
+      for (const auto& p : pts) sink += use_sur ? sur.acceleration(p, ws) : exact.acceleration(p, ws);
+    const double t = cpu_seconds() - t0;
+    if (sink.norm() < 0) std::printf("impossible\n");
+    return t / (reps * static_cast<double>(pts.size())) * 1e9;
+  };
+  const double exact_walk = time_it(walk, false), sur_walk = time_it(walk, true);
+  const double exact_scat = time_it(scattered, false), sur_scat = time_it(scattered, true);
+  std::printf("ns per evaluation (CPU time): along an orbit: exact %.0f, surrogate %.0f (%.1fx); scattered: exact %.0f, surrogate %.0f (%.1fx)\n",
+              exact_walk, sur_walk, exact_walk / sur_walk, exact_scat, sur_scat, exact_scat / sur_scat);
+  std::printf("worst error %.3e m/s^2 (goal < 1e-9)\n", worst * 1e3);
+  if (!json.empty()) {
+    std::ofstream o(json);
+    o << "{\"degree\": " << degree << ", \"build_seconds\": " << sur.build_seconds << ", \"megabytes\": " << sur.bytes() / 1e6
+      << ", \"max_accel_error_mps2\": " << worst * 1e3 << ", \"speedup_orbit\": " << exact_walk / sur_walk
+      << ", \"speedup_scattered\": " << exact_scat / sur_scat << "}\n";
+  }
+  return 0;
+}

@@ -1,0 +1,41 @@
+#pragma once
+// On-disk cache of gravity surrogates (models/gravity_surrogate.hpp): one HDF5 file per
+// (model file, degree, order, spec), named by a hash of that key, so every campaign on the
+// machine that needs the same shell reuses one build. The file holds the node values
+// (/values, float32) and the key in full (attribute "key"), checked on load: a hash
+// collision or a stale format can only cause a rebuild, never a wrong field.
+//
+// Directory: [gravity] surrogate_cache, else $PERILUNE_CACHE, else $XDG_CACHE_HOME/perilune,
+// else ~/.cache/perilune. Written to a temporary name and renamed, so a crash or a second
+// process never leaves a half-written cache entry behind.
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "models/gravity_field.hpp"
+#include "models/gravity_surrogate.hpp"
+
+namespace perilune::io {
+
+std::filesystem::path default_surrogate_cache_dir();
+
+// The cache file a surrogate of this field, kernel and spec lives in.
+std::filesystem::path surrogate_cache_file(const std::filesystem::path& dir, const models::GravityField& field,
+                                           const models::SphericalHarmonicGravity& exact,
+                                           const models::SurrogateSpec& spec);
+
+struct SurrogateLoad {
+  std::unique_ptr<models::GravitySurrogate> surrogate;
+  std::filesystem::path file;
+  bool built = false;          // false: read from the cache
+  double max_error_kms2 = 0.0;  // measured when it was built (random points in the shell)
+};
+
+// Reads the surrogate from `dir` if present, else builds it (in parallel), measures its
+// worst error at 20,000 random points of the shell and stores it.
+SurrogateLoad load_or_build_surrogate(const std::filesystem::path& dir,
+                                      const models::GravityField& field,
+                                      const models::SphericalHarmonicGravity& exact,
+                                      const models::SurrogateSpec& spec);
+
+}  // namespace perilune::io

@@ -1,0 +1,291 @@
+#include "models/gravity_surrogate.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
+#include <sys/mman.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+#include <new>
+#include <utility>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+namespace perilune::models {
+namespace {
+
+constexpr int kS = GravitySurrogate::kStencil;
+constexpr int kH = GravitySurrogate::kHalf;
+
+// Stencil node offsets d_k = k - (kHalf - 1) and the Lagrange denominators
+// 1 / prod_{j != k} (d_k - d_j), fixed at compile time.
+constexpr std::array<double, kS> lagrange_denominators() {
+  std::array<double, kS> c{};
+  for (int k = 0; k < kS; ++k) {
+    double p = 1.0;
+    for (int j = 0; j < kS; ++j)
+      if (j != k) p *= static_cast<double>(k - j);
+    c[k] = 1.0 / p;
+  }
+  return c;
+}
+constexpr std::array<double, kS> kDenominators = lagrange_denominators();
+
+// Weights of the kS nodes at offsets -(kHalf-1)..kHalf for a point at t in [0, 1] past node
+// 0, as prefix x suffix products (no division, exact at the nodes).
+inline void lagrange_weights(double t, double* w) {
+  double left[kS], right[kS];
+  left[0] = 1.0;
+  for (int k = 1; k < kS; ++k) left[k] = left[k - 1] * (t - static_cast<double>(k - 1 - (kH - 1)));
+  right[kS - 1] = 1.0;
+  for (int k = kS - 2; k >= 0; --k) right[k] = right[k + 1] * (t - static_cast<double>(k + 1 - (kH - 1)));
+  for (int k = 0; k < kS; ++k) w[k] = kDenominators[k] * left[k] * right[k];
+}
+
+// Index of the node just below x (in node units) and the fraction past it, kept inside
+// [lo, hi] so that rounding at a boundary never reads outside the grid.
+inline int split(double x, int lo, int hi, double& t) {
+  double f = std::floor(x);
+  int i = static_cast<int>(f);
+  t = x - f;
+  if (i < lo) {
+    i = lo;
+    t = x - lo;
+  } else if (i > hi) {
+    i = hi;
+    t = x - hi;
+  }
+  return i;
+}
+
+Eigen::Vector3d central(const Eigen::Vector3d& r, double mu) {
+  const double rr = r.squaredNorm();
+  return (-mu / (rr * std::sqrt(rr))) * r;
+}
+
+constexpr std::size_t kHugePage = std::size_t{2} << 20;
+
+}  // namespace
+
+std::string SurrogateSpec::describe() const {
+  std::ostringstream o;
+  o.precision(17);
+  o << "stencil " << GravitySurrogate::kStencil << "; r " << r_lo_km << ".." << r_hi_km
+    << " dr " << dr_km << "; lat_cells";
+  for (int c : lat_cells) o << ' ' << c;
+  return o.str();
+}
+
+double SurrogateSpec::r0_km() const { return r_lo_km - (GravitySurrogate::kHalf - 1) * dr_km; }
+
+SurrogateSpec default_surrogate_spec(double radius_km, double alt_lo_km, double alt_hi_km,
+                                     int degree) {
+  if (!(alt_hi_km > alt_lo_km))
+    throw std::invalid_argument("surrogate shell: the upper altitude must exceed the lower");
+  // Measured at degree 165 (bench/surrogate_bench.cpp): 720 cells give 1.03e-9 m/s^2 at
+  // 45-55 km and the error falls like spacing^7.6, so 847 cells hold 3e-10 there (a margin
+  // of 3 for the radial combination of eight levels). The degree-165 terms grow like
+  // (R/r)^167 downwards, so the cells scale like ((R + 45) / r)^(167 / 7.6). Spacing in r:
+  // below the angular spacing in km at every level (radial and angular wavelengths of the
+  // top degree are alike: (R/r)^n e-folds in r/n, about 10.7 km here).
+  constexpr double kCells45 = 847.0, kExponent = 167.0 / 7.6;
+  // A truncation to a lower degree holds the same coefficients up to its degree, so the
+  // spacing that resolves the full degree-165 field at an altitude resolves it too; no
+  // coarser rule is offered for low degrees (below degree ~80 the exact kernel costs about
+  // as much as the interpolation, so the surrogate has nothing to win there).
+  (void)degree;
+  SurrogateSpec s;
+  s.r_lo_km = radius_km + alt_lo_km;
+  s.r_hi_km = radius_km + alt_hi_km;
+  const auto cells_at = [&](double r) {
+    return std::max(24, static_cast<int>(std::ceil(kCells45 * std::pow((radius_km + 45.0) / r, kExponent))));
+  };
+  // dr: 0.7 of the finest angular spacing (at the lowest level), in km.
+  s.dr_km = 0.7 * std::numbers::pi * s.r_lo_km / cells_at(s.r_lo_km);
+  const int nr = static_cast<int>(std::ceil((s.r_hi_km - s.r_lo_km) / s.dr_km)) + 2 * GravitySurrogate::kHalf;
+  for (int i = 0; i < nr; ++i) s.lat_cells.push_back(cells_at(s.r0_km() + i * s.dr_km));
+  return s;
+}
+
+SurrogateSpec uniform_surrogate_spec(double radius_km, double alt_lo_km, double alt_hi_km, double dr_km,
+                                     int lat_cells) {
+  SurrogateSpec s;
+  s.r_lo_km = radius_km + alt_lo_km;
+  s.r_hi_km = radius_km + alt_hi_km;
+  s.dr_km = dr_km;
+  const int nr = static_cast<int>(std::ceil((s.r_hi_km - s.r_lo_km) / dr_km)) + 2 * GravitySurrogate::kHalf;
+  s.lat_cells.assign(static_cast<std::size_t>(std::max(nr, 0)), lat_cells);
+  return s;
+}
+
+void GravitySurrogate::FreeValues::operator()(float* p) const { std::free(p); }
+
+std::vector<GravitySurrogate::Level> GravitySurrogate::layout(const SurrogateSpec& spec, std::size_t& value_count) {
+  const int nr = static_cast<int>(std::ceil((spec.r_hi_km - spec.r_lo_km) / spec.dr_km)) + 2 * kHalf;
+  if (!(spec.r_hi_km > spec.r_lo_km) || !(spec.dr_km > 0.0) || spec.levels() != nr)
+    throw std::invalid_argument("surrogate spec: need r_hi > r_lo, dr > 0 and " + std::to_string(nr) +
+                                " levels for that span (got " + std::to_string(spec.levels()) + ")");
+  std::vector<Level> levels;
+  std::size_t offset = 0;
+  for (int c : spec.lat_cells) {
+    if (c < 2) throw std::invalid_argument("surrogate spec: a level needs at least 2 latitude cells");
+    Level l;
+    l.h = std::numbers::pi / c;
+    l.nlat = c + 2 * kHalf;
+    l.nlon = 2 * c + 2 * kHalf;
+    l.offset = offset;
+    offset += static_cast<std::size_t>(l.nlat) * static_cast<std::size_t>(l.nlon) * 3;
+    levels.push_back(l);
+  }
+  value_count = offset;
+  return levels;
+}
+
+void GravitySurrogate::lay_out() {
+  levels_ = layout(spec_, value_count_);
+  // Huge pages where the kernel grants them: a stencil touches 64 rows spread over 8
+  // levels, which on 4 KiB pages is 64 TLB misses per evaluation at scattered points.
+  const std::size_t bytes = (value_count_ * sizeof(float) + kHugePage - 1) / kHugePage * kHugePage;
+  float* p = static_cast<float*>(std::aligned_alloc(kHugePage, bytes));
+  if (p == nullptr) throw std::bad_alloc();
+#ifdef MADV_HUGEPAGE
+  madvise(p, bytes, MADV_HUGEPAGE);
+#endif
+  values_.reset(p);
+}
+
+GravitySurrogate::GravitySurrogate(const SphericalHarmonicGravity& exact,
+                                   const SurrogateSpec& spec)
+    : exact_(exact), spec_(spec) {
+  const auto t0 = std::chrono::steady_clock::now();
+  lay_out();
+  std::size_t rows = 0;
+  for (const Level& l : levels_) rows += static_cast<std::size_t>(l.nlat);
+  std::vector<std::pair<int, int>> row_of;  // (level, latitude row)
+  row_of.reserve(rows);
+  for (int i = 0; i < spec_.levels(); ++i)
+    for (int j = 0; j < levels_[i].nlat; ++j) row_of.emplace_back(i, j);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, row_of.size()), [&](const tbb::blocked_range<std::size_t>& rg) {
+    auto ws = exact.make_workspace();
+    for (std::size_t q = rg.begin(); q != rg.end(); ++q) {
+      const auto [i, j] = row_of[q];
+      const Level& l = levels_[i];
+      const double r = spec_.r0_km() + i * spec_.dr_km;
+      const double lat = -0.5 * std::numbers::pi + (j - kHalf + 0.5) * l.h;
+      float* out = values_.get() + l.offset + static_cast<std::size_t>(j) * static_cast<std::size_t>(l.nlon) * 3;
+      for (int k = 0; k < l.nlon; ++k) {
+        const double lon = (k - kHalf) * l.h;
+        const Eigen::Vector3d p = r * Eigen::Vector3d(std::cos(lat) * std::cos(lon),
+                                                      std::cos(lat) * std::sin(lon), std::sin(lat));
+        const Eigen::Vector3d d = exact.acceleration(p, ws) - central(p, exact.mu());
+        for (int c = 0; c < 3; ++c) out[3 * k + c] = static_cast<float>(d[c]);
+      }
+    }
+  });
+  build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+GravitySurrogate::GravitySurrogate(const SphericalHarmonicGravity& exact,
+                                   const SurrogateSpec& spec, std::vector<float> values)
+    : exact_(exact), spec_(spec) {
+  lay_out();
+  if (values.size() != value_count_)
+    throw std::invalid_argument("surrogate: " + std::to_string(values.size()) + " values for a spec that needs " +
+                                std::to_string(value_count_));
+  std::copy(values.begin(), values.end(), values_.get());
+}
+
+// One level's 8 x 8 latitude-longitude rows each hold 8 nodes x 3 components contiguously:
+// the latitude weight multiplies a whole row into 24 independent accumulators (a loop the
+// compiler vectorizes; three running sums would be bound by FMA latency), and the
+// longitude weights are applied once at the end.
+[[gnu::always_inline]] inline Eigen::Vector3d GravitySurrogate::level_value(int i, double lat, double lon) const {
+  const Level& l = levels_[i];
+  double tl, to;
+  const int il = split((lat + 0.5 * std::numbers::pi) / l.h - 0.5 + kHalf, kHalf - 1, l.nlat - 1 - kHalf, tl);
+  const int io = split(lon / l.h + kHalf, kHalf - 1, l.nlon - 1 - kHalf, to);
+  double wl[kS], wo[kS];
+  lagrange_weights(tl, wl);
+  lagrange_weights(to, wo);
+  const std::size_t stride = static_cast<std::size_t>(l.nlon) * 3;
+  const float* base = values_.get() + l.offset + static_cast<std::size_t>(il - (kHalf - 1)) * stride +
+                      static_cast<std::size_t>(io - (kHalf - 1)) * 3;
+  // 24 floats per row as six 4-lane vectors, accumulated in double (six registers).
+  typedef float F4 __attribute__((vector_size(16)));
+  typedef double D4 __attribute__((vector_size(32)));
+  static_assert(kS == 8, "the row is unrolled for 8 nodes x 3 components");
+  D4 acc[6] = {};
+  for (int b = 0; b < kS; ++b) {
+    const float* q = base + static_cast<std::size_t>(b) * stride;
+    const double w = wl[b];
+    for (int v = 0; v < 6; ++v) {
+      F4 f;
+      std::memcpy(&f, q + 4 * v, sizeof f);
+      acc[v] += w * __builtin_convertvector(f, D4);
+    }
+  }
+  double row[3 * kS];
+  std::memcpy(row, acc, sizeof row);
+  double sx = 0.0, sy = 0.0, sz = 0.0;
+  for (int c = 0; c < kS; ++c) {
+    sx += wo[c] * row[3 * c];
+    sy += wo[c] * row[3 * c + 1];
+    sz += wo[c] * row[3 * c + 2];
+  }
+  return Eigen::Vector3d(sx, sy, sz);
+}
+
+Eigen::Vector3d GravitySurrogate::acceleration(const Eigen::Vector3d& r,
+                                               SphericalHarmonicGravity::Workspace& ws) const {
+  const double rho = r.norm();
+  if (!covers(rho)) return exact_.acceleration(r, ws);
+  return interpolate(r, rho);
+}
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(PERILUNE_NO_CLONES)
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+#endif
+Eigen::Vector3d GravitySurrogate::interpolate(const Eigen::Vector3d& r, double rho) const {
+  const double lat = std::atan2(r.z(), std::hypot(r.x(), r.y()));
+  double lon = std::atan2(r.y(), r.x());
+  if (lon < 0.0) lon += 2.0 * std::numbers::pi;
+  double tr;
+  const int ir = split((rho - spec_.r0_km()) / spec_.dr_km, kHalf - 1, spec_.levels() - 1 - kHalf, tr);
+  double wr[kS];
+  lagrange_weights(tr, wr);
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (int a = 0; a < kS; ++a) sum += wr[a] * level_value(ir - (kHalf - 1) + a, lat, lon);
+  return central(r, exact_.mu()) + sum;
+}
+
+double GravitySurrogate::max_error(std::size_t points, unsigned long long seed) const {
+  constexpr std::size_t kChunk = 256;
+  const std::size_t chunks = (points + kChunk - 1) / kChunk;
+  return tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, chunks), 0.0,
+      [&](const tbb::blocked_range<std::size_t>& rg, double acc) {
+        auto ws = exact_.make_workspace();
+        for (std::size_t ch = rg.begin(); ch != rg.end(); ++ch) {
+          std::mt19937_64 rng(seed * 1000003ull + ch);
+          std::normal_distribution<double> n(0.0, 1.0);
+          std::uniform_real_distribution<double> u(spec_.r_lo_km, spec_.r_hi_km);
+          const std::size_t end = std::min(points, (ch + 1) * kChunk);
+          for (std::size_t p = ch * kChunk; p < end; ++p) {
+            const Eigen::Vector3d x = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized() * u(rng);
+            acc = std::max(acc, (acceleration(x, ws) - exact_.acceleration(x, ws)).norm());
+          }
+        }
+        return acc;
+      },
+      [](double a, double b) { return std::max(a, b); });
+}
+
+}  // namespace perilune::models

@@ -1,0 +1,152 @@
+// The gravity surrogate against the exact kernel it replaces: worst acceleration error in
+// the shell (goal of the performance issue: < 1e-9 m/s^2), at the poles and across the
+// longitude seam, exact fallback outside the shell, the disk cache (round trip, key
+// mismatch), a 1-day propagation (< 1 m from the exact run), and the campaign keys.
+// Degree 40 on a thin shell keeps the build to a few seconds; degree 165 and the default
+// spacing are measured by bench/surrogate_bench (docs/performance.md).
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "campaigns/campaign.hpp"
+#include "campaigns/campaign_models.hpp"
+#include "engine/propagator.hpp"
+#include "engine/rk_tableaus.hpp"
+#include "io/surrogate_cache.hpp"
+#include "models/gravity_surrogate.hpp"
+#include "models/lunar_dynamics.hpp"
+#include "models/orbital_elements.hpp"
+#include "test_support.hpp"
+
+using namespace perilune;
+
+namespace {
+
+constexpr int kDegree = 40;
+constexpr double kBound = 1e-12;  // km/s^2 = 1e-9 m/s^2, the issue's accuracy goal
+
+const models::SphericalHarmonicGravity& exact() {
+  static const models::SphericalHarmonicGravity k(perilune::testing::lp165p(), kDegree, kDegree);
+  return k;
+}
+
+const models::GravitySurrogate& surrogate() {
+  // A spacing measured to suffice for degree 40 at 40-60 km (bench/surrogate_bench --quick).
+  static const models::GravitySurrogate s(exact(), models::uniform_surrogate_spec(1738.0, 40.0, 60.0, 5.0, 420));
+  return s;
+}
+
+}  // namespace
+
+TEST(GravitySurrogate, WorstErrorInTheShellIsBelowTheGoal) {
+  EXPECT_LT(surrogate().max_error(20000, 3), kBound);
+  // And it is an approximation, not a copy of the exact kernel (the test can fail).
+  EXPECT_GT(surrogate().max_error(2000, 4), 1e-18);
+}
+
+TEST(GravitySurrogate, PolesAndLongitudeSeam) {
+  auto ws = exact().make_workspace();
+  for (double r : {1778.0, 1790.0, 1797.9}) {
+    for (double lat_deg : {-90.0, -89.99, -89.7, 0.0, 45.0, 89.8, 89.999, 90.0}) {
+      for (double lon_deg : {-1e-9, 0.0, 1e-9, 0.05, 180.0, 359.97, 359.9999999}) {
+        const double la = lat_deg * M_PI / 180, lo = lon_deg * M_PI / 180;
+        const Eigen::Vector3d p = r * Eigen::Vector3d(std::cos(la) * std::cos(lo), std::cos(la) * std::sin(lo), std::sin(la));
+        EXPECT_LT((surrogate().acceleration(p, ws) - exact().acceleration(p, ws)).norm(), kBound)
+            << "r " << r << " lat " << lat_deg << " lon " << lon_deg;
+      }
+    }
+  }
+}
+
+TEST(GravitySurrogate, OutsideTheShellIsTheExactKernel) {
+  auto ws = exact().make_workspace();
+  for (double r : {1740.0, 1777.99, 1798.0, 2500.0}) {
+    const Eigen::Vector3d p = r * Eigen::Vector3d(0.3, -0.5, 0.8).normalized();
+    EXPECT_EQ(surrogate().acceleration(p, ws), exact().acceleration(p, ws)) << r;
+  }
+}
+
+TEST(GravitySurrogate, CacheRoundTripAndKeyCheck) {
+  const auto dir = perilune::testing::temp_dir("surrogate-cache");
+  const models::SurrogateSpec spec = models::uniform_surrogate_spec(1738.0, 40.0, 60.0, 5.0, 120);
+  const models::SphericalHarmonicGravity k12(perilune::testing::lp165p(), 12, 12);
+  const io::SurrogateLoad first = io::load_or_build_surrogate(dir, perilune::testing::lp165p(), k12, spec);
+  ASSERT_TRUE(first.built);
+  ASSERT_TRUE(std::filesystem::exists(first.file));
+  EXPECT_LT(first.max_error_kms2, kBound);
+  const io::SurrogateLoad second = io::load_or_build_surrogate(dir, perilune::testing::lp165p(), k12, spec);
+  EXPECT_FALSE(second.built);
+  EXPECT_EQ(second.file, first.file);
+  ASSERT_EQ(second.surrogate->value_count(), first.surrogate->value_count());
+  EXPECT_TRUE(std::equal(first.surrogate->values(), first.surrogate->values() + first.surrogate->value_count(),
+                         second.surrogate->values()));
+  EXPECT_EQ(second.max_error_kms2, first.max_error_kms2);
+  // Another spec gets another file; a foreign file under the expected name is rebuilt over.
+  models::SurrogateSpec other = spec;
+  other.lat_cells.back() += 2;
+  EXPECT_NE(io::surrogate_cache_file(dir, perilune::testing::lp165p(), k12, other), first.file);
+  std::filesystem::remove(first.file);
+  std::ofstream(first.file) << "not an HDF5 file";
+  const io::SurrogateLoad third = io::load_or_build_surrogate(dir, perilune::testing::lp165p(), k12, spec);
+  EXPECT_TRUE(third.built);
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << "left behind: " << e.path();
+  std::filesystem::remove_all(dir);
+}
+
+TEST(GravitySurrogate, OneDayPropagationStaysWithinOneMetre) {
+  const campaigns::Campaign c = campaigns::parse_campaign(
+      "[campaign]\nmax_days = 1.1\n[orbit]\na_km = 1788.0\ne = 0.001\ni_deg = 27.0\nraan_deg = 240.0\n[gravity]\ndegree = 40\n",
+      "surrogate-test.toml");
+  const campaigns::CampaignModels m(c, io::DataPath());
+  const auto& kernel = m.kernel(kDegree, kDegree);
+  models::LunarDynamics dyn(kernel, m.environment(), {true, true, true}, m.epoch().tdb_seconds_since_j2000(),
+                            models::Spacecraft{}, std::nullopt, models::ShadowModel::kNone, m.equator_to_icrf());
+  models::Vec3 r0, v0;
+  models::kepler_to_cartesian({1788.0, 0.001, 27.0 * M_PI / 180, 240.0 * M_PI / 180, 0.0, 0.0}, kernel.mu(), r0, v0);
+  const auto y0 = dyn.initial_state(m.equator_to_icrf() * r0, m.equator_to_icrf() * v0);
+  const double t_end = 86400.0 / dyn.units().time_s;
+  engine::PropagatorSettings ps;
+  ps.tolerance = 1e-12;  // integration error well below the metre being tested
+  engine::Propagator<engine::Rkf78Tableau, models::LunarDynamics> prop(ps);
+  const auto exact_run = prop.run(dyn, 0.0, y0, t_end, {}, {});
+  dyn.use_surrogate(&surrogate());
+  const auto sur_run = prop.run(dyn, 0.0, y0, t_end, {}, {});
+  const double diff_m = (exact_run.y.head<3>() - sur_run.y.head<3>()).norm() * dyn.units().length_km * 1e3;
+  EXPECT_LT(diff_m, 1.0);
+  EXPECT_GT(diff_m, 0.0);  // the surrogate was used
+}
+
+TEST(GravitySurrogate, CampaignKeysAndErrors) {
+  const auto c = campaigns::parse_campaign(
+      "[gravity]\ndegree = 20\nsurrogate = \"grid\"\nsurrogate_altitude_km = [30.0, 70.0]\nsurrogate_cache = \"/tmp/x\"\n", "k.toml");
+  EXPECT_EQ(c.surrogate, "grid");
+  ASSERT_TRUE(c.surrogate_altitude_km.has_value());
+  EXPECT_EQ((*c.surrogate_altitude_km)[1], 70.0);
+  EXPECT_EQ(c.surrogate_cache, "/tmp/x");
+  try {
+    campaigns::parse_campaign("[gravity]\nsurrogate = \"chebyshev\"\n", "bad.toml");
+    FAIL();
+  } catch (const campaigns::CampaignError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.toml:2: key 'gravity.surrogate'"), std::string::npos) << e.what();
+  }
+  try {
+    campaigns::parse_campaign("[gravity]\nsurrogate_altitude_km = [70.0, 30.0]\n", "bad2.toml");
+    FAIL();
+  } catch (const campaigns::CampaignError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad2.toml:2: key 'gravity.surrogate_altitude_km'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(GravitySurrogate, ValidateDescribesTheBuildWithoutBuilding) {
+  const auto dir = perilune::testing::temp_dir("surrogate-plan");
+  const auto c = campaigns::parse_campaign(
+      "[gravity]\ndegree = 165\nsurrogate = \"grid\"\nsurrogate_cache = \"" + dir.string() + "\"\n", "plan.toml");
+  const campaigns::CampaignModels m(c, io::DataPath(), /*build_surrogates=*/false);
+  ASSERT_EQ(m.notes.size(), 1u);
+  EXPECT_NE(m.notes[0].find("altitude 20-81.8 km"), std::string::npos) << m.notes[0];  // 20 .. apoapsis + 30
+  EXPECT_NE(m.notes[0].find("to be built"), std::string::npos) << m.notes[0];
+  EXPECT_EQ(m.surrogate(165, 165), nullptr);
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+  std::filesystem::remove_all(dir);
+}
