@@ -5,6 +5,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <iterator>
+#include <optional>
 #include <chrono>
 #include <ctime>
 #include <filesystem>
@@ -15,6 +19,7 @@
 #include <random>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include "campaigns/campaign.hpp"
 #include "campaigns/campaign_models.hpp"
@@ -72,6 +77,43 @@ std::string campaign_text(double days, int degree, const std::string& law, int s
   o << "[campaign]\nname = \"bench\"\nmax_days = " << days << "\n[orbit]\na_km = 1788.0\ne = 0.0005\nraan_deg = 240.0\n"
     << "[gravity]\ndegree = " << degree << "\n[control]\nlaw = \"" << law << "\"\n[output]\ntrajectory_step_min = 0.0\n";
   if (samples > 1) o << "[grid]\n\"orbit.i_deg\" = { start = 1.0, stop = " << samples << ".0, step = 1.0 }\n";
+  return o.str();
+}
+
+// A figure measured by one of the bench/ executables (they link the peers, Boost.Odeint
+// among them, which this binary does not): run from the directory this binary lives in,
+// its report echoed, the number read from its JSON. nullopt when it is missing or fails.
+std::map<std::string, std::optional<double>> bench_figures(const std::string& exe, const std::string& args,
+                                                           const std::vector<std::string>& keys,
+                                                           const fs::path& dir, std::ostream& out) {
+  std::map<std::string, std::optional<double>> got;
+  for (const auto& k : keys) got[k] = std::nullopt;
+  const fs::path bin = fs::read_symlink("/proc/self/exe").parent_path() / exe;
+  if (!fs::exists(bin)) {
+    out << "  (" << exe << " not found beside this binary: not measured)\n";
+    return got;
+  }
+  const fs::path json = dir / (exe + ".json"), log = dir / (exe + ".log");
+  const std::string cmd = bin.string() + " " + args + " --json " + json.string() + " > " + log.string() + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  std::ifstream lg(log);
+  for (std::string line; std::getline(lg, line);) out << "  " << line << "\n";
+  if (rc != 0) return got;
+  std::ifstream j(json);
+  const std::string text((std::istreambuf_iterator<char>(j)), std::istreambuf_iterator<char>());
+  for (const auto& key : keys) {
+    const std::size_t at = text.find("\"" + key + "\":");
+    if (at == std::string::npos) continue;
+    const double v = std::strtod(text.c_str() + at + key.size() + 3, nullptr);
+    if (std::isfinite(v)) got[key] = v;
+  }
+  return got;
+}
+
+std::string json_number(const std::optional<double>& v) {
+  if (!v) return "null";
+  std::ostringstream o;
+  o << std::setprecision(6) << *v;
   return o.str();
 }
 
@@ -149,10 +191,21 @@ int run_bench(bool quick, const std::string& json_path, const io::DataPath& data
   for (int t = 1; t <= cpus; ++t)
     out << "  " << t << " thread(s): " << std::setprecision(2) << wall[t] << " s, " << 60.0 * samples / wall[t]
         << " samples/min, parallel efficiency " << eff[t] << "\n";
+  const double rss = peak_rss_mb();  // of this process; the bench/ runs below report their own
+  out << "\npeak RSS: " << std::setprecision(1) << rss << " MB\n";
+
+  const std::string q = quick ? "--quick" : "";
+  out << "\nintegrator work-precision (bench/integrator_bench" << (quick ? ", quick: 0.1 day, 1 cm" : "") << "):\n";
+  const auto ratio = bench_figures("integrator_bench", q, {"integrator_evals_ratio_vs_odeint_rkf78"}, dir, out)
+                         .at("integrator_evals_ratio_vs_odeint_rkf78");
+  out << "\ngravity surrogate (bench/surrogate_bench" << (quick ? ", quick: degree 40, 40-60 km" : ", degree 165, 40-60 km")
+      << "):\n";
+  const std::string sargs = quick ? "--quick" : "--degree 165 --alt 40:60 --points 50000";
+  const auto sur = bench_figures("surrogate_bench", sargs, {"speedup_orbit", "max_accel_error_mps2"}, dir, out);
+  const auto speedup = sur.at("speedup_orbit"), sur_err = sur.at("max_accel_error_mps2");
+  out << "\npeer pipeline (bench/peer_pipeline_bench" << (quick ? ", quick: degree 30, 0.3 days" : ", 5 days") << "):\n";
+  const auto peer = bench_figures("peer_pipeline_bench", q, {"peer_pipeline_ratio"}, dir, out).at("peer_pipeline_ratio");
   fs::remove_all(dir);
-  const double rss = peak_rss_mb();
-  out << "\npeak RSS: " << std::setprecision(1) << rss << " MB\n"
-      << "not measured yet (reported as null in JSON): integrator ratio vs Odeint, gravity surrogate, peer pipeline\n";
 
   if (!json_path.empty()) {
     std::ofstream j(json_path);
@@ -171,13 +224,13 @@ int run_bench(bool quick, const std::string& json_path, const io::DataPath& data
       << "  \"quick\": " << (quick ? "true" : "false") << ",\n"
       << "  \"gravity_ns_per_eval\": " << obj(ours) << ",\n"
       << "  \"geographiclib_ns_per_eval\": " << obj(geolib) << ",\n"
-      << "  \"integrator_evals_ratio_vs_odeint_rkf78\": null,\n"
-      << "  \"surrogate_speedup_165\": null,\n"
-      << "  \"surrogate_max_accel_error_mps2\": null,\n"
+      << "  \"integrator_evals_ratio_vs_odeint_rkf78\": " << json_number(ratio) << ",\n"
+      << "  \"surrogate_speedup_165\": " << json_number(speedup) << ",\n"
+      << "  \"surrogate_max_accel_error_mps2\": " << json_number(sur_err) << ",\n"
       << "  \"days_per_core_second\": " << obj(days_per_cs) << ",\n"
       << "  \"samples_per_minute\": " << std::setprecision(6) << 60.0 * samples / wall[cpus] << ",\n"
       << "  \"parallel_efficiency\": " << obj(eff) << ",\n"
-      << "  \"peer_pipeline_ratio\": null,\n"
+      << "  \"peer_pipeline_ratio\": " << json_number(peer) << ",\n"
       << "  \"peak_rss_mb\": " << rss << "\n}\n";
     out << "wrote " << json_path << "\n";
   }

@@ -4,11 +4,13 @@
 // Perilune's RKF7(8), Boost.Odeint's runge_kutta_fehlberg78 and runge_kutta_dopri5 (both
 // make_controlled(tol, tol), Odeint's defaults). Reports the evaluations each needs for 1 m,
 // interpolated log-log between sweep points, and the ratio to Odeint's RKF7(8).
-// Usage: integrator_bench [--quick]
+// The fixed-step multistep methods sweep their step instead (engine/stormer_cowell.hpp).
+// Usage: integrator_bench [--quick] [--json FILE]
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <functional>
+#include <type_traits>
 #include <string>
 #include <vector>
 
@@ -19,6 +21,7 @@
 #include "campaigns/campaign_models.hpp"
 #include "engine/propagator.hpp"
 #include "engine/rk_tableaus.hpp"
+#include "engine/stormer_cowell.hpp"
 #include "models/lunar_dynamics.hpp"
 
 using namespace perilune;
@@ -43,7 +46,16 @@ double evals_at(const std::vector<Point>& sweep, double target) {
 }
 
 int main(int argc, char** argv) {
-  const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+  bool quick = false;
+  std::string json;
+  for (int a = 1; a < argc; ++a) {
+    if (std::strcmp(argv[a], "--quick") == 0) quick = true;
+    else if (std::strcmp(argv[a], "--json") == 0 && a + 1 < argc) json = argv[++a];
+    else {
+      std::fprintf(stderr, "usage: integrator_bench [--quick] [--json FILE]\n");
+      return 2;
+    }
+  }
   const double days = quick ? 0.1 : 1.0;
   const campaigns::Campaign c = campaigns::parse_campaign(
       "[campaign]\nmax_days = " + std::to_string(days + 0.01) +
@@ -65,6 +77,15 @@ int main(int argc, char** argv) {
     engine::PropagatorSettings ps;
     ps.tolerance = tol;
     engine::Propagator<engine::Rkf78Tableau, models::LunarDynamics> prop(ps);
+    const auto out = prop.run(dyn, 0.0, y0, t_end, {}, {});
+    evals = out.stats.n_evals;
+    return out.y;
+  };
+  auto perilune_stormer = [&](auto order_tag, auto correct_tag, double step_s, long& evals) {
+    engine::PropagatorSettings ps;
+    ps.initial_step = step_s / dyn.units().time_s;
+    engine::Propagator<engine::Rkf78Tableau, models::LunarDynamics,
+                       engine::StormerCowell<models::LunarDynamics, decltype(order_tag)::value, decltype(correct_tag)::value>> prop(ps);
     const auto out = prop.run(dyn, 0.0, y0, t_end, {}, {});
     evals = out.stats.n_evals;
     return out.y;
@@ -95,29 +116,51 @@ int main(int argc, char** argv) {
     const char* name;
     std::function<State(double, long&)> run;
     std::vector<Point> sweep;
+    std::vector<double> params = {};  // sweep values when not the tolerances (fixed steps, s)
   };
+  const std::vector<double> steps = quick ? std::vector<double>{40.0, 20.0, 10.0} : std::vector<double>{60.0, 45.0, 30.0, 22.5, 17.5, 15.0, 12.5, 10.0, 7.5, 5.0};
   std::vector<Method> methods = {
       {"perilune rkf78", perilune_rkf78, {}},
       {"odeint rkf78", [&](double tol, long& e) { return odeint_run(odeint::make_controlled(tol, tol, odeint::runge_kutta_fehlberg78<S>()), e); }, {}},
       {"odeint dopri5", [&](double tol, long& e) { return odeint_run(odeint::make_controlled(tol, tol, odeint::runge_kutta_dopri5<S>()), e); }, {}},
+      // Fixed-step multistep (sweep: the step in seconds): Stormer-Cowell PECE at order 8, and
+      // the explicit PE form at orders 8, 10 (the campaign method "stormer") and 12.
+      {"perilune sc8 PECE", [&](double st, long& e) { return perilune_stormer(std::integral_constant<int, 8>{}, std::true_type{}, st, e); }, {}, steps},
+      {"perilune s8 PE", [&](double st, long& e) { return perilune_stormer(std::integral_constant<int, 8>{}, std::false_type{}, st, e); }, {}, steps},
+      {"perilune stormer", [&](double st, long& e) { return perilune_stormer(std::integral_constant<int, 10>{}, std::false_type{}, st, e); }, {}, steps},
+      {"perilune s12 PE", [&](double st, long& e) { return perilune_stormer(std::integral_constant<int, 12>{}, std::false_type{}, st, e); }, {}, steps},
   };
   std::printf("work-precision, %.1f day(s), LP165P 100x100 + Earth + Sun, reference: perilune rkf78 tol 1e-13 (%ld evals)\n", days, ref_evals);
-  std::printf("%-16s %10s %14s %10s\n", "method", "tolerance", "error [m]", "evals");
+  std::printf("%-18s %10s %14s %10s\n", "method", "tol/step s", "error [m]", "evals");
   for (Method& me : methods) {
-    for (double tol : tols) {
+    for (double tol : me.params.empty() ? tols : me.params) {
       long evals = 0;
       const State y = me.run(tol, evals);
       const double err = (y.head<3>() - ref.head<3>()).norm() * L_m;
       me.sweep.push_back({tol, err, evals});
-      std::printf("%-16s %10.0e %14.6g %10ld\n", me.name, tol, err, evals);
+      std::printf(me.params.empty() ? "%-18s %10.0e %14.6g %10ld\n" : "%-18s %10.1f %14.6g %10ld\n", me.name, tol, err, evals);
     }
   }
   const double target = quick ? 0.01 : 1.0;
   const double base = evals_at(methods[1].sweep, target);
   std::printf("\nevaluations for %g m end-point error (ratio to odeint rkf78):\n", target);
+  double best = std::nan("");
+  std::string best_name;
   for (const Method& me : methods) {
     const double e = evals_at(me.sweep, target);
-    std::printf("  %-16s %10.0f  (%.3f)\n", me.name, e, e / base);
+    std::printf("  %-18s %10.0f  (%.3f)\n", me.name, e, e / base);
+    if (std::strncmp(me.name, "perilune", 8) == 0 && std::isfinite(e) && !(e / base >= best)) {
+      best = e / base;
+      best_name = me.name;
+    }
+  }
+  std::printf("best Perilune method: %s, %.3f of Odeint RKF7(8)'s evaluations\n", best_name.c_str(), best);
+  if (!json.empty()) {
+    FILE* f = std::fopen(json.c_str(), "w");
+    if (f == nullptr) return 1;
+    std::fprintf(f, "{\"target_m\": %g, \"best_method\": \"%s\", \"integrator_evals_ratio_vs_odeint_rkf78\": %.6g}\n",
+                 target, best_name.c_str(), best);
+    std::fclose(f);
   }
   return 0;
 }

@@ -26,6 +26,7 @@ const std::vector<NumericKey> kKeys = {
     KEY("gravity", "order", "1", order),
     KEY("integrator", "tolerance", "1", tolerance),
     KEY("integrator", "max_steps", "1", max_steps),
+    KEY("integrator", "step_s", "s", step_s),
     KEY("spacecraft", "mass_kg", "kg", mass_kg),
     KEY("spacecraft", "fuel_kg", "kg", fuel_kg),
     KEY("spacecraft", "thrust_mN", "mN", thrust_mN),
@@ -290,10 +291,11 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& na
 
   if (auto* t = root.get("integrator")) {
     const auto& tb = p.table(*t, "integrator");
-    p.check_keys(tb, "integrator", {"method", "tolerance", "max_steps"});
-    if (auto* n = tb.get("method")) c.method = p.string(*n, "integrator.method", {"rkf78"});
+    p.check_keys(tb, "integrator", {"method", "tolerance", "max_steps", "step_s"});
+    if (auto* n = tb.get("method")) c.method = p.string(*n, "integrator.method", {"rkf78", "stormer"});
     if (tb.get("tolerance")) read_numeric(p, tb, "integrator", "tolerance", s);
     if (tb.get("max_steps")) read_numeric(p, tb, "integrator", "max_steps", s);
+    if (tb.get("step_s")) read_numeric(p, tb, "integrator", "step_s", s);
   }
 
   if (auto* t = root.get("spacecraft")) {
@@ -450,6 +452,7 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& na
     require(p, x.degree >= 0 && x.degree == std::floor(x.degree), "gravity.degree", "must be a non-negative integer");
     require(p, x.order >= 0 && x.order <= x.degree && x.order == std::floor(x.order), "gravity.order", "must be an integer in [0, degree]");
     require(p, x.tolerance > 0 && x.tolerance <= 1e-3, "integrator.tolerance", "must be in (0, 1e-3]");
+    require(p, x.step_s > 0 && x.step_s <= 600, "integrator.step_s", "must be in (0, 600] seconds");
     require(p, x.mass_kg > 0, "spacecraft.mass_kg", "must be positive");
     require(p, x.fuel_kg >= 0 && x.fuel_kg < x.mass_kg, "spacecraft.fuel_kg", "must be >= 0 and below mass_kg");
     require(p, x.thrust_mN >= 0, "spacecraft.thrust_mN", "must be >= 0");

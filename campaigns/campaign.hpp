@@ -33,6 +33,7 @@ struct Scenario {
   double degree = 165, order = 165;
   double tolerance = 1e-10;
   double max_steps = 5e7;  // a sample taking more steps ends as failed
+  double step_s = 12.0;    // method "stormer": the fixed step (its accuracy; tolerance unused)
   double mass_kg = 100.0, fuel_kg = 10.0, thrust_mN = 20.0, isp_s = 1000.0;
   double start_a_km = 3.0, start_e = 0.0015, start_i_deg = 0.5;
   double stop_a_km = 1.0, stop_e = 0.0005, stop_i_deg = 0.1;

@@ -9,6 +9,7 @@
 
 #include "engine/propagator.hpp"
 #include "engine/rk_tableaus.hpp"
+#include "engine/stormer_cowell.hpp"
 #include "models/constants.hpp"
 #include "models/lunar_events.hpp"
 
@@ -179,65 +180,86 @@ SampleResult run_sample(const Campaign& c, const CampaignModels& m, std::size_t 
   return run_scenario(c, m, c.sample(index), index, cancel, true);
 }
 
-SampleResult run_scenario(const Campaign& c, const CampaignModels& m, const Scenario& s, std::size_t index,
-                          const std::atomic<bool>* cancel, bool trajectories) {
-  const auto wall0 = std::chrono::steady_clock::now();
-  SampleResult r;
-  r.index = index;
+namespace {
 
-  models::Spacecraft craft{s.mass_kg, s.fuel_kg, s.thrust_mN, s.isp_s};
-  const auto& kernel = m.kernel(static_cast<int>(s.degree), static_cast<int>(s.order));
+models::Liu2022Law make_law(const Scenario& s, const models::Vec3& r0_icrf, const models::Vec3& v0_icrf,
+                            const CampaignModels& m, double mu) {
   const double deg = models::constants::kDeg;
+  models::Liu2022Law l;
+  const models::OsculatingDetail osc0 = models::cartesian_to_osculating(
+      m.equator_to_icrf().transpose() * r0_icrf, m.equator_to_icrf().transpose() * v0_icrf, mu);
+  l.target = {osc0.el.a, osc0.el.e, osc0.el.i};
+  l.start_tol = {s.start_a_km, s.start_e, s.start_i_deg * deg};
+  l.stop_tol = {s.stop_a_km, s.stop_e, s.stop_i_deg * deg};
+  l.weights = s.weight_a > 0 && s.weight_e > 0 && s.weight_i > 0
+                  ? models::ElementTriple{s.weight_a, s.weight_e, s.weight_i}
+                  : models::ElementTriple{1.0 / (l.start_tol.a_km * l.start_tol.a_km),
+                                          1.0 / (l.start_tol.e * l.start_tol.e),
+                                          1.0 / (l.start_tol.i_rad * l.start_tol.i_rad)};
+  return l;
+}
 
-  // Initial state from the elements in the chosen frame.
+models::ShadowModel shadow_of(const Campaign& c) {
+  return c.shadow == "none"      ? models::ShadowModel::kNone
+         : c.shadow == "conical" ? models::ShadowModel::kConical
+                                 : models::ShadowModel::kCylindrical;
+}
+
+models::Vec3 initial_position(const Campaign& c, const CampaignModels& m, const Scenario& s, models::Vec3& v0) {
+  const double deg = models::constants::kDeg;
+  const auto& kernel = m.kernel(static_cast<int>(s.degree), static_cast<int>(s.order));
   models::KeplerElements el{s.a_km, s.e, s.i_deg * deg, s.raan_deg * deg, s.argp_deg * deg,
                             s.mean_anomaly_deg * deg};
-  models::Vec3 r0, v0;
+  models::Vec3 r0;
   models::kepler_to_cartesian(el, kernel.mu(), r0, v0);
   if (c.frame == "moon_equator_epoch") {
     r0 = m.equator_to_icrf() * r0;
     v0 = m.equator_to_icrf() * v0;
   }
+  return r0;
+}
 
-  std::optional<models::Liu2022Law> law;
-  if (c.law == "liu2022") {
-    models::Liu2022Law l;
-    const models::OsculatingDetail osc0 =
-        models::cartesian_to_osculating(m.equator_to_icrf().transpose() * r0,
-                                        m.equator_to_icrf().transpose() * v0, kernel.mu());
-    l.target = {osc0.el.a, osc0.el.e, osc0.el.i};
-    l.start_tol = {s.start_a_km, s.start_e, s.start_i_deg * deg};
-    l.stop_tol = {s.stop_a_km, s.stop_e, s.stop_i_deg * deg};
-    l.weights = s.weight_a > 0 && s.weight_e > 0 && s.weight_i > 0
-                    ? models::ElementTriple{s.weight_a, s.weight_e, s.weight_i}
-                    : models::ElementTriple{1.0 / (l.start_tol.a_km * l.start_tol.a_km),
-                                            1.0 / (l.start_tol.e * l.start_tol.e),
-                                            1.0 / (l.start_tol.i_rad * l.start_tol.i_rad)};
-    r.control_weights = {l.weights.a_km, l.weights.e, l.weights.i_rad};
-    law = l;
+}  // namespace
+
+engine::PropagationOutcome<LunarDynamics::kDim> propagate(
+    const std::string& method, engine::PropagatorSettings ps, double fixed_step, LunarDynamics& dyn,
+    const State& y0, double t_end, std::span<models::LunarDetector* const> detectors,
+    std::span<engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>* const> handlers) {
+  if (method == "stormer") {
+    ps.initial_step = fixed_step;
+    engine::Propagator<engine::Rkf78Tableau, LunarDynamics, StormerStepper> prop(ps);
+    return prop.run(dyn, 0.0, y0, t_end, detectors, handlers);
   }
-  const models::ShadowModel shadow = c.shadow == "none"      ? models::ShadowModel::kNone
-                                     : c.shadow == "conical" ? models::ShadowModel::kConical
-                                                             : models::ShadowModel::kCylindrical;
-  LunarDynamics dyn(kernel, m.environment(), {c.earth, c.earth_j2, c.sun},
-                    m.epoch().tdb_seconds_since_j2000(), craft, law, shadow, m.equator_to_icrf());
-  dyn.use_surrogate(m.surrogate(static_cast<int>(s.degree), static_cast<int>(s.order)));
-  const State y0 = dyn.initial_state(r0, v0);
-  const double T = dyn.units().time_s;
-  const double t_end = s.max_days * 86400.0 / T;
+  engine::Propagator<engine::Rkf78Tableau, LunarDynamics> prop(ps);
+  return prop.run(dyn, 0.0, y0, t_end, detectors, handlers);
+}
 
-  models::EventLog log;
-  std::vector<std::unique_ptr<models::LunarDetector>> owned;
+ScenarioSetup::ScenarioSetup(const Campaign& c, const CampaignModels& m, const Scenario& s)
+    : dyn(m.kernel(static_cast<int>(s.degree), static_cast<int>(s.order)), m.environment(),
+          {c.earth, c.earth_j2, c.sun}, m.epoch().tdb_seconds_since_j2000(),
+          models::Spacecraft{s.mass_kg, s.fuel_kg, s.thrust_mN, s.isp_s},
+          c.law == "liu2022" ? std::optional<models::Liu2022Law>(make_law(
+                                   s, initial_position(c, m, s, v0_), v0_, m,
+                                   m.kernel(static_cast<int>(s.degree), static_cast<int>(s.order)).mu()))
+                             : std::nullopt,
+          shadow_of(c), m.equator_to_icrf()) {
+  dyn.use_surrogate(m.surrogate(static_cast<int>(s.degree), static_cast<int>(s.order)));
+  models::Vec3 v0;
+  const models::Vec3 r0 = initial_position(c, m, s, v0);
+  y0 = dyn.initial_state(r0, v0);
+  const double T = dyn.units().time_s;
+  t_end = s.max_days * 86400.0 / T;
   {
     auto impact = std::make_unique<models::ImpactDetector>(dyn, models::constants::kRadiusMoon);
     impact->set_max_check(10.0 / T);
     owned.push_back(std::move(impact));
   }
-  if (law) {
+  if (const models::Liu2022Law* law = dyn.law()) {
     dyn.mode().fuel_left = s.fuel_kg > 0.0 && s.thrust_mN > 0.0;
     dyn.mode().engine_commanded =
         law->deviation_ratio(dyn.osculating_equatorial(y0), law->start_tol) > 1.0;
     const models::Vec3 sun0 = dyn.sun_km(0.0);
+    const models::ShadowModel shadow = dyn.shadow_model();
     if (shadow == models::ShadowModel::kCylindrical) {
       if (models::cylindrical_shadow_function(dyn.position_km(y0), sun0, models::constants::kRadiusMoon) < 0)
         dyn.mode().light = models::LightMode::kUmbra;
@@ -254,8 +276,24 @@ SampleResult run_scenario(const Campaign& c, const CampaignModels& m, const Scen
     owned.push_back(std::make_unique<models::SwitchingDetector>(dyn, log));
     if (dyn.mode().fuel_left) owned.push_back(std::make_unique<models::FuelDetector>(dyn, log));
   }
-  std::vector<models::LunarDetector*> detectors;
   for (auto& d : owned) detectors.push_back(d.get());
+}
+
+SampleResult run_scenario(const Campaign& c, const CampaignModels& m, const Scenario& s, std::size_t index,
+                          const std::atomic<bool>* cancel, bool trajectories) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  SampleResult r;
+  r.index = index;
+  ScenarioSetup setup(c, m, s);
+  LunarDynamics& dyn = setup.dyn;
+  if (const models::Liu2022Law* law = dyn.law())
+    r.control_weights = {law->weights.a_km, law->weights.e, law->weights.i_rad};
+  const auto* law = dyn.law();
+  const State& y0 = setup.y0;
+  const double T = dyn.units().time_s;
+  const double t_end = setup.t_end;
+  models::EventLog& log = setup.log;
+  std::vector<models::LunarDetector*>& detectors = setup.detectors;
 
   SampleRecorder recorder(c, dyn, t_end, trajectories ? trajectory_length(c) : 0);
   recorder.set_e_bound(s.e_fraction_bound);
@@ -267,8 +305,7 @@ SampleResult run_scenario(const Campaign& c, const CampaignModels& m, const Scen
   ps.initial_step = 10.0 / T;
   ps.max_steps = static_cast<long>(s.max_steps);
   ps.cancel = cancel;
-  engine::Propagator<engine::Rkf78Tableau, LunarDynamics> prop(ps);
-  const auto out = prop.run(dyn, 0.0, y0, t_end, detectors, handlers);
+  const auto out = propagate(c.method, ps, s.step_s / T, dyn, y0, t_end, detectors, handlers);
 
   const double days = T / 86400.0;
   r.n_steps = out.stats.n_steps;

@@ -7,11 +7,48 @@
 #include "campaigns/campaign.hpp"
 #include "campaigns/campaign_models.hpp"
 #include "io/sample_row.hpp"
+#include "engine/stormer_cowell.hpp"
+#include "models/lunar_events.hpp"
+
+#include <memory>
+#include <vector>
 
 namespace perilune::campaigns {
 
 using SampleResult = io::SampleRow;
 using io::SampleStatus;
+
+// Everything one scenario flies with: dynamics (with the campaign's surrogate, if any), the
+// initial state and mode, and the detectors (impact; shadow, switching and fuel when
+// controlled), ready for a propagator. Benches fly the same set-up with other integrators.
+struct ScenarioSetup {
+  ScenarioSetup(const Campaign& c, const CampaignModels& m, const Scenario& s);
+  ScenarioSetup(const ScenarioSetup&) = delete;
+  ScenarioSetup& operator=(const ScenarioSetup&) = delete;
+
+ private:
+  models::Vec3 v0_;  // scratch for the initializer list (declared before dyn on purpose)
+
+ public:
+  models::LunarDynamics dyn;
+  models::LunarDynamics::State y0;
+  double t_end = 0.0;  // normalized time of max_days
+  models::EventLog log;
+  std::vector<std::unique_ptr<models::LunarDetector>> owned;
+  std::vector<models::LunarDetector*> detectors;
+};
+
+// [integrator] method = "stormer": explicit Stormer (positions) / Adams-Bashforth (the
+// rest), 10 backward differences, fixed step (engine/stormer_cowell.hpp). Order 10 in PE
+// mode had the fewest evaluations for 1 m after a day in bench/integrator_bench.
+using StormerStepper = engine::StormerCowell<models::LunarDynamics, 10, false>;
+
+// Flies y0 from t = 0 to t_end with the named method ("rkf78" or "stormer"; fixed_step in
+// normalized time for the latter). Events are located and re-stepped exactly by either.
+engine::PropagationOutcome<models::LunarDynamics::kDim> propagate(
+    const std::string& method, engine::PropagatorSettings ps, double fixed_step, models::LunarDynamics& dyn,
+    const models::LunarDynamics::State& y0, double t_end, std::span<models::LunarDetector* const> detectors,
+    std::span<engine::StepHandler<models::LunarDynamics::kDim, models::LunarDynamics::kSecondOrderDim>* const> handlers);
 
 // Number of trajectory output times for a campaign (0 when trajectories are off).
 std::size_t trajectory_length(const Campaign& c);

@@ -59,7 +59,9 @@ void LunarDynamics::derivative(double t, const State& y, State& dy) {
   const Vec3 r = position_km(y);
   const Vec3 r_body = env.icrf_to_body * r;
   Vec3 acc = env.icrf_to_body.transpose() *
-             (surrogate_ ? surrogate_->acceleration(r_body, ws_) : gravity_.acceleration(r_body, ws_));
+             (surrogate_  ? surrogate_->acceleration(r_body, ws_)
+              : external_ ? (*external_)(r_body)
+                          : gravity_.acceleration(r_body, ws_));
   if (pert_.earth) {
     acc += pert_.earth_j2 ? third_body_oblate(constants::kMuEarth, constants::kJ2Earth,
                                               constants::kRadiusEarth, env.earth_pole, r,

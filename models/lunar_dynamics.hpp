@@ -9,6 +9,7 @@
 // a_E, a_S: third bodies (direct minus indirect); a_T = |T| f_lit / m along the control
 // direction. The discrete mode (engine commanded on, fuel left, light) changes only at
 // events, so within a step the right-hand side is smooth.
+#include <functional>
 #include <optional>
 
 #include "engine/ode_types.hpp"
@@ -56,8 +57,19 @@ class LunarDynamics {
 
   void derivative(double t, const State& y, State& dy);
 
+  // False while the feedback law steers the thrust: its direction can swing within
+  // seconds (the out-of-plane term changes sign at the nodes), which multistep methods must
+  // not difference across (engine/stormer_cowell.hpp).
+  bool rhs_smooth() const {
+    return !(law_ && mode_.engine_commanded && mode_.fuel_left && mode_.light != LightMode::kUmbra);
+  }
+
   // Evaluate the field through this surrogate of the same kernel (nullptr: the exact kernel).
   void use_surrogate(const GravitySurrogate* s) { surrogate_ = s; }
+  // Or through another implementation of the same field (body-fixed km -> km/s^2): the
+  // peer-pipeline bench flies GeographicLib's this way. nullptr: back to the kernel.
+  using GravityFunction = std::function<Vec3(const Vec3&)>;
+  void use_external_gravity(const GravityFunction* f) { external_ = f; }
 
   const NormalizedUnits& units() const { return units_; }
   double epoch_seconds() const { return epoch_; }
@@ -89,6 +101,7 @@ class LunarDynamics {
  private:
   const SphericalHarmonicGravity& gravity_;
   const GravitySurrogate* surrogate_ = nullptr;
+  const GravityFunction* external_ = nullptr;
   const LunarEnvironment& env_;
   SphericalHarmonicGravity::Workspace ws_;
   PerturbationSwitches pert_;
