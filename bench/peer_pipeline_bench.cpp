@@ -6,7 +6,8 @@
 //       step (Odeint has no event location: the usual way to fly it) - the rest of the force
 //       model (ephemeris, rotation, third bodies, thrust law) is the same code;
 //   (b) by Perilune's default configuration (exact kernel, RKF7(8), events located);
-//   (c) by Perilune's fastest configuration (the same with [gravity] surrogate = "grid").
+//   (c) by Perilune's fastest configuration (the same with [gravity] surrogate = "grid" over
+//       40-60 km, where the maintained orbit flies).
 // Reports CPU seconds of each, the ratios peer / Perilune, and how far the end states lie
 // apart (they differ by event timing, not by the physics).
 // Usage: peer_pipeline_bench [--quick] [--days D] [--json FILE]
@@ -143,7 +144,8 @@ int main(int argc, char** argv) {
   const campaigns::CampaignModels exact_models(c, io::DataPath());
   campaigns::Campaign cs = c;
   cs.surrogate = "grid";
-  if (quick) cs.surrogate_altitude_km = std::array<double, 2>{44.0, 56.0};  // a small build for CI
+  // The band the maintained orbit flies in (42-58 km); a small build for CI.
+  cs.surrogate_altitude_km = quick ? std::array<double, 2>{44.0, 56.0} : std::array<double, 2>{40.0, 60.0};
   const double tb = cpu_seconds();
   const campaigns::CampaignModels fast_models(cs, io::DataPath());
   const double surrogate_setup = cpu_seconds() - tb;

@@ -21,6 +21,7 @@
 
 #include "io/data_path.hpp"
 #include "io/gravity_readers.hpp"
+#include "io/surrogate_cache.hpp"
 #include "models/gravity_surrogate.hpp"
 
 using namespace perilune;
@@ -84,10 +85,16 @@ int main(int argc, char** argv) {
   const models::SurrogateSpec spec =
       uniform_dr > 0.0 ? models::uniform_surrogate_spec(field.radius_km, alt_lo, alt_hi, uniform_dr, uniform_cells)
                        : models::default_surrogate_spec(field.radius_km, alt_lo, alt_hi, degree);
-  const models::GravitySurrogate sur(exact, spec);
+  // Through the disk cache (as a campaign would): the first run builds, later ones read.
+  io::SurrogateLoad load = io::load_or_build_surrogate(io::default_surrogate_cache_dir(), field, exact, spec);
+  const models::GravitySurrogate& sur = *load.surrogate;
   std::printf("LP165P %dx%d, altitude %.0f-%.0f km, dr %.2f km, %d levels, latitude cells %d (lowest) .. %d (highest)\n", degree, degree,
               spec.r_lo_km - R, spec.r_hi_km - R, spec.dr_km, spec.levels(), spec.lat_cells.front(), spec.lat_cells.back());
-  std::printf("build: %.1f s wall, %.1f MB\n", sur.build_seconds, sur.bytes() / 1e6);
+  if (load.built) {
+    std::printf("build: %.1f s wall, %.1f MB (cached in %s)\n", sur.build_seconds, sur.bytes() / 1e6, load.file.c_str());
+  } else {
+    std::printf("read from %s, %.1f MB\n", load.file.c_str(), sur.bytes() / 1e6);
+  }
 
   // Worst error per 10 km altitude band over uniform random points of the whole shell.
   const double shell_lo = spec.r_lo_km, shell_hi = spec.r_hi_km;

@@ -6,6 +6,10 @@
 
 #include <sys/mman.h>
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
@@ -73,6 +77,50 @@ Eigen::Vector3d central(const Eigen::Vector3d& r, double mu) {
 
 constexpr std::size_t kHugePage = std::size_t{2} << 20;
 
+// sum_b wl[b] * row_b for the kS rows of a level's stencil, each kS nodes x 3 floats, into
+// 3 kS doubles. The hot loop of an evaluation: with AVX2 + FMA (picked at run time, the
+// default build stays portable) six 4-double registers accumulate, one FMA per 4 floats.
+void accumulate_rows_generic(const float* base, std::size_t stride, const double* wl, double* out) {
+  for (int e = 0; e < 3 * kS; ++e) out[e] = 0.0;
+  for (int b = 0; b < kS; ++b) {
+    const float* q = base + static_cast<std::size_t>(b) * stride;
+    for (int e = 0; e < 3 * kS; ++e) out[e] += wl[b] * static_cast<double>(q[e]);
+  }
+}
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(PERILUNE_NO_CLONES)
+__attribute__((target("avx2,fma"))) void accumulate_rows_avx2(const float* base, std::size_t stride,
+                                                                const double* wl, double* out) {
+  static_assert(kS == 8, "unrolled for 8 nodes x 3 components = six 4-lane vectors");
+  __m256d a0 = _mm256_setzero_pd(), a1 = a0, a2 = a0, a3 = a0, a4 = a0, a5 = a0;
+  for (int b = 0; b < kS; ++b) {
+    const float* q = base + static_cast<std::size_t>(b) * stride;
+    const __m256d w = _mm256_set1_pd(wl[b]);
+    a0 = _mm256_fmadd_pd(w, _mm256_cvtps_pd(_mm_loadu_ps(q)), a0);
+    a1 = _mm256_fmadd_pd(w, _mm256_cvtps_pd(_mm_loadu_ps(q + 4)), a1);
+    a2 = _mm256_fmadd_pd(w, _mm256_cvtps_pd(_mm_loadu_ps(q + 8)), a2);
+    a3 = _mm256_fmadd_pd(w, _mm256_cvtps_pd(_mm_loadu_ps(q + 12)), a3);
+    a4 = _mm256_fmadd_pd(w, _mm256_cvtps_pd(_mm_loadu_ps(q + 16)), a4);
+    a5 = _mm256_fmadd_pd(w, _mm256_cvtps_pd(_mm_loadu_ps(q + 20)), a5);
+  }
+  _mm256_storeu_pd(out, a0);
+  _mm256_storeu_pd(out + 4, a1);
+  _mm256_storeu_pd(out + 8, a2);
+  _mm256_storeu_pd(out + 12, a3);
+  _mm256_storeu_pd(out + 16, a4);
+  _mm256_storeu_pd(out + 20, a5);
+}
+const bool kHaveAvx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+inline void accumulate_rows(const float* base, std::size_t stride, const double* wl, double* out) {
+  if (kHaveAvx2) accumulate_rows_avx2(base, stride, wl, out);
+  else accumulate_rows_generic(base, stride, wl, out);
+}
+#else
+inline void accumulate_rows(const float* base, std::size_t stride, const double* wl, double* out) {
+  accumulate_rows_generic(base, stride, wl, out);
+}
+#endif
+
 }  // namespace
 
 std::string SurrogateSpec::describe() const {
@@ -139,6 +187,7 @@ std::vector<GravitySurrogate::Level> GravitySurrogate::layout(const SurrogateSpe
     if (c < 2) throw std::invalid_argument("surrogate spec: a level needs at least 2 latitude cells");
     Level l;
     l.h = std::numbers::pi / c;
+    l.inv_h = c / std::numbers::pi;
     l.nlat = c + 2 * kHalf;
     l.nlon = 2 * c + 2 * kHalf;
     l.offset = offset;
@@ -151,6 +200,8 @@ std::vector<GravitySurrogate::Level> GravitySurrogate::layout(const SurrogateSpe
 
 void GravitySurrogate::lay_out() {
   levels_ = layout(spec_, value_count_);
+  r0_ = spec_.r0_km();
+  inv_dr_ = 1.0 / spec_.dr_km;
   // Huge pages where the kernel grants them: a stencil touches 64 rows spread over 8
   // levels, which on 4 KiB pages is 64 TLB misses per evaluation at scattered points.
   const std::size_t bytes = (value_count_ * sizeof(float) + kHugePage - 1) / kHugePage * kHugePage;
@@ -204,43 +255,18 @@ GravitySurrogate::GravitySurrogate(const SphericalHarmonicGravity& exact,
 }
 
 // One level's 8 x 8 latitude-longitude rows each hold 8 nodes x 3 components contiguously:
-// the latitude weight multiplies a whole row into 24 independent accumulators (a loop the
-// compiler vectorizes; three running sums would be bound by FMA latency), and the
-// longitude weights are applied once at the end.
-[[gnu::always_inline]] inline Eigen::Vector3d GravitySurrogate::level_value(int i, double lat, double lon) const {
+// the latitude weight multiplies a whole row into 24 independent accumulators
+// (accumulate_rows), and the longitude weights are applied once at the end.
+[[gnu::always_inline]] inline const float* GravitySurrogate::level_stencil(int i, double lat, double lon, double* wl,
+                                                                           double* wo) const {
   const Level& l = levels_[i];
   double tl, to;
-  const int il = split((lat + 0.5 * std::numbers::pi) / l.h - 0.5 + kHalf, kHalf - 1, l.nlat - 1 - kHalf, tl);
-  const int io = split(lon / l.h + kHalf, kHalf - 1, l.nlon - 1 - kHalf, to);
-  double wl[kS], wo[kS];
+  const int il = split((lat + 0.5 * std::numbers::pi) * l.inv_h - 0.5 + kHalf, kHalf - 1, l.nlat - 1 - kHalf, tl);
+  const int io = split(lon * l.inv_h + kHalf, kHalf - 1, l.nlon - 1 - kHalf, to);
   lagrange_weights(tl, wl);
   lagrange_weights(to, wo);
-  const std::size_t stride = static_cast<std::size_t>(l.nlon) * 3;
-  const float* base = values_.get() + l.offset + static_cast<std::size_t>(il - (kHalf - 1)) * stride +
-                      static_cast<std::size_t>(io - (kHalf - 1)) * 3;
-  // 24 floats per row as six 4-lane vectors, accumulated in double (six registers).
-  typedef float F4 __attribute__((vector_size(16)));
-  typedef double D4 __attribute__((vector_size(32)));
-  static_assert(kS == 8, "the row is unrolled for 8 nodes x 3 components");
-  D4 acc[6] = {};
-  for (int b = 0; b < kS; ++b) {
-    const float* q = base + static_cast<std::size_t>(b) * stride;
-    const double w = wl[b];
-    for (int v = 0; v < 6; ++v) {
-      F4 f;
-      std::memcpy(&f, q + 4 * v, sizeof f);
-      acc[v] += w * __builtin_convertvector(f, D4);
-    }
-  }
-  double row[3 * kS];
-  std::memcpy(row, acc, sizeof row);
-  double sx = 0.0, sy = 0.0, sz = 0.0;
-  for (int c = 0; c < kS; ++c) {
-    sx += wo[c] * row[3 * c];
-    sy += wo[c] * row[3 * c + 1];
-    sz += wo[c] * row[3 * c + 2];
-  }
-  return Eigen::Vector3d(sx, sy, sz);
+  return values_.get() + l.offset + static_cast<std::size_t>(il - (kHalf - 1)) * static_cast<std::size_t>(l.nlon) * 3 +
+         static_cast<std::size_t>(io - (kHalf - 1)) * 3;
 }
 
 Eigen::Vector3d GravitySurrogate::acceleration(const Eigen::Vector3d& r,
@@ -250,19 +276,40 @@ Eigen::Vector3d GravitySurrogate::acceleration(const Eigen::Vector3d& r,
   return interpolate(r, rho);
 }
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(PERILUNE_NO_CLONES)
-__attribute__((target_clones("arch=x86-64-v3", "default")))
-#endif
 Eigen::Vector3d GravitySurrogate::interpolate(const Eigen::Vector3d& r, double rho) const {
   const double lat = std::atan2(r.z(), std::hypot(r.x(), r.y()));
   double lon = std::atan2(r.y(), r.x());
   if (lon < 0.0) lon += 2.0 * std::numbers::pi;
   double tr;
-  const int ir = split((rho - spec_.r0_km()) / spec_.dr_km, kHalf - 1, spec_.levels() - 1 - kHalf, tr);
+  const int ir = split((rho - r0_) * inv_dr_, kHalf - 1, spec_.levels() - 1 - kHalf, tr);
   double wr[kS];
   lagrange_weights(tr, wr);
+  // Where every level's stencil lies, and a prefetch of all 64 rows before any is summed:
+  // the loads, not the arithmetic, are the cost (each row is one or two cache lines of a
+  // grid far larger than the caches), so they should all be in flight at once.
+  double wl[kS][kS], wo[kS][kS];
+  const float* base[kS];
+  for (int a = 0; a < kS; ++a) {
+    base[a] = level_stencil(ir - (kHalf - 1) + a, lat, lon, wl[a], wo[a]);
+    const std::size_t stride = static_cast<std::size_t>(levels_[ir - (kHalf - 1) + a].nlon) * 3;
+    for (int b = 0; b < kS; ++b) {
+      __builtin_prefetch(base[a] + b * stride);
+      __builtin_prefetch(base[a] + b * stride + 3 * kS - 1);
+    }
+  }
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  for (int a = 0; a < kS; ++a) sum += wr[a] * level_value(ir - (kHalf - 1) + a, lat, lon);
+  for (int a = 0; a < kS; ++a) {
+    const std::size_t stride = static_cast<std::size_t>(levels_[ir - (kHalf - 1) + a].nlon) * 3;
+    double row[3 * kS];
+    accumulate_rows(base[a], stride, wl[a], row);
+    double sx = 0.0, sy = 0.0, sz = 0.0;
+    for (int c = 0; c < kS; ++c) {
+      sx += wo[a][c] * row[3 * c];
+      sy += wo[a][c] * row[3 * c + 1];
+      sz += wo[a][c] * row[3 * c + 2];
+    }
+    sum += wr[a] * Eigen::Vector3d(sx, sy, sz);
+  }
   return central(r, exact_.mu()) + sum;
 }
 

@@ -62,6 +62,7 @@ class GravitySurrogate {
   struct Level {
     int nlat = 0, nlon = 0;  // nodes, ghosts included
     double h = 0.0;          // angular spacing, rad
+    double inv_h = 0.0;      // 1 / h (the hot loop multiplies, divisions cost ~20 cycles)
     std::size_t offset = 0;  // first float of this level in values()
   };
 
@@ -98,11 +99,13 @@ class GravitySurrogate {
   };
   void lay_out();
   Eigen::Vector3d interpolate(const Eigen::Vector3d& r, double rho) const;
-  Eigen::Vector3d level_value(int i, double lat, double lon) const;
+  // First float of level i's stencil around (lat, lon), and its latitude/longitude weights.
+  const float* level_stencil(int i, double lat, double lon, double* wl, double* wo) const;
 
   const SphericalHarmonicGravity& exact_;
   SurrogateSpec spec_;
   std::vector<Level> levels_;
+  double r0_ = 0.0, inv_dr_ = 0.0;
   std::unique_ptr<float[], FreeValues> values_;
   std::size_t value_count_ = 0;
 };
