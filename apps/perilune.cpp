@@ -44,12 +44,19 @@ void print_estimate(const campaigns::Campaign& c, std::ostream& out) {
   // Force evaluations per simulated day at 50 km: ~15,000 at tolerance 1e-10 (measured on the
   // maintained 20 mN preset: 1.75e6 evaluations in 114 days), scaled with the tolerance like an
   // 8th-order method. Cost per evaluation: ~0.7 ns per coefficient pair (degree 165: 9.9 us,
-  // bench/gravity_bench) plus ~3 us for the rest of the force model and the control law.
+  // bench/gravity_bench) plus ~3 us for the rest of the force model and the control law; the
+  // surrogate costs ~0.45 us at any degree (bench/surrogate_bench). Method "stormer" spends one
+  // evaluation per step on coast arcs: at most 86400 / step_s per day, and never more than
+  // the RKF7(8) figure (thrust arcs are flown adaptively).
   double core_seconds = 0.0;
   for (std::size_t k = 0; k < c.sample_count(); ++k) {
     const campaigns::Scenario s = c.sample(k);
-    const double evals = s.max_days * 15000.0 * std::pow(1e-10 / s.tolerance, 0.125);
-    const double per_eval = 0.7e-9 * (s.degree + 2.0) * (s.degree + 3.0) / 2.0 + 3.0e-6;
+    double evals_per_day = 15000.0 * std::pow(1e-10 / s.tolerance, 0.125);
+    if (c.method == "stormer") evals_per_day = std::min(evals_per_day, 86400.0 / s.step_s);
+    const double evals = s.max_days * evals_per_day;
+    const double field = c.surrogate == "grid" ? std::min(0.45e-6, 0.7e-9 * (s.degree + 2.0) * (s.degree + 3.0) / 2.0)
+                                               : 0.7e-9 * (s.degree + 2.0) * (s.degree + 3.0) / 2.0;
+    const double per_eval = field + 3.0e-6;
     core_seconds += evals * per_eval;
   }
   const int cpus = campaigns::available_cpus();

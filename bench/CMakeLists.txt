@@ -28,6 +28,8 @@ target_link_libraries(surrogate_bench PRIVATE perilune_campaigns)
 target_compile_options(surrogate_bench PRIVATE ${PERILUNE_WARNINGS})
 if(PERILUNE_BUILD_TESTS)
   add_test(NAME bench_surrogate_quick COMMAND surrogate_bench --quick)
+  # Benches and tests keep their surrogate builds in the build tree, not the user's cache.
+  set_tests_properties(bench_surrogate_quick PROPERTIES ENVIRONMENT "PERILUNE_CACHE=${CMAKE_BINARY_DIR}/surrogate-cache")
 endif()
 
 # The maintained scenario flown by GeographicLib + Odeint against Perilune (default, fastest).

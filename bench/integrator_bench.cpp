@@ -149,12 +149,14 @@ int main(int argc, char** argv) {
   for (const Method& me : methods) {
     const double e = evals_at(me.sweep, target);
     std::printf("  %-18s %10.0f  (%.3f)\n", me.name, e, e / base);
-    if (std::strncmp(me.name, "perilune", 8) == 0 && std::isfinite(e) && !(e / base >= best)) {
+    // The figure reported is the best method a campaign can select ([integrator] method).
+    const bool selectable = std::strcmp(me.name, "perilune rkf78") == 0 || std::strcmp(me.name, "perilune stormer") == 0;
+    if (selectable && std::isfinite(e) && !(e / base >= best)) {
       best = e / base;
       best_name = me.name;
     }
   }
-  std::printf("best Perilune method: %s, %.3f of Odeint RKF7(8)'s evaluations\n", best_name.c_str(), best);
+  std::printf("best method a campaign can select: %s, %.3f of Odeint RKF7(8)'s evaluations\n", best_name.c_str(), best);
   if (!json.empty()) {
     FILE* f = std::fopen(json.c_str(), "w");
     if (f == nullptr) return 1;

@@ -13,16 +13,23 @@
 #include <cstdlib>
 #include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
 
+#include "campaigns/campaign.hpp"
+#include "campaigns/campaign_models.hpp"
+#include "engine/propagator.hpp"
+#include "engine/rk_tableaus.hpp"
 #include "io/data_path.hpp"
 #include "io/gravity_readers.hpp"
 #include "io/surrogate_cache.hpp"
 #include "models/gravity_surrogate.hpp"
+#include "models/lunar_dynamics.hpp"
+#include "models/orbital_elements.hpp"
 
 using namespace perilune;
 
@@ -158,11 +165,41 @@ int main(int argc, char** argv) {
   std::printf("ns per evaluation (CPU time): along an orbit: exact %.0f, surrogate %.0f (%.1fx); scattered: exact %.0f, surrogate %.0f (%.1fx)\n",
               exact_walk, sur_walk, exact_walk / sur_walk, exact_scat, sur_scat, exact_scat / sur_scat);
   std::printf("worst error %.3e m/s^2 (goal < 1e-9)\n", worst * 1e3);
+
+  // One day of an uncontrolled orbit in the middle of the shell (Earth + J2, Sun), exact and
+  // through the surrogate, RKF7(8) at 1e-12 so integration error stays far below the metre.
+  const double a_mid = 0.5 * (shell_lo + shell_hi);
+  const double prop_days = quick ? 0.1 : 1.0;
+  std::ostringstream toml;
+  toml << "[campaign]\nmax_days = " << prop_days + 0.1 << "\n[orbit]\na_km = " << a_mid
+       << "\ne = 0.001\ni_deg = 27.0\nraan_deg = 240.0\n[gravity]\ndegree = " << degree << "\n";
+  const campaigns::Campaign c = campaigns::parse_campaign(toml.str(), "surrogate-bench.toml");
+  const campaigns::CampaignModels m(c, io::DataPath());
+  models::LunarDynamics dyn(m.kernel(degree, degree), m.environment(), {true, true, true},
+                            m.epoch().tdb_seconds_since_j2000(), models::Spacecraft{}, std::nullopt,
+                            models::ShadowModel::kNone, m.equator_to_icrf());
+  models::Vec3 r0, v0;
+  models::kepler_to_cartesian({a_mid, 0.001, 27.0 * M_PI / 180, 240.0 * M_PI / 180, 0.0, 0.0}, field.mu_km3s2, r0, v0);
+  const auto y0 = dyn.initial_state(m.equator_to_icrf() * r0, m.equator_to_icrf() * v0);
+  engine::PropagatorSettings ps;
+  ps.tolerance = 1e-12;
+  engine::Propagator<engine::Rkf78Tableau, models::LunarDynamics> prop(ps);
+  const double t_end = prop_days * 86400.0 / dyn.units().time_s;
+  const double c0 = cpu_seconds();
+  const auto ex = prop.run(dyn, 0.0, y0, t_end, {}, {});
+  const double c1 = cpu_seconds();
+  dyn.use_surrogate(&sur);
+  const auto su = prop.run(dyn, 0.0, y0, t_end, {}, {});
+  const double c2 = cpu_seconds();
+  const double end_m = (ex.y.head<3>() - su.y.head<3>()).norm() * dyn.units().length_km * 1e3;
+  std::printf("%.1f day(s) at a = %.0f km: end points %.3f m apart (goal < 1 m); propagation CPU exact %.2f s, surrogate %.2f s (%.1fx)\n",
+              prop_days, a_mid, end_m, c1 - c0, c2 - c1, (c1 - c0) / (c2 - c1));
   if (!json.empty()) {
     std::ofstream o(json);
     o << "{\"degree\": " << degree << ", \"build_seconds\": " << sur.build_seconds << ", \"megabytes\": " << sur.bytes() / 1e6
       << ", \"max_accel_error_mps2\": " << worst * 1e3 << ", \"speedup_orbit\": " << exact_walk / sur_walk
-      << ", \"speedup_scattered\": " << exact_scat / sur_scat << "}\n";
+      << ", \"speedup_scattered\": " << exact_scat / sur_scat << ", \"one_day_end_point_m\": " << end_m
+      << ", \"propagation_speedup\": " << (c1 - c0) / (c2 - c1) << "}\n";
   }
   return 0;
 }

@@ -35,3 +35,4 @@ add_test(NAME plots_from_quick_presets
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/plots_test.sh $<TARGET_FILE:perilune>)
 add_test(NAME bench_quick_json
   COMMAND ${PERILUNE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/check_bench_json.py $<TARGET_FILE:perilune>)
+set_tests_properties(bench_quick_json PROPERTIES ENVIRONMENT "PERILUNE_CACHE=${CMAKE_BINARY_DIR}/surrogate-cache")

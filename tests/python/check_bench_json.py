@@ -14,6 +14,10 @@ for key in ("gravity_ns_per_eval", "geographiclib_ns_per_eval"):
 for key in ("integrator_evals_ratio_vs_odeint_rkf78", "surrogate_speedup_165", "surrogate_max_accel_error_mps2",
             "days_per_core_second", "parallel_efficiency", "peer_pipeline_ratio", "peak_rss_mb", "machine"):
     assert key in data, key
+# Every figure is measured now (the bench/ executables sit beside perilune in a build tree).
+for key in ("integrator_evals_ratio_vs_odeint_rkf78", "surrogate_speedup_165", "surrogate_max_accel_error_mps2",
+            "peer_pipeline_ratio"):
+    assert isinstance(data[key], (int, float)) and data[key] > 0, (key, data[key])
 assert set(data["days_per_core_second"]) == {"50", "165"}
 assert "1" in data["parallel_efficiency"]
 print("bench JSON OK")
