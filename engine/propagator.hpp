@@ -37,6 +37,13 @@ class EventDetector {
   // Longest interval between two evaluations of g inside a step (Orekit's maxCheck): a sign
   // change and change back within a step shorter than this can be missed, a longer one cannot.
   virtual double max_check() const { return std::numeric_limits<double>::infinity(); }
+  // A guard: g > 0 while the system's current mode holds, the event is g falling through
+  // zero, and on_event switches to a mode whose g is positive again. A rise through zero is
+  // then no event (only the stored sign follows it), and a guard found violated after another
+  // detector's event (a dip between two step ends that the scan could not see) fires at once.
+  // Without this, a missed dip would leave the stored sign opposite to the mode, and every
+  // later crossing would switch the wrong way (seen: a hysteresis law chattering 10^5 times).
+  virtual bool is_guard() const { return false; }
 };
 
 template <int N, int K>
@@ -113,7 +120,10 @@ class Propagator {
     g_end_.assign(detectors.size(), 0.0);
     start_known_.assign(detectors.size(), 0);
     end_known_.assign(detectors.size(), 0);
-    for (std::size_t k = 0; k < detectors.size(); ++k) signs_[k] = sign_of(detectors[k]->g(t, y));
+    for (std::size_t k = 0; k < detectors.size(); ++k) {
+      const double g = detectors[k]->g(t, y);
+      signs_[k] = detectors[k]->is_guard() ? (g < 0.0 ? -1 : 1) : sign_of(g);
+    }
 
     double h = std::min(settings_.initial_step, settings_.max_step);
     const double dir = t_end >= t0 ? 1.0 : -1.0;
@@ -183,7 +193,7 @@ class Propagator {
             end_known_[k] = 1;
           }
           const int sb = sign_of(gb);
-          if (sb != 0 && sb != signs_[k]) {
+          if (sb != 0 && sb != signs_[k] && !(detectors[k]->is_guard() && sb > 0)) {
             const double root = locate_root(gk, ta, tb, ga, gb, settings_.event_time_tol);
             if (hit < 0 || dir * (root - t_hit) < 0.0) {
               hit = static_cast<int>(k);
@@ -232,8 +242,8 @@ class Propagator {
       }
       if (seg.t1 != seg.t0) for (Handler* hd : handlers) hd->on_step(seg);
       ++st.n_events;
-      signs_[hit] = -signs_[hit];
       const EventAction action = detectors[hit]->on_event(t_hit, y_event);
+      if (!detectors[hit]->is_guard()) signs_[hit] = -signs_[hit];  // a guard's sign is re-read below
       t = t_hit;
       y = y_event;
       if (action == EventAction::kStop) {
@@ -244,12 +254,32 @@ class Propagator {
       }
       // The mode may have changed: fresh derivative, fresh signs for the other detectors, and
       // no history across the discontinuity.
+      // A guard already violated here (its dip fell between two step ends) fires now; each
+      // firing may change the mode, so the sweep repeats, at most once per detector.
+      for (std::size_t pass = 0; pass < detectors.size(); ++pass) {
+        bool fired = false;
+        for (std::size_t k = 0; k < detectors.size(); ++k) {
+          if (static_cast<int>(k) == hit || !detectors[k]->is_guard()) continue;
+          if (detectors[k]->g(t, y) < 0.0) {
+            ++st.n_events;
+            if (detectors[k]->on_event(t, y) == EventAction::kStop) {
+              out.status = PropagationStatus::kStoppedByEvent;
+              out.t = t;
+              out.y = y;
+              return out;
+            }
+            fired = true;
+          }
+        }
+        if (!fired) break;
+      }
       eval(t, y, f0);
       stepper_.reset();
       std::fill(start_known_.begin(), start_known_.end(), 0);
       for (std::size_t k = 0; k < detectors.size(); ++k) {
-        if (static_cast<int>(k) == hit) continue;
-        const int s = sign_of(detectors[k]->g(t, y));
+        if (static_cast<int>(k) == hit && !detectors[k]->is_guard()) continue;
+        const double g = detectors[k]->g(t, y);
+        const int s = detectors[k]->is_guard() ? (g < 0.0 ? -1 : 1) : sign_of(g);
         if (s != 0) signs_[k] = s;
       }
       // h stays: the step that was working is still the right scale after an interruption.

@@ -15,7 +15,7 @@
 //
 // Switching (Algorithm 1, component-wise hysteresis): the engine is commanded ON when any
 // |Delta_k| > delta_start_k and OFF only when every |Delta_k| < delta_stop_k. The two
-// switching functions are max_k |Delta_k|/delta_start_k - 1 (while OFF) and
+// switching functions are 1 - max_k |Delta_k|/delta_start_k (while OFF) and
 // max_k |Delta_k|/delta_stop_k - 1 (while ON).
 #include <Eigen/Dense>
 

@@ -40,6 +40,8 @@ class ImpactDetector final : public LunarDetector {
   double max_check_ = std::numeric_limits<double>::infinity();
 };
 
+// A guard (engine/propagator.hpp): positive while the commanded state holds - ON: some
+// deviation above its stop tolerance; OFF: every deviation below its start tolerance.
 class SwitchingDetector final : public LunarDetector {
  public:
   SwitchingDetector(LunarDynamics& d, EventLog& log) : d_(d), log_(log) {}
@@ -47,8 +49,9 @@ class SwitchingDetector final : public LunarDetector {
     const Liu2022Law& law = *d_.law();
     const OsculatingDetail osc = d_.osculating_equatorial(y);
     return d_.mode().engine_commanded ? law.deviation_ratio(osc, law.stop_tol) - 1.0
-                                      : law.deviation_ratio(osc, law.start_tol) - 1.0;
+                                      : 1.0 - law.deviation_ratio(osc, law.start_tol);
   }
+  bool is_guard() const override { return true; }
   engine::EventAction on_event(double, const LunarState&) override {
     d_.mode().engine_commanded = !d_.mode().engine_commanded;
     (d_.mode().engine_commanded ? log_.engine_on_switches : log_.engine_off_switches)++;

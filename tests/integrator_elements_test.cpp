@@ -205,3 +205,45 @@ TEST(Integrator, MaxCheckFindsDoubleCrossingInsideOneStep) {
     }
   }
 }
+
+// A guard (EventDetector::is_guard) whose violation dips between two step ends is missed by
+// the scan; when another detector's event lands inside the dip, the guard must fire there, once,
+// and never switch the wrong way afterwards (a hysteresis law chattered 10^5 times before).
+struct Line {  // x'' = 0, x(0) = 0, x'(0) = 1: x = t
+  static constexpr int kDim = 2;
+  static constexpr int kSecondOrderDim = 1;
+  void derivative(double, const Vec<2>& y, Vec<2>& dy) {
+    dy[0] = y[1];
+    dy[1] = 0.0;
+  }
+};
+
+TEST(Integrator, GuardViolatedInsideAMissedDipFiresAtTheNextEvent) {
+  Line sys;
+  struct Guard final : engine::EventDetector<2> {
+    bool on = true;
+    std::vector<double> fired;
+    // ON holds outside the dip 0.9 < x < 1.1; OFF holds for ever after.
+    double g(double, const Vec<2>& y) override { return on ? (y[0] - 1.0) * (y[0] - 1.0) - 0.01 : 1.0; }
+    engine::EventAction on_event(double t, const Vec<2>&) override {
+      on = !on;
+      fired.push_back(t);
+      return engine::EventAction::kContinue;
+    }
+    bool is_guard() const override { return true; }
+  } guard;
+  struct Marker final : engine::EventDetector<2> {
+    double g(double, const Vec<2>& y) override { return y[0] - 1.0; }
+    engine::EventAction on_event(double, const Vec<2>&) override { return engine::EventAction::kContinue; }
+  } marker;
+  engine::PropagatorSettings ps;
+  ps.initial_step = 0.75;
+  ps.max_step = 0.75;  // step ends at 0.75 and 1.5: g = 0.0525 and 0.24, the dip is not seen
+  engine::Propagator<engine::Rkf78Tableau, Line> prop(ps);
+  engine::EventDetector<2>* dets[] = {&guard, &marker};
+  const auto out = prop.run(sys, 0.0, Vec<2>(0.0, 1.0), 5.0, dets, {});
+  ASSERT_EQ(out.status, engine::PropagationStatus::kReachedEnd);
+  ASSERT_EQ(guard.fired.size(), 1u);
+  EXPECT_NEAR(guard.fired[0], 1.0, 1e-9);
+  EXPECT_FALSE(guard.on);
+}

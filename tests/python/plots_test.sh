@@ -20,3 +20,13 @@ for png in map map20 lower scan elements hist; do
   [ "$size" -gt 15000 ] || { echo "$png.png too small ($size bytes)"; exit 1; }
 done
 echo "6 plots rendered"
+# perilune-compare: a file against itself is identical; against a different thrust level of the
+# same map it is not (the comparison can fail), and samples are matched by their grid inputs.
+cmp="$root/tools/perilune-compare"
+"$cmp" "$dir/fig11-inclination-scan.h5" "$dir/fig11-inclination-scan.h5" | grep -q "fuel_used_kg: median |diff| 0 "
+sed 's/thrust_mN = 20.0/thrust_mN = 30.0/' "$root/campaigns/presets/liu2022-fig11-inclination-scan-quick.toml" > "$dir/t30.toml"
+"$bin" run "$dir/t30.toml" --out "$dir/t30.h5" --progress none > /dev/null 2>&1
+if "$cmp" "$dir/fig11-inclination-scan.h5" "$dir/t30.h5" | grep -q "fuel_used_kg: median |diff| 0 "; then
+  echo "perilune-compare found no difference between 20 and 30 mN"; exit 1
+fi
+echo "perilune-compare OK"
