@@ -10,6 +10,7 @@
 #include "engine/propagator.hpp"
 #include "engine/rk_tableaus.hpp"
 #include "models/orbital_elements.hpp"
+#include "test_support.hpp"
 
 using namespace perilune;
 using engine::Vec;
@@ -38,13 +39,7 @@ struct J2System {
   }
 };
 
-Vec<6> state_of(const models::KeplerElements& el) {
-  Vec3 r, v;
-  models::kepler_to_cartesian(el, 1.0, r, v);
-  Vec<6> y;
-  y << r, v;
-  return y;
-}
+using perilune::testing::state_of;
 
 engine::PropagationOutcome<6> propagate(J2System& sys, const Vec<6>& y0, double t_end, double tol,
                                         engine::StepHandler<6, 3>* handler = nullptr) {

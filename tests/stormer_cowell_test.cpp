@@ -13,6 +13,7 @@
 #include "engine/rk_tableaus.hpp"
 #include "engine/stormer_cowell.hpp"
 #include "models/orbital_elements.hpp"
+#include "test_support.hpp"
 
 using namespace perilune;
 using engine::Vec;
@@ -35,13 +36,7 @@ struct KeplerSystem {  // mu = 1; smooth unless `rough` is set (to test the fall
   }
 };
 
-Vec<6> state_of(const models::KeplerElements& el) {
-  Vec3 r, v;
-  models::kepler_to_cartesian(el, 1.0, r, v);
-  Vec<6> y;
-  y << r, v;
-  return y;
-}
+using perilune::testing::state_of;
 
 template <int Order, bool Correct>
 engine::PropagationOutcome<6> fly(KeplerSystem& sys, const Vec<6>& y0, double t_end, double step,

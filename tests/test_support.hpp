@@ -6,6 +6,7 @@
 
 #include "io/data_path.hpp"
 #include "io/gravity_readers.hpp"
+#include "models/orbital_elements.hpp"
 
 namespace perilune::testing {
 
@@ -15,6 +16,15 @@ inline const models::GravityField& lp165p() {
 }
 
 inline std::filesystem::path source_root() { return PERILUNE_SOURCE_ROOT; }
+
+// Cartesian state (r, v) of Keplerian elements for mu = 1 (normalized test orbits).
+inline Eigen::Matrix<double, 6, 1> state_of(const models::KeplerElements& el) {
+  models::Vec3 r, v;
+  models::kepler_to_cartesian(el, 1.0, r, v);
+  Eigen::Matrix<double, 6, 1> y;
+  y << r, v;
+  return y;
+}
 
 inline std::filesystem::path temp_dir(const std::string& name) {
   auto p = std::filesystem::temp_directory_path() / ("perilune-test-" + name);
