@@ -205,18 +205,18 @@ models::ShadowModel shadow_of(const Campaign& c) {
                                  : models::ShadowModel::kCylindrical;
 }
 
-models::Vec3 initial_position(const Campaign& c, const CampaignModels& m, const Scenario& s, models::Vec3& v0) {
+ScenarioSetup::InitialState initial_state_of(const Campaign& c, const CampaignModels& m, const Scenario& s) {
   const double deg = models::constants::kDeg;
   const auto& kernel = m.kernel(static_cast<int>(s.degree), static_cast<int>(s.order));
   models::KeplerElements el{s.a_km, s.e, s.i_deg * deg, s.raan_deg * deg, s.argp_deg * deg,
                             s.mean_anomaly_deg * deg};
-  models::Vec3 r0;
-  models::kepler_to_cartesian(el, kernel.mu(), r0, v0);
+  ScenarioSetup::InitialState x;
+  models::kepler_to_cartesian(el, kernel.mu(), x.r_km, x.v_kms);
   if (c.frame == "moon_equator_epoch") {
-    r0 = m.equator_to_icrf() * r0;
-    v0 = m.equator_to_icrf() * v0;
+    x.r_km = m.equator_to_icrf() * x.r_km;
+    x.v_kms = m.equator_to_icrf() * x.v_kms;
   }
-  return r0;
+  return x;
 }
 
 }  // namespace
@@ -235,18 +235,19 @@ engine::PropagationOutcome<LunarDynamics::kDim> propagate(
 }
 
 ScenarioSetup::ScenarioSetup(const Campaign& c, const CampaignModels& m, const Scenario& s)
+    : ScenarioSetup(c, m, s, initial_state_of(c, m, s)) {}
+
+ScenarioSetup::ScenarioSetup(const Campaign& c, const CampaignModels& m, const Scenario& s, const InitialState& x0)
     : dyn(m.kernel(static_cast<int>(s.degree), static_cast<int>(s.order)), m.environment(),
           {c.earth, c.earth_j2, c.sun}, m.epoch().tdb_seconds_since_j2000(),
           models::Spacecraft{s.mass_kg, s.fuel_kg, s.thrust_mN, s.isp_s},
           c.law == "liu2022" ? std::optional<models::Liu2022Law>(make_law(
-                                   s, initial_position(c, m, s, v0_), v0_, m,
+                                   s, x0.r_km, x0.v_kms, m,
                                    m.kernel(static_cast<int>(s.degree), static_cast<int>(s.order)).mu()))
                              : std::nullopt,
           shadow_of(c), m.equator_to_icrf()) {
   dyn.use_surrogate(m.surrogate(static_cast<int>(s.degree), static_cast<int>(s.order)));
-  models::Vec3 v0;
-  const models::Vec3 r0 = initial_position(c, m, s, v0);
-  y0 = dyn.initial_state(r0, v0);
+  y0 = dyn.initial_state(x0.r_km, x0.v_kms);
   const double T = dyn.units().time_s;
   t_end = s.max_days * 86400.0 / T;
   {

@@ -26,8 +26,12 @@ struct ScenarioSetup {
   ScenarioSetup(const ScenarioSetup&) = delete;
   ScenarioSetup& operator=(const ScenarioSetup&) = delete;
 
+  struct InitialState {
+    models::Vec3 r_km, v_kms;  // ICRF
+  };
+
  private:
-  models::Vec3 v0_;  // scratch for the initializer list (declared before dyn on purpose)
+  ScenarioSetup(const Campaign& c, const CampaignModels& m, const Scenario& s, const InitialState& x0);
 
  public:
   models::LunarDynamics dyn;

@@ -11,9 +11,11 @@ import numpy as np
 
 binary = sys.argv[1]
 with tempfile.TemporaryDirectory() as d:
+    # Long enough (30 days x 38 samples, several seconds) that the reader sees the file mid-run:
+    # at 6 days the campaign, sped up by the switching fix, ended before the first read.
     toml = os.path.join(d, "live.toml")
     with open(toml, "w") as f:
-        f.write('[campaign]\nname = "live"\nmax_days = 6.0\n[orbit]\na_km = 1788.0\ne = 0.001\nraan_deg = 240.0\n'
+        f.write('[campaign]\nname = "live"\nmax_days = 30.0\n[orbit]\na_km = 1788.0\ne = 0.001\nraan_deg = 240.0\n'
                 '[gravity]\ndegree = 30\n[control]\nlaw = "liu2022"\n'
                 '[grid]\n"orbit.i_deg" = { start = 0.0, stop = 90.0, step = 5.0 }\n"spacecraft.thrust_mN" = [10.0, 20.0]\n')
     out = os.path.join(d, "live.h5")
