@@ -12,7 +12,7 @@ import numpy as np
 binary = sys.argv[1]
 with tempfile.TemporaryDirectory() as d:
     # Long enough (30 days x 38 samples, several seconds) that the reader sees the file mid-run:
-    # at 6 days the campaign, sped up by the switching fix, ended before the first read.
+    # at 6 days the campaign sometimes ended before the first read (seen once on this machine).
     toml = os.path.join(d, "live.toml")
     with open(toml, "w") as f:
         f.write('[campaign]\nname = "live"\nmax_days = 30.0\n[orbit]\na_km = 1788.0\ne = 0.001\nraan_deg = 240.0\n'
