@@ -6,16 +6,10 @@
 #include <string>
 #include <vector>
 
+#include "io/h5_handle.hpp"
+
 namespace perilune::io {
 namespace {
-
-struct H5Handle {
-  hid_t id;
-  herr_t (*close)(hid_t);
-  ~H5Handle() {
-    if (id >= 0) close(id);
-  }
-};
 
 double read_attr_double(hid_t obj, const char* name, const std::string& file) {
   if (H5Aexists(obj, name) <= 0) throw std::runtime_error(file + ": missing attribute '" + name + "'");

@@ -8,6 +8,7 @@
 #include <system_error>
 #include <vector>
 
+#include "io/h5_handle.hpp"
 #include "io/sha256.hpp"
 
 namespace perilune::io {
@@ -15,14 +16,6 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kFormat = "perilune-gravity-surrogate 1";
-
-struct H5Handle {
-  hid_t id;
-  herr_t (*close)(hid_t);
-  ~H5Handle() {
-    if (id >= 0) close(id);
-  }
-};
 
 std::string cache_key(const models::GravityField& field, const models::SphericalHarmonicGravity& exact,
                       const models::SurrogateSpec& spec) {
