@@ -48,13 +48,8 @@ struct Outcome {
 // Perilune: the engine's propagator with located events, as a campaign runs it.
 Outcome fly_perilune(const campaigns::Campaign& c, const campaigns::CampaignModels& m) {
   campaigns::ScenarioSetup s(c, m, c.base);
-  engine::PropagatorSettings ps;
-  ps.tolerance = c.base.tolerance;
-  ps.event_time_tol = 1e-3 / s.dyn.units().time_s;
-  ps.initial_step = 10.0 / s.dyn.units().time_s;
-  engine::Propagator<engine::Rkf78Tableau, models::LunarDynamics> prop(ps);
   const double t0 = cpu_seconds();
-  const auto out = prop.run(s.dyn, 0.0, s.y0, s.t_end, s.detectors, {});
+  const auto out = campaigns::propagate(c.method, s.settings, s.fixed_step, s.dyn, s.y0, s.t_end, s.detectors, {});
   return {cpu_seconds() - t0, out.stats.n_evals, out.y, s.log.engine_on_switches + s.log.engine_off_switches};
 }
 

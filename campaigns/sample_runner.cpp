@@ -250,6 +250,11 @@ ScenarioSetup::ScenarioSetup(const Campaign& c, const CampaignModels& m, const S
   y0 = dyn.initial_state(x0.r_km, x0.v_kms);
   const double T = dyn.units().time_s;
   t_end = s.max_days * 86400.0 / T;
+  settings.tolerance = s.tolerance;
+  settings.event_time_tol = 1e-3 / T;
+  settings.initial_step = 10.0 / T;
+  settings.max_steps = static_cast<long>(s.max_steps);
+  fixed_step = s.step_s / T;
   {
     auto impact = std::make_unique<models::ImpactDetector>(dyn, models::constants::kRadiusMoon);
     impact->set_max_check(10.0 / T);
@@ -300,13 +305,9 @@ SampleResult run_scenario(const Campaign& c, const CampaignModels& m, const Scen
   recorder.set_e_bound(s.e_fraction_bound);
   engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>* handlers[] = {&recorder};
 
-  engine::PropagatorSettings ps;
-  ps.tolerance = s.tolerance;
-  ps.event_time_tol = 1e-3 / T;
-  ps.initial_step = 10.0 / T;
-  ps.max_steps = static_cast<long>(s.max_steps);
+  engine::PropagatorSettings ps = setup.settings;
   ps.cancel = cancel;
-  const auto out = propagate(c.method, ps, s.step_s / T, dyn, y0, t_end, detectors, handlers);
+  const auto out = propagate(c.method, ps, setup.fixed_step, dyn, y0, t_end, detectors, handlers);
 
   const double days = T / 86400.0;
   r.n_steps = out.stats.n_steps;

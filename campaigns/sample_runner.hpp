@@ -37,6 +37,8 @@ struct ScenarioSetup {
   models::LunarDynamics dyn;
   models::LunarDynamics::State y0;
   double t_end = 0.0;  // normalized time of max_days
+  engine::PropagatorSettings settings;  // tolerance, 1 ms event time, 10 s first step, max_steps
+  double fixed_step = 0.0;              // [integrator] step_s, normalized (method "stormer")
   models::EventLog log;
   std::vector<std::unique_ptr<models::LunarDetector>> owned;
   std::vector<models::LunarDetector*> detectors;
