@@ -22,9 +22,8 @@
 #include <vector>
 
 #include "campaigns/campaign.hpp"
-#include "campaigns/campaign_models.hpp"
 #include "campaigns/campaign_runner.hpp"
-#include "campaigns/sample_runner.hpp"
+#include "kinds/lunar/lunar_flight.hpp"
 #include "io/gravity_readers.hpp"
 #include "models/spherical_harmonic_gravity.hpp"
 
@@ -160,9 +159,9 @@ int run_bench(bool quick, const std::string& json_path, const io::DataPath& data
   out << "\npropagation, one uncontrolled 50 km orbit, " << days << " day(s):\n";
   for (int n : {50, 165}) {
     const campaigns::Campaign c = campaigns::parse_campaign(campaign_text(days, n, "none", 1), "bench.toml");
-    const campaigns::CampaignModels m(c, data);
+    const lunar::LunarModels m(c, data);
     const double c0 = cpu_seconds();
-    const auto r = campaigns::run_sample(c, m, 0);
+    const auto r = lunar::fly_sample(c, m, 0);
     const double cs = cpu_seconds() - c0;
     days_per_cs[n] = r.lifetime_days / cs;
     out << "  degree " << std::setw(3) << n << ": " << std::setprecision(2) << days_per_cs[n] << " simulated days per core-second ("
@@ -172,7 +171,7 @@ int run_bench(bool quick, const std::string& json_path, const io::DataPath& data
   const int cpus = campaigns::available_cpus();
   const int samples = std::max(8, 8 * cpus);
   const campaigns::Campaign pc = campaigns::parse_campaign(campaign_text(quick ? 1.0 : 5.0, 20, "liu2022", samples), "bench.toml");
-  const campaigns::CampaignModels pm(pc, data);
+  const lunar::LunarModels pm(pc, data);
   std::map<int, double> wall, eff;
   std::ostringstream sink_log;
   for (int t = 1; t <= cpus; ++t) {

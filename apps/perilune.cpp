@@ -16,11 +16,12 @@
 #include "apps/bench_command.hpp"
 #include "apps/summary_printer.hpp"
 #include "campaigns/campaign.hpp"
-#include "campaigns/campaign_models.hpp"
 #include "campaigns/campaign_runner.hpp"
-#include "campaigns/tuning.hpp"
+#include "campaigns/mission_kind.hpp"
 #include "io/data_path.hpp"
 #include "io/gravity_readers.hpp"
+#include "kinds/lunar/lunar_kind.hpp"
+#include "kinds/lunar/tuning.hpp"
 
 namespace fs = std::filesystem;
 using namespace perilune;
@@ -40,31 +41,20 @@ io::DataPath data_path(const std::string& dir) {
   return dir.empty() ? io::DataPath() : io::DataPath(fs::path(dir));
 }
 
+// The kind's estimate of each sample's CPU time, summed (validate).
 void print_estimate(const campaigns::Campaign& c, std::ostream& out) {
-  // Force evaluations per simulated day at 50 km: ~15,000 at tolerance 1e-10 (measured on the
-  // maintained 20 mN preset: 1.75e6 evaluations in 114 days), scaled with the tolerance like an
-  // 8th-order method. Cost per evaluation: ~0.7 ns per coefficient pair (degree 165: 9.9 us,
-  // bench/gravity_bench) plus ~3 us for the rest of the force model and the control law; the
-  // surrogate costs ~0.45 us at any degree (bench/surrogate_bench). Method "stormer" spends one
-  // evaluation per step on coast arcs: at most 86400 / step_s per day, and never more than
-  // the RKF7(8) figure (thrust arcs are flown adaptively).
   double core_seconds = 0.0;
-  for (std::size_t k = 0; k < c.sample_count(); ++k) {
-    const campaigns::Scenario s = c.sample(k);
-    double evals_per_day = 15000.0 * std::pow(1e-10 / s.tolerance, 0.125);
-    if (c.method == "stormer") evals_per_day = std::min(evals_per_day, 86400.0 / s.step_s);
-    const double evals = s.max_days * evals_per_day;
-    const double field = c.surrogate == "grid" ? std::min(0.45e-6, 0.7e-9 * (s.degree + 2.0) * (s.degree + 3.0) / 2.0)
-                                               : 0.7e-9 * (s.degree + 2.0) * (s.degree + 3.0) / 2.0;
-    const double per_eval = field + 3.0e-6;
-    core_seconds += evals * per_eval;
-  }
+  for (std::size_t k = 0; k < c.sample_count(); ++k) core_seconds += c.kind->core_seconds(c, c.sample(k));
   const int cpus = campaigns::available_cpus();
   out << "samples: " << c.sample_count() << "\n"
       << "estimated cost (upper bound, every sample flown to max_days): " << std::fixed << std::setprecision(0)
       << core_seconds << " core-seconds, about " << std::setprecision(1) << core_seconds / cpus / 60.0
       << " minutes on " << cpus << " CPU(s)\n";
 }
+
+// --threads: 0 (every CPU) up to a bound no machine reaches; a negative count is refused
+// with the valid range, not CLI11's 300-digit upper limit of a plain non-negative check.
+const CLI::Range kThreadRange(0, 4096, "0 (every CPU) to 4096");
 
 }  // namespace
 
@@ -81,7 +71,7 @@ int main(int argc, char** argv) {
   CLI::App* run = app.add_subcommand("run", "run a campaign and write its results file");
   run->add_option("campaign", campaign_file, "campaign file (TOML)")->required();
   run->add_option("--out", out_file, "results file (default: results/<campaign name>.h5)");
-  run->add_option("--threads", threads, "worker threads (default: every CPU this process may use)")->check(CLI::NonNegativeNumber);
+  run->add_option("--threads", threads, "worker threads (default: every CPU this process may use)")->check(kThreadRange);
   auto* ow = run->add_flag("--overwrite", overwrite, "replace an existing results file");
   run->add_flag("--resume", resume, "continue an interrupted run of the same campaign (hash must match)")->excludes(ow);
   run->add_option("--shard", shard, "run shard K of N (1-based K), a cost-balanced 1/N of the samples")
@@ -103,7 +93,7 @@ int main(int argc, char** argv) {
   CLI::App* tune = app.add_subcommand("tune", "tune the liu2022 weights of a one-orbit campaign; print them and write a campaign with them");
   tune->add_option("campaign", campaign_file, "campaign file with [control] weights = \"optimize\"")->required();
   tune->add_option("--out", tuned_out, "campaign file to write (default: <campaign>-tuned.toml)");
-  tune->add_option("--threads", threads, "worker threads (default: every CPU this process may use)")->check(CLI::NonNegativeNumber);
+  tune->add_option("--threads", threads, "worker threads (default: every CPU this process may use)")->check(kThreadRange);
   tune->add_option("--data-dir", data_dir, "directory searched first for data files");
 
   bool quick = false;
@@ -146,11 +136,11 @@ int main(int argc, char** argv) {
     campaigns::Campaign c = campaigns::load_campaign(campaign_file);
     const io::DataPath data = data_path(data_dir);
     if (*tune) {
-      if (!c.tuning.enabled) throw campaigns::CampaignError(campaign_file + ": key 'control.weights': set weights = \"optimize\" (and optionally [tuning]) to tune");
+      if (c.kind->name() != "lunar" || !lunar::lunar_settings(c).tuning.enabled) throw campaigns::CampaignError(campaign_file + ": key 'control.weights': set weights = \"optimize\" (and optionally [tuning]) to tune");
       if (c.grid_point_count() != 1) throw campaigns::CampaignError(campaign_file + ": perilune tune takes a one-orbit campaign (no [grid]); for grids use weights = \"optimize\" with perilune run");
-      const campaigns::CampaignModels models(c, data);
+      const lunar::LunarModels models(c, data);
       const int n = threads > 0 ? threads : campaigns::available_cpus();
-      const campaigns::TuningOutcome o = campaigns::tune_sample(c, models, 0, n);
+      const lunar::TuningOutcome o = lunar::tune_sample(c, models, 0, n);
       std::cout << std::setprecision(10) << "best weights: a = " << o.best_weights[0] << ", e = " << o.best_weights[1]
                 << ", i = " << o.best_weights[2] << "\nobjective: " << o.default_objective << " (default weights) -> "
                 << o.best_objective << " in " << o.history.size() << " evaluations, " << std::setprecision(4)
@@ -173,9 +163,9 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*validate) {
-      const campaigns::CampaignModels models(c, data, false);  // checks data files and degrees too
-      for (const auto& w : models.warnings) std::cout << "warning: " << w << "\n";
-      for (const auto& w : models.notes) std::cout << "note: " << w << "\n";
+      const auto models = c.kind->build_models(c, data, false);  // checks data files and degrees too
+      for (const auto& w : models->warnings) std::cout << "warning: " << w << "\n";
+      for (const auto& w : models->notes) std::cout << "note: " << w << "\n";
       std::cout << campaign_file << ": valid\n";
       print_estimate(c, std::cout);
       return 0;
@@ -194,14 +184,11 @@ int main(int argc, char** argv) {
       return 2;
     }
     const auto t0 = std::chrono::steady_clock::now();
-    const campaigns::CampaignModels models(c, data);
-    for (const auto& w : models.warnings) std::cerr << "warning: " << w << "\n";
-    for (const auto& w : models.notes) std::cerr << "note: " << w << "\n";
-    std::vector<io::FixedDataset> tuning_tables;
-    if (c.tuning.enabled) {
-      const int n = threads > 0 ? threads : campaigns::available_cpus();
-      tuning_tables = campaigns::tuning_datasets(campaigns::tune_campaign(c, models, n, std::cerr, &g_stop));
-    }
+    const auto models = c.kind->build_models(c, data, true);
+    for (const auto& w : models->warnings) std::cerr << "warning: " << w << "\n";
+    for (const auto& w : models->notes) std::cerr << "note: " << w << "\n";
+    const std::vector<io::FixedDataset> prepared =
+        c.kind->prepare(c, *models, threads > 0 ? threads : campaigns::available_cpus(), std::cerr, &g_stop);
     const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     campaigns::RunOptions opt;
     opt.out = out;
@@ -213,14 +200,14 @@ int main(int argc, char** argv) {
       opt.shard_index -= 1;
     }
     opt.cancel = &g_stop;
-    opt.extra = tuning_tables;
+    opt.extra = prepared;
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     opt.progress = progress == "bar" ? campaigns::ProgressMode::kBar
                    : progress == "log" ? campaigns::ProgressMode::kLog
                    : progress == "none" ? campaigns::ProgressMode::kNone
                                         : campaigns::ProgressMode::kAuto;
-    const auto s = campaigns::run_campaign(c, models, opt, std::cerr);
+    const auto s = campaigns::run_campaign(c, *models, opt, std::cerr);
     std::cout << "\n";
     apps::print_summary(out, std::cout, 20);
     std::cout << "\nwall time: " << std::fixed << std::setprecision(2) << s.wall_seconds + setup << " s ("

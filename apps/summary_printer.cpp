@@ -6,62 +6,77 @@
 #include <limits>
 #include <ostream>
 
+#include "campaigns/campaign_runner.hpp"
 #include "campaigns/statistics.hpp"
 #include "io/results_file.hpp"
 
 namespace perilune::apps {
 
+// The table and statistics of a results file, in the layout of the kind that wrote it
+// (read from its campaign_toml): the columns the kind marks `summary`, its metrics and
+// proportions, and the Kaplan-Meier median of its survival column.
 void print_summary(const std::filesystem::path& file, std::ostream& out, std::size_t max_rows) {
-  const io::ResultsSummary s = io::read_results_summary(file);
+  const io::RootAttributes attrs = io::read_root_attributes(file);
+  const campaigns::Campaign c = campaigns::campaign_of_file(attrs, file);
+  const io::ResultSchema schema = c.kind->schema(c);
+  const io::ResultsContents s = io::read_results(file, schema, false);
   static const char* kStatus[] = {"pending", "impact", "max_duration", "failed"};
+  auto status_of = [](const io::SampleRow& r) { return std::clamp(static_cast<int>(r.status), 0, 3); };
   std::size_t counts[4] = {0, 0, 0, 0};
-  for (int st : s.status) counts[std::clamp(st, 0, 3)]++;
+  for (const io::SampleRow& r : s.rows) counts[status_of(r)]++;
   out << "file:      " << file.string() << "\n"
-      << "campaign:  " << s.attrs.at("campaign_name") << "  (sha256 " << s.attrs.at("campaign_sha256").substr(0, 12) << ")\n"
-      << "gravity:   " << s.attrs.at("gravity_model") << " degree " << s.attrs.at("gravity_degree") << "\n"
-      << "samples:   " << s.n_samples << "  (impact " << counts[1] << ", max_duration " << counts[2]
-      << ", failed " << counts[3] << ", pending " << counts[0] << ")\n\n";
+      << "campaign:  " << attrs.get("campaign_name") << "  (sha256 " << attrs.get("campaign_sha256").substr(0, 12)
+      << ", kind " << c.kind->name() << ")\n";
+  if (!attrs.get("gravity_model").empty())
+    out << "gravity:   " << attrs.get("gravity_model") << " degree " << attrs.get("gravity_degree") << "\n";
+  out << "samples:   " << s.n_samples << "  (impact " << counts[1] << ", max_duration " << counts[2] << ", failed "
+      << counts[3] << ", pending " << counts[0] << ")\n\n";
 
   // Inputs that vary between samples.
   std::vector<std::size_t> varying;
   for (std::size_t k = 0; k < s.inputs.size(); ++k) {
-    const auto& v = s.inputs[k];
+    const auto& v = s.inputs[k].values;
     for (double x : v)
       if (x != v.front()) {
         varying.push_back(k);
         break;
       }
   }
-  const char* cols[] = {"lifetime_days", "maintenance_days", "fuel_used_kg", "thrust_time_days", "min_altitude_km", "max_altitude_km", "wall_seconds"};
+  std::vector<std::string> cols;
+  for (const io::ResultColumn& col : schema.columns)
+    if (col.summary && col.width == 1) cols.push_back(col.name);
   out << std::setw(6) << "sample";
-  for (std::size_t k : varying) out << std::setw(18) << s.input_names[k];
+  for (std::size_t k : varying) out << std::setw(18) << s.inputs[k].name;
   out << std::setw(13) << "status";
-  for (const char* c : cols) out << std::setw(17) << c;
-  out << "\n";
+  for (const std::string& col : cols) out << std::setw(17) << col;
+  out << std::setw(17) << "wall_seconds" << "\n";
+  auto cell = [&](double v) {
+    out << std::setw(17);
+    if (std::isnan(v)) out << "-";
+    else out << std::fixed << std::setprecision(4) << v << std::defaultfloat;
+  };
   for (std::size_t r = 0; r < s.n_samples && r < max_rows; ++r) {
+    const io::SampleRow& row = s.rows[r];
     out << std::setw(6) << r;
-    for (std::size_t k : varying) out << std::setw(18) << std::setprecision(6) << s.inputs[k][r];
-    out << std::setw(13) << kStatus[std::clamp(s.status[r], 0, 3)];
-    for (const char* c : cols) {
-      const double v = s.results.at(c)[r];
-      out << std::setw(17);
-      if (std::isnan(v)) out << "-";
-      else out << std::fixed << std::setprecision(4) << v << std::defaultfloat;
-    }
+    for (std::size_t k : varying) out << std::setw(18) << std::setprecision(6) << s.inputs[k].values[r];
+    out << std::setw(13) << kStatus[status_of(row)];
+    for (const std::string& col : cols) cell(row.get(schema, col));
+    cell(row.wall_seconds);
     out << "\n";
-    if (!s.messages[r].empty()) out << "        message: " << s.messages[r] << "\n";
+    if (!row.message.empty()) out << "        message: " << row.message << "\n";
   }
   if (s.n_samples > max_rows) out << "... (" << s.n_samples - max_rows << " more rows; read the file with h5py for all)\n";
 
   // Campaign-wide statistics with their 95% intervals (per grid point: /statistics).
-  std::vector<std::size_t> ok;
-  for (std::size_t r = 0; r < s.n_samples; ++r)
-    if (s.status[r] == 1 || s.status[r] == 2) ok.push_back(r);
+  std::vector<const io::SampleRow*> ok;
+  for (const io::SampleRow& r : s.rows)
+    if (r.status == io::SampleStatus::kImpact || r.status == io::SampleStatus::kMaxDuration) ok.push_back(&r);
   if (ok.size() < 2) return;
+  const campaigns::StatisticsSpec spec = c.kind->statistics();
   out << "\nstatistics over " << ok.size() << " finished samples (95% intervals):\n";
-  for (const char* m : {"lifetime_days", "maintenance_days", "fuel_used_kg"}) {
+  for (const std::string& m : spec.metrics) {
     std::vector<double> x;
-    for (std::size_t r : ok) x.push_back(s.results.at(m)[r]);
+    for (const io::SampleRow* r : ok) x.push_back(r->get(schema, m));
     const auto mi = campaigns::mean_interval(x);
     const auto q50 = campaigns::quantile_interval(x, 0.5);
     out << "  " << std::left << std::setw(18) << m << std::right << std::fixed << std::setprecision(3) << " mean "
@@ -69,18 +84,22 @@ void print_summary(const std::filesystem::path& file, std::ostream& out, std::si
         << q50.high << "]  5% " << campaigns::quantile_interval(x, 0.05).estimate << "  95% "
         << campaigns::quantile_interval(x, 0.95).estimate << std::defaultfloat << "\n";
   }
-  std::size_t fuel_left = 0;
+  for (const auto& prop : spec.proportions) {
+    std::size_t k = 0;
+    for (const io::SampleRow* r : ok) k += prop.test(*r, schema) ? 1 : 0;
+    const auto w = campaigns::wilson_interval(k, ok.size());
+    std::string label = prop.name;
+    std::replace(label.begin(), label.end(), '_', ' ');
+    out << "  " << label << ": " << k << "/" << ok.size() << " = " << std::fixed << std::setprecision(3) << w.estimate
+        << " [" << w.low << ", " << w.high << "] (Wilson)\n";
+  }
+  if (spec.survival_column.empty()) return;
   std::vector<double> times;
   std::vector<bool> events;
-  for (std::size_t r : ok) {
-    const bool impact = s.status[r] == 1;
-    if (impact && s.results.at("maintenance_days")[r] > 0 && std::isnan(s.results.at("fuel_depleted_days")[r])) ++fuel_left;
-    times.push_back(s.results.at("lifetime_days")[r]);
-    events.push_back(impact);
+  for (const io::SampleRow* r : ok) {
+    times.push_back(r->get(schema, spec.survival_column));
+    events.push_back(r->status == io::SampleStatus::kImpact);
   }
-  const auto w = campaigns::wilson_interval(fuel_left, ok.size());
-  out << "  impacted with fuel left: " << fuel_left << "/" << ok.size() << " = " << std::fixed << std::setprecision(3)
-      << w.estimate << " [" << w.low << ", " << w.high << "] (Wilson)\n";
   std::vector<double> grid;
   for (int k = 0; k <= 3650; ++k) grid.push_back(0.1 * k);
   const auto km = campaigns::kaplan_meier(times, events, grid);
@@ -90,8 +109,8 @@ void print_summary(const std::filesystem::path& file, std::ostream& out, std::si
       median = grid[k];
       break;
     }
-  out << "  Kaplan-Meier median lifetime: ";
-  if (std::isnan(median)) out << "beyond the longest lifetime (more than half censored)\n";
+  out << "  Kaplan-Meier median " << spec.survival_column << ": ";
+  if (std::isnan(median)) out << "beyond the longest (more than half censored)\n";
   else out << median << " days (0.1-day grid)\n";
   out << std::defaultfloat;
 }

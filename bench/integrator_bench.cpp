@@ -18,7 +18,7 @@
 #include <boost/numeric/odeint.hpp>
 
 #include "campaigns/campaign.hpp"
-#include "campaigns/campaign_models.hpp"
+#include "kinds/lunar/lunar_models.hpp"
 #include "engine/propagator.hpp"
 #include "engine/rk_tableaus.hpp"
 #include "engine/stormer_cowell.hpp"
@@ -61,10 +61,10 @@ int main(int argc, char** argv) {
       "[campaign]\nmax_days = " + std::to_string(days + 0.01) +
           "\n[orbit]\na_km = 1788.0\ne = 0.001\ni_deg = 27.0\nraan_deg = 240.0\n[gravity]\ndegree = 100\n",
       "integrator-bench.toml");
-  const campaigns::CampaignModels m(c, io::DataPath());
+  const lunar::LunarModels m(c, io::DataPath());
   const auto& kernel = m.kernel(100, 100);
   models::LunarDynamics dyn(kernel, m.environment(), {true, true, true}, m.epoch().tdb_seconds_since_j2000(),
-                            models::Spacecraft{}, std::nullopt, models::ShadowModel::kNone, m.equator_to_icrf());
+                            models::Spacecraft{}, models::ShadowModel::kNone, m.equator_to_icrf());
   models::Vec3 r0, v0;
   models::kepler_to_cartesian({1788.0, 0.001, 27.0 * M_PI / 180, 240.0 * M_PI / 180, 0.0, 0.0}, kernel.mu(), r0, v0);
   r0 = m.equator_to_icrf() * r0;

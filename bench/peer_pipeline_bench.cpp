@@ -25,8 +25,8 @@
 #include <boost/numeric/odeint.hpp>
 
 #include "campaigns/campaign.hpp"
-#include "campaigns/campaign_models.hpp"
-#include "campaigns/sample_runner.hpp"
+#include "kinds/lunar/lunar_models.hpp"
+#include "kinds/lunar/lunar_flight.hpp"
 #include "engine/propagator.hpp"
 #include "engine/rk_tableaus.hpp"
 
@@ -46,18 +46,19 @@ struct Outcome {
 };
 
 // Perilune: the engine's propagator with located events, as a campaign runs it.
-Outcome fly_perilune(const campaigns::Campaign& c, const campaigns::CampaignModels& m) {
-  campaigns::ScenarioSetup s(c, m, c.base);
+Outcome fly_perilune(const campaigns::Campaign& c, const lunar::LunarModels& m) {
+  lunar::ScenarioSetup s(c, m, lunar::lunar_inputs(c.base));
   const double t0 = cpu_seconds();
-  const auto out = campaigns::propagate(c.method, s.settings, s.fixed_step, s.dyn, s.y0, s.t_end, s.detectors, {});
+  const auto out = lunar::propagate(lunar::lunar_settings(c).method, s.settings, s.fixed_step, s.dyn, s.y0, s.t_end, s.detectors, {});
   return {cpu_seconds() - t0, out.stats.n_evals, out.y, s.log.engine_on_switches + s.log.engine_off_switches};
 }
 
 // Peers: GeographicLib gravity, Odeint stepping, conditions checked at step ends.
-Outcome fly_peers(const campaigns::Campaign& c, const campaigns::CampaignModels& m) {
-  campaigns::ScenarioSetup s(c, m, c.base);
+Outcome fly_peers(const campaigns::Campaign& c, const lunar::LunarModels& m) {
+  const lunar::LunarInputs inputs = lunar::lunar_inputs(c.base);
+  lunar::ScenarioSetup s(c, m, inputs);
   const models::GravityField& f = m.field();
-  const int n = static_cast<int>(c.base.degree);
+  const int n = static_cast<int>(inputs.degree);
   std::vector<double> C, S;
   f.column_major(n, C, S);
   const GeographicLib::SphericalHarmonic sh(C, S, n, f.radius_km, GeographicLib::SphericalHarmonic::FULL);
@@ -78,7 +79,7 @@ Outcome fly_peers(const campaigns::Campaign& c, const campaigns::CampaignModels&
     ++evals;
     for (int j = 0; j < 7; ++j) out[j] = dy[j];
   };
-  auto stepper = odeint::make_controlled(c.base.tolerance, c.base.tolerance, odeint::runge_kutta_fehlberg78<S7>());
+  auto stepper = odeint::make_controlled(inputs.tolerance, inputs.tolerance, odeint::runge_kutta_fehlberg78<S7>());
   S7 x;
   for (int j = 0; j < 7; ++j) x[j] = s.y0[j];
   auto to_state = [](const S7& a) {
@@ -134,24 +135,36 @@ int main(int argc, char** argv) {
   std::stringstream text;
   text << in.rdbuf();
   campaigns::Campaign c = campaigns::parse_campaign(text.str(), "liu2022-maintained-20mN-i3.toml");
-  c.base.max_days = quick ? 0.3 : days;
-  if (quick) c.base.degree = c.base.order = 30;
-  const campaigns::CampaignModels exact_models(c, io::DataPath());
-  campaigns::Campaign cs = c;
-  cs.surrogate = "grid";
-  // The band the maintained orbit flies in (42-58 km); a small build for CI.
-  cs.surrogate_altitude_km = quick ? std::array<double, 2>{44.0, 56.0} : std::array<double, 2>{40.0, 60.0};
+  auto set = [](campaigns::Campaign& x, const char* key, double v) { x.base[x.key_index(key)] = v; };
+  auto shorten = [&](campaigns::Campaign& x) {
+    set(x, "campaign.max_days", quick ? 0.3 : days);
+    x.horizon_days = x.value(x.base, "campaign.max_days");
+    if (quick) {
+      set(x, "gravity.degree", 30);
+      set(x, "gravity.order", 30);
+    }
+  };
+  shorten(c);
+  const lunar::LunarModels exact_models(c, io::DataPath());
+  // The same campaign through the surrogate, over the band the maintained orbit flies in
+  // (42-58 km); a small build for CI.
+  std::string fast_text = text.str();
+  fast_text.replace(fast_text.find("[gravity]\n"), 10, std::string("[gravity]\nsurrogate = \"grid\"\nsurrogate_altitude_km = ") +
+                                                        (quick ? "[44.0, 56.0]\n" : "[40.0, 60.0]\n"));
+  campaigns::Campaign cs = campaigns::parse_campaign(fast_text, "liu2022-maintained-20mN-i3-surrogate.toml");
+  shorten(cs);
   const double tb = cpu_seconds();
-  const campaigns::CampaignModels fast_models(cs, io::DataPath());
+  const lunar::LunarModels fast_models(cs, io::DataPath());
   const double surrogate_setup = cpu_seconds() - tb;
   for (const auto& note : fast_models.notes) std::printf("note: %s\n", note.c_str());
 
   const Outcome peer = fly_peers(c, exact_models);
   const Outcome def = fly_perilune(c, exact_models);
   const Outcome fast = fly_perilune(cs, fast_models);
-  const double L = def.y.size() ? 1738.0 : 0.0;
+  const double L = def.y.size() ? models::constants::kRadiusMoon : 0.0;
+  const lunar::LunarInputs flown = lunar::lunar_inputs(c.base);
   std::printf("maintained 20 mN, LP165P %dx%d, tol %.0e, %.2f days (CPU seconds, one core):\n",
-              static_cast<int>(c.base.degree), static_cast<int>(c.base.order), c.base.tolerance, c.base.max_days);
+              static_cast<int>(flown.degree), static_cast<int>(flown.order), flown.tolerance, flown.max_days);
   std::printf("  %-34s %9s %10s %9s %16s\n", "pipeline", "CPU s", "evals", "switches", "end vs default");
   auto row = [&](const char* name, const Outcome& o) {
     std::printf("  %-34s %9.2f %10ld %9ld %13.3f km\n", name, o.cpu_s, o.evals, o.switches,
@@ -164,7 +177,7 @@ int main(int argc, char** argv) {
               peer.cpu_s / def.cpu_s, peer.cpu_s / fast.cpu_s, surrogate_setup);
   if (!json.empty()) {
     std::ofstream o(json);
-    o << "{\"days\": " << c.base.max_days << ", \"degree\": " << c.base.degree << ", \"peer_cpu_s\": " << peer.cpu_s
+    o << "{\"days\": " << flown.max_days << ", \"degree\": " << flown.degree << ", \"peer_cpu_s\": " << peer.cpu_s
       << ", \"default_cpu_s\": " << def.cpu_s << ", \"fastest_cpu_s\": " << fast.cpu_s
       << ", \"peer_pipeline_ratio\": " << peer.cpu_s / def.cpu_s << ", \"peer_pipeline_ratio_fastest\": " << peer.cpu_s / fast.cpu_s
       << ", \"surrogate_setup_cpu_s\": " << surrogate_setup << "}\n";

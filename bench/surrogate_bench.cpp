@@ -21,7 +21,7 @@
 #include <tbb/parallel_reduce.h>
 
 #include "campaigns/campaign.hpp"
-#include "campaigns/campaign_models.hpp"
+#include "kinds/lunar/lunar_models.hpp"
 #include "engine/propagator.hpp"
 #include "engine/rk_tableaus.hpp"
 #include "io/data_path.hpp"
@@ -174,9 +174,9 @@ int main(int argc, char** argv) {
   toml << "[campaign]\nmax_days = " << prop_days + 0.1 << "\n[orbit]\na_km = " << a_mid
        << "\ne = 0.001\ni_deg = 27.0\nraan_deg = 240.0\n[gravity]\ndegree = " << degree << "\n";
   const campaigns::Campaign c = campaigns::parse_campaign(toml.str(), "surrogate-bench.toml");
-  const campaigns::CampaignModels m(c, io::DataPath());
+  const lunar::LunarModels m(c, io::DataPath());
   models::LunarDynamics dyn(m.kernel(degree, degree), m.environment(), {true, true, true},
-                            m.epoch().tdb_seconds_since_j2000(), models::Spacecraft{}, std::nullopt,
+                            m.epoch().tdb_seconds_since_j2000(), models::Spacecraft{},
                             models::ShadowModel::kNone, m.equator_to_icrf());
   models::Vec3 r0, v0;
   models::kepler_to_cartesian({a_mid, 0.001, 27.0 * M_PI / 180, 240.0 * M_PI / 180, 0.0, 0.0}, field.mu_km3s2, r0, v0);

@@ -1,13 +1,21 @@
-# Campaign files -> samples -> results: parsing and validation, the shared models, one
-# sample's run, and the parallel campaign runner.
+# Campaign files -> samples -> results: the generic engine (parsing and validation,
+# dispersions, statistics, the parallel runner, resume, shards and merge) and the mission
+# kinds it hosts (kinds/<kind>/, registered in kinds/registry.cpp).
+set(PERILUNE_KIND_SOURCES
+  ${PROJECT_SOURCE_DIR}/kinds/registry.cpp
+  ${PROJECT_SOURCE_DIR}/kinds/lunar/lunar_inputs.cpp
+  ${PROJECT_SOURCE_DIR}/kinds/lunar/lunar_kind.cpp
+  ${PROJECT_SOURCE_DIR}/kinds/lunar/lunar_columns.cpp
+  ${PROJECT_SOURCE_DIR}/kinds/lunar/lunar_models.cpp
+  ${PROJECT_SOURCE_DIR}/kinds/lunar/lunar_flight.cpp
+  ${PROJECT_SOURCE_DIR}/kinds/lunar/tuning.cpp
+)
 add_library(perilune_campaigns
   campaign.cpp
   dispersion.cpp
   statistics.cpp
-  tuning.cpp
-  campaign_models.cpp
-  sample_runner.cpp
   campaign_runner.cpp
+  ${PERILUNE_KIND_SOURCES}
 )
 target_include_directories(perilune_campaigns PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(Pagmo REQUIRED)

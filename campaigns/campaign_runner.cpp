@@ -22,7 +22,6 @@
 #include <sstream>
 #include <thread>
 
-#include "campaigns/sample_runner.hpp"
 #include "campaigns/statistics.hpp"
 
 namespace perilune::campaigns {
@@ -44,11 +43,21 @@ int available_cpus() {
   return std::max(1, n);
 }
 
-double expected_cost(const Scenario& s) {
-  return s.max_days * (s.degree + 2.0) * (s.degree + 2.0) * std::pow(1e-10 / s.tolerance, 0.125);
+double expected_cost(const Campaign& c, const Scenario& s) { return c.kind->relative_cost(c, s); }
+
+Campaign campaign_of_file(const io::RootAttributes& attrs, const fs::path& file) {
+  const std::string toml = attrs.get("campaign_toml");
+  if (toml.empty()) throw std::runtime_error(file.string() + ": no campaign_toml attribute (not a Perilune results file?)");
+  try {
+    Campaign c = parse_campaign(toml, file.string() + " (campaign_toml)");
+    if (!attrs.get("campaign_name").empty()) c.name = attrs.get("campaign_name");
+    return c;
+  } catch (const CampaignError& e) {
+    throw std::runtime_error(std::string("the campaign stored in ") + e.what());
+  }
 }
 
-io::ResultsLayout make_layout(const Campaign& c, const std::string& gravity_name, const std::string& gravity_sha256) {
+io::ResultsLayout make_layout(const Campaign& c, const KindModels* models) {
   io::ResultsLayout L;
   const std::size_t n = c.sample_count();
   L.n_samples = n;
@@ -57,43 +66,38 @@ io::ResultsLayout make_layout(const Campaign& c, const std::string& gravity_name
                     {"campaign_name", c.name},
                     {"campaign_toml", c.text},
                     {"campaign_sha256", c.sha256},
-                    {"gravity_model", gravity_name},
-                    {"gravity_sha256", gravity_sha256},
-                    {"epoch_utc", c.epoch_utc},
-                    {"ephemeris", c.ephemeris},
-                    {"orientation", c.orientation},
-                    {"control_law", c.law}};
+                    {"kind", c.kind->name()}};
   {
     const std::time_t now = std::time(nullptr);
     char buf[32];
     std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
     L.string_attrs["created_utc"] = buf;
   }
-  L.number_attrs = {{"format_version", 1.0},
+  L.number_attrs = {{"format_version", static_cast<double>(io::kResultsFormatVersion)},
                     {"seed", static_cast<double>(c.seed)},
                     {"n_samples", static_cast<double>(n)},
-                    {"gravity_degree", c.base.degree},
-                    {"gravity_order", c.base.order},
                     {"samples_per_point", static_cast<double>(c.dispersion.samples_per_point)}};
+  if (models) {
+    for (const auto& [k, v] : models->string_attrs) L.string_attrs[k] = v;
+    for (const auto& [k, v] : models->number_attrs) L.number_attrs[k] = v;
+  }
   std::vector<Scenario> samples(n);
   for (std::size_t s = 0; s < n; ++s) samples[s] = c.sample(s);
-  for (const NumericKey& k : numeric_keys()) {
+  const std::vector<NumericKey>& keys = c.keys();
+  for (std::size_t k = 0; k < keys.size(); ++k) {
     io::InputColumn col;
-    col.name = k.name;
+    col.name = keys[k].name;
     std::replace(col.name.begin(), col.name.end(), '.', '_');
-    col.unit = k.unit;
+    col.unit = keys[k].unit;
     col.values.resize(n);
-    for (std::size_t s = 0; s < n; ++s) col.values[s] = samples[s].*(k.field);
+    for (std::size_t s = 0; s < n; ++s) col.values[s] = samples[s][k];
     L.inputs.push_back(std::move(col));
   }
-  for (const GridAxis& ax : c.grid) {
-    L.grid_axes.push_back(ax.key);
-    L.grid_values.push_back(ax.values);
-  }
+  for (const GridAxis& ax : c.grid) L.grid_axes.push_back(ax.key);
   L.grid_index.resize(n);
   for (std::size_t s = 0; s < n; ++s) L.grid_index[s] = c.grid_index(s);
-  L.histogram_edges_km = c.histogram.edges();
-  const std::size_t n_out = trajectory_length(c);
+  L.schema = c.kind->schema(c);
+  const std::size_t n_out = c.trajectory_length();
   if (n_out > 0) {
     L.trajectory_vars = c.trajectory;
     for (std::size_t k = 0; k < n_out; ++k) L.time_days.push_back(static_cast<double>(k) * c.trajectory_step_min / 1440.0);
@@ -107,7 +111,7 @@ std::vector<std::size_t> shard_samples(const Campaign& c, int k, int n) {
   std::vector<std::size_t> order(total);
   std::iota(order.begin(), order.end(), 0);
   std::vector<double> cost(total);
-  for (std::size_t s = 0; s < total; ++s) cost[s] = expected_cost(c.sample(s));
+  for (std::size_t s = 0; s < total; ++s) cost[s] = expected_cost(c, c.sample(s));
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
   // Longest processing time first: each sample to the least-loaded shard (ties: lowest id).
   using Load = std::pair<double, int>;
@@ -163,25 +167,27 @@ class FileLock {
 
 // Final rows of a previous run of the same campaign (the file and a resume source left by
 // an interrupted resume).
-std::vector<io::SampleRow> rows_to_resume(const Campaign& c, const fs::path& out, const fs::path& source) {
+std::vector<io::SampleRow> rows_to_resume(const Campaign& c, const io::ResultSchema& schema, const fs::path& out,
+                                          const fs::path& source) {
   std::map<std::size_t, io::SampleRow> rows;
   bool any = false;
   for (const fs::path& p : {source, out}) {
     if (!fs::exists(p)) continue;
     io::ResultsContents prev;
     try {
-      prev = io::read_results_rows(p);
+      prev = io::read_results(p, schema, true);
     } catch (const std::exception& e) {
       if (p == out && fs::exists(source)) continue;  // a half-created file from an interrupted resume
       throw RunRefused("cannot resume from " + p.string() + ": " + e.what());
     }
-    if (prev.attrs["campaign_sha256"] != c.sha256) {
-      throw RunRefused("cannot resume: " + p.string() + " holds campaign '" + prev.attrs["campaign_name"] +
-                       "' with sha256 " + prev.attrs["campaign_sha256"].substr(0, 12) + ", but " + c.path.string() +
+    if (prev.attrs.get("campaign_sha256") != c.sha256) {
+      throw RunRefused("cannot resume: " + p.string() + " holds campaign '" + prev.attrs.get("campaign_name") +
+                       "' with sha256 " + prev.attrs.get("campaign_sha256").substr(0, 12) + ", but " + c.path.string() +
                        " has sha256 " + c.sha256.substr(0, 12) + "; use --overwrite to start again");
     }
     any = true;
-    for (io::SampleRow& r : prev.rows) rows.emplace(r.index, std::move(r));
+    for (io::SampleRow& r : prev.rows)
+      if (r.status != io::SampleStatus::kPending) rows.emplace(r.index, std::move(r));
   }
   if (!any) throw RunRefused("cannot resume: " + out.string() + " does not exist");
   std::vector<io::SampleRow> v;
@@ -191,7 +197,7 @@ std::vector<io::SampleRow> rows_to_resume(const Campaign& c, const fs::path& out
 
 }  // namespace
 
-RunSummary run_campaign(const Campaign& c, const CampaignModels& m, const RunOptions& o, std::ostream& log) {
+RunSummary run_campaign(const Campaign& c, const KindModels& m, const RunOptions& o, std::ostream& log) {
   const auto t0 = std::chrono::steady_clock::now();
   RunSummary sum;
   sum.n_samples = c.sample_count();
@@ -199,17 +205,17 @@ RunSummary run_campaign(const Campaign& c, const CampaignModels& m, const RunOpt
 
   FileLock lock(o.out);
   const fs::path source = o.out.string() + ".resume-source";
+  io::ResultsLayout layout = make_layout(c, &m);
+  layout.fixed = o.extra;
+  const io::ResultSchema& schema = layout.schema;
   std::vector<io::SampleRow> reused;
   if (o.resume) {
-    reused = rows_to_resume(c, o.out, source);
+    reused = rows_to_resume(c, schema, o.out, source);
     if (!fs::exists(source)) fs::rename(o.out, source);
   } else if (fs::exists(o.out) && !o.overwrite) {
     throw RunRefused(o.out.string() + " exists; pass --resume to continue it or --overwrite to replace it");
   }
 
-  io::ResultsLayout layout = make_layout(c, m.field().name, m.field().sha256);
-  layout.string_attrs["gravity_surrogate"] = m.surrogate_summary.empty() ? "none" : m.surrogate_summary;
-  layout.fixed = o.extra;
   io::ResultsWriter writer(o.out, layout, o.resume || o.overwrite);
   std::vector<io::SampleRow> finals;  // scalar copies of every final row, for /statistics
   std::vector<char> done(sum.n_samples, 0);
@@ -237,29 +243,32 @@ RunSummary run_campaign(const Campaign& c, const CampaignModels& m, const RunOpt
   todo.erase(std::remove_if(todo.begin(), todo.end(), [&](std::size_t k) { return done[k] != 0; }), todo.end());
   {
     std::vector<double> cost(sum.n_samples, 0.0);
-    for (std::size_t k : todo) cost[k] = expected_cost(c.sample(k));
+    for (std::size_t k : todo) cost[k] = expected_cost(c, c.sample(k));
     std::stable_sort(todo.begin(), todo.end(), [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
   }
 
-  tbb::concurrent_bounded_queue<SampleResult> queue;
+  tbb::concurrent_bounded_queue<io::SampleRow> queue;
   queue.set_capacity(4 * sum.threads + 4);
   std::thread workers([&] {
     tbb::task_arena arena(sum.threads);
     arena.execute([&] {
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, todo.size(), 1), [&](const auto& range) {
         for (std::size_t k = range.begin(); k != range.end(); ++k) {
-          SampleResult r;
+          io::SampleRow r;
           r.index = todo[k];
           if (o.cancel && o.cancel->load()) {
-            r.status = SampleStatus::kPending;
+            r.status = io::SampleStatus::kPending;
           } else {
             try {
-              r = run_sample(c, m, todo[k], o.cancel);
+              r = c.kind->fly(c, m, c.sample(todo[k]), todo[k], o.cancel, true);
             } catch (const std::exception& e) {
-              r = SampleResult{};
+              // A sample that cannot be flown is recorded as failed; the campaign goes on.
+              r = io::SampleRow{};
               r.index = todo[k];
-              r.status = SampleStatus::kFailed;
+              r.status = io::SampleStatus::kFailed;
+              r.stop_event = "error";
               r.message = e.what();
+              r.values = schema.blank_values();
             }
           }
           queue.push(std::move(r));
@@ -274,10 +283,10 @@ RunSummary run_campaign(const Campaign& c, const CampaignModels& m, const RunOpt
   auto last_checkpoint = last_log;
   std::size_t since_checkpoint = 0, finished = 0;
   for (std::size_t received = 0; received < todo.size(); ++received) {
-    SampleResult r;
+    io::SampleRow r;
     queue.pop(r);
     const auto now = std::chrono::steady_clock::now();
-    if (r.status != SampleStatus::kPending) {
+    if (r.status != io::SampleStatus::kPending) {
       writer.write(r);
       keep(std::move(r));
       ++finished;
@@ -308,7 +317,7 @@ RunSummary run_campaign(const Campaign& c, const CampaignModels& m, const RunOpt
   sum.n_run = finished;
   sum.interrupted = o.cancel && o.cancel->load();
   sum.n_pending = sum.n_samples - finals.size();
-  writer.write_statistics(compute_statistics(c, finals));
+  writer.write_statistics(compute_statistics(c, schema, finals));
   writer.close();
   sum.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sum;
@@ -317,33 +326,44 @@ RunSummary run_campaign(const Campaign& c, const CampaignModels& m, const RunOpt
 std::size_t merge_results(const fs::path& out, const std::vector<fs::path>& shards, bool overwrite) {
   if (shards.empty()) throw RunRefused("merge needs at least one shard file");
   if (fs::exists(out) && !overwrite) throw RunRefused(out.string() + " exists; pass --overwrite to replace it");
+  const io::RootAttributes first = io::read_root_attributes(shards.front());
+  const Campaign c = campaign_of_file(first, shards.front());
+  io::ResultsLayout layout = make_layout(c, nullptr);
+  const io::ResultSchema& schema = layout.schema;
   std::map<std::size_t, io::SampleRow> rows;
-  std::string sha, toml, grav, grav_sha, name;
   for (const fs::path& p : shards) {
-    io::ResultsContents sc = io::read_results_rows(p);
-    if (sha.empty()) {
-      sha = sc.attrs["campaign_sha256"];
-      toml = sc.attrs["campaign_toml"];
-      grav = sc.attrs["gravity_model"];
-      grav_sha = sc.attrs["gravity_sha256"];
-      name = sc.attrs["campaign_name"];
-    } else if (sc.attrs["campaign_sha256"] != sha) {
-      throw RunRefused(p.string() + " belongs to another campaign (sha256 " + sc.attrs["campaign_sha256"].substr(0, 12) +
-                       " vs " + sha.substr(0, 12) + ")");
+    io::ResultsContents sc = io::read_results(p, schema, true);
+    if (sc.attrs.get("campaign_sha256") != c.sha256) {
+      throw RunRefused(p.string() + " belongs to another campaign (sha256 " + sc.attrs.get("campaign_sha256").substr(0, 12) +
+                       " vs " + c.sha256.substr(0, 12) + ")");
     }
-    for (io::SampleRow& r : sc.rows) rows.emplace(r.index, std::move(r));
+    if (p == shards.front()) {
+      // What the run wrote is authoritative: its root attributes (surrogate description,
+      // gravity checksum, format), its /inputs (tuned weights applied) and /tuning.
+      layout.string_attrs = sc.attrs.strings;
+      layout.number_attrs = sc.attrs.numbers;
+      layout.number_attrs["format_version"] = io::kResultsFormatVersion;
+      layout.string_attrs["kind"] = c.kind->name();
+      std::map<std::string, io::InputColumn> by_name;
+      for (io::InputColumn& col : sc.inputs) by_name[col.name] = std::move(col);
+      for (io::InputColumn& col : layout.inputs) {
+        auto it = by_name.find(col.name);
+        if (it != by_name.end() && it->second.values.size() == col.values.size()) col.values = std::move(it->second.values);
+      }
+      layout.fixed = std::move(sc.fixed);
+    }
+    for (io::SampleRow& r : sc.rows)
+      if (r.status != io::SampleStatus::kPending) rows.emplace(r.index, std::move(r));
   }
-  Campaign c = parse_campaign(toml, shards.front());
-  c.name = name;
   FileLock lock(out);
-  io::ResultsWriter writer(out, make_layout(c, grav, grav_sha), overwrite);
+  io::ResultsWriter writer(out, layout, overwrite);
   std::vector<io::SampleRow> finals;
   for (auto& [k, r] : rows) {
     writer.write(r);
     r.trajectory.clear();
     finals.push_back(std::move(r));
   }
-  writer.write_statistics(compute_statistics(c, finals));
+  writer.write_statistics(compute_statistics(c, schema, finals));
   writer.close();
   return c.sample_count() - finals.size();
 }

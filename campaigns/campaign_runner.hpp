@@ -1,8 +1,8 @@
 #pragma once
 // Runs the samples of a campaign across threads and streams the rows into one results file.
 //
-// Shape (heyoka's ensembles): one immutable CampaignModels shared by all workers; each sample
-// builds its own dynamics and workspace; workers never touch HDF5 - finished rows travel
+// Shape (heyoka's ensembles): one immutable KindModels shared by all workers; each sample
+// is flown by its mission kind (campaigns/mission_kind.hpp) with its own dynamics and workspace; workers never touch HDF5 - finished rows travel
 // through a bounded queue to the single writer (the calling thread), which checkpoints at
 // least every 2 s and every 256 rows. Samples start longest expected cost first. Results
 // depend only on each sample's inputs, never on thread count or order.
@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "campaigns/campaign.hpp"
-#include "campaigns/campaign_models.hpp"
+#include "campaigns/mission_kind.hpp"
 #include "io/results_file.hpp"
 
 namespace perilune::campaigns {
@@ -39,7 +39,7 @@ struct RunOptions {
   int shard_index = 0, shard_count = 1;  // --shard K/N (0-based index here)
   ProgressMode progress = ProgressMode::kAuto;
   const std::atomic<bool>* cancel = nullptr;
-  std::vector<io::FixedDataset> extra;  // e.g. /tuning, written with the layout
+  std::vector<io::FixedDataset> extra;  // e.g. /tuning (MissionKind::prepare), written with the layout
 };
 
 struct RunSummary {
@@ -53,23 +53,28 @@ struct RunSummary {
   int threads = 0;
 };
 
-io::ResultsLayout make_layout(const Campaign& c, const std::string& gravity_name,
-                              const std::string& gravity_sha256);
-RunSummary run_campaign(const Campaign& c, const CampaignModels& m, const RunOptions& o,
-                        std::ostream& log);
+// The file layout of a campaign: generic root attributes, /inputs, the kind's columns and
+// trajectory variables, /statistics; `models` adds the kind's root attributes.
+io::ResultsLayout make_layout(const Campaign& c, const KindModels* models);
+RunSummary run_campaign(const Campaign& c, const KindModels& m, const RunOptions& o, std::ostream& log);
 
 // The sample indices shard k of n runs: longest-processing-time-first assignment of the
 // samples by expected cost, so shards take about equal time.
 std::vector<std::size_t> shard_samples(const Campaign& c, int k, int n);
 
 // Builds one results file from shard files of the same campaign; returns rows still pending.
+// The root attributes, /inputs and fixed groups (/tuning) are taken from the first shard,
+// as written (tuned weights and surrogate descriptions included), not rebuilt.
 std::size_t merge_results(const std::filesystem::path& out, const std::vector<std::filesystem::path>& shards,
                           bool overwrite);
 
 // CPUs this process may run on (affinity mask and cgroup CPU quota).
 int available_cpus();
 
-// Rough cost of one sample relative to others (for ordering, sharding and estimates).
-double expected_cost(const Scenario& s);
+// Rough cost of one sample relative to others (the kind's, for ordering and sharding).
+double expected_cost(const Campaign& c, const Scenario& s);
+
+// The campaign a results file was written from (its campaign_toml, parsed), for readers.
+Campaign campaign_of_file(const io::RootAttributes& attrs, const std::filesystem::path& file);
 
 }  // namespace perilune::campaigns

@@ -10,18 +10,10 @@ namespace {
 
 constexpr double kZ = 1.959963984540054;  // 97.5% standard normal quantile
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
-const char* const kMetrics[] = {"lifetime_days", "maintenance_days", "fuel_used_kg"};
-
-double metric(const io::SampleRow& r, int k) {
-  return k == 0 ? r.lifetime_days : k == 1 ? r.maintenance_days : r.fuel_used_kg;
-}
+const char* const kSuffixes[] = {"_std", "_q05", "_q50", "_q95", "_mean_ci_low", "_mean_ci_high", "_q50_ci_low", "_q50_ci_high"};
 
 bool usable(const io::SampleRow& r) {
   return r.status == io::SampleStatus::kImpact || r.status == io::SampleStatus::kMaxDuration;
-}
-
-bool impacted_with_fuel_left(const io::SampleRow& r) {
-  return r.status == io::SampleStatus::kImpact && r.maintenance_days > 0 && std::isnan(r.fuel_depleted_days);
 }
 
 double quantile_sorted(const std::vector<double>& x, double q) {
@@ -33,19 +25,18 @@ double quantile_sorted(const std::vector<double>& x, double q) {
 }
 
 std::vector<double> survival_grid(const Campaign& c) {
-  double max_days = c.base.max_days;
-  for (const GridAxis& ax : c.grid)
-    if (ax.key == "campaign.max_days")
-      for (double v : ax.values) max_days = std::max(max_days, v);
   const int n = 366;
   std::vector<double> g(n);
-  for (int k = 0; k < n; ++k) g[k] = max_days * k / (n - 1);
+  for (int k = 0; k < n; ++k) g[k] = c.horizon_days * k / (n - 1);
   return g;
 }
 
-std::vector<double> thrust_levels(const Campaign& c) {
+// Distinct values of the survival group key over the samples (none when the kind has none).
+std::vector<double> group_levels(const Campaign& c, const StatisticsSpec& spec) {
+  if (spec.group_key.empty()) return {};
+  const std::size_t key = c.key_index(spec.group_key);
   std::set<double> levels;
-  for (std::size_t k = 0; k < c.sample_count(); ++k) levels.insert(c.sample(k).thrust_mN);
+  for (std::size_t k = 0; k < c.sample_count(); ++k) levels.insert(c.sample(k)[key]);
   return {levels.begin(), levels.end()};
 }
 
@@ -147,38 +138,37 @@ void plan_statistics(const Campaign& c, io::ResultsLayout& L) {
   if (c.grid.empty()) {
     L.stat_scales.push_back({"grid_point", {0.0}, "1"});
   } else {
-    for (std::size_t a = 0; a < c.grid.size(); ++a) {
-      const NumericKey* k = find_numeric_key(c.grid[a].key);
-      L.stat_scales.push_back({dims[a], c.grid[a].values, k->unit});
-    }
+    for (std::size_t a = 0; a < c.grid.size(); ++a) L.stat_scales.push_back({dims[a], c.grid[a].values, c.find_key(c.grid[a].key)->unit});
   }
+  const StatisticsSpec spec = c.kind->statistics();
   const bool dispersed = c.dispersion.samples_per_point > 1;
-  const char* units[] = {"day", "day", "kg"};
-  for (int m = 0; m < 3; ++m) {
-    const std::string name = kMetrics[m];
-    L.stat_specs.push_back({name, units[m], dims});
+  for (const std::string& name : spec.metrics) {
+    const std::string unit = L.schema.column(name).units;
+    L.stat_specs.push_back({name, unit, dims});
+    if (dispersed)
+      for (const char* suffix : kSuffixes) L.stat_specs.push_back({name + suffix, unit, dims});
+  }
+  for (const auto& prop : spec.proportions) {
+    L.stat_specs.push_back({prop.name, "1", dims});
     if (dispersed) {
-      for (const char* suffix : {"_std", "_q05", "_q50", "_q95", "_mean_ci_low", "_mean_ci_high", "_q50_ci_low", "_q50_ci_high"})
-        L.stat_specs.push_back({name + suffix, units[m], dims});
+      L.stat_specs.push_back({prop.name + "_wilson_low", "1", dims});
+      L.stat_specs.push_back({prop.name + "_wilson_high", "1", dims});
     }
   }
-  L.stat_specs.push_back({"impacted_with_fuel_left", "1", dims});
-  if (dispersed) {
-    L.stat_specs.push_back({"impacted_with_fuel_left_wilson_low", "1", dims});
-    L.stat_specs.push_back({"impacted_with_fuel_left_wilson_high", "1", dims});
-  }
+  if (spec.survival_column.empty()) return;
   L.stat_scales.push_back({"survival_time_days", survival_grid(c), "day"});
   for (const char* s : {"survival", "survival_ci_low", "survival_ci_high"})
     L.stat_specs.push_back({s, "1", {"survival_time_days"}});
-  const std::vector<double> levels = thrust_levels(c);
+  const std::vector<double> levels = group_levels(c, spec);
   if (levels.size() > 1) {
-    L.stat_scales.push_back({"thrust_level_mN", levels, "mN"});
-    L.stat_specs.push_back({"survival_by_thrust", "1", {"thrust_level_mN", "survival_time_days"}});
+    L.stat_scales.push_back({spec.group_scale, levels, c.find_key(spec.group_key)->unit});
+    L.stat_specs.push_back({spec.group_dataset, "1", {spec.group_scale, "survival_time_days"}});
   }
 }
 
-std::map<std::string, std::vector<double>> compute_statistics(const Campaign& c,
+std::map<std::string, std::vector<double>> compute_statistics(const Campaign& c, const io::ResultSchema& schema,
                                                               const std::vector<io::SampleRow>& rows) {
+  const StatisticsSpec spec = c.kind->statistics();
   std::map<std::string, std::vector<double>> out;
   const std::size_t points = c.grid_point_count(), N = c.dispersion.samples_per_point;
   const bool dispersed = N > 1;
@@ -187,18 +177,17 @@ std::map<std::string, std::vector<double>> compute_statistics(const Campaign& c,
   for (const io::SampleRow& r : rows)
     if (r.index < by_index.size()) by_index[r.index] = &r;
 
-  for (int m = 0; m < 3; ++m) {
-    const std::string name = kMetrics[m];
+  for (const std::string& name : spec.metrics) {
+    const std::size_t col = schema.offset(name);
     auto& mean = out[name];
     mean.assign(points, kNaN);
-    const char* suffixes[] = {"_std", "_q05", "_q50", "_q95", "_mean_ci_low", "_mean_ci_high", "_q50_ci_low", "_q50_ci_high"};
     if (dispersed)
-      for (const char* sfx : suffixes) out[name + sfx].assign(points, kNaN);
+      for (const char* sfx : kSuffixes) out[name + sfx].assign(points, kNaN);
     for (std::size_t g = 0; g < points; ++g) {
       std::vector<double> x;
       for (std::size_t j = 0; j < N; ++j) {
         const io::SampleRow* r = by_index[g * N + j];
-        if (r && usable(*r)) x.push_back(metric(*r, m));
+        if (r && usable(*r)) x.push_back(r->values[col]);
       }
       const Interval mi = mean_interval(x);
       mean[g] = mi.estimate;
@@ -214,49 +203,54 @@ std::map<std::string, std::vector<double>> compute_statistics(const Campaign& c,
       out[name + "_q50_ci_high"][g] = q50.high;
     }
   }
-  auto& fuel = out["impacted_with_fuel_left"];
-  fuel.assign(points, kNaN);
-  if (dispersed) {
-    out["impacted_with_fuel_left_wilson_low"].assign(points, kNaN);
-    out["impacted_with_fuel_left_wilson_high"].assign(points, kNaN);
-  }
-  for (std::size_t g = 0; g < points; ++g) {
-    std::size_t n = 0, k = 0;
-    for (std::size_t j = 0; j < N; ++j) {
-      const io::SampleRow* r = by_index[g * N + j];
-      if (!r || !usable(*r)) continue;
-      ++n;
-      if (impacted_with_fuel_left(*r)) ++k;
-    }
-    const Interval w = wilson_interval(k, n);
-    fuel[g] = w.estimate;
+  for (const auto& prop : spec.proportions) {
+    auto& frac = out[prop.name];
+    frac.assign(points, kNaN);
     if (dispersed) {
-      out["impacted_with_fuel_left_wilson_low"][g] = w.low;
-      out["impacted_with_fuel_left_wilson_high"][g] = w.high;
+      out[prop.name + "_wilson_low"].assign(points, kNaN);
+      out[prop.name + "_wilson_high"].assign(points, kNaN);
+    }
+    for (std::size_t g = 0; g < points; ++g) {
+      std::size_t n = 0, k = 0;
+      for (std::size_t j = 0; j < N; ++j) {
+        const io::SampleRow* r = by_index[g * N + j];
+        if (!r || !usable(*r)) continue;
+        ++n;
+        if (prop.test(*r, schema)) ++k;
+      }
+      const Interval w = wilson_interval(k, n);
+      frac[g] = w.estimate;
+      if (dispersed) {
+        out[prop.name + "_wilson_low"][g] = w.low;
+        out[prop.name + "_wilson_high"][g] = w.high;
+      }
     }
   }
+  if (spec.survival_column.empty()) return out;
+  const std::size_t tcol = schema.offset(spec.survival_column);
   const std::vector<double> grid = survival_grid(c);
   std::vector<double> times;
   std::vector<bool> events;
   for (const io::SampleRow* r : by_index) {
     if (!r || !usable(*r)) continue;
-    times.push_back(r->lifetime_days);
+    times.push_back(r->values[tcol]);
     events.push_back(r->status == io::SampleStatus::kImpact);
   }
   const SurvivalCurve km = kaplan_meier(times, events, grid);
   out["survival"] = km.survival;
   out["survival_ci_low"] = km.low;
   out["survival_ci_high"] = km.high;
-  const std::vector<double> levels = thrust_levels(c);
+  const std::vector<double> levels = group_levels(c, spec);
   if (levels.size() > 1) {
-    auto& by = out["survival_by_thrust"];
+    auto& by = out[spec.group_dataset];
+    const std::size_t key = c.key_index(spec.group_key);
     for (double level : levels) {
       std::vector<double> t;
       std::vector<bool> e;
       for (std::size_t k = 0; k < by_index.size(); ++k) {
         const io::SampleRow* r = by_index[k];
-        if (!r || !usable(*r) || c.sample(k).thrust_mN != level) continue;
-        t.push_back(r->lifetime_days);
+        if (!r || !usable(*r) || c.sample(k)[key] != level) continue;
+        t.push_back(r->values[tcol]);
         e.push_back(r->status == io::SampleStatus::kImpact);
       }
       const SurvivalCurve s = kaplan_meier(t, e, grid);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "campaigns/campaign.hpp"
+#include "campaigns/mission_kind.hpp"
 #include "io/results_file.hpp"
 
 namespace perilune::campaigns {
@@ -32,10 +33,13 @@ struct SurvivalCurve {
 SurvivalCurve kaplan_meier(const std::vector<double>& times, const std::vector<bool>& event,
                            const std::vector<double>& grid);
 
-// Datasets and scales /statistics will hold (known before the run, as SWMR requires).
+// Datasets and scales /statistics will hold (known before the run, as SWMR requires), from
+// the kind's StatisticsSpec: per grid point each metric column (and with dispersions its
+// std, quantiles and intervals), each proportion (with Wilson intervals), and the survival
+// curve of the survival column (split by the group key when it takes several values).
 void plan_statistics(const Campaign& c, io::ResultsLayout& layout);
 // Their values from the final rows (indexed by sample; pending or failed rows are skipped).
-std::map<std::string, std::vector<double>> compute_statistics(const Campaign& c,
+std::map<std::string, std::vector<double>> compute_statistics(const Campaign& c, const io::ResultSchema& schema,
                                                               const std::vector<io::SampleRow>& rows);
 
 }  // namespace perilune::campaigns

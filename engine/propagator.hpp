@@ -7,9 +7,9 @@
 // whether its switching function changed sign. The earliest root is located on the dense
 // output to `event_time_tol` (no force evaluations), then the step is re-taken from its
 // start to exactly that time so the state at the discontinuity carries the stepper's full
-// accuracy, never the interpolant's. The detector acts (stop, or change the system's mode)
-// and the integration restarts there with a fresh derivative: nothing is carried across a
-// discontinuity. Output and statistics read the dense segments; they never shorten steps.
+// accuracy, never the interpolant's. The detector acts (stop, change the system's mode, or
+// reset the state: an impulsive burn) and the integration restarts there with a fresh
+// derivative and no multistep history: nothing is carried across a discontinuity. Output and statistics read the dense segments; they never shorten steps.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -24,7 +24,9 @@
 
 namespace perilune::engine {
 
-enum class EventAction { kContinue, kStop };
+// kResetState: the propagation continues from the state EventDetector::reset_state returns
+// (an instantaneous delta-V, a mass change), with the restart rules of any event.
+enum class EventAction { kContinue, kStop, kResetState };
 
 template <int N>
 class EventDetector {
@@ -34,6 +36,8 @@ class EventDetector {
   virtual double g(double t, const Vec<N>& y) = 0;
   // Called at the located event with the exact state; may change the system's mode.
   virtual EventAction on_event(double t, const Vec<N>& y) = 0;
+  // After on_event returned kResetState: the state to continue from (default: unchanged).
+  virtual Vec<N> reset_state(double /*t*/, const Vec<N>& y) { return y; }
   // Longest interval between two evaluations of g inside a step (Orekit's maxCheck): a sign
   // change and change back within a step shorter than this can be missed, a longer one cannot.
   virtual double max_check() const { return std::numeric_limits<double>::infinity(); }
@@ -70,11 +74,13 @@ struct PropagationStats {
   long n_rejected = 0;
   long n_evals = 0;
   long n_events = 0;
+  long n_resets = 0;  // events that reset the state
 };
 
 template <int N>
 struct PropagationOutcome {
   PropagationStatus status = PropagationStatus::kReachedEnd;
+  int stopped_by = -1;  // index of the detector that stopped it (kStoppedByEvent)
   double t = 0.0;
   Vec<N> y;
   PropagationStats stats;
@@ -245,9 +251,11 @@ class Propagator {
       const EventAction action = detectors[hit]->on_event(t_hit, y_event);
       if (!detectors[hit]->is_guard()) signs_[hit] = -signs_[hit];  // a guard's sign is re-read below
       t = t_hit;
-      y = y_event;
+      y = action == EventAction::kResetState ? detectors[hit]->reset_state(t_hit, y_event) : y_event;
+      if (action == EventAction::kResetState) ++st.n_resets;
       if (action == EventAction::kStop) {
         out.status = PropagationStatus::kStoppedByEvent;
+        out.stopped_by = hit;
         out.t = t;
         out.y = y;
         return out;
@@ -262,11 +270,17 @@ class Propagator {
           if (static_cast<int>(k) == hit || !detectors[k]->is_guard()) continue;
           if (detectors[k]->g(t, y) < 0.0) {
             ++st.n_events;
-            if (detectors[k]->on_event(t, y) == EventAction::kStop) {
+            const EventAction a = detectors[k]->on_event(t, y);
+            if (a == EventAction::kStop) {
               out.status = PropagationStatus::kStoppedByEvent;
+              out.stopped_by = static_cast<int>(k);
               out.t = t;
               out.y = y;
               return out;
+            }
+            if (a == EventAction::kResetState) {
+              y = detectors[k]->reset_state(t, y);
+              ++st.n_resets;
             }
             fired = true;
           }

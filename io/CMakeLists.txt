@@ -7,6 +7,7 @@ add_library(perilune_io
   surrogate_cache.cpp
   gravity_readers.cpp
   chebyshev_file.cpp
+  result_schema.cpp
   results_file.cpp
 )
 target_include_directories(perilune_io PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${HDF5_INCLUDE_DIRS})

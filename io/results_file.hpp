@@ -1,20 +1,28 @@
 #pragma once
-// The campaign results file (HDF5, format_version 1; ../shared/spec/interface.md and
-// docs/results-format.md).
+// The campaign results file (HDF5, format_version 2; ../shared/spec/interface.md and
+// docs/results-format.md). Its /results and /trajectories datasets come from the mission
+// kind's io::ResultSchema; nothing here names a kind's quantity.
 //
 // Every dataset is created up front, chunked, in a file with the latest library version
 // bounds; then the file switches to SWMR mode so another process can open it with
 // h5py.File(path, "r", swmr=True) and see every row whose status is no longer pending.
 // Per-sample datasets share the dimension scale /sample; units attributes everywhere.
+//
+// Format 2 = format 1 plus /results/stop_event (which event ended each sample), the root
+// attribute `kind`, and a description attribute on every /results column. Files of
+// format 1 read as format 2 with stop_event "" and kind "lunar".
 #include <filesystem>
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "io/result_schema.hpp"
 #include "io/sample_row.hpp"
 
 namespace perilune::io {
+
+constexpr int kResultsFormatVersion = 2;
 
 struct InputColumn {
   std::string name;  // e.g. "orbit_i_deg"
@@ -50,18 +58,14 @@ struct ResultsLayout {
   std::size_t n_samples = 0;
   std::vector<InputColumn> inputs;
   std::vector<std::string> grid_axes;          // key names
-  std::vector<std::vector<double>> grid_values;  // values per axis
   std::vector<std::vector<int>> grid_index;    // [sample][axis]
-  std::vector<double> histogram_edges_km;      // n_bins + 1, -inf/+inf at the ends
-  std::vector<std::string> trajectory_vars;
+  ResultSchema schema;                         // the kind's columns
+  std::vector<std::string> trajectory_vars;    // the campaign's choice among schema.trajectory
   std::vector<double> time_days;               // trajectory output times
   std::vector<StatScale> stat_scales;
   std::vector<StatSpec> stat_specs;
   std::vector<FixedDataset> fixed;
 };
-
-// Unit of a trajectory variable ("km", "deg", "1", ...).
-std::string trajectory_unit(const std::string& var);
 
 class ResultsWriter {
  public:
@@ -86,25 +90,31 @@ class ResultsWriter {
   std::unique_ptr<Impl> impl_;
 };
 
-// What `perilune summary` prints, read back from a file.
-struct ResultsSummary {
-  std::map<std::string, std::string> attrs;
-  std::size_t n_samples = 0;
-  std::vector<std::string> input_names;
-  std::vector<std::vector<double>> inputs;  // [column][sample]
-  std::vector<int> status;
-  std::map<std::string, std::vector<double>> results;  // scalar float columns
-  std::vector<std::string> messages;
+// The root attributes of a results file, as text (numbers with %.17g), string and numeric
+// ones also kept apart so a merge can write them back with their types. Throws
+// std::runtime_error naming the file when it is not a Perilune results file.
+struct RootAttributes {
+  std::map<std::string, std::string> text;
+  std::map<std::string, std::string> strings;
+  std::map<std::string, double> numbers;
+  std::string get(const std::string& k) const {
+    auto it = text.find(k);
+    return it == text.end() ? std::string() : it->second;
+  }
 };
-ResultsSummary read_results_summary(const std::filesystem::path& path);
+RootAttributes read_root_attributes(const std::filesystem::path& path);
 
-// Everything needed to resume or merge: the root attributes and every final row (with its
-// trajectory), read with SWMR-read so a file left by a killed writer is readable.
+// A results file read back in the layout of `schema` (a column the file lacks reads as its
+// blank value: files of older formats). Opened as a SWMR reader when possible, so a file
+// left by a killed writer is readable.
 struct ResultsContents {
-  std::map<std::string, std::string> attrs;
+  RootAttributes attrs;
   std::size_t n_samples = 0;
-  std::vector<SampleRow> rows;  // final rows only
+  std::vector<InputColumn> inputs;   // /inputs/<key> in name order (grid_index excluded)
+  std::vector<SampleRow> rows;       // every row (pending ones with status kPending)
+  std::vector<FixedDataset> fixed;   // datasets of groups outside the standard layout (/tuning)
 };
-ResultsContents read_results_rows(const std::filesystem::path& path);
+ResultsContents read_results(const std::filesystem::path& path, const ResultSchema& schema,
+                             bool trajectories);
 
 }  // namespace perilune::io

@@ -9,6 +9,7 @@ add_library(perilune_models
   orbital_elements.cpp
   shadow.cpp
   control_liu2022.cpp
+  liu2022_strategy.cpp
   lunar_dynamics.cpp
 )
 target_include_directories(perilune_models PUBLIC ${PROJECT_SOURCE_DIR})

@@ -10,18 +10,16 @@ namespace perilune::models {
 LunarDynamics::LunarDynamics(const SphericalHarmonicGravity& gravity,
                              const LunarEnvironment& env, PerturbationSwitches perturbations,
                              double epoch_tdb_seconds, const Spacecraft& craft,
-                             std::optional<Liu2022Law> law, ShadowModel shadow,
-                             const Mat3& equator_to_icrf)
+                             ShadowModel shadow, const Mat3& equator_to_icrf)
     : gravity_(gravity),
       env_(env),
       ws_(gravity.make_workspace()),
       pert_(perturbations),
       epoch_(epoch_tdb_seconds),
       craft_(craft),
-      law_(std::move(law)),
       shadow_(shadow),
       eq_to_icrf_(equator_to_icrf) {
-  units_.length_km = 1738.0;
+  units_.length_km = constants::kRadiusMoon;
   units_.time_s = std::sqrt(units_.length_km * units_.length_km * units_.length_km / gravity.mu());
   units_.mass_kg = craft.mass_kg;
 }
@@ -71,13 +69,9 @@ void LunarDynamics::derivative(double t, const State& y, State& dy) {
   if (pert_.sun) acc += third_body_point_mass(constants::kMuSun, r, env.sun_km);
 
   double mdot = 0.0;
-  const double lit = law_ && mode_.engine_commanded && mode_.fuel_left ? lit_fraction(r, env.sun_km) : 0.0;
+  const double lit = thrust_ && mode_.engine_commanded && mode_.fuel_left ? lit_fraction(r, env.sun_km) : 0.0;
   if (lit > 0.0) {
-    const Vec3 v = velocity_kms(y);
-    const Vec3 r_eq = eq_to_icrf_.transpose() * r;
-    const Vec3 v_eq = eq_to_icrf_.transpose() * v;
-    const OsculatingDetail osc = cartesian_to_osculating(r_eq, v_eq, gravity_.mu());
-    const Vec3 dir = eq_to_icrf_ * law_->direction(osc, r_eq, v_eq);
+    const Vec3 dir = thrust_->direction(r, velocity_kms(y));
     const double m = mass_kg(y);
     const double thrust_n = craft_.thrust_N() * lit;
     acc += (thrust_n / m * 1e-3) * dir;  // N/kg = m/s^2 -> km/s^2

@@ -6,14 +6,15 @@
 //   r'' = a_M + a_E + a_S + a_T,    m' = -|T| f_lit / (Isp g0) while thrust is produced
 //
 // a_M: spherical-harmonic field evaluated in the body-fixed frame and rotated back;
-// a_E, a_S: third bodies (direct minus indirect); a_T = |T| f_lit / m along the control
-// direction. The discrete mode (engine commanded on, fuel left, light) changes only at
-// events, so within a step the right-hand side is smooth.
+// a_E, a_S: third bodies (direct minus indirect); a_T = |T| f_lit / m along the direction a
+// ThrustDirection gives (the maintenance strategy's: models/maintenance_strategy.hpp; the
+// dynamics does not know which strategy it flies). The discrete mode (engine commanded on,
+// fuel left, light) changes only at events, so within a step the right-hand side is smooth.
 #include <functional>
-#include <optional>
 
 #include "engine/ode_types.hpp"
-#include "models/control_liu2022.hpp"
+#include "models/constants.hpp"
+#include "models/orbital_elements.hpp"
 #include "models/gravity_surrogate.hpp"
 #include "models/lunar_environment.hpp"
 #include "models/shadow.hpp"
@@ -37,11 +38,20 @@ struct DynamicsMode {
 };
 
 struct NormalizedUnits {
-  double length_km = 1738.0;
+  double length_km = constants::kRadiusMoon;
   double time_s = 0.0;
   double mass_kg = 1.0;
   double velocity_kms() const { return length_km / time_s; }
   double accel_kms2() const { return length_km / (time_s * time_s); }
+};
+
+// Where a continuously thrusting strategy points the engine: a unit vector (ICRF) at an
+// ICRF position (km) and velocity (km/s); the zero vector when there is no preferred
+// direction. Called once per force evaluation while thrust is produced.
+class ThrustDirection {
+ public:
+  virtual ~ThrustDirection() = default;
+  virtual Vec3 direction(const Vec3& r_icrf_km, const Vec3& v_icrf_kms) const = 0;
 };
 
 class LunarDynamics {
@@ -52,17 +62,20 @@ class LunarDynamics {
 
   LunarDynamics(const SphericalHarmonicGravity& gravity, const LunarEnvironment& env,
                 PerturbationSwitches perturbations, double epoch_tdb_seconds,
-                const Spacecraft& craft, std::optional<Liu2022Law> law, ShadowModel shadow,
-                const Mat3& equator_to_icrf);
+                const Spacecraft& craft, ShadowModel shadow, const Mat3& equator_to_icrf);
 
   void derivative(double t, const State& y, State& dy);
 
-  // False while the feedback law steers the thrust: its direction can swing within
-  // seconds (the out-of-plane term changes sign at the nodes), which multistep methods must
-  // not difference across (engine/stormer_cowell.hpp).
+  // False while a thrust law steers: its direction can swing within seconds (the liu2022
+  // out-of-plane term changes sign at the nodes), which multistep methods must not
+  // difference across (engine/stormer_cowell.hpp).
   bool rhs_smooth() const {
-    return !(law_ && mode_.engine_commanded && mode_.fuel_left && mode_.light != LightMode::kUmbra);
+    return !(thrust_ && mode_.engine_commanded && mode_.fuel_left && mode_.light != LightMode::kUmbra);
   }
+
+  // The engine's direction while it thrusts (nullptr: no continuous thrust). Not owned.
+  void use_thrust(const ThrustDirection* t) { thrust_ = t; }
+  bool thrust_attached() const { return thrust_ != nullptr; }
 
   // Evaluate the field through this surrogate of the same kernel (nullptr: the exact kernel).
   void use_surrogate(const GravitySurrogate* s) { surrogate_ = s; }
@@ -77,12 +90,11 @@ class LunarDynamics {
 
   DynamicsMode& mode() { return mode_; }
   const DynamicsMode& mode() const { return mode_; }
-  bool controlled() const { return law_.has_value(); }
-  const Liu2022Law* law() const { return law_ ? &*law_ : nullptr; }
   ShadowModel shadow_model() const { return shadow_; }
   const Spacecraft& spacecraft() const { return craft_; }
   const LunarEnvironment& environment() const { return env_; }
   const Mat3& equator_to_icrf() const { return eq_to_icrf_; }
+  double mu() const { return gravity_.mu(); }  // km^3/s^2 of the field flown
 
   // Lit fraction of the Sun's disc in the current light mode: 1 lit, 0 umbra, the conical
   // overlap formula in penumbra (the thrust is scaled by it).
@@ -107,7 +119,7 @@ class LunarDynamics {
   PerturbationSwitches pert_;
   double epoch_;
   Spacecraft craft_;
-  std::optional<Liu2022Law> law_;
+  const ThrustDirection* thrust_ = nullptr;
   ShadowModel shadow_;
   Mat3 eq_to_icrf_;
   NormalizedUnits units_;

@@ -10,6 +10,7 @@
 
 #include "engine/propagator.hpp"
 #include "models/constants.hpp"
+#include "models/control_liu2022.hpp"
 #include "models/lunar_dynamics.hpp"
 
 namespace perilune::models {
@@ -44,9 +45,9 @@ class ImpactDetector final : public LunarDetector {
 // deviation above its stop tolerance; OFF: every deviation below its start tolerance.
 class SwitchingDetector final : public LunarDetector {
  public:
-  SwitchingDetector(LunarDynamics& d, EventLog& log) : d_(d), log_(log) {}
+  SwitchingDetector(LunarDynamics& d, const Liu2022Law& law, EventLog& log) : d_(d), law_(law), log_(log) {}
   double g(double, const LunarState& y) override {
-    const Liu2022Law& law = *d_.law();
+    const Liu2022Law& law = law_;
     const OsculatingDetail osc = d_.osculating_equatorial(y);
     return d_.mode().engine_commanded ? law.deviation_ratio(osc, law.stop_tol) - 1.0
                                       : 1.0 - law.deviation_ratio(osc, law.start_tol);
@@ -60,6 +61,7 @@ class SwitchingDetector final : public LunarDetector {
 
  private:
   LunarDynamics& d_;
+  const Liu2022Law& law_;
   EventLog& log_;
 };
 

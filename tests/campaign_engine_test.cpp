@@ -35,19 +35,18 @@ fs::path write(const fs::path& dir, const std::string& name, const std::string& 
 
 // /inputs and /results equal (wall_seconds aside), trajectories too.
 void expect_same_rows(const fs::path& a, const fs::path& b) {
-  const auto x = io::read_results_rows(a), y = io::read_results_rows(b);
-  ASSERT_EQ(x.rows.size(), y.rows.size());
-  for (std::size_t k = 0; k < x.rows.size(); ++k) {
-    const auto &p = x.rows[k], &q = y.rows[k];
+  const auto fx = perilune::testing::read_file(a), fy = perilune::testing::read_file(b);
+  const auto x = fx.finals(), y = fy.finals();
+  ASSERT_EQ(x.size(), y.size());
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    const auto &p = x[k], &q = y[k];
     ASSERT_EQ(p.index, q.index);
     EXPECT_EQ(p.status, q.status);
-    EXPECT_EQ(p.n_steps, q.n_steps);
-    EXPECT_EQ(p.n_force_evals, q.n_force_evals);
-    EXPECT_TRUE(p.lifetime_days == q.lifetime_days || (std::isnan(p.lifetime_days) && std::isnan(q.lifetime_days)));
-    EXPECT_EQ(p.fuel_used_kg, q.fuel_used_kg);
-    EXPECT_EQ(p.min_altitude_km, q.min_altitude_km);
-    EXPECT_EQ(p.burn_count, q.burn_count);
+    EXPECT_EQ(p.stop_event, q.stop_event);
     EXPECT_EQ(p.message, q.message);
+    ASSERT_EQ(p.values.size(), q.values.size());
+    for (std::size_t v = 0; v < p.values.size(); ++v)
+      EXPECT_TRUE(perilune::testing::same_value(p.values[v], q.values[v])) << "row " << k << " value " << v;
     ASSERT_EQ(p.trajectory.size(), q.trajectory.size());
     for (std::size_t v = 0; v < p.trajectory.size(); ++v)
       for (std::size_t t = 0; t < p.trajectory[v].size(); ++t) {
@@ -55,14 +54,14 @@ void expect_same_rows(const fs::path& a, const fs::path& b) {
         ASSERT_TRUE(u == w || (std::isnan(u) && std::isnan(w))) << "row " << k;
       }
   }
-  const auto s = io::read_results_summary(a), t = io::read_results_summary(b);
-  ASSERT_EQ(s.inputs.size(), t.inputs.size());
-  for (std::size_t c = 0; c < s.inputs.size(); ++c) EXPECT_EQ(s.inputs[c], t.inputs[c]) << s.input_names[c];
+  const auto &s = fx.contents.inputs, &t = fy.contents.inputs;
+  ASSERT_EQ(s.size(), t.size());
+  for (std::size_t c = 0; c < s.size(); ++c) EXPECT_EQ(s[c].values, t[c].values) << s[c].name;
 }
 
 std::size_t final_rows(const fs::path& p) {
   try {
-    return io::read_results_rows(p).rows.size();
+    return perilune::testing::read_file(p, false).finals().size();
   } catch (...) {
     return 0;
   }
@@ -78,12 +77,12 @@ TEST(Dispersion, DrawsDependOnlyOnSeedKeyAndSample) {
   ASSERT_EQ(one.sample_count(), 64u);
   double mean = 0;
   for (std::size_t k = 0; k < 64; ++k) {
-    EXPECT_EQ(one.sample(k).a_km, two.sample(k).a_km);  // adding a dispersion changes nothing else
-    mean += one.sample(k).a_km - 1788.0;
+    EXPECT_EQ(one.value(one.sample(k), "orbit.a_km"), two.value(two.sample(k), "orbit.a_km"));  // adding a dispersion changes nothing else
+    mean += one.value(one.sample(k), "orbit.a_km") - 1788.0;
   }
   EXPECT_LT(std::abs(mean / 64), 4 * 0.1 / 8);  // 4 sigma of the mean
   const auto seed2 = campaigns::parse_campaign("[campaign]\nseed = 6\n[dispersion]\nsamples_per_point = 64\n\"orbit.a_km\" = { normal = 0.1 }\n", "c.toml");
-  EXPECT_NE(one.sample(0).a_km, seed2.sample(0).a_km);
+  EXPECT_NE(one.value(one.sample(0), "orbit.a_km"), seed2.value(seed2.sample(0), "orbit.a_km"));
 }
 
 TEST(Dispersion, LatinHypercubeAndSobolFillStrata) {
@@ -92,7 +91,7 @@ TEST(Dispersion, LatinHypercubeAndSobolFillStrata) {
                                                  "\"\n\"orbit.i_deg\" = { uniform = [0.0, 32.0] }\n",
                                              "s.toml");
     std::set<int> strata;
-    for (std::size_t k = 0; k < 32; ++k) strata.insert(static_cast<int>(std::floor(c.sample(k).i_deg)));
+    for (std::size_t k = 0; k < 32; ++k) strata.insert(static_cast<int>(std::floor(c.value(c.sample(k), "orbit.i_deg"))));
     EXPECT_EQ(strata.size(), 32u) << sampler;  // one draw per stratum of width 1 deg
   }
 }
@@ -152,8 +151,8 @@ TEST(CampaignEngine, SigintStopsConsistentlyWith130AndResumes) {
   for (int i = 0; i < 400 && final_rows(dir / "i.h5") == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(25));
   kill(pid, SIGINT);
   EXPECT_EQ(perilune::testing::wait_child(pid).exit_status, 130);
-  const auto s = io::read_results_summary(dir / "i.h5");  // a closed, consistent file
-  EXPECT_EQ(s.n_samples, 40u);
+  const auto s = perilune::testing::read_file(dir / "i.h5");  // a closed, consistent file
+  EXPECT_EQ(s.contents.n_samples, 40u);
   ASSERT_EQ(run_perilune({"run", c, "--out", dir / "i.h5", "--resume"}).exit_status, 0);
   EXPECT_EQ(final_rows(dir / "i.h5"), 40u);
 }
@@ -185,10 +184,11 @@ TEST(CampaignEngine, FailedSamplesAreRecordedAndExitIs3) {
                            "[campaign]\nmax_days = 1.0\n[gravity]\ndegree = 4\n[integrator]\nmax_steps = 50\n"
                            "[grid]\n\"orbit.i_deg\" = [10.0, 20.0]\n");
   EXPECT_EQ(run_perilune({"run", c, "--out", dir / "f.h5"}).exit_status, 3);
-  const auto s = io::read_results_summary(dir / "f.h5");
-  ASSERT_EQ(s.n_samples, 2u);
-  EXPECT_EQ(s.status[0], 3);
-  EXPECT_NE(s.messages[0].find("step limit"), std::string::npos) << s.messages[0];
+  const auto s = perilune::testing::read_file(dir / "f.h5");
+  ASSERT_EQ(s.contents.n_samples, 2u);
+  EXPECT_EQ(s.contents.rows[0].status, io::SampleStatus::kFailed);
+  EXPECT_EQ(s.contents.rows[0].stop_event, "failed");
+  EXPECT_NE(s.contents.rows[0].message.find("step limit"), std::string::npos) << s.contents.rows[0].message;
 }
 
 TEST(CampaignEngine, ShardsMergeIntoTheUnshardedFile) {
@@ -223,6 +223,6 @@ TEST(CampaignEngine, TwentyThousandSamplesStayInBoundedMemory) {
   const auto r = run_perilune({"run", c, "--out", dir / "big.h5", "--progress", "none"});
   ASSERT_EQ(r.exit_status, 0);
   RecordProperty("peak_rss_mb", std::to_string(r.max_rss_kb / 1024.0));
-  EXPECT_EQ(io::read_results_summary(dir / "big.h5").n_samples, 20000u);
+  EXPECT_EQ(perilune::testing::read_file(dir / "big.h5", false).contents.n_samples, 20000u);
   EXPECT_LT(r.max_rss_kb, 200 * 1024);
 }

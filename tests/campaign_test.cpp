@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "campaigns/campaign.hpp"
-#include "campaigns/campaign_models.hpp"
+#include "kinds/lunar/lunar_models.hpp"
 #include "test_support.hpp"
 
 using namespace perilune::campaigns;
@@ -51,7 +51,7 @@ TEST(Campaign, UnknownKeysAndImpossibleValuesNameFileLineKey) {
 TEST(Campaign, DegreeAboveTheModelIsRejectedWithKey) {
   const Campaign c = parse_campaign("[gravity]\nmodel = \"LP165P\"\ndegree = 200\n", "deg.toml");
   try {
-    CampaignModels m(c, perilune::io::DataPath());
+    perilune::lunar::LunarModels m(c, perilune::io::DataPath());
     FAIL();
   } catch (const CampaignError& e) {
     EXPECT_NE(std::string(e.what()).find("gravity.degree"), std::string::npos) << e.what();
@@ -64,9 +64,9 @@ TEST(Campaign, GridIsFullFactorialLastAxisFastest) {
       "[grid]\n\"orbit.i_deg\" = { start = 0.0, stop = 90.0, step = 30.0 }\n\"orbit.raan_deg\" = [0.0, 120.0]\n",
       "grid.toml");
   ASSERT_EQ(c.sample_count(), 8u);
-  EXPECT_DOUBLE_EQ(c.sample(0).i_deg, 0.0);
-  EXPECT_DOUBLE_EQ(c.sample(1).raan_deg, 120.0);
-  EXPECT_DOUBLE_EQ(c.sample(2).i_deg, 30.0);
-  EXPECT_DOUBLE_EQ(c.sample(7).i_deg, 90.0);
+  EXPECT_DOUBLE_EQ(c.value(c.sample(0), "orbit.i_deg"), 0.0);
+  EXPECT_DOUBLE_EQ(c.value(c.sample(1), "orbit.raan_deg"), 120.0);
+  EXPECT_DOUBLE_EQ(c.value(c.sample(2), "orbit.i_deg"), 30.0);
+  EXPECT_DOUBLE_EQ(c.value(c.sample(7), "orbit.i_deg"), 90.0);
   EXPECT_EQ(c.grid_index(7), (std::vector<int>{3, 1}));
 }

@@ -4,8 +4,9 @@
 #include <random>
 
 #include "campaigns/campaign.hpp"
-#include "campaigns/campaign_models.hpp"
-#include "campaigns/sample_runner.hpp"
+#include "kinds/lunar/lunar_models.hpp"
+#include "kinds/lunar/lunar_flight.hpp"
+#include "models/liu2022_strategy.hpp"
 #include "engine/propagator.hpp"
 #include "engine/rk_tableaus.hpp"
 #include "models/constants.hpp"
@@ -83,10 +84,10 @@ TEST(Switching, HysteresisDoesNotChatter) {
   PointMassWorld w;
   models::Liu2022Law law;
   law.target = {1788.0, 0.001, 3.0 * models::constants::kDeg};
-  models::LunarDynamics dyn(*w.kernel, *w.env, {false, false, false}, w.t0, models::Spacecraft{}, law,
+  models::LunarDynamics dyn(*w.kernel, *w.env, {false, false, false}, w.t0, models::Spacecraft{},
                             models::ShadowModel::kNone, models::Mat3::Identity());
   models::EventLog log;
-  models::SwitchingDetector det(dyn, log);
+  models::SwitchingDetector det(dyn, law, log);
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> J(-0.4, 0.4);
   auto state = [&](double a) {
@@ -113,8 +114,7 @@ TEST(Switching, HysteresisDoesNotChatter) {
 // the shadowed fraction asin(R/r)/pi per revolution (within 0.1%).
 TEST(Shadow, CylindricalFractionPerRevolution) {
   PointMassWorld w;
-  models::Liu2022Law law;
-  models::LunarDynamics dyn(*w.kernel, *w.env, {false, false, false}, w.t0, models::Spacecraft{}, law,
+  models::LunarDynamics dyn(*w.kernel, *w.env, {false, false, false}, w.t0, models::Spacecraft{},
                             models::ShadowModel::kCylindrical, models::Mat3::Identity());
   dyn.mode().fuel_left = false;
   const double rr = 1788.0;
@@ -152,12 +152,17 @@ TEST(Thrust, TangentialThrustFollowsGaussRate) {
   law.target = {1900.0, 0.0, 0.0};
   law.weights = {1.0, 0.0, 0.0};
   models::Spacecraft craft{100.0, 10.0, 20.0, 1000.0};
-  models::LunarDynamics dyn(*w.kernel, *w.env, {false, false, false}, w.t0, craft, law, models::ShadowModel::kNone,
+  models::LunarDynamics dyn(*w.kernel, *w.env, {false, false, false}, w.t0, craft, models::ShadowModel::kNone,
                             models::Mat3::Identity());
-  dyn.mode().engine_commanded = true;
   const double a0 = 1788.0;
   Vec3 r0, v0;
   models::kepler_to_cartesian({a0, 0.0, 0.3, 0.0, 0.0, 0.0}, kMu, r0, v0);
+  // The law as its strategy flies it: the strategy attaches its thrust direction.
+  models::Liu2022Strategy strategy(law, craft.fuel_kg, craft.thrust_mN);
+  models::EventLog strategy_log;
+  std::vector<std::unique_ptr<models::LunarDetector>> unused;
+  strategy.attach(dyn, dyn.initial_state(r0, v0), strategy_log, unused);
+  dyn.mode().engine_commanded = true;
   engine::PropagatorSettings ps;
   ps.tolerance = 1e-12;
   engine::Propagator<engine::Rkf78Tableau, models::LunarDynamics> prop(ps);
@@ -175,8 +180,9 @@ TEST(Thrust, TangentialThrustFollowsGaussRate) {
 TEST(Thrust, FuelBookkeepingAndControlNoneIsUncontrolled) {
   const auto preset = perilune::testing::source_root() / "campaigns/presets/liu2022-maintained-quick.toml";
   const campaigns::Campaign c = campaigns::load_campaign(preset);
-  const campaigns::CampaignModels m(c, io::DataPath());
-  const auto r = campaigns::run_sample(c, m, 0);
+  const lunar::LunarModels m(c, io::DataPath());
+  const auto r = lunar::fly_sample(c, m, 0);
+  EXPECT_EQ(r.stop_event, "max_days");
   ASSERT_GT(r.thrust_time_days, 0.1);
   const double expected = r.thrust_time_days * 86400.0 * 0.020 / (1000.0 * models::constants::kG0);
   EXPECT_NEAR(r.fuel_used_kg / expected, 1.0, 1e-6);
@@ -187,9 +193,9 @@ TEST(Thrust, FuelBookkeepingAndControlNoneIsUncontrolled) {
   const campaigns::Campaign none = campaigns::parse_campaign(text, "none.toml");
   std::string bare = text.substr(0, text.find("[spacecraft]")) + text.substr(text.find("[output]"));
   const campaigns::Campaign unc = campaigns::parse_campaign(bare, "bare.toml");
-  const campaigns::CampaignModels m2(none, io::DataPath());
-  const auto a = campaigns::run_sample(none, m2, 0);
-  const auto b = campaigns::run_sample(unc, m2, 0);
+  const lunar::LunarModels m2(none, io::DataPath());
+  const auto a = lunar::fly_sample(none, m2, 0);
+  const auto b = lunar::fly_sample(unc, m2, 0);
   EXPECT_EQ(a.n_steps, b.n_steps);
   EXPECT_EQ(a.lifetime_days, b.lifetime_days);
   EXPECT_EQ(a.trajectory, b.trajectory);

@@ -43,11 +43,14 @@ TEST(ResultsFile, RunWritesContractLayoutAndRefusesToOverwrite) {
   std::ofstream(dir / "small.toml") << kSmall;
   const fs::path out = dir / "small.h5";
   ASSERT_EQ(run("run " + (dir / "small.toml").string() + " --out " + out.string()), 0);
-  const auto s = perilune::io::read_results_summary(out);
-  ASSERT_EQ(s.n_samples, 2u);
-  EXPECT_EQ(s.status[0], 2);  // max_duration
-  EXPECT_DOUBLE_EQ(s.results.at("lifetime_days")[0], 0.5);
-  EXPECT_GT(s.results.at("min_altitude_km")[0], 10.0);
+  const auto s = perilune::testing::read_file(out);
+  ASSERT_EQ(s.contents.n_samples, 2u);
+  EXPECT_EQ(s.contents.rows[0].status, perilune::io::SampleStatus::kMaxDuration);
+  EXPECT_EQ(s.contents.rows[0].stop_event, "max_days");
+  EXPECT_EQ(s.contents.attrs.get("kind"), "lunar");
+  EXPECT_EQ(s.contents.attrs.get("format_version"), "2");
+  EXPECT_DOUBLE_EQ(s.get(0, "lifetime_days"), 0.5);
+  EXPECT_GT(s.get(0, "min_altitude_km"), 10.0);
   EXPECT_EQ(run("run " + (dir / "small.toml").string() + " --out " + out.string()), 2);
   EXPECT_EQ(run("run " + (dir / "small.toml").string() + " --out " + out.string() + " --overwrite"), 0);
   EXPECT_EQ(run("summary " + out.string()), 0);

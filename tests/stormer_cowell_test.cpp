@@ -7,8 +7,8 @@
 #include <cmath>
 
 #include "campaigns/campaign.hpp"
-#include "campaigns/campaign_models.hpp"
-#include "campaigns/sample_runner.hpp"
+#include "kinds/lunar/lunar_models.hpp"
+#include "kinds/lunar/lunar_flight.hpp"
 #include "engine/propagator.hpp"
 #include "engine/rk_tableaus.hpp"
 #include "engine/stormer_cowell.hpp"
@@ -145,8 +145,8 @@ TEST(StormerCowell, MaintainedCampaignAgreesWithRkf78) {
       "[output]\ntrajectory_step_min = 0\n[integrator]\n";
   const auto run = [&](const std::string& integrator) {
     const campaigns::Campaign c = campaigns::parse_campaign(base + integrator, "stormer-test.toml");
-    const campaigns::CampaignModels m(c, io::DataPath());
-    return campaigns::run_sample(c, m, 0);
+    const lunar::LunarModels m(c, io::DataPath());
+    return lunar::fly_sample(c, m, 0);
   };
   const auto rk = run("method = \"rkf78\"\ntolerance = 1e-12\n");
   const auto sc = run("method = \"stormer\"\ntolerance = 1e-12\nstep_s = 10.0\n");

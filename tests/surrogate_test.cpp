@@ -9,7 +9,7 @@
 #include <fstream>
 
 #include "campaigns/campaign.hpp"
-#include "campaigns/campaign_models.hpp"
+#include "kinds/lunar/lunar_models.hpp"
 #include "engine/propagator.hpp"
 #include "engine/rk_tableaus.hpp"
 #include "io/surrogate_cache.hpp"
@@ -98,10 +98,10 @@ TEST(GravitySurrogate, OneDayPropagationStaysWithinOneMetre) {
   const campaigns::Campaign c = campaigns::parse_campaign(
       "[campaign]\nmax_days = 1.1\n[orbit]\na_km = 1788.0\ne = 0.001\ni_deg = 27.0\nraan_deg = 240.0\n[gravity]\ndegree = 40\n",
       "surrogate-test.toml");
-  const campaigns::CampaignModels m(c, io::DataPath());
+  const lunar::LunarModels m(c, io::DataPath());
   const auto& kernel = m.kernel(kDegree, kDegree);
   models::LunarDynamics dyn(kernel, m.environment(), {true, true, true}, m.epoch().tdb_seconds_since_j2000(),
-                            models::Spacecraft{}, std::nullopt, models::ShadowModel::kNone, m.equator_to_icrf());
+                            models::Spacecraft{}, models::ShadowModel::kNone, m.equator_to_icrf());
   models::Vec3 r0, v0;
   models::kepler_to_cartesian({1788.0, 0.001, 27.0 * M_PI / 180, 240.0 * M_PI / 180, 0.0, 0.0}, kernel.mu(), r0, v0);
   const auto y0 = dyn.initial_state(m.equator_to_icrf() * r0, m.equator_to_icrf() * v0);
@@ -120,10 +120,10 @@ TEST(GravitySurrogate, OneDayPropagationStaysWithinOneMetre) {
 TEST(GravitySurrogate, CampaignKeysAndErrors) {
   const auto c = campaigns::parse_campaign(
       "[gravity]\ndegree = 20\nsurrogate = \"grid\"\nsurrogate_altitude_km = [30.0, 70.0]\nsurrogate_cache = \"/tmp/x\"\n", "k.toml");
-  EXPECT_EQ(c.surrogate, "grid");
-  ASSERT_TRUE(c.surrogate_altitude_km.has_value());
-  EXPECT_EQ((*c.surrogate_altitude_km)[1], 70.0);
-  EXPECT_EQ(c.surrogate_cache, "/tmp/x");
+  EXPECT_EQ(lunar::lunar_settings(c).surrogate, "grid");
+  ASSERT_TRUE(lunar::lunar_settings(c).surrogate_altitude_km.has_value());
+  EXPECT_EQ((*lunar::lunar_settings(c).surrogate_altitude_km)[1], 70.0);
+  EXPECT_EQ(lunar::lunar_settings(c).surrogate_cache, "/tmp/x");
   try {
     campaigns::parse_campaign("[gravity]\nsurrogate = \"chebyshev\"\n", "bad.toml");
     FAIL();
@@ -142,7 +142,7 @@ TEST(GravitySurrogate, ValidateDescribesTheBuildWithoutBuilding) {
   const auto dir = perilune::testing::temp_dir("surrogate-plan");
   const auto c = campaigns::parse_campaign(
       "[gravity]\ndegree = 165\nsurrogate = \"grid\"\nsurrogate_cache = \"" + dir.string() + "\"\n", "plan.toml");
-  const campaigns::CampaignModels m(c, io::DataPath(), /*build_surrogates=*/false);
+  const lunar::LunarModels m(c, io::DataPath(), /*build_surrogates=*/false);
   ASSERT_EQ(m.notes.size(), 1u);
   EXPECT_NE(m.notes[0].find("altitude 20-81.8 km"), std::string::npos) << m.notes[0];  // 20 .. apoapsis + 30
   EXPECT_NE(m.notes[0].find("to be built"), std::string::npos) << m.notes[0];

@@ -4,8 +4,13 @@
 #include <filesystem>
 #include <string>
 
+#include <cmath>
+#include <vector>
+
+#include "campaigns/campaign_runner.hpp"
 #include "io/data_path.hpp"
 #include "io/gravity_readers.hpp"
+#include "io/results_file.hpp"
 #include "models/orbital_elements.hpp"
 
 namespace perilune::testing {
@@ -32,5 +37,34 @@ inline std::filesystem::path temp_dir(const std::string& name) {
   std::filesystem::create_directories(p);
   return p;
 }
+
+// A results file read back in the layout of the kind that wrote it (every row, pending too).
+struct FileContents {
+  io::ResultSchema schema;
+  io::ResultsContents contents;
+  std::vector<io::SampleRow> finals() const {
+    std::vector<io::SampleRow> f;
+    for (const auto& r : contents.rows)
+      if (r.status != io::SampleStatus::kPending) f.push_back(r);
+    return f;
+  }
+  double get(std::size_t row, const std::string& column) const { return contents.rows.at(row).get(schema, column); }
+  const io::InputColumn& input(const std::string& name) const {
+    for (const auto& c : contents.inputs)
+      if (c.name == name) return c;
+    throw std::out_of_range("no input " + name);
+  }
+};
+inline FileContents read_file(const std::filesystem::path& p, bool trajectories = true) {
+  const io::RootAttributes attrs = io::read_root_attributes(p);
+  const campaigns::Campaign c = campaigns::campaign_of_file(attrs, p);
+  FileContents f;
+  f.schema = c.kind->schema(c);
+  f.contents = io::read_results(p, f.schema, trajectories);
+  return f;
+}
+
+// Bitwise equality with NaN equal to NaN.
+inline bool same_value(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
 
 }  // namespace perilune::testing

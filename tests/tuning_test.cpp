@@ -5,8 +5,8 @@
 #include <fstream>
 
 #include "campaigns/campaign.hpp"
-#include "campaigns/campaign_models.hpp"
-#include "campaigns/tuning.hpp"
+#include "kinds/lunar/lunar_models.hpp"
+#include "kinds/lunar/tuning.hpp"
 #include "io/results_file.hpp"
 #include "process_support.hpp"
 #include "test_support.hpp"
@@ -40,15 +40,15 @@ trajectory_step_min = 0.0
 
 TEST(Tuning, NeverWorseThanStartAndReproducible) {
   const campaigns::Campaign c = campaigns::parse_campaign(kCheap, "cheap.toml");
-  const campaigns::CampaignModels m(c, io::DataPath());
-  const auto a = campaigns::tune_sample(c, m, 0, 2);
+  const lunar::LunarModels m(c, io::DataPath());
+  const auto a = lunar::tune_sample(c, m, 0, 2);
   ASSERT_GE(a.history.size(), 12u);
   EXPECT_LE(a.history.size(), 16u);  // the budget
   // The first evaluation is the default weights (x = 0).
   EXPECT_EQ(a.history[0][0], 0.0);
   EXPECT_DOUBLE_EQ(a.default_objective, a.history[0][3]);
   EXPECT_LE(a.best_objective, a.default_objective);
-  const auto b = campaigns::tune_sample(c, m, 0, 1);  // other thread count, same seed
+  const auto b = lunar::tune_sample(c, m, 0, 1);  // other thread count, same seed
   EXPECT_EQ(a.best_weights, b.best_weights);
   EXPECT_EQ(a.best_objective, b.best_objective);
 }
@@ -57,13 +57,15 @@ TEST(Tuning, RunWithOptimizeRecordsTunedWeightsAndHistory) {
   const auto dir = perilune::testing::temp_dir("tune");
   std::ofstream(dir / "c.toml") << kCheap;
   ASSERT_EQ(perilune::testing::run_perilune({"run", dir / "c.toml", "--out", dir / "t.h5"}).exit_status, 0);
-  const auto rows = io::read_results_rows(dir / "t.h5");
-  ASSERT_EQ(rows.rows.size(), 1u);
+  const auto rows = perilune::testing::read_file(dir / "t.h5");
+  ASSERT_EQ(rows.finals().size(), 1u);
   ASSERT_EQ(perilune::testing::run_perilune({"tune", dir / "c.toml", "--out", dir / "tuned.toml"}).exit_status, 0);
   const campaigns::Campaign tuned = campaigns::load_campaign(dir / "tuned.toml");
-  ASSERT_TRUE(tuned.weights_given);
-  EXPECT_FALSE(tuned.tuning.enabled);
+  ASSERT_TRUE(lunar::lunar_settings(tuned).weights_given);
+  EXPECT_FALSE(lunar::lunar_settings(tuned).tuning.enabled);
   // The run's weights are the ones `perilune tune` writes.
-  EXPECT_NEAR(rows.rows[0].control_weights[0], tuned.base.weight_a, 1e-9 * tuned.base.weight_a);
-  EXPECT_NEAR(rows.rows[0].control_weights[2], tuned.base.weight_i, 1e-9 * tuned.base.weight_i);
+  const lunar::LunarInputs w = lunar::lunar_inputs(tuned.base);
+  const std::size_t cw = rows.schema.offset("control_weights");
+  EXPECT_NEAR(rows.contents.rows[0].values[cw], w.weight_a, 1e-9 * w.weight_a);
+  EXPECT_NEAR(rows.contents.rows[0].values[cw + 2], w.weight_i, 1e-9 * w.weight_i);
 }

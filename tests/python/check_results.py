@@ -8,7 +8,8 @@ import numpy as np
 path = sys.argv[1]
 with h5py.File(path, "r", swmr=True) as f:
     assert f.attrs["format"] == "perilune-campaign", f.attrs["format"]
-    assert int(f.attrs["format_version"]) == 1
+    assert int(f.attrs["format_version"]) == 2
+    assert f.attrs["kind"] == "lunar", f.attrs["kind"]
     n = int(f.attrs["n_samples"])
     for key in ("software_version", "created_utc", "campaign_name", "campaign_toml", "campaign_sha256",
                 "seed", "gravity_model", "gravity_degree", "gravity_sha256"):
@@ -21,10 +22,13 @@ with h5py.File(path, "r", swmr=True) as f:
     for name in ("lifetime_days", "fuel_depleted_days", "maintenance_days", "fuel_used_kg",
                  "thrust_time_days", "burn_count", "min_altitude_km", "max_altitude_km",
                  "n_steps", "n_force_evals", "wall_seconds", "message", "altitude_fraction",
-                 "control_weights"):
+                 "control_weights", "stop_event"):
         assert name in f["results"], name
         assert f["results"][name].shape[0] == n
     assert f["results/lifetime_days"].attrs["units"] == "day"
+    assert "description" in f["results/lifetime_days"].attrs
+    events = {e.decode() for e in f["results/stop_event"][...]}
+    assert events <= {"impact", "max_days", "failed", "error"} and events, events
     assert np.isinf(f["results/altitude_fraction"].attrs["bin_edges_km"][[0, -1]]).all()
     assert "orbit_i_deg" in f["inputs"] and f["inputs/orbit_i_deg"].attrs["units"] == "degree"
     t = f["trajectories/time_days"][...]

@@ -6,20 +6,21 @@
 #include <memory>
 #include <utility>
 
-#include "campaigns/campaign.hpp"
+#include "campaigns/mission_kind.hpp"
 #include "engine/time_scales.hpp"
+#include "kinds/lunar/lunar_inputs.hpp"
 #include "io/data_path.hpp"
 #include "models/gravity_field.hpp"
 #include "models/gravity_surrogate.hpp"
 #include "models/lunar_environment.hpp"
 #include "models/spherical_harmonic_gravity.hpp"
 
-namespace perilune::campaigns {
+namespace perilune::lunar {
 
-class CampaignModels {
+class LunarModels final : public campaigns::KindModels {
  public:
   // build_surrogates = false (perilune validate): only describe what a run would build.
-  CampaignModels(const Campaign& c, const io::DataPath& data, bool build_surrogates = true);
+  LunarModels(const campaigns::Campaign& c, const io::DataPath& data, bool build_surrogates = true);
 
   const models::GravityField& field() const { return field_; }
   const models::SphericalHarmonicGravity& kernel(int degree, int order) const;
@@ -28,8 +29,6 @@ class CampaignModels {
   const models::LunarEnvironment& environment() const { return *env_; }
   const engine::Epoch& epoch() const { return epoch_; }
   const models::Mat3& equator_to_icrf() const { return eq_to_icrf_; }
-  std::vector<std::string> warnings;
-  std::vector<std::string> notes;  // what set-up did (surrogate built or read, its error)
   // One line per surrogate for the results file: spec, cache file, measured error.
   std::string surrogate_summary;
 
@@ -44,4 +43,4 @@ class CampaignModels {
   models::Mat3 eq_to_icrf_;
 };
 
-}  // namespace perilune::campaigns
+}  // namespace perilune::lunar

@@ -1,4 +1,4 @@
-#include "campaigns/sample_runner.hpp"
+#include "kinds/lunar/lunar_flight.hpp"
 
 #include <algorithm>
 #include <array>
@@ -10,41 +10,31 @@
 #include "engine/propagator.hpp"
 #include "engine/rk_tableaus.hpp"
 #include "engine/stormer_cowell.hpp"
+#include "kinds/lunar/lunar_columns.hpp"
 #include "models/constants.hpp"
+#include "models/liu2022_strategy.hpp"
 #include "models/lunar_events.hpp"
 
-namespace perilune::campaigns {
+namespace perilune::lunar {
+
+using campaigns::Campaign;
 namespace {
 
 using models::LunarDynamics;
 using State = LunarDynamics::State;
 using Segment = engine::HermiteSegment<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>;
 
-enum class Var { kAltitude, kA, kE, kI, kRaan, kArgp, kMass, kThrusting, kX, kY, kZ, kLit };
-
-Var var_of(const std::string& name) {
-  static const std::vector<std::string>& names = trajectory_variables();
-  for (std::size_t k = 0; k < names.size(); ++k)
-    if (names[k] == name) return static_cast<Var>(k);
-  return Var::kAltitude;
-}
-
-double max_days_of(const Campaign& c) {
-  double m = c.base.max_days;
-  for (const GridAxis& ax : c.grid)
-    if (ax.key == "campaign.max_days")
-      for (double v : ax.values) m = std::max(m, v);
-  return m;
-}
+using Var = TrajectoryVar;
 
 // Step handler: trajectory sampling and time-weighted statistics from the dense output.
 class SampleRecorder final : public engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim> {
  public:
   static constexpr int kSubSamples = 8;  // per step, midpoint rule for the time fractions
 
-  SampleRecorder(const Campaign& c, LunarDynamics& d, double t_end, std::size_t n_out)
-      : d_(d), edges_(c.histogram.edges()), e_bound_(0.0) {
-    for (const std::string& v : c.trajectory) vars_.push_back(var_of(v));
+  SampleRecorder(const Campaign& c, LunarDynamics& d, const models::MaintenanceStrategy& strategy, double t_end,
+                 std::size_t n_out)
+      : d_(d), strategy_(strategy), edges_(lunar_settings(c).histogram.edges()), e_bound_(0.0) {
+    for (const std::string& v : c.trajectory) vars_.push_back(trajectory_var(v));
     const double step = c.trajectory_step_min * 60.0 / d.units().time_s;
     out_step_ = step;
     n_out_ = n_out;
@@ -57,9 +47,9 @@ class SampleRecorder final : public engine::StepHandler<LunarDynamics::kDim, Lun
 
   void on_step(const Segment& seg) override {
     const models::DynamicsMode& mode = d_.mode();
-    const bool maintaining = d_.controlled() && mode.fuel_left;
+    const bool maintaining = strategy_.maintains() && mode.fuel_left;
     const double lit = light_fraction(seg.t0, seg.y0);
-    const bool producing = d_.controlled() && mode.engine_commanded && mode.fuel_left && lit > 0.0;
+    const bool producing = d_.thrust_attached() && mode.engine_commanded && mode.fuel_left && lit > 0.0;
     if (producing && !was_producing_) ++burns_;
     was_producing_ = producing;
     const double dt = seg.t1 - seg.t0;
@@ -82,7 +72,7 @@ class SampleRecorder final : public engine::StepHandler<LunarDynamics::kDim, Lun
         hist_[bin_of(alt)] += h;
         const models::OsculatingDetail osc = d_.osculating_equatorial(y);
         if (osc.el.e < e_bound_) e_below_ += h;
-        if (d_.law()->deviation_ratio(osc, d_.law()->start_tol) > 1.0) out_of_band_ += h;
+        if (strategy_.out_of_band(osc)) out_of_band_ += h;
       }
     }
     // Trajectory samples in (t0, t1], plus t = 0 on the first step.
@@ -96,7 +86,7 @@ class SampleRecorder final : public engine::StepHandler<LunarDynamics::kDim, Lun
 
   double light_fraction(double t, const State& y) const { return d_.lit_fraction(d_.position_km(y), d_.sun_km(t)); }
 
-  void finish(SampleResult& r) const {
+  void finish(LunarOutcome& r) const {
     const double T = d_.units().time_s / 86400.0;
     r.thrust_time_days = thrust_time_ * T;
     r.burn_count = static_cast<std::int32_t>(burns_);
@@ -140,7 +130,7 @@ class SampleRecorder final : public engine::StepHandler<LunarDynamics::kDim, Lun
         case Var::kArgp: val = osc.el.argp / models::constants::kDeg; break;
         case Var::kMass: val = d_.mass_kg(y); break;
         case Var::kThrusting:
-          val = producing ? 1.0 : (d_.controlled() && mode.engine_commanded && mode.fuel_left ? 2.0 : 0.0);
+          val = producing ? 1.0 : (d_.thrust_attached() && mode.engine_commanded && mode.fuel_left ? 2.0 : 0.0);
           break;
         case Var::kX: val = r.x(); break;
         case Var::kY: val = r.y(); break;
@@ -152,6 +142,7 @@ class SampleRecorder final : public engine::StepHandler<LunarDynamics::kDim, Lun
   }
 
   LunarDynamics& d_;
+  const models::MaintenanceStrategy& strategy_;
   std::vector<Var> vars_;
   std::vector<double> edges_;
   std::vector<double> hist_;
@@ -170,20 +161,10 @@ class SampleRecorder final : public engine::StepHandler<LunarDynamics::kDim, Lun
 
 }  // namespace
 
-std::size_t trajectory_length(const Campaign& c) {
-  if (c.trajectory_step_min <= 0 || c.trajectory.empty()) return 0;
-  return static_cast<std::size_t>(std::floor(max_days_of(c) * 1440.0 / c.trajectory_step_min + 1e-9)) + 1;
-}
-
-SampleResult run_sample(const Campaign& c, const CampaignModels& m, std::size_t index,
-                        const std::atomic<bool>* cancel) {
-  return run_scenario(c, m, c.sample(index), index, cancel, true);
-}
-
 namespace {
 
-models::Liu2022Law make_law(const Scenario& s, const models::Vec3& r0_icrf, const models::Vec3& v0_icrf,
-                            const CampaignModels& m, double mu) {
+models::Liu2022Law make_law(const LunarInputs& s, const models::Vec3& r0_icrf, const models::Vec3& v0_icrf,
+                            const LunarModels& m, double mu) {
   const double deg = models::constants::kDeg;
   models::Liu2022Law l;
   const models::OsculatingDetail osc0 = models::cartesian_to_osculating(
@@ -200,19 +181,20 @@ models::Liu2022Law make_law(const Scenario& s, const models::Vec3& r0_icrf, cons
 }
 
 models::ShadowModel shadow_of(const Campaign& c) {
-  return c.shadow == "none"      ? models::ShadowModel::kNone
-         : c.shadow == "conical" ? models::ShadowModel::kConical
-                                 : models::ShadowModel::kCylindrical;
+  const std::string& shadow = lunar_settings(c).shadow;
+  return shadow == "none"      ? models::ShadowModel::kNone
+         : shadow == "conical" ? models::ShadowModel::kConical
+                               : models::ShadowModel::kCylindrical;
 }
 
-ScenarioSetup::InitialState initial_state_of(const Campaign& c, const CampaignModels& m, const Scenario& s) {
+ScenarioSetup::InitialState initial_state_of(const Campaign& c, const LunarModels& m, const LunarInputs& s) {
   const double deg = models::constants::kDeg;
   const auto& kernel = m.kernel(static_cast<int>(s.degree), static_cast<int>(s.order));
   models::KeplerElements el{s.a_km, s.e, s.i_deg * deg, s.raan_deg * deg, s.argp_deg * deg,
                             s.mean_anomaly_deg * deg};
   ScenarioSetup::InitialState x;
   models::kepler_to_cartesian(el, kernel.mu(), x.r_km, x.v_kms);
-  if (c.frame == "moon_equator_epoch") {
+  if (lunar_settings(c).frame == "moon_equator_epoch") {
     x.r_km = m.equator_to_icrf() * x.r_km;
     x.v_kms = m.equator_to_icrf() * x.v_kms;
   }
@@ -220,6 +202,15 @@ ScenarioSetup::InitialState initial_state_of(const Campaign& c, const CampaignMo
 }
 
 }  // namespace
+
+std::unique_ptr<models::MaintenanceStrategy> make_strategy(const Campaign& c, const LunarInputs& s, const LunarModels& m,
+                                                           const models::Vec3& r0, const models::Vec3& v0) {
+  if (lunar_settings(c).law == "liu2022") {
+    const double mu = m.kernel(static_cast<int>(s.degree), static_cast<int>(s.order)).mu();
+    return std::make_unique<models::Liu2022Strategy>(make_law(s, r0, v0, m, mu), s.fuel_kg, s.thrust_mN);
+  }
+  return std::make_unique<models::NoMaintenance>();
+}
 
 engine::PropagationOutcome<LunarDynamics::kDim> propagate(
     const std::string& method, engine::PropagatorSettings ps, double fixed_step, LunarDynamics& dyn,
@@ -234,18 +225,14 @@ engine::PropagationOutcome<LunarDynamics::kDim> propagate(
   return prop.run(dyn, 0.0, y0, t_end, detectors, handlers);
 }
 
-ScenarioSetup::ScenarioSetup(const Campaign& c, const CampaignModels& m, const Scenario& s)
+ScenarioSetup::ScenarioSetup(const Campaign& c, const LunarModels& m, const LunarInputs& s)
     : ScenarioSetup(c, m, s, initial_state_of(c, m, s)) {}
 
-ScenarioSetup::ScenarioSetup(const Campaign& c, const CampaignModels& m, const Scenario& s, const InitialState& x0)
+ScenarioSetup::ScenarioSetup(const Campaign& c, const LunarModels& m, const LunarInputs& s, const InitialState& x0)
     : dyn(m.kernel(static_cast<int>(s.degree), static_cast<int>(s.order)), m.environment(),
-          {c.earth, c.earth_j2, c.sun}, m.epoch().tdb_seconds_since_j2000(),
-          models::Spacecraft{s.mass_kg, s.fuel_kg, s.thrust_mN, s.isp_s},
-          c.law == "liu2022" ? std::optional<models::Liu2022Law>(make_law(
-                                   s, x0.r_km, x0.v_kms, m,
-                                   m.kernel(static_cast<int>(s.degree), static_cast<int>(s.order)).mu()))
-                             : std::nullopt,
-          shadow_of(c), m.equator_to_icrf()) {
+          {lunar_settings(c).earth, lunar_settings(c).earth_j2, lunar_settings(c).sun}, m.epoch().tdb_seconds_since_j2000(),
+          models::Spacecraft{s.mass_kg, s.fuel_kg, s.thrust_mN, s.isp_s}, shadow_of(c), m.equator_to_icrf()),
+      strategy(make_strategy(c, s, m, x0.r_km, x0.v_kms)) {
   dyn.use_surrogate(m.surrogate(static_cast<int>(s.degree), static_cast<int>(s.order)));
   y0 = dyn.initial_state(x0.r_km, x0.v_kms);
   const double T = dyn.units().time_s;
@@ -260,69 +247,51 @@ ScenarioSetup::ScenarioSetup(const Campaign& c, const CampaignModels& m, const S
     impact->set_max_check(10.0 / T);
     owned.push_back(std::move(impact));
   }
-  if (const models::Liu2022Law* law = dyn.law()) {
-    dyn.mode().fuel_left = s.fuel_kg > 0.0 && s.thrust_mN > 0.0;
-    dyn.mode().engine_commanded =
-        law->deviation_ratio(dyn.osculating_equatorial(y0), law->start_tol) > 1.0;
-    const models::Vec3 sun0 = dyn.sun_km(0.0);
-    const models::ShadowModel shadow = dyn.shadow_model();
-    if (shadow == models::ShadowModel::kCylindrical) {
-      if (models::cylindrical_shadow_function(dyn.position_km(y0), sun0, models::constants::kRadiusMoon) < 0)
-        dyn.mode().light = models::LightMode::kUmbra;
-      owned.push_back(std::make_unique<models::CylindricalShadowDetector>(dyn, log));
-    } else if (shadow == models::ShadowModel::kConical) {
-      const auto geo = models::conical_geometry(dyn.position_km(y0), sun0, models::constants::kRadiusMoon,
-                                                models::constants::kRadiusSun);
-      if (geo.separation < geo.a_moon - geo.a_sun) dyn.mode().light = models::LightMode::kUmbra;
-      else if (geo.separation < geo.a_sun + geo.a_moon) dyn.mode().light = models::LightMode::kPenumbra;
-      using B = models::ConicalBoundaryDetector::Boundary;
-      owned.push_back(std::make_unique<models::ConicalBoundaryDetector>(dyn, log, B::kPenumbra));
-      owned.push_back(std::make_unique<models::ConicalBoundaryDetector>(dyn, log, B::kUmbra));
-    }
-    owned.push_back(std::make_unique<models::SwitchingDetector>(dyn, log));
-    if (dyn.mode().fuel_left) owned.push_back(std::make_unique<models::FuelDetector>(dyn, log));
-  }
+  strategy->attach(dyn, y0, log, owned);
   for (auto& d : owned) detectors.push_back(d.get());
 }
 
-SampleResult run_scenario(const Campaign& c, const CampaignModels& m, const Scenario& s, std::size_t index,
+LunarOutcome fly_scenario(const Campaign& c, const LunarModels& m, const LunarInputs& s, std::size_t index,
                           const std::atomic<bool>* cancel, bool trajectories) {
   const auto wall0 = std::chrono::steady_clock::now();
-  SampleResult r;
+  LunarOutcome r;
   r.index = index;
   ScenarioSetup setup(c, m, s);
   LunarDynamics& dyn = setup.dyn;
-  if (const models::Liu2022Law* law = dyn.law())
-    r.control_weights = {law->weights.a_km, law->weights.e, law->weights.i_rad};
-  const auto* law = dyn.law();
+  if (const auto* liu = dynamic_cast<const models::Liu2022Strategy*>(setup.strategy.get()))
+    r.control_weights = {liu->law().weights.a_km, liu->law().weights.e, liu->law().weights.i_rad};
+  const bool maintained = setup.strategy->maintains();
   const State& y0 = setup.y0;
   const double T = dyn.units().time_s;
   const double t_end = setup.t_end;
   models::EventLog& log = setup.log;
   std::vector<models::LunarDetector*>& detectors = setup.detectors;
 
-  SampleRecorder recorder(c, dyn, t_end, trajectories ? trajectory_length(c) : 0);
+  SampleRecorder recorder(c, dyn, *setup.strategy, t_end, trajectories ? c.trajectory_length() : 0);
   recorder.set_e_bound(s.e_fraction_bound);
   engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>* handlers[] = {&recorder};
 
   engine::PropagatorSettings ps = setup.settings;
   ps.cancel = cancel;
-  const auto out = propagate(c.method, ps, setup.fixed_step, dyn, y0, t_end, detectors, handlers);
+  const auto out = propagate(lunar_settings(c).method, ps, setup.fixed_step, dyn, y0, t_end, detectors, handlers);
 
   const double days = T / 86400.0;
   r.n_steps = out.stats.n_steps;
   r.n_force_evals = out.stats.n_evals;
   switch (out.status) {
     case engine::PropagationStatus::kStoppedByEvent:
-      r.status = SampleStatus::kImpact;
+      r.status = SampleStatus::kImpact;  // the impact detector is the only one that stops
+      r.stop_event = "impact";
       r.lifetime_days = out.t * days;
       break;
     case engine::PropagationStatus::kReachedEnd:
       r.status = SampleStatus::kMaxDuration;
+      r.stop_event = "max_days";
       r.lifetime_days = s.max_days;
       break;
     case engine::PropagationStatus::kFailed:
       r.status = SampleStatus::kFailed;
+      r.stop_event = "failed";
       r.lifetime_days = out.t * days;
       r.message = out.message;
       break;
@@ -331,7 +300,7 @@ SampleResult run_scenario(const Campaign& c, const CampaignModels& m, const Scen
       return r;
   }
   r.fuel_depleted_days = log.fuel_depleted_t * days;
-  if (law) {
+  if (maintained) {
     r.maintenance_days = std::isnan(r.fuel_depleted_days) ? r.lifetime_days : r.fuel_depleted_days;
     r.fuel_used_kg = (1.0 - out.y[6]) * dyn.units().mass_kg;
   }
@@ -340,4 +309,8 @@ SampleResult run_scenario(const Campaign& c, const CampaignModels& m, const Scen
   return r;
 }
 
-}  // namespace perilune::campaigns
+LunarOutcome fly_sample(const Campaign& c, const LunarModels& m, std::size_t index, const std::atomic<bool>* cancel) {
+  return fly_scenario(c, m, lunar_inputs(c.sample(index)), index, cancel, true);
+}
+
+}  // namespace perilune::lunar

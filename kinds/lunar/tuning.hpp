@@ -19,11 +19,13 @@
 #include <vector>
 
 #include "campaigns/campaign.hpp"
-#include "campaigns/campaign_models.hpp"
 #include "io/results_file.hpp"
-#include "io/sample_row.hpp"
+#include "kinds/lunar/lunar_flight.hpp"
+#include "kinds/lunar/lunar_models.hpp"
 
-namespace perilune::campaigns {
+namespace perilune::lunar {
+
+using campaigns::Campaign;
 
 struct TuningOutcome {
   std::size_t sample = 0;  // the sample whose inputs were tuned
@@ -33,17 +35,17 @@ struct TuningOutcome {
   double core_seconds = 0.0;
 };
 
-double tuning_objective(const io::SampleRow& r, double horizon_days);
+double tuning_objective(const LunarOutcome& r, double horizon_days);
 
-TuningOutcome tune_sample(const Campaign& c, const CampaignModels& m, std::size_t sample, int threads,
+TuningOutcome tune_sample(const Campaign& c, const LunarModels& m, std::size_t sample, int threads,
                           const std::atomic<bool>* cancel = nullptr);
 
 // Tunes every grid point (per = "orbit") or every sample (per = "sample") and stores the
-// weights in c.tuned_weights.
-std::vector<TuningOutcome> tune_campaign(Campaign& c, const CampaignModels& m, int threads, std::ostream& log,
+// weights as per-sample overrides of the control.weights.* keys (c.overrides).
+std::vector<TuningOutcome> tune_campaign(Campaign& c, const LunarModels& m, int threads, std::ostream& log,
                                          const std::atomic<bool>* cancel = nullptr);
 
 // The outcomes as /tuning datasets of the results file.
 std::vector<io::FixedDataset> tuning_datasets(const std::vector<TuningOutcome>& outcomes);
 
-}  // namespace perilune::campaigns
+}  // namespace perilune::lunar

@@ -1,4 +1,4 @@
-#include "campaigns/tuning.hpp"
+#include "kinds/lunar/tuning.hpp"
 
 #include <pagmo/algorithms/cmaes.hpp>
 #include <pagmo/algorithms/pso_gen.hpp>
@@ -15,13 +15,12 @@
 #include <mutex>
 #include <ostream>
 
-#include "campaigns/sample_runner.hpp"
 #include "engine/random_streams.hpp"
 #include "models/constants.hpp"
 
-namespace perilune::campaigns {
+namespace perilune::lunar {
 
-double tuning_objective(const io::SampleRow& r, double horizon_days) {
+double tuning_objective(const LunarOutcome& r, double horizon_days) {
   if (r.status == io::SampleStatus::kFailed || r.status == io::SampleStatus::kPending) return 1e6;
   if (r.status == io::SampleStatus::kImpact && r.lifetime_days < horizon_days)
     return 1000.0 + (horizon_days - r.lifetime_days);
@@ -33,8 +32,8 @@ namespace {
 
 struct Shared {
   const Campaign* c;
-  const CampaignModels* m;
-  Scenario base;
+  const LunarModels* m;
+  LunarInputs base;
   std::size_t index;
   std::array<double, 3> auto_w;
   int threads;
@@ -45,14 +44,14 @@ struct Shared {
 };
 
 double evaluate(Shared& sh, const double* x, double& seconds) {
-  Scenario s = sh.base;
-  s.max_days = sh.c->tuning.horizon_days;
+  LunarInputs s = sh.base;
+  s.max_days = lunar_settings(*sh.c).tuning.horizon_days;
   s.weight_a = sh.auto_w[0] * std::pow(10.0, x[0]);
   s.weight_e = sh.auto_w[1] * std::pow(10.0, x[1]);
   s.weight_i = sh.auto_w[2] * std::pow(10.0, x[2]);
-  const io::SampleRow r = run_scenario(*sh.c, *sh.m, s, sh.index, sh.cancel, false);
+  const LunarOutcome r = fly_scenario(*sh.c, *sh.m, s, sh.index, sh.cancel, false);
   seconds = r.wall_seconds;
-  return tuning_objective(r, sh.c->tuning.horizon_days);
+  return tuning_objective(r, lunar_settings(*sh.c).tuning.horizon_days);
 }
 
 // The pagmo problem: 3 log-weights, one objective; batch_fitness runs a generation on TBB.
@@ -97,20 +96,21 @@ struct WeightProblem {
 
 }  // namespace
 
-TuningOutcome tune_sample(const Campaign& c, const CampaignModels& m, std::size_t sample, int threads,
+TuningOutcome tune_sample(const Campaign& c, const LunarModels& m, std::size_t sample, int threads,
                           const std::atomic<bool>* cancel) {
   auto sh = std::make_shared<Shared>();
   sh->c = &c;
   sh->m = &m;
-  sh->base = c.sample(sample);
+  sh->base = lunar_inputs(c.sample(sample));
+  const TuningSpec& tuning = lunar_settings(c).tuning;
   sh->index = sample;
   const double deg = models::constants::kDeg;
   sh->auto_w = {1.0 / (sh->base.start_a_km * sh->base.start_a_km), 1.0 / (sh->base.start_e * sh->base.start_e),
                 1.0 / std::pow(sh->base.start_i_deg * deg, 2)};
   sh->threads = threads;
   sh->cancel = cancel;
-  const double R = c.tuning.log10_range;
-  const int budget = c.tuning.budget;
+  const double R = tuning.log10_range;
+  const int budget = tuning.budget;
   const engine::RandomStream rs(c.seed, engine::stream_id("tuning"));
   const unsigned algo_seed = static_cast<unsigned>(rs.bits(sample, 0, 7)[0] & 0xffffffffu);
 
@@ -126,7 +126,7 @@ TuningOutcome tune_sample(const Campaign& c, const CampaignModels& m, std::size_
   for (int k = 0; k < P; ++k) pop.push_back(pagmo::vector_double(dvs.begin() + 3 * k, dvs.begin() + 3 * k + 3), {J0[k]});
   const unsigned generations = static_cast<unsigned>(std::max(0, (budget - P) / P));
   if (generations > 0) {
-    if (c.tuning.optimizer == "cmaes") {
+    if (tuning.optimizer == "cmaes") {
       pagmo::cmaes algo(generations, -1, -1, -1, -1, 0.5 * R, 1e-6, 1e-6, false, true, algo_seed);
       pop = algo.evolve(pop);
     } else {
@@ -150,10 +150,10 @@ TuningOutcome tune_sample(const Campaign& c, const CampaignModels& m, std::size_
   return out;
 }
 
-std::vector<TuningOutcome> tune_campaign(Campaign& c, const CampaignModels& m, int threads, std::ostream& log,
+std::vector<TuningOutcome> tune_campaign(Campaign& c, const LunarModels& m, int threads, std::ostream& log,
                                          const std::atomic<bool>* cancel) {
   const std::size_t N = c.dispersion.samples_per_point;
-  const bool per_sample = c.tuning.per == "sample";
+  const bool per_sample = lunar_settings(c).tuning.per == "sample";
   const std::size_t targets = per_sample ? c.sample_count() : c.grid_point_count();
   std::vector<TuningOutcome> outcomes;
   std::vector<std::array<double, 3>> weights(c.sample_count());
@@ -172,7 +172,11 @@ std::vector<TuningOutcome> tune_campaign(Campaign& c, const CampaignModels& m, i
     outcomes.push_back(std::move(o));
     if (cancel && cancel->load()) break;
   }
-  c.tuned_weights = std::move(weights);
+  const std::size_t ka = lunar_key_index("control.weights.a"), ke = lunar_key_index("control.weights.e"),
+                    ki = lunar_key_index("control.weights.i");
+  c.overrides.assign(c.sample_count(), {});
+  for (std::size_t k = 0; k < c.sample_count(); ++k)
+    c.overrides[k] = {{ka, weights[k][0]}, {ke, weights[k][1]}, {ki, weights[k][2]}};
   return outcomes;
 }
 
@@ -201,4 +205,4 @@ std::vector<io::FixedDataset> tuning_datasets(const std::vector<TuningOutcome>& 
   return {sample, autow, best, j0, j1, cost, hist};
 }
 
-}  // namespace perilune::campaigns
+}  // namespace perilune::lunar

@@ -1,4 +1,4 @@
-#include "campaigns/campaign_models.hpp"
+#include "kinds/lunar/lunar_models.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,18 +9,22 @@
 
 #include <sstream>
 
-namespace perilune::campaigns {
+namespace perilune::lunar {
 
-CampaignModels::CampaignModels(const Campaign& c, const io::DataPath& data, bool build_surrogates)
-    : field_(io::load_gravity_model(c.gravity_model, data)) {
+using campaigns::Campaign;
+using campaigns::CampaignError;
+
+LunarModels::LunarModels(const Campaign& c, const io::DataPath& data, bool build_surrogates)
+    : field_(io::load_gravity_model(lunar_settings(c).gravity_model, data)) {
+  const LunarSettings& L = lunar_settings(c);
   try {
-    epoch_ = engine::epoch_from_utc_iso(c.epoch_utc);
+    epoch_ = engine::epoch_from_utc_iso(L.epoch_utc);
   } catch (const std::invalid_argument& e) {
     throw CampaignError(c.path.string() + ": key 'epoch.utc': " + e.what());
   }
   if (!epoch_.warning.empty()) warnings.push_back(epoch_.warning);
 
-  auto add_kernel = [&](const Scenario& s) {
+  auto add_kernel = [&](const LunarInputs& s) {
     const int n = static_cast<int>(s.degree), m = static_cast<int>(s.order);
     if (n > field_.degree || m > field_.order) {
       throw CampaignError(c.path.string() + ": key 'gravity.degree': " + field_.name +
@@ -31,20 +35,20 @@ CampaignModels::CampaignModels(const Campaign& c, const io::DataPath& data, bool
     if (!kernels_.count({n, m}))
       kernels_[{n, m}] = std::make_unique<models::SphericalHarmonicGravity>(field_, n, m);
   };
-  double max_days = c.base.max_days;
-  double max_apoapsis_km = c.base.a_km * (1.0 + c.base.e);
-  add_kernel(c.base);
+  const LunarInputs base = lunar_inputs(c.base);
+  const double max_days = c.horizon_days;
+  double max_apoapsis_km = base.a_km * (1.0 + base.e);
+  add_kernel(base);
   for (std::size_t k = 0; k < c.sample_count() && (!c.grid.empty() || !c.dispersion.keys.empty()); ++k) {
-    const Scenario s = c.sample(k);
-    max_days = std::max(max_days, s.max_days);
+    const LunarInputs s = lunar_inputs(c.sample(k));
     max_apoapsis_km = std::max(max_apoapsis_km, s.a_km * (1.0 + s.e));
     add_kernel(s);
   }
-  if (c.surrogate == "grid") {
-    const std::array<double, 2> band = c.surrogate_altitude_km.value_or(
+  if (L.surrogate == "grid") {
+    const std::array<double, 2> band = L.surrogate_altitude_km.value_or(
         std::array<double, 2>{20.0, std::max(40.0, max_apoapsis_km - field_.radius_km + 30.0)});
-    const std::filesystem::path dir = c.surrogate_cache.empty() ? io::default_surrogate_cache_dir()
-                                                                : std::filesystem::path(c.surrogate_cache);
+    const std::filesystem::path dir = L.surrogate_cache.empty() ? io::default_surrogate_cache_dir()
+                                                                : std::filesystem::path(L.surrogate_cache);
     for (const auto& [key, kernel] : kernels_) {
       const models::SurrogateSpec spec =
           models::default_surrogate_spec(field_.radius_km, band[0], band[1], kernel->degree());
@@ -85,18 +89,18 @@ CampaignModels::CampaignModels(const Campaign& c, const io::DataPath& data, bool
     }
   }
 
-  const bool need_de405 = c.ephemeris == "de405" || c.orientation == "de405";
+  const bool need_de405 = L.ephemeris == "de405" || L.orientation == "de405";
   std::unique_ptr<models::De405Ephemeris> de405_eph;
   if (need_de405) {
     de405_ = io::load_de405(data);
     de405_eph = std::make_unique<models::De405Ephemeris>(de405_);
   }
-  if (c.ephemeris == "de405") {
+  if (L.ephemeris == "de405") {
     ephemeris_ = std::make_unique<models::De405Ephemeris>(de405_);
   } else {
     ephemeris_ = std::make_unique<models::ErfaEphemeris>();
   }
-  const auto orientation = c.orientation == "de405" ? models::OrientationModel::kDe405
+  const auto orientation = L.orientation == "de405" ? models::OrientationModel::kDe405
                                                     : models::OrientationModel::kIau2009;
   const double t0 = epoch_.tdb_seconds_since_j2000();
   // One segment of margin on both sides: events and dense output never look outside.
@@ -104,15 +108,24 @@ CampaignModels::CampaignModels(const Campaign& c, const io::DataPath& data, bool
   env_ = std::make_unique<models::LunarEnvironment>(*ephemeris_, orientation, de405_eph.get(),
                                                     t0 - margin, t0 + max_days * 86400.0 + margin);
   eq_to_icrf_ = models::equator_of_epoch_to_icrf(env_->icrf_to_body(t0));
+
+  string_attrs = {{"gravity_model", field_.name},
+                  {"gravity_sha256", field_.sha256},
+                  {"gravity_surrogate", surrogate_summary.empty() ? "none" : surrogate_summary},
+                  {"epoch_utc", L.epoch_utc},
+                  {"ephemeris", L.ephemeris},
+                  {"orientation", L.orientation},
+                  {"control_law", L.law}};
+  number_attrs = {{"gravity_degree", base.degree}, {"gravity_order", base.order}};
 }
 
-const models::GravitySurrogate* CampaignModels::surrogate(int degree, int order) const {
+const models::GravitySurrogate* LunarModels::surrogate(int degree, int order) const {
   const auto it = surrogates_.find({degree, order});
   return it == surrogates_.end() ? nullptr : it->second.get();
 }
 
-const models::SphericalHarmonicGravity& CampaignModels::kernel(int degree, int order) const {
+const models::SphericalHarmonicGravity& LunarModels::kernel(int degree, int order) const {
   return *kernels_.at({degree, order});
 }
 
-}  // namespace perilune::campaigns
+}  // namespace perilune::lunar

@@ -1,0 +1,53 @@
+#pragma once
+// The campaign-file reader's helpers, shared by the generic sections and by each mission
+// kind's sections, so every error has the same shape: "FILE:LINE: key 'a.b': what is wrong;
+// what would be valid" (CampaignError).
+#include <toml++/toml.h>
+
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "campaigns/campaign.hpp"
+
+namespace perilune::campaigns {
+
+class CampaignParser {
+ public:
+  CampaignParser(std::string file, const std::vector<NumericKey>& keys) : file_(std::move(file)), keys_(keys) {}
+
+  [[noreturn]] void fail(const toml::source_region& loc, const std::string& key, const std::string& msg) const;
+  // Fails at the place `key` was read (or without a line when it was not).
+  [[noreturn]] void fail_at(const std::string& key, const std::string& msg) const { fail_at(key, key, msg); }
+  // The same at the place `where_key` was read, naming `shown_key` (e.g. "grid.orbit.i_deg").
+  [[noreturn]] void fail_at(const std::string& where_key, const std::string& shown_key, const std::string& msg) const;
+  void require(bool ok, const std::string& key, const std::string& msg) const {
+    if (!ok) fail_at(key, msg);
+  }
+
+  void check_keys(const toml::table& t, const std::string& section, const std::set<std::string>& allowed) const;
+  double number(const toml::node& n, const std::string& key) const;
+  std::string string(const toml::node& n, const std::string& key, const std::set<std::string>& valid = {}) const;
+  bool boolean(const toml::node& n, const std::string& key) const;
+  const toml::table& table(const toml::node& n, const std::string& key) const;
+  // A non-negative integer in [lo, hi].
+  long long integer(const toml::node& n, const std::string& key, long long lo, long long hi) const;
+
+  // Reads t[leaf] into the scenario value of the key `section.name` (name defaults to leaf;
+  // nested tables such as start_tolerance pass "start_tolerance.a_km").
+  void read_numeric(const toml::table& t, const std::string& section, const std::string& leaf, Scenario& s,
+                    const std::string& name = "");
+  // Every leaf of `leaves` present in t, read as above.
+  void read_numerics(const toml::table& t, const std::string& section, const std::vector<std::string>& leaves, Scenario& s);
+  bool was_read(const std::string& key) const { return where_.count(key) != 0; }
+  void note(const std::string& key, const toml::source_region& r) { where_[key] = r; }
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+  const std::vector<NumericKey>& keys_;
+  std::map<std::string, toml::source_region> where_;  // dotted key -> location
+};
+
+}  // namespace perilune::campaigns

@@ -1,0 +1,109 @@
+#pragma once
+// A mission kind: what the generic campaign engine (parser, scheduler, writer, resume,
+// shards/merge, dispersions, statistics, progress) needs to know about one model, and
+// nothing more. The engine calls a kind once per campaign (parse, schema, models) and once
+// per sample (fly); inside fly the kind runs its own propagation with its own compile-time
+// state dimension, so no dispatch reaches the right-hand side.
+//
+// Adding a kind: kinds/<name>/ with a class deriving from MissionKind, one line in
+// kinds/registry.cpp, its sources in campaigns/CMakeLists.txt (docs/architecture.md).
+#include <atomic>
+#include <functional>
+#include <iosfwd>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "campaigns/campaign.hpp"
+#include "io/data_path.hpp"
+#include "io/result_schema.hpp"
+#include "io/results_file.hpp"
+#include "io/sample_row.hpp"
+
+namespace perilune::campaigns {
+
+class CampaignParser;
+
+// The immutable models a campaign shares across all its samples and threads (gravity
+// fields, ephemerides, ...), built once by the kind.
+class KindModels {
+ public:
+  virtual ~KindModels() = default;
+  std::vector<std::string> warnings;  // printed before a run
+  std::vector<std::string> notes;     // what set-up did
+  // Root attributes of the results file that describe these models.
+  std::map<std::string, std::string> string_attrs;
+  std::map<std::string, double> number_attrs;
+};
+
+// The reductions /statistics holds for a kind (campaigns/statistics.hpp computes them).
+struct StatisticsSpec {
+  // Result columns reduced per grid point: mean, and with dispersions std, quantiles and
+  // intervals (name, name_std, name_q05, ...).
+  std::vector<std::string> metrics;
+  // Fractions of the finished samples per grid point, with Wilson intervals.
+  struct Proportion {
+    std::string name;
+    std::function<bool(const io::SampleRow&, const io::ResultSchema&)> test;
+  };
+  std::vector<Proportion> proportions;
+  // Kaplan-Meier survival of this time column (status impact = event, max_duration = censored).
+  std::string survival_column;
+  // Survival split by the distinct values of this input key (when it takes more than one),
+  // as dataset `group_dataset` over the scale `group_scale`.
+  std::string group_key, group_scale, group_dataset;
+};
+
+class MissionKind {
+ public:
+  virtual ~MissionKind() = default;
+  virtual std::string name() const = 0;
+
+  // --- campaign file
+  // The numeric keys (must include kHorizonKey), in /inputs order.
+  virtual const std::vector<NumericKey>& keys() const = 0;
+  // Top-level sections the kind reads, and the keys it reads in the generic sections
+  // ("campaign", "output").
+  virtual std::vector<std::string> sections() const = 0;
+  virtual std::vector<std::string> keys_in_section(const std::string& /*section*/) const { return {}; }
+  // Reads the kind's sections (and its keys of the generic ones) into its settings and `base`.
+  virtual void parse(const toml::table& root, CampaignParser& p, Scenario& base) = 0;
+  // Linked keys after grid or dispersion values were set (lunar: order follows degree).
+  virtual void complete(Scenario& /*s*/) const {}
+  // Physical checks of one scenario's values: p.require(ok, key, message).
+  virtual void check(const Scenario& s, const CampaignParser& p) const = 0;
+  // Checks across settings once the whole file is read.
+  virtual void check_campaign(const Campaign& /*c*/, const CampaignParser& /*p*/) const {}
+
+  // --- results
+  virtual io::ResultSchema schema(const Campaign& c) const = 0;
+  virtual std::vector<std::string> default_trajectory() const = 0;
+  virtual StatisticsSpec statistics() const = 0;
+
+  // --- cost: relative units for longest-first scheduling and shards; CPU seconds for validate
+  virtual double relative_cost(const Campaign& c, const Scenario& s) const = 0;
+  virtual double core_seconds(const Campaign& c, const Scenario& s) const = 0;
+
+  // --- running
+  // build = false (perilune validate): check data and describe what a run would build.
+  virtual std::unique_ptr<KindModels> build_models(const Campaign& c, const io::DataPath& data, bool build) const = 0;
+  // Before the samples fly: may set c.overrides (lunar: tuned weights) and return datasets
+  // for the results file (lunar: /tuning).
+  virtual std::vector<io::FixedDataset> prepare(Campaign& /*c*/, const KindModels& /*m*/, int /*threads*/,
+                                                std::ostream& /*log*/, const std::atomic<bool>* /*cancel*/) const {
+    return {};
+  }
+  // Flies one scenario to one row of the schema. Thread-safe for distinct samples. A
+  // cancelled run returns status kPending (not a result).
+  virtual io::SampleRow fly(const Campaign& c, const KindModels& m, const Scenario& s, std::size_t index,
+                            const std::atomic<bool>* cancel, bool trajectories) const = 0;
+};
+
+// kinds/registry.cpp: a fresh kind by name (nullptr when unknown), and the known names.
+std::unique_ptr<MissionKind> make_kind(const std::string& name);
+std::vector<std::string> kind_names();
+
+}  // namespace perilune::campaigns

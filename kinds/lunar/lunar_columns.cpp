@@ -1,0 +1,158 @@
+#include "kinds/lunar/lunar_columns.hpp"
+
+#include <functional>
+#include <stdexcept>
+
+namespace perilune::lunar {
+namespace {
+
+using io::ColumnType;
+
+// One entry per column: its declaration and how an outcome fills its `width` values.
+struct LunarColumn {
+  io::ResultColumn spec;
+  std::function<void(const LunarOutcome&, double*)> fill;
+};
+
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+io::ResultColumn col(const char* name, ColumnType t, const char* units, const char* description, double blank = kNaN,
+                     bool summary = false) {
+  io::ResultColumn c;
+  c.name = name;
+  c.type = t;
+  c.units = units;
+  c.description = description;
+  c.blank = blank;
+  c.summary = summary;
+  return c;
+}
+
+std::vector<LunarColumn> build_table() {
+  const ColumnType F = ColumnType::kFloat64, I32 = ColumnType::kInt32, I64 = ColumnType::kInt64;
+  std::vector<LunarColumn> t = {
+      {col("lifetime_days", F, "day", "impact time; max_days when it did not impact", kNaN, true),
+       [](const LunarOutcome& o, double* v) { v[0] = o.lifetime_days; }},
+      {col("fuel_depleted_days", F, "day", "time the fuel ran out; NaN while fuel remained"),
+       [](const LunarOutcome& o, double* v) { v[0] = o.fuel_depleted_days; }},
+      {col("maintenance_days", F, "day", "start to fuel depletion, or to the end (0 for law none)", 0.0, true),
+       [](const LunarOutcome& o, double* v) { v[0] = o.maintenance_days; }},
+      {col("fuel_used_kg", F, "kg", "propellant burnt", 0.0, true),
+       [](const LunarOutcome& o, double* v) { v[0] = o.fuel_used_kg; }},
+      {col("thrust_time_days", F, "day", "time thrust was produced", 0.0, true),
+       [](const LunarOutcome& o, double* v) { v[0] = o.thrust_time_days; }},
+      {col("burn_count", I32, "1", "number of thrust arcs", 0.0),
+       [](const LunarOutcome& o, double* v) { v[0] = o.burn_count; }},
+      {col("min_altitude_km", F, "km", "lowest altitude above the 1738 km sphere", kNaN, true),
+       [](const LunarOutcome& o, double* v) { v[0] = o.min_altitude_km; }},
+      {col("max_altitude_km", F, "km", "highest altitude above the 1738 km sphere", kNaN, true),
+       [](const LunarOutcome& o, double* v) { v[0] = o.max_altitude_km; }},
+      {col("e_below_fraction", F, "1", "time fraction with e below [output] e_fraction_bound, during maintenance"),
+       [](const LunarOutcome& o, double* v) { v[0] = o.e_below_fraction; }},
+      {col("out_of_band_fraction", F, "1", "time fraction of maintenance with some |Delta_k| above its start tolerance"),
+       [](const LunarOutcome& o, double* v) { v[0] = o.out_of_band_fraction; }},
+      {col("n_steps", I64, "1", "accepted integration steps", 0.0),
+       [](const LunarOutcome& o, double* v) { v[0] = static_cast<double>(o.n_steps); }},
+      {col("n_force_evals", I64, "1", "force-model evaluations", 0.0),
+       [](const LunarOutcome& o, double* v) { v[0] = static_cast<double>(o.n_force_evals); }},
+  };
+  LunarColumn alt{col("altitude_fraction", F, "1", "time fraction per altitude bin during maintenance"),
+                  [](const LunarOutcome& o, double* v) {
+                    for (std::size_t k = 0; k < o.altitude_fraction.size(); ++k) v[k] = o.altitude_fraction[k];
+                  }};
+  alt.spec.scale = "altitude_bin";
+  t.push_back(alt);
+  LunarColumn w{col("control_weights", F, "km^-2, 1, rad^-2", "liu2022 weights W_a, W_e, W_i used (tuned or given)", 0.0),
+                [](const LunarOutcome& o, double* v) {
+                  for (int k = 0; k < 3; ++k) v[k] = o.control_weights[static_cast<std::size_t>(k)];
+                }};
+  w.spec.width = 3;
+  w.spec.scale = "weight_component";
+  t.push_back(w);
+  LunarColumn f{col("days_at_fuel_fraction", F, "day", "column k: day at which (k+1)% of the initial mass had been burnt"),
+                [](const LunarOutcome& o, double* v) {
+                  for (int k = 0; k < 10; ++k) v[k] = o.days_at_fuel_fraction[static_cast<std::size_t>(k)];
+                }};
+  f.spec.width = 10;
+  f.spec.scale = "fuel_fraction_pct";
+  t.push_back(f);
+  return t;
+}
+
+// altitude_fraction is as wide as the campaign's histogram: lunar_schema sets its width.
+const std::vector<LunarColumn>& table() {
+  static const std::vector<LunarColumn> t = build_table();
+  return t;
+}
+
+}  // namespace
+
+const std::vector<LunarTrajectoryVariable>& lunar_trajectory_table() {
+  static const std::vector<LunarTrajectoryVariable> t = {
+      {"altitude_km", "km", "altitude above the 1738 km sphere", TrajectoryVar::kAltitude},
+      {"a_km", "km", "osculating semi-major axis, lunar equator of epoch", TrajectoryVar::kA},
+      {"e", "1", "osculating eccentricity", TrajectoryVar::kE},
+      {"i_deg", "degree", "osculating inclination, lunar equator of epoch", TrajectoryVar::kI},
+      {"raan_deg", "degree", "osculating right ascension of the ascending node", TrajectoryVar::kRaan},
+      {"argp_deg", "degree", "osculating argument of periapsis", TrajectoryVar::kArgp},
+      {"mass_kg", "kg", "spacecraft mass", TrajectoryVar::kMass},
+      {"thrusting", "1", "0 engine off, 1 thrusting, 2 commanded on but in shadow", TrajectoryVar::kThrusting},
+      {"x_km", "km", "position x, ICRF axes, Moon-centred", TrajectoryVar::kX},
+      {"y_km", "km", "position y, ICRF axes, Moon-centred", TrajectoryVar::kY},
+      {"z_km", "km", "position z, ICRF axes, Moon-centred", TrajectoryVar::kZ},
+      {"lit_fraction", "1", "lit fraction of the Sun's disc", TrajectoryVar::kLit},
+  };
+  return t;
+}
+
+TrajectoryVar trajectory_var(const std::string& name) {
+  for (const auto& v : lunar_trajectory_table())
+    if (name == v.name) return v.var;
+  throw std::out_of_range("unknown lunar trajectory variable " + name);
+}
+
+io::ResultSchema lunar_schema(const HistogramSpec& h) {
+  io::ResultSchema s;
+  const std::vector<double> edges = h.edges();
+  io::ColumnScale bins{"altitude_bin", {}, "", {}, {{"bin_edges_km", edges}}};
+  for (std::size_t b = 0; b + 1 < edges.size(); ++b) bins.values.push_back(static_cast<double>(b));
+  s.scales = {bins,
+              {"weight_component", {0, 1, 2}, "", {"W_a", "W_e", "W_i"}, {}},
+              {"fuel_fraction_pct", {1, 2, 3, 4, 5, 6, 7, 8, 9, 10}, "percent", {}, {}}};
+  for (const LunarColumn& c : table()) {
+    s.columns.push_back(c.spec);
+    if (c.spec.name == "altitude_fraction") {
+      s.columns.back().width = edges.size() - 1;
+      s.columns.back().double_attrs = {{"bin_edges_km", edges}};
+    }
+  }
+  for (const auto& v : lunar_trajectory_table()) s.trajectory.push_back({v.name, v.units, v.description});
+  s.stop_events = {{"impact", "reached the 1738 km sphere"},
+                   {"max_days", "flew to the campaign horizon"},
+                   {"failed", "the propagation failed (step limit, step underflow, non-finite state)"},
+                   {"error", "the sample could not be set up or flown (message says why)"}};
+  return s;
+}
+
+io::SampleRow to_row(const LunarOutcome& o, const io::ResultSchema& schema) {
+  io::SampleRow r;
+  r.index = o.index;
+  r.status = o.status;
+  r.stop_event = o.stop_event;
+  r.message = o.message;
+  r.wall_seconds = o.wall_seconds;
+  r.trajectory = o.trajectory;
+  r.values = schema.blank_values();
+  std::size_t off = 0;
+  for (const io::ResultColumn& spec : schema.columns) {
+    for (const LunarColumn& c : table()) {
+      if (c.spec.name != spec.name) continue;
+      if (spec.name != "altitude_fraction" || o.altitude_fraction.size() == spec.width) c.fill(o, r.values.data() + off);
+      break;
+    }
+    off += spec.width;
+  }
+  return r;
+}
+
+}  // namespace perilune::lunar

@@ -1,0 +1,88 @@
+#include "kinds/lunar/lunar_inputs.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "kinds/lunar/lunar_kind.hpp"
+
+namespace perilune::lunar {
+namespace {
+
+struct KeyField {
+  const char* name;
+  const char* unit;
+  double LunarInputs::*field;
+};
+
+#define KEY(sec, k, unit, field) {sec "." k, unit, &LunarInputs::field}
+const KeyField kFields[] = {
+    KEY("campaign", "max_days", "day", max_days),
+    KEY("orbit", "a_km", "km", a_km),
+    KEY("orbit", "e", "1", e),
+    KEY("orbit", "i_deg", "degree", i_deg),
+    KEY("orbit", "raan_deg", "degree", raan_deg),
+    KEY("orbit", "argp_deg", "degree", argp_deg),
+    KEY("orbit", "mean_anomaly_deg", "degree", mean_anomaly_deg),
+    KEY("gravity", "degree", "1", degree),
+    KEY("gravity", "order", "1", order),
+    KEY("integrator", "tolerance", "1", tolerance),
+    KEY("integrator", "max_steps", "1", max_steps),
+    KEY("integrator", "step_s", "s", step_s),
+    KEY("spacecraft", "mass_kg", "kg", mass_kg),
+    KEY("spacecraft", "fuel_kg", "kg", fuel_kg),
+    KEY("spacecraft", "thrust_mN", "mN", thrust_mN),
+    KEY("spacecraft", "isp_s", "s", isp_s),
+    KEY("control", "start_tolerance.a_km", "km", start_a_km),
+    KEY("control", "start_tolerance.e", "1", start_e),
+    KEY("control", "start_tolerance.i_deg", "degree", start_i_deg),
+    KEY("control", "stop_tolerance.a_km", "km", stop_a_km),
+    KEY("control", "stop_tolerance.e", "1", stop_e),
+    KEY("control", "stop_tolerance.i_deg", "degree", stop_i_deg),
+    KEY("control", "weights.a", "km^-2", weight_a),
+    KEY("control", "weights.e", "1", weight_e),
+    KEY("control", "weights.i", "rad^-2", weight_i),
+    KEY("output", "e_fraction_bound", "1", e_fraction_bound),
+};
+#undef KEY
+
+}  // namespace
+
+const std::vector<campaigns::NumericKey>& lunar_keys() {
+  static const std::vector<campaigns::NumericKey> keys = [] {
+    std::vector<campaigns::NumericKey> k;
+    const LunarInputs defaults;
+    for (const KeyField& f : kFields) k.push_back({f.name, f.unit, defaults.*(f.field)});
+    return k;
+  }();
+  return keys;
+}
+
+LunarInputs lunar_inputs(const campaigns::Scenario& s) {
+  LunarInputs in;
+  for (std::size_t k = 0; k < std::size(kFields); ++k) in.*(kFields[k].field) = s[k];
+  return in;
+}
+
+std::size_t lunar_key_index(const std::string& dotted) {
+  for (std::size_t k = 0; k < std::size(kFields); ++k)
+    if (dotted == kFields[k].name) return k;
+  throw std::out_of_range("no lunar key " + dotted);
+}
+
+std::vector<double> HistogramSpec::edges() const {
+  std::vector<double> e;
+  e.push_back(-std::numeric_limits<double>::infinity());
+  const long n = static_cast<long>(std::llround((stop_km - start_km) / step_km));
+  for (long k = 0; k <= n; ++k) e.push_back(start_km + static_cast<double>(k) * step_km);
+  e.push_back(std::numeric_limits<double>::infinity());
+  return e;
+}
+
+const LunarSettings& lunar_settings(const campaigns::Campaign& c) {
+  const auto* k = dynamic_cast<const LunarKind*>(c.kind.get());
+  if (!k) throw std::logic_error("campaign " + c.name + " is not of kind lunar");
+  return k->settings();
+}
+
+}  // namespace perilune::lunar

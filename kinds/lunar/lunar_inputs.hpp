@@ -1,0 +1,75 @@
+#pragma once
+// The lunar kind's numeric inputs (one sample's values of the keys in lunar_keys()) and its
+// campaign-wide settings (model names, law, frame, ...), as the kind reads them from a
+// campaign file (kinds/lunar/lunar_kind.cpp).
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "campaigns/campaign.hpp"
+
+namespace perilune::lunar {
+
+struct LunarInputs {
+  double max_days = 365.0;
+  double a_km = 1788.0, e = 0.001, i_deg = 0.0, raan_deg = 0.0, argp_deg = 0.0, mean_anomaly_deg = 0.0;
+  double degree = 165, order = 165;
+  double tolerance = 1e-10;
+  double max_steps = 5e7;  // a sample taking more steps ends as failed
+  double step_s = 12.0;    // method "stormer": the fixed step (its accuracy; tolerance unused)
+  double mass_kg = 100.0, fuel_kg = 10.0, thrust_mN = 20.0, isp_s = 1000.0;
+  double start_a_km = 3.0, start_e = 0.0015, start_i_deg = 0.5;
+  double stop_a_km = 1.0, stop_e = 0.0005, stop_i_deg = 0.1;
+  double weight_a = 0.0, weight_e = 0.0, weight_i = 0.0;  // 0: auto (1 / start_tol^2)
+  double e_fraction_bound = 4e-3;
+};
+
+// The key table (name, unit, default) in /inputs order, and the typed view of a scenario.
+const std::vector<campaigns::NumericKey>& lunar_keys();
+LunarInputs lunar_inputs(const campaigns::Scenario& s);
+// Index of a lunar key in the table (for overrides such as tuned weights).
+std::size_t lunar_key_index(const std::string& dotted);
+
+// [tuning]: used when [control] weights = "optimize" (kinds/lunar/tuning.hpp).
+struct TuningSpec {
+  bool enabled = false;
+  double horizon_days = 30.0;  // objective: fuel used per day over this horizon
+  int budget = 60;             // candidate evaluations per tuned orbit
+  std::string optimizer = "pso";  // "pso" (generations evaluated in parallel) or "cmaes"
+  std::string per = "orbit";      // once per grid point ("orbit") or per "sample"
+  double log10_range = 2.0;    // search log10(W_k / W_k,auto) in [-range, +range]
+};
+
+struct HistogramSpec {
+  double start_km = 40.0, stop_km = 60.0, step_km = 2.0;
+  // n_bins + 1 edges including -inf and +inf for under/overflow.
+  std::vector<double> edges() const;
+};
+
+struct LunarSettings {
+  std::string epoch_utc = "2030-01-01T00:00:00";
+  std::string frame = "moon_equator_epoch";
+  std::string gravity_model = "LP165P";
+  // [gravity] surrogate = "grid": models/gravity_surrogate.hpp over the altitude band
+  // (default: 20 km to the highest initial apoapsis + 30 km), cached in surrogate_cache
+  // (default io::default_surrogate_cache_dir()).
+  std::string surrogate = "none";
+  std::optional<std::array<double, 2>> surrogate_altitude_km;
+  std::string surrogate_cache;
+  bool earth = true, earth_j2 = true, sun = true;
+  std::string ephemeris = "erfa";
+  std::string orientation = "iau2009";
+  std::string method = "rkf78";
+  std::string law = "none";
+  bool weights_given = false;
+  bool order_given = false;  // [gravity] order absent: order = degree
+  TuningSpec tuning;
+  std::string shadow = "cylindrical";
+  HistogramSpec histogram;
+};
+
+// The lunar settings of a campaign of kind "lunar" (std::logic_error for another kind).
+const LunarSettings& lunar_settings(const campaigns::Campaign& c);
+
+}  // namespace perilune::lunar

@@ -1,0 +1,254 @@
+#include "kinds/lunar/lunar_kind.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <ostream>
+
+#include "campaigns/campaign_parser.hpp"
+#include "kinds/lunar/lunar_columns.hpp"
+#include "kinds/lunar/lunar_flight.hpp"
+#include "kinds/lunar/lunar_models.hpp"
+#include "kinds/lunar/tuning.hpp"
+#include "models/constants.hpp"
+
+namespace perilune::lunar {
+
+using campaigns::Campaign;
+using campaigns::CampaignParser;
+using campaigns::Scenario;
+
+std::vector<std::string> LunarKind::sections() const {
+  return {"epoch", "orbit", "gravity", "perturbations", "integrator", "spacecraft", "control", "tuning"};
+}
+
+std::vector<std::string> LunarKind::keys_in_section(const std::string& section) const {
+  if (section == "output") return {"altitude_histogram_km", "e_fraction_bound"};
+  return {};
+}
+
+void LunarKind::parse(const toml::table& root, CampaignParser& p, Scenario& s) {
+  LunarSettings& c = settings_;
+  if (auto* t = root.get("epoch")) {
+    const auto& tb = p.table(*t, "epoch");
+    p.check_keys(tb, "epoch", {"utc"});
+    if (auto* n = tb.get("utc")) {
+      c.epoch_utc = p.string(*n, "epoch.utc");
+      p.note("epoch.utc", n->source());
+    }
+  }
+
+  if (auto* t = root.get("orbit")) {
+    const auto& tb = p.table(*t, "orbit");
+    p.check_keys(tb, "orbit", {"frame", "a_km", "e", "i_deg", "raan_deg", "argp_deg", "mean_anomaly_deg"});
+    if (auto* n = tb.get("frame")) c.frame = p.string(*n, "orbit.frame", {"moon_equator_epoch", "icrf"});
+    p.read_numerics(tb, "orbit", {"a_km", "e", "i_deg", "raan_deg", "argp_deg", "mean_anomaly_deg"}, s);
+  }
+
+  const std::size_t degree = lunar_key_index("gravity.degree"), order = lunar_key_index("gravity.order");
+  if (auto* t = root.get("gravity")) {
+    const auto& tb = p.table(*t, "gravity");
+    p.check_keys(tb, "gravity", {"model", "degree", "order", "surrogate", "surrogate_altitude_km", "surrogate_cache"});
+    if (auto* n = tb.get("model")) c.gravity_model = p.string(*n, "gravity.model");
+    if (auto* n = tb.get("surrogate")) c.surrogate = p.string(*n, "gravity.surrogate", {"none", "grid"});
+    if (auto* n = tb.get("surrogate_cache")) c.surrogate_cache = p.string(*n, "gravity.surrogate_cache");
+    if (auto* n = tb.get("surrogate_altitude_km")) {
+      const toml::array* arr = n->as_array();
+      if (!arr || arr->size() != 2)
+        p.fail(n->source(), "gravity.surrogate_altitude_km", "expected [lowest, highest] altitude in km, e.g. [20.0, 90.0]");
+      const double lo = p.number((*arr)[0], "gravity.surrogate_altitude_km");
+      const double hi = p.number((*arr)[1], "gravity.surrogate_altitude_km");
+      if (!(lo >= -50.0 && hi > lo && hi <= 5000.0))
+        p.fail(n->source(), "gravity.surrogate_altitude_km", "need -50 <= lowest < highest <= 5000 km");
+      c.surrogate_altitude_km = {lo, hi};
+    }
+    if (tb.get("degree")) p.read_numeric(tb, "gravity", "degree", s);
+    if (tb.get("order")) {
+      p.read_numeric(tb, "gravity", "order", s);
+      c.order_given = true;
+    }
+  }
+  if (!c.order_given) s[order] = s[degree];
+
+  if (auto* t = root.get("perturbations")) {
+    const auto& tb = p.table(*t, "perturbations");
+    p.check_keys(tb, "perturbations", {"earth", "earth_j2", "sun", "ephemeris", "orientation"});
+    if (auto* n = tb.get("earth")) c.earth = p.boolean(*n, "perturbations.earth");
+    if (auto* n = tb.get("earth_j2")) c.earth_j2 = p.boolean(*n, "perturbations.earth_j2");
+    if (auto* n = tb.get("sun")) c.sun = p.boolean(*n, "perturbations.sun");
+    if (auto* n = tb.get("ephemeris")) c.ephemeris = p.string(*n, "perturbations.ephemeris", {"erfa", "de405"});
+    if (auto* n = tb.get("orientation")) c.orientation = p.string(*n, "perturbations.orientation", {"iau2009", "de405"});
+  }
+
+  if (auto* t = root.get("integrator")) {
+    const auto& tb = p.table(*t, "integrator");
+    p.check_keys(tb, "integrator", {"method", "tolerance", "max_steps", "step_s"});
+    if (auto* n = tb.get("method")) c.method = p.string(*n, "integrator.method", {"rkf78", "stormer"});
+    p.read_numerics(tb, "integrator", {"tolerance", "max_steps", "step_s"}, s);
+  }
+
+  if (auto* t = root.get("spacecraft")) {
+    const auto& tb = p.table(*t, "spacecraft");
+    p.check_keys(tb, "spacecraft", {"mass_kg", "fuel_kg", "thrust_mN", "isp_s"});
+    p.read_numerics(tb, "spacecraft", {"mass_kg", "fuel_kg", "thrust_mN", "isp_s"}, s);
+  }
+
+  if (auto* t = root.get("control")) {
+    const auto& tb = p.table(*t, "control");
+    p.check_keys(tb, "control", {"law", "start_tolerance", "stop_tolerance", "weights", "shadow"});
+    if (auto* n = tb.get("law")) c.law = p.string(*n, "control.law", {"none", "liu2022"});
+    if (auto* n = tb.get("shadow")) c.shadow = p.string(*n, "control.shadow", {"cylindrical", "conical", "none"});
+    for (const char* tol : {"start_tolerance", "stop_tolerance"}) {
+      if (auto* n = tb.get(tol)) {
+        const std::string sec = std::string("control.") + tol;
+        const auto& tt = p.table(*n, sec);
+        p.check_keys(tt, sec, {"a_km", "e", "i_deg"});
+        for (const char* k : {"a_km", "e", "i_deg"})
+          if (tt.get(k)) p.read_numeric(tt, "control", k, s, std::string(tol) + "." + k);
+      }
+    }
+    if (auto* n = tb.get("weights")) {
+      if (n->is_string()) {
+        c.tuning.enabled = p.string(*n, "control.weights", {"auto", "optimize"}) == "optimize";
+      } else {
+        const auto& tt = p.table(*n, "control.weights");
+        p.check_keys(tt, "control.weights", {"a", "e", "i"});
+        for (const char* k : {"a", "e", "i"}) {
+          if (!tt.get(k)) p.fail(n->source(), "control.weights", "give all of a, e, i (or \"auto\")");
+          p.read_numeric(tt, "control", k, s, std::string("weights.") + k);
+        }
+        c.weights_given = true;
+      }
+    }
+  }
+
+  if (auto* t = root.get("tuning")) {
+    const auto& tb = p.table(*t, "tuning");
+    p.check_keys(tb, "tuning", {"horizon_days", "budget", "optimizer", "per", "log10_range"});
+    if (auto* n = tb.get("horizon_days")) {
+      c.tuning.horizon_days = p.number(*n, "tuning.horizon_days");
+      if (!(c.tuning.horizon_days > 0 && c.tuning.horizon_days <= 36500)) p.fail(n->source(), "tuning.horizon_days", "must be in (0, 36500] days");
+    }
+    if (auto* n = tb.get("budget")) {
+      if (!n->is_integer() || *n->value<int64_t>() < 4 || *n->value<int64_t>() > 100000)
+        p.fail(n->source(), "tuning.budget", "expected an integer number of evaluations in [4, 100000]");
+      c.tuning.budget = static_cast<int>(*n->value<int64_t>());
+    }
+    if (auto* n = tb.get("optimizer")) c.tuning.optimizer = p.string(*n, "tuning.optimizer", {"pso", "cmaes"});
+    if (auto* n = tb.get("per")) c.tuning.per = p.string(*n, "tuning.per", {"orbit", "sample"});
+    if (auto* n = tb.get("log10_range")) {
+      c.tuning.log10_range = p.number(*n, "tuning.log10_range");
+      if (!(c.tuning.log10_range > 0 && c.tuning.log10_range <= 6)) p.fail(n->source(), "tuning.log10_range", "must be in (0, 6]");
+    }
+    if (!c.tuning.enabled) p.fail(t->source(), "tuning", "[tuning] needs [control] weights = \"optimize\"");
+  }
+  if (c.tuning.enabled && c.law != "liu2022") p.fail({}, "control.weights", "\"optimize\" needs law = \"liu2022\"");
+
+  if (auto* t = root.get("output")) {
+    const auto& tb = p.table(*t, "output");
+    if (auto* n = tb.get("altitude_histogram_km")) {
+      const auto& tt = p.table(*n, "output.altitude_histogram_km");
+      p.check_keys(tt, "output.altitude_histogram_km", {"start", "stop", "step"});
+      if (auto* v = tt.get("start")) c.histogram.start_km = p.number(*v, "output.altitude_histogram_km.start");
+      if (auto* v = tt.get("stop")) c.histogram.stop_km = p.number(*v, "output.altitude_histogram_km.stop");
+      if (auto* v = tt.get("step")) c.histogram.step_km = p.number(*v, "output.altitude_histogram_km.step");
+      const double nb = (c.histogram.stop_km - c.histogram.start_km) / c.histogram.step_km;
+      if (!(c.histogram.step_km > 0) || !(nb >= 1) || std::abs(nb - std::round(nb)) > 1e-9 || nb > 10000)
+        p.fail(n->source(), "output.altitude_histogram_km", "needs step > 0 and (stop - start) a whole multiple of step (1..10000 bins)");
+    }
+    if (tb.get("e_fraction_bound")) p.read_numeric(tb, "output", "e_fraction_bound", s);
+  }
+}
+
+void LunarKind::complete(Scenario& s) const {
+  if (!settings_.order_given) s[lunar_key_index("gravity.order")] = s[lunar_key_index("gravity.degree")];
+}
+
+void LunarKind::check(const Scenario& sc, const CampaignParser& p) const {
+  const LunarInputs x = lunar_inputs(sc);
+  const double R = models::constants::kRadiusMoon;
+  const std::string radius = std::to_string(static_cast<int>(R));
+  auto req = [&](bool ok, const char* key, const std::string& msg) { p.require(ok, key, msg); };
+  req(x.max_days > 0 && x.max_days <= 36500, "campaign.max_days", "must be in (0, 36500] days");
+  req(x.a_km > R && x.a_km < 1e6, "orbit.a_km", "must be above the Moon's reference radius " + radius + " km (and below 1e6 km); got " + std::to_string(x.a_km));
+  req(x.e >= 0.0 && x.e < 1.0, "orbit.e", "must satisfy 0 <= e < 1; got " + std::to_string(x.e));
+  req(x.a_km * (1.0 - x.e) > R, "orbit.e", "periapsis a (1 - e) lies below the lunar surface (" + radius + " km)");
+  req(x.i_deg >= 0.0 && x.i_deg <= 180.0, "orbit.i_deg", "must be in [0, 180] degrees");
+  for (const char* k : {"orbit.raan_deg", "orbit.argp_deg", "orbit.mean_anomaly_deg"})
+    req(std::isfinite(sc[lunar_key_index(k)]) && std::abs(sc[lunar_key_index(k)]) <= 1e6, k, "must be a finite angle in degrees");
+  req(x.degree >= 0 && x.degree <= 2000 && x.degree == std::floor(x.degree), "gravity.degree", "must be an integer in [0, 2000]");
+  req(x.order >= 0 && x.order <= x.degree && x.order == std::floor(x.order), "gravity.order", "must be an integer in [0, degree]");
+  req(x.tolerance > 0 && x.tolerance <= 1e-3, "integrator.tolerance", "must be in (0, 1e-3]");
+  req(x.max_steps >= 1 && x.max_steps <= 1e12, "integrator.max_steps", "must be in [1, 1e12]");
+  req(x.step_s > 0 && x.step_s <= 600, "integrator.step_s", "must be in (0, 600] seconds");
+  req(x.mass_kg > 0 && std::isfinite(x.mass_kg), "spacecraft.mass_kg", "must be positive");
+  req(x.fuel_kg >= 0 && x.fuel_kg < x.mass_kg, "spacecraft.fuel_kg", "must be >= 0 and below mass_kg");
+  req(x.thrust_mN >= 0 && std::isfinite(x.thrust_mN), "spacecraft.thrust_mN", "must be >= 0");
+  req(x.isp_s > 0 && std::isfinite(x.isp_s), "spacecraft.isp_s", "must be positive");
+  req(x.start_a_km > 0 && x.start_e > 0 && x.start_i_deg > 0, "control.start_tolerance", "tolerances must be positive");
+  req(x.stop_a_km > 0 && x.stop_e > 0 && x.stop_i_deg > 0, "control.stop_tolerance", "tolerances must be positive");
+  req(x.stop_a_km <= x.start_a_km && x.stop_e <= x.start_e && x.stop_i_deg <= x.start_i_deg, "control.stop_tolerance",
+      "each stop tolerance must not exceed its start tolerance (hysteresis)");
+  req(!settings_.weights_given || (x.weight_a > 0 && x.weight_e > 0 && x.weight_i > 0), "control.weights", "weights must be positive");
+  req(x.e_fraction_bound > 0, "output.e_fraction_bound", "must be positive");
+}
+
+void LunarKind::check_campaign(const Campaign&, const CampaignParser&) const {}
+
+io::ResultSchema LunarKind::schema(const Campaign&) const { return lunar_schema(settings_.histogram); }
+
+std::vector<std::string> LunarKind::default_trajectory() const {
+  return {"altitude_km", "a_km", "e", "i_deg", "raan_deg", "argp_deg"};
+}
+
+campaigns::StatisticsSpec LunarKind::statistics() const {
+  campaigns::StatisticsSpec s;
+  s.metrics = {"lifetime_days", "maintenance_days", "fuel_used_kg"};
+  s.proportions.push_back({"impacted_with_fuel_left", [](const io::SampleRow& r, const io::ResultSchema& sc) {
+                             return r.status == io::SampleStatus::kImpact && r.get(sc, "maintenance_days") > 0 &&
+                                    std::isnan(r.get(sc, "fuel_depleted_days"));
+                           }});
+  s.survival_column = "lifetime_days";
+  s.group_key = "spacecraft.thrust_mN";
+  s.group_scale = "thrust_level_mN";
+  s.group_dataset = "survival_by_thrust";
+  return s;
+}
+
+double LunarKind::relative_cost(const Campaign&, const Scenario& sc) const {
+  const LunarInputs s = lunar_inputs(sc);
+  return s.max_days * (s.degree + 2.0) * (s.degree + 2.0) * std::pow(1e-10 / s.tolerance, 0.125);
+}
+
+double LunarKind::core_seconds(const Campaign&, const Scenario& sc) const {
+  // Force evaluations per simulated day at 50 km: ~15,000 at tolerance 1e-10 (measured on the
+  // maintained 20 mN preset: 1.75e6 evaluations in 114 days), scaled with the tolerance like an
+  // 8th-order method. Cost per evaluation: ~0.7 ns per coefficient pair (degree 165: 9.9 us,
+  // bench/gravity_bench) plus ~3 us for the rest of the force model and the control law; the
+  // surrogate costs ~0.45 us at any degree (bench/surrogate_bench). Method "stormer" spends one
+  // evaluation per step on coast arcs: at most 86400 / step_s per day, and never more than
+  // the RKF7(8) figure (thrust arcs are flown adaptively).
+  const LunarInputs s = lunar_inputs(sc);
+  double evals_per_day = 15000.0 * std::pow(1e-10 / s.tolerance, 0.125);
+  if (settings_.method == "stormer") evals_per_day = std::min(evals_per_day, 86400.0 / s.step_s);
+  const double exact = 0.7e-9 * (s.degree + 2.0) * (s.degree + 3.0) / 2.0;
+  const double field = settings_.surrogate == "grid" ? std::min(0.45e-6, exact) : exact;
+  return s.max_days * evals_per_day * (field + 3.0e-6);
+}
+
+std::unique_ptr<campaigns::KindModels> LunarKind::build_models(const Campaign& c, const io::DataPath& data, bool build) const {
+  return std::make_unique<LunarModels>(c, data, build);
+}
+
+std::vector<io::FixedDataset> LunarKind::prepare(Campaign& c, const campaigns::KindModels& m, int threads, std::ostream& log,
+                                                 const std::atomic<bool>* cancel) const {
+  if (!settings_.tuning.enabled) return {};
+  return tuning_datasets(tune_campaign(c, dynamic_cast<const LunarModels&>(m), threads, log, cancel));
+}
+
+io::SampleRow LunarKind::fly(const Campaign& c, const campaigns::KindModels& m, const Scenario& s, std::size_t index,
+                             const std::atomic<bool>* cancel, bool trajectories) const {
+  const LunarOutcome o = fly_scenario(c, dynamic_cast<const LunarModels&>(m), lunar_inputs(s), index, cancel, trajectories);
+  return to_row(o, schema(c));
+}
+
+}  // namespace perilune::lunar

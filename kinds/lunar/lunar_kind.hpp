@@ -1,0 +1,42 @@
+#pragma once
+// Kind "lunar" (the default): a spacecraft about the Moon on the full force model
+// (models/lunar_dynamics.hpp), kept by a maintenance strategy ([control] law: "none",
+// "liu2022"), flown to impact or max_days. The adapter between the generic campaign engine
+// and the lunar models: keys and sections, column table, cost, models, fly.
+#include "campaigns/mission_kind.hpp"
+#include "kinds/lunar/lunar_inputs.hpp"
+
+namespace perilune::lunar {
+
+class LunarKind final : public campaigns::MissionKind {
+ public:
+  std::string name() const override { return "lunar"; }
+  const std::vector<campaigns::NumericKey>& keys() const override { return lunar_keys(); }
+  std::vector<std::string> sections() const override;
+  std::vector<std::string> keys_in_section(const std::string& section) const override;
+  void parse(const toml::table& root, campaigns::CampaignParser& p, campaigns::Scenario& base) override;
+  void complete(campaigns::Scenario& s) const override;
+  void check(const campaigns::Scenario& s, const campaigns::CampaignParser& p) const override;
+  void check_campaign(const campaigns::Campaign& c, const campaigns::CampaignParser& p) const override;
+
+  io::ResultSchema schema(const campaigns::Campaign& c) const override;
+  std::vector<std::string> default_trajectory() const override;
+  campaigns::StatisticsSpec statistics() const override;
+
+  double relative_cost(const campaigns::Campaign& c, const campaigns::Scenario& s) const override;
+  double core_seconds(const campaigns::Campaign& c, const campaigns::Scenario& s) const override;
+
+  std::unique_ptr<campaigns::KindModels> build_models(const campaigns::Campaign& c, const io::DataPath& data,
+                                                      bool build) const override;
+  std::vector<io::FixedDataset> prepare(campaigns::Campaign& c, const campaigns::KindModels& m, int threads,
+                                        std::ostream& log, const std::atomic<bool>* cancel) const override;
+  io::SampleRow fly(const campaigns::Campaign& c, const campaigns::KindModels& m, const campaigns::Scenario& s,
+                    std::size_t index, const std::atomic<bool>* cancel, bool trajectories) const override;
+
+  const LunarSettings& settings() const { return settings_; }
+
+ private:
+  LunarSettings settings_;
+};
+
+}  // namespace perilune::lunar

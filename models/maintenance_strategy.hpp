@@ -1,0 +1,44 @@
+#pragma once
+// A maintenance strategy on the lunar dynamics: how a spacecraft is kept in its band. It
+// brings its own detectors (switching laws, apsis events, fuel) and, when it thrusts
+// continuously, a ThrustDirection it attaches to the dynamics; the dynamics never knows
+// which strategy it flies. Strategies: "none" (uncontrolled) and "liu2022" (the low-thrust
+// feedback law, models/liu2022_strategy.hpp); an impulsive one resets the state from its
+// own apsis detectors (engine::EventAction::kResetState).
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "models/lunar_events.hpp"
+
+namespace perilune::models {
+
+class MaintenanceStrategy {
+ public:
+  virtual ~MaintenanceStrategy() = default;
+  virtual std::string name() const = 0;
+  // Sets the initial mode from y0 and appends the strategy's detectors, after the impact
+  // detector and in the order they must be checked. `d` and `log` outlive the detectors.
+  virtual void attach(LunarDynamics& d, const LunarState& y0, EventLog& log,
+                      std::vector<std::unique_ptr<LunarDetector>>& detectors) = 0;
+  // True when the sample is maintained at all (false: uncontrolled).
+  virtual bool maintains() const = 0;
+  // Outside the band the strategy keeps (its time fraction is out_of_band_fraction).
+  virtual bool out_of_band(const OsculatingDetail& /*osc*/) const { return false; }
+};
+
+// law = "none": nothing attached, never maintained.
+class NoMaintenance final : public MaintenanceStrategy {
+ public:
+  std::string name() const override { return "none"; }
+  void attach(LunarDynamics&, const LunarState&, EventLog&, std::vector<std::unique_ptr<LunarDetector>>&) override {}
+  bool maintains() const override { return false; }
+};
+
+// The shadow detectors of the dynamics' shadow model, with the initial light mode set from
+// y0 (a thrusting strategy needs them: the thrust is scaled by the lit fraction).
+void attach_shadow_detectors(LunarDynamics& d, const LunarState& y0, EventLog& log,
+                             std::vector<std::unique_ptr<LunarDetector>>& detectors);
+
+}  // namespace perilune::models

@@ -1,0 +1,46 @@
+#!/usr/bin/env python3
+"""Digest of a results file's values: one SHA-256 per dataset of /inputs, /results,
+/trajectories, /statistics and the fixed groups (e.g. /tuning), over the raw bytes of the
+stored values. Timing columns (results/wall_seconds, tuning/core_seconds) and datasets that
+did not exist in format 1 (results/stop_event) are left out, so the digests of two runs of
+the same campaign compare the physics, bit for bit, across format versions.
+
+Usage: results_digest.py FILE.h5 [--json OUT]"""
+import hashlib
+import json
+import sys
+
+import h5py
+import numpy as np
+
+SKIP = {"results/wall_seconds", "tuning/core_seconds", "results/stop_event"}
+
+
+def digest(path):
+    out = {}
+    with h5py.File(path, "r") as f:
+        def visit(name, obj):
+            if not isinstance(obj, h5py.Dataset) or name in SKIP:
+                return
+            top = name.split("/")[0]
+            if top in ("sample", "altitude_bin", "weight_component", "fuel_fraction_pct"):
+                return
+            data = obj[...]
+            if data.dtype.kind == "f":
+                data = np.ascontiguousarray(data.astype(data.dtype.newbyteorder("<")))
+            out[name] = hashlib.sha256(np.ascontiguousarray(data).tobytes()).hexdigest()
+        f.visititems(visit)
+        for k in ("gravity_surrogate", "control_law", "gravity_model", "n_samples"):
+            if k in f.attrs:
+                v = f.attrs[k]
+                out["@" + k] = hashlib.sha256(str(v).encode()).hexdigest()
+    return out
+
+
+if __name__ == "__main__":
+    d = digest(sys.argv[1])
+    if len(sys.argv) > 3 and sys.argv[2] == "--json":
+        with open(sys.argv[3], "w") as fh:
+            json.dump(d, fh, indent=1, sort_keys=True)
+    else:
+        print(json.dumps(d, indent=1, sort_keys=True))
