@@ -54,7 +54,7 @@ void print_estimate(const campaigns::Campaign& c, std::ostream& out) {
 
 // --threads: 0 (every CPU) up to a bound no machine reaches; a negative count is refused
 // with the valid range, not CLI11's 300-digit upper limit of a plain non-negative check.
-const CLI::Range kThreadRange(0, 4096, "0 (every CPU) to 4096");
+const CLI::Range kThreadRange(0, 4096);
 
 }  // namespace
 

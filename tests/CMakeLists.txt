@@ -15,10 +15,13 @@ endfunction()
 include(GoogleTest)
 
 perilune_test(gravity_test gravity_vs_geographiclib_test.cpp gravity_readers_test.cpp)
-perilune_test(models_test time_frames_ephemeris_test.cpp third_body_shadow_test.cpp integrator_elements_test.cpp stormer_cowell_test.cpp)
+perilune_test(models_test time_frames_ephemeris_test.cpp third_body_shadow_test.cpp integrator_elements_test.cpp stormer_cowell_test.cpp impulse_event_test.cpp)
 perilune_test(campaign_test campaign_test.cpp results_file_test.cpp control_test.cpp)
 perilune_test(campaign_engine_test campaign_engine_test.cpp)
 perilune_test(tuning_test tuning_test.cpp)
+perilune_test(mission_kind_test mission_kind_test.cpp)
+target_include_directories(mission_kind_test PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(mission_kind_test PRIVATE ${HDF5_C_LIBRARIES})
 perilune_test(surrogate_test surrogate_test.cpp)
 
 # The results file as outside tools see it: h5py, pandas and xarray from Debian's
@@ -31,6 +34,8 @@ add_test(NAME python_reads_results
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/run_check.sh $<TARGET_FILE:perilune> ${PERILUNE_PYTHON})
 add_test(NAME python_reads_running_campaign
   COMMAND ${PERILUNE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/live_read.py $<TARGET_FILE:perilune>)
+add_test(NAME presets_bit_identical
+  COMMAND ${PERILUNE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/presets_bit_identical.py $<TARGET_FILE:perilune>)
 add_test(NAME plots_from_quick_presets
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/plots_test.sh $<TARGET_FILE:perilune>)
 add_test(NAME bench_quick_json

@@ -1,0 +1,242 @@
+// The campaign engine across mission kinds, and the defects fixed while generalizing it:
+// the kind registry and column table, merge of tuned shards, the one horizon when max_days
+// is dispersed, HDF5 handles released on errors, and the --threads range message.
+#include <gtest/gtest.h>
+#include <hdf5.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <set>
+#include <type_traits>
+
+#include "campaigns/campaign.hpp"
+#include "campaigns/campaign_runner.hpp"
+#include "campaigns/mission_kind.hpp"
+#include "io/h5_handle.hpp"
+#include "io/results_file.hpp"
+#include "kinds/lunar/lunar_inputs.hpp"
+#include "models/constants.hpp"
+#include "process_support.hpp"
+#include "test_support.hpp"
+
+using namespace perilune;
+namespace fs = std::filesystem;
+using perilune::testing::read_file;
+using perilune::testing::run_perilune;
+using perilune::testing::same_value;
+
+namespace {
+
+fs::path write(const fs::path& dir, const std::string& name, const std::string& text) {
+  std::ofstream(dir / name) << text;
+  return dir / name;
+}
+
+// Runs the perilune binary through the shell and returns (exit status, stderr).
+std::pair<int, std::string> run_capturing(const std::string& args) {
+  const std::string cmd = std::string(PERILUNE_BINARY) + " " + args + " 2>&1 >/dev/null";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[512];
+  while (p && std::fgets(buf, sizeof buf, p)) out += buf;
+  const int st = p ? pclose(p) : -1;
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+}
+
+}  // namespace
+
+TEST(MissionKind, RegistryKnowsLunarAndEveryKindHasTheHorizonKey) {
+  for (const std::string& name : campaigns::kind_names()) {
+    const auto k = campaigns::make_kind(name);
+    ASSERT_NE(k, nullptr) << name;
+    EXPECT_EQ(k->name(), name);
+    bool horizon = false;
+    std::set<std::string> seen;
+    for (const auto& key : k->keys()) {
+      horizon |= key.name == campaigns::kHorizonKey;
+      EXPECT_TRUE(seen.insert(key.name).second) << "key listed twice: " << key.name;
+    }
+    EXPECT_TRUE(horizon) << name;
+  }
+  EXPECT_EQ(campaigns::make_kind("no-such-kind"), nullptr);
+  // [campaign] kind defaults to lunar; an unknown one names the valid ones.
+  EXPECT_EQ(campaigns::parse_campaign("", "k.toml").kind->name(), "lunar");
+  EXPECT_EQ(campaigns::parse_campaign("[campaign]\nkind = \"lunar\"\n", "k.toml").kind->name(), "lunar");
+  try {
+    campaigns::parse_campaign("[campaign]\nkind = \"mars\"\n", "k.toml");
+    FAIL();
+  } catch (const campaigns::CampaignError& e) {
+    EXPECT_NE(std::string(e.what()).find("k.toml:2: key 'campaign.kind'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'lunar'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(MissionKind, LunarColumnTableIsConsistent) {
+  const campaigns::Campaign c = campaigns::parse_campaign("[output]\naltitude_histogram_km = { start = 30.0, stop = 60.0, step = 5.0 }\n", "t.toml");
+  const io::ResultSchema s = c.kind->schema(c);
+  std::set<std::string> names;
+  for (const auto& col : s.columns) {
+    EXPECT_TRUE(names.insert(col.name).second) << col.name;
+    EXPECT_FALSE(col.units.empty()) << col.name;
+    EXPECT_FALSE(col.description.empty()) << col.name;
+    if (col.width > 1) {
+      bool found = false;
+      for (const auto& sc : s.scales) found |= sc.name == col.scale && sc.values.size() == col.width;
+      EXPECT_TRUE(found) << col.name << ": no scale " << col.scale << " of width " << col.width;
+    }
+  }
+  EXPECT_EQ(s.column("altitude_fraction").width, 8u);  // 6 bins + under/overflow
+  EXPECT_EQ(s.offset("fuel_depleted_days"), 1u);
+  EXPECT_EQ(s.blank_values().size(), s.row_width());
+  for (const std::string& v : c.trajectory) EXPECT_NE(s.trajectory_variable(v), nullptr) << v;
+}
+
+// Before: make_layout sized trajectories and the survival grid by the base and grid values
+// of max_days only, so a sample whose dispersed max_days exceeded the base lost the end of
+// its trajectory, while the ephemeris span (a third computation) covered it.
+TEST(MissionKind, DispersedHorizonSizesTrajectoriesAndSurvival) {
+  const fs::path dir = perilune::testing::temp_dir("horizon");
+  const fs::path c = write(dir, "h.toml",
+                           "[campaign]\nseed = 4\nmax_days = 0.5\n[gravity]\ndegree = 4\n[dispersion]\nsamples_per_point = 4\n"
+                           "\"campaign.max_days\" = { uniform = [0.0, 0.5] }\n[output]\ntrajectory_step_min = 60.0\n");
+  const campaigns::Campaign parsed = campaigns::load_campaign(c);
+  double longest = 0;
+  for (std::size_t k = 0; k < parsed.sample_count(); ++k) longest = std::max(longest, parsed.value(parsed.sample(k), "campaign.max_days"));
+  ASSERT_GT(longest, 0.6);
+  EXPECT_EQ(parsed.horizon_days, longest);
+  EXPECT_EQ(parsed.trajectory_length(), static_cast<std::size_t>(std::floor(longest * 24 + 1e-9)) + 1);
+  ASSERT_EQ(run_perilune({"run", c, "--out", dir / "h.h5"}).exit_status, 0);
+  const auto f = read_file(dir / "h.h5");
+  const auto& days = f.input("campaign_max_days").values;
+  for (std::size_t k = 0; k < days.size(); ++k) {
+    const auto& alt = f.contents.rows[k].trajectory.at(0);
+    const std::size_t last = static_cast<std::size_t>(std::floor(days[k] * 24 + 1e-9));
+    ASSERT_LT(last, alt.size()) << "sample " << k;
+    EXPECT_TRUE(std::isfinite(alt[last])) << "sample " << k << " lost its trajectory at " << last << " h";
+  }
+}
+
+// Before: merge rebuilt the layout from the stored TOML, so a merge of tuned shards lost
+// /tuning, the gravity_surrogate attribute, and the tuned weights in /inputs.
+TEST(MissionKind, MergeOfTunedShardsEqualsTheUnshardedTunedRun) {
+  const fs::path dir = perilune::testing::temp_dir("merge-tuned");
+  const fs::path c = write(dir, "t.toml",
+                           "[campaign]\nname = \"mt\"\nseed = 8\nmax_days = 1.5\n[orbit]\na_km = 1788.0\ne = 0.0005\nraan_deg = 240.0\n"
+                           "[gravity]\ndegree = 6\n[control]\nlaw = \"liu2022\"\nweights = \"optimize\"\n"
+                           "[tuning]\nhorizon_days = 1.0\nbudget = 8\n[grid]\n\"orbit.i_deg\" = [3.0, 27.0]\n"
+                           "[output]\ntrajectory_step_min = 120.0\n");
+  ASSERT_EQ(run_perilune({"run", c, "--out", dir / "all.h5"}).exit_status, 0);
+  ASSERT_EQ(run_perilune({"run", c, "--out", dir / "s1.h5", "--shard", "1/2"}).exit_status, 0);
+  ASSERT_EQ(run_perilune({"run", c, "--out", dir / "s2.h5", "--shard", "2/2"}).exit_status, 0);
+  ASSERT_EQ(run_perilune({"merge", dir / "m.h5", dir / "s1.h5", dir / "s2.h5"}).exit_status, 0);
+  const auto a = read_file(dir / "all.h5"), m = read_file(dir / "m.h5");
+  ASSERT_EQ(a.contents.inputs.size(), m.contents.inputs.size());
+  for (std::size_t k = 0; k < a.contents.inputs.size(); ++k)
+    EXPECT_EQ(a.contents.inputs[k].values, m.contents.inputs[k].values) << a.contents.inputs[k].name;
+  const double w = a.input("control_weights_a").values[0];
+  EXPECT_GT(w, 0.0);  // the tuned weight, not the 0 ("auto") of the campaign file
+  ASSERT_EQ(a.contents.rows.size(), m.contents.rows.size());
+  for (std::size_t k = 0; k < a.contents.rows.size(); ++k) {
+    EXPECT_EQ(a.contents.rows[k].stop_event, m.contents.rows[k].stop_event);
+    for (std::size_t v = 0; v < a.contents.rows[k].values.size(); ++v)
+      EXPECT_TRUE(same_value(a.contents.rows[k].values[v], m.contents.rows[k].values[v])) << k << "," << v;
+  }
+  ASSERT_FALSE(a.contents.fixed.empty());
+  ASSERT_EQ(a.contents.fixed.size(), m.contents.fixed.size());
+  for (std::size_t k = 0; k < a.contents.fixed.size(); ++k) {
+    EXPECT_EQ(a.contents.fixed[k].group, "tuning");
+    EXPECT_EQ(a.contents.fixed[k].name, m.contents.fixed[k].name);
+    if (a.contents.fixed[k].name == "core_seconds") continue;  // timing
+    ASSERT_EQ(a.contents.fixed[k].values.size(), m.contents.fixed[k].values.size());
+    for (std::size_t v = 0; v < a.contents.fixed[k].values.size(); ++v)
+      EXPECT_TRUE(same_value(a.contents.fixed[k].values[v], m.contents.fixed[k].values[v])) << a.contents.fixed[k].name;
+  }
+  EXPECT_EQ(m.contents.attrs.get("gravity_surrogate"), a.contents.attrs.get("gravity_surrogate"));
+  EXPECT_EQ(m.contents.attrs.get("gravity_sha256"), a.contents.attrs.get("gravity_sha256"));
+  EXPECT_FALSE(m.contents.attrs.get("gravity_surrogate").empty());
+}
+
+// Before: a reader threw between H5Fopen and H5Fclose (a bad n_samples attribute, a missing
+// dataset) and left the file open; the handle was copyable, so a copy closed it twice.
+TEST(MissionKind, ReadersReleaseEveryHandleOnErrors) {
+  static_assert(!std::is_copy_constructible_v<io::H5Handle> && !std::is_copy_assignable_v<io::H5Handle>);
+  static_assert(std::is_nothrow_move_constructible_v<io::H5Handle>);
+  const fs::path dir = perilune::testing::temp_dir("h5-leak");
+  auto make = [&](const std::string& name, const char* n_samples) {
+    const fs::path p = dir / name;
+    io::H5Handle f(H5Fcreate(p.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    for (auto [k, v] : {std::pair{"format", "perilune-campaign"}, std::pair{"n_samples", n_samples}}) {
+      io::H5Handle t(H5Tcopy(H5T_C_S1), H5Tclose);
+      H5Tset_size(t, H5T_VARIABLE);
+      io::H5Handle sp(H5Screate(H5S_SCALAR), H5Sclose);
+      io::H5Handle a(H5Acreate2(f, k, t, sp, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+      H5Awrite(a, t, &v);
+    }
+    return p;
+  };
+  const campaigns::Campaign c = campaigns::parse_campaign("", "x.toml");
+  const io::ResultSchema schema = c.kind->schema(c);
+  for (const fs::path& p : {make("bad-count.h5", "oops"), make("no-results.h5", "3")}) {
+    EXPECT_THROW(io::read_results(p, schema, true), std::runtime_error) << p;
+    EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL), 0) << "handles left open after reading " << p;
+  }
+  // A move hands the identifier over: closed once, by the new owner.
+  io::H5Handle a(H5Screate(H5S_SCALAR), H5Sclose);
+  const hid_t id = a.id;
+  io::H5Handle b = std::move(a);
+  EXPECT_FALSE(a.valid());
+  EXPECT_EQ(b.id, id);
+  EXPECT_GT(H5Iis_valid(id), 0);
+  b.reset();
+  EXPECT_LE(H5Iis_valid(id), 0);
+}
+
+// Before: --threads -3 printed CLI11's NonNegativeNumber range, a 300-digit upper limit.
+TEST(MissionKind, NegativeThreadCountNamesTheValidRange) {
+  const fs::path dir = perilune::testing::temp_dir("threads");
+  const fs::path c = write(dir, "c.toml", "[campaign]\nmax_days = 0.1\n[gravity]\ndegree = 4\n");
+  const auto [status, err] = run_capturing("run " + c.string() + " --out " + (dir / "x.h5").string() + " --threads -3");
+  EXPECT_EQ(status, 2);
+  EXPECT_LT(err.size(), 300u) << err;
+  EXPECT_NE(err.find("not in range 0 to 4096"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir / "x.h5"));
+}
+
+// The altitude checks use the Moon's reference radius constant, not a literal beside it.
+TEST(MissionKind, SurfaceCheckFollowsTheRadiusConstant) {
+  const double R = models::constants::kRadiusMoon;
+  auto text = [](double a) { return "[orbit]\ne = 0.0\na_km = " + std::to_string(a) + "\n"; };
+  EXPECT_NO_THROW(campaigns::parse_campaign(text(R + 0.01), "r.toml"));
+  EXPECT_THROW(campaigns::parse_campaign(text(R), "r.toml"), campaigns::CampaignError);
+}
+
+// A file of format 1 (tests/data/format1-small.h5, written by the previous main) still reads,
+// summarizes and resumes; its values equal a run of today's build bit for bit.
+TEST(MissionKind, FormatOneFilesReadSummarizeAndResume) {
+  const fs::path data = perilune::testing::source_root() / "tests/data";
+  const fs::path dir = perilune::testing::temp_dir("format1");
+  const auto old = read_file(data / "format1-small.h5");
+  EXPECT_EQ(old.contents.attrs.get("format_version"), "1");
+  ASSERT_EQ(old.finals().size(), 4u);
+  for (const auto& r : old.contents.rows) EXPECT_EQ(r.stop_event, "");  // format 1 did not record it
+  EXPECT_EQ(run_perilune({"summary", data / "format1-small.h5"}).exit_status, 0);
+
+  ASSERT_EQ(run_perilune({"run", data / "format1-small.toml", "--out", dir / "now.h5"}).exit_status, 0);
+  const auto now = read_file(dir / "now.h5");
+  ASSERT_EQ(now.contents.rows.size(), old.contents.rows.size());
+  for (std::size_t k = 0; k < now.contents.rows.size(); ++k) {
+    EXPECT_FALSE(now.contents.rows[k].stop_event.empty());
+    for (std::size_t v = 0; v < now.contents.rows[k].values.size(); ++v)
+      EXPECT_TRUE(same_value(now.contents.rows[k].values[v], old.contents.rows[k].values[v])) << k << "," << v;
+    EXPECT_EQ(now.contents.rows[k].trajectory, old.contents.rows[k].trajectory);
+  }
+
+  fs::copy_file(data / "format1-small.h5", dir / "resumed.h5");
+  ASSERT_EQ(run_perilune({"run", data / "format1-small.toml", "--out", dir / "resumed.h5", "--resume"}).exit_status, 0);
+  const auto resumed = read_file(dir / "resumed.h5");
+  EXPECT_EQ(resumed.contents.attrs.get("format_version"), "2");
+  for (std::size_t k = 0; k < resumed.contents.rows.size(); ++k)
+    for (std::size_t v = 0; v < resumed.contents.rows[k].values.size(); ++v)
+      EXPECT_TRUE(same_value(resumed.contents.rows[k].values[v], old.contents.rows[k].values[v]));
+}
