@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "apps/bench_command.hpp"
+#include "apps/columns_printer.hpp"
 #include "apps/summary_printer.hpp"
 #include "campaigns/campaign.hpp"
 #include "campaigns/campaign_runner.hpp"
@@ -108,6 +109,11 @@ int main(int argc, char** argv) {
   merge->add_option("shards", shard_files, "shard files")->required()->check(CLI::ExistingFile);
   merge->add_flag("--overwrite", overwrite, "replace an existing output");
 
+  std::string kind_name;
+  CLI::App* columns = app.add_subcommand("columns", "print a mission kind's result columns, trajectory variables and stop events (Markdown)");
+  auto* columns_file = columns->add_option("campaign", campaign_file, "campaign file whose kind (and histogram) to describe");
+  columns->add_option("--kind", kind_name, "a kind by name instead (default layout)")->excludes(columns_file);
+
   CLI::App* summary = app.add_subcommand("summary", "print a results file as a table");
   summary->add_option("file", summary_file, "results file (HDF5)")->required()->check(CLI::ExistingFile);
 
@@ -121,6 +127,13 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
+    if (*columns) {
+      const campaigns::Campaign c = campaign_file.empty()
+          ? campaigns::parse_campaign("[campaign]\nkind = \"" + (kind_name.empty() ? std::string("lunar") : kind_name) + "\"\n", "--kind")
+          : campaigns::load_campaign(campaign_file);
+      apps::print_columns(c, std::cout);
+      return 0;
+    }
     if (*summary) {
       apps::print_summary(summary_file, std::cout);
       return 0;

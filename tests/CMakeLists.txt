@@ -34,6 +34,8 @@ add_test(NAME python_reads_results
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/run_check.sh $<TARGET_FILE:perilune> ${PERILUNE_PYTHON})
 add_test(NAME python_reads_running_campaign
   COMMAND ${PERILUNE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/live_read.py $<TARGET_FILE:perilune>)
+add_test(NAME docs_column_list
+  COMMAND ${PERILUNE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/docs_columns.py $<TARGET_FILE:perilune>)
 add_test(NAME presets_bit_identical
   COMMAND ${PERILUNE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/presets_bit_identical.py $<TARGET_FILE:perilune>)
 add_test(NAME plots_from_quick_presets

@@ -49,14 +49,14 @@ std::vector<LunarColumn> build_table() {
        [](const LunarOutcome& o, double* v) { v[0] = o.max_altitude_km; }},
       {col("e_below_fraction", F, "1", "time fraction with e below [output] e_fraction_bound, during maintenance"),
        [](const LunarOutcome& o, double* v) { v[0] = o.e_below_fraction; }},
-      {col("out_of_band_fraction", F, "1", "time fraction of maintenance with some |Delta_k| above its start tolerance"),
+      {col("out_of_band_fraction", F, "1", "time fraction of maintenance with some deviation abs(Delta_k) above its start tolerance"),
        [](const LunarOutcome& o, double* v) { v[0] = o.out_of_band_fraction; }},
       {col("n_steps", I64, "1", "accepted integration steps", 0.0),
        [](const LunarOutcome& o, double* v) { v[0] = static_cast<double>(o.n_steps); }},
       {col("n_force_evals", I64, "1", "force-model evaluations", 0.0),
        [](const LunarOutcome& o, double* v) { v[0] = static_cast<double>(o.n_force_evals); }},
   };
-  LunarColumn alt{col("altitude_fraction", F, "1", "time fraction per altitude bin during maintenance"),
+  LunarColumn alt{col("altitude_fraction", F, "1", "time fraction per altitude bin during maintenance; one column per [output] altitude_histogram_km bin plus under- and overflow (attribute bin_edges_km)"),
                   [](const LunarOutcome& o, double* v) {
                     for (std::size_t k = 0; k < o.altitude_fraction.size(); ++k) v[k] = o.altitude_fraction[k];
                   }};

@@ -1,0 +1,31 @@
+#include "apps/columns_printer.hpp"
+
+#include <ostream>
+
+#include "campaigns/mission_kind.hpp"
+
+namespace perilune::apps {
+
+void print_columns(const campaigns::Campaign& c, std::ostream& out) {
+  const io::ResultSchema s = c.kind->schema(c);
+  auto type_name = [](io::ColumnType t) {
+    return t == io::ColumnType::kInt32 ? "int32" : t == io::ColumnType::kInt64 ? "int64" : "float64";
+  };
+  out << "Kind `" << c.kind->name() << "`: `/results/<column>`, one row per sample (also, for every kind: `status`, "
+      << "`stop_event`, `message`, `wall_seconds`).\n\n"
+      << "| column | type | units | description |\n|---|---|---|---|\n";
+  for (const io::ResultColumn& col : s.columns) {
+    out << "| `" << col.name << "` | " << type_name(col.type);
+    if (col.width > 1) out << "[n, " << col.width << "]";
+    out << " | " << col.units << " | " << col.description;
+    if (!col.scale.empty()) out << " (second dimension: `/" << col.scale << "`)";
+    out << " |\n";
+  }
+  out << "\nTrajectory variables (`/trajectories/<variable>`, float32[n, n_out]):\n\n"
+      << "| variable | units | description |\n|---|---|---|\n";
+  for (const io::TrajectoryVariable& v : s.trajectory) out << "| `" << v.name << "` | " << v.units << " | " << v.description << " |\n";
+  out << "\nValues of `/results/stop_event`:\n\n| stop_event | meaning |\n|---|---|\n";
+  for (const auto& [e, what] : s.stop_events) out << "| `" << e << "` | " << what << " |\n";
+}
+
+}  // namespace perilune::apps
