@@ -211,10 +211,10 @@ TEST(MissionKind, SurfaceCheckFollowsTheRadiusConstant) {
   EXPECT_THROW(campaigns::parse_campaign(text(R), "r.toml"), campaigns::CampaignError);
 }
 
-// A file of format 1 (tests/data/format1-small.h5, written by the previous main) still reads,
+// A file of format 1 (tests/fixtures/format1-small.h5, written by the previous main) still reads,
 // summarizes and resumes; its values equal a run of today's build bit for bit.
 TEST(MissionKind, FormatOneFilesReadSummarizeAndResume) {
-  const fs::path data = perilune::testing::source_root() / "tests/data";
+  const fs::path data = perilune::testing::source_root() / "tests/fixtures";
   const fs::path dir = perilune::testing::temp_dir("format1");
   const auto old = read_file(data / "format1-small.h5");
   EXPECT_EQ(old.contents.attrs.get("format_version"), "1");
