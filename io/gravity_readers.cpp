@@ -15,6 +15,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The highest degree a reader accepts. Storage is allocated from the header before any
+// record is read, so a corrupt header (seen by fuzzing: "degree 28000" in a 50-byte file)
+// must not reach the allocator. 3000 covers every published lunar and terrestrial field a
+// campaign would fly (GRGM1200A, EGM2008 at 2190) at 72 MB of coefficients.
+constexpr int kMaxDegree = 3000;
+
 [[noreturn]] void fail(const fs::path& p, long line, const std::string& what) {
   throw GravityFileError(p.string() + (line > 0 ? ":" + std::to_string(line) : "") + ": " + what);
 }
@@ -185,6 +191,8 @@ models::GravityField read_shadr(const fs::path& path) {
       if (r_km <= 0 || gm <= 0 || deg < 2 || ord < 0 || ord > deg) {
         fail(path, ln, "SHADR header has impossible values (R, GM > 0; 2 <= degree; 0 <= order <= degree)");
       }
+      if (deg > kMaxDegree)
+        fail(path, ln, "SHADR header declares degree " + std::to_string(deg) + "; at most " + std::to_string(kMaxDegree) + " is supported");
       if (norm != 1) fail(path, ln, "only fully normalized SHADR files (normalization = 1) are supported");
       f.radius_km = r_km;
       f.mu_km3s2 = gm;
@@ -236,6 +244,9 @@ models::GravityField read_icgem_gfc(const fs::path& path) {
         if (gm <= 0 || radius <= 0 || max_degree < 2) {
           fail(path, ln, "ICGEM header lacks earth_gravity_constant, radius or max_degree (>= 2)");
         }
+        if (max_degree > kMaxDegree)
+          fail(path, ln, "ICGEM header declares max_degree " + std::to_string(max_degree) + "; at most " +
+                             std::to_string(kMaxDegree) + " is supported");
         if (norm != "fully_normalized") fail(path, ln, "only norm = fully_normalized is supported (found '" + norm + "')");
         f.mu_km3s2 = gm * 1e-9;
         f.radius_km = radius * 1e-3;

@@ -88,6 +88,22 @@ TEST(GravityReaders, MalformedAndTruncatedFilesNameTheLine) {
   EXPECT_NE(error_of(dir / "x.txt").find(".cof"), std::string::npos);
 }
 
+// Found by scripts/fuzz (fuzz_gravity_sha, fuzz_gravity_gfc): a header declaring a huge
+// degree made the reader allocate gigabytes before reading a record. Now one error names
+// the line and the supported maximum.
+TEST(GravityReaders, HugeHeaderDegreeIsRefusedBeforeAllocating) {
+  const fs::path dir = perilune::testing::temp_dir("hugedeg");
+  std::ofstream(dir / "huge.sha") << "110,76.0, 173.0, 42473, 21  1 ,1067,.20991110,.7-, 0\n";
+  const std::string sha = error_of(dir / "huge.sha");
+  EXPECT_NE(sha.find("huge.sha:1"), std::string::npos) << sha;
+  EXPECT_NE(sha.find("at most 3000"), std::string::npos) << sha;
+  std::ofstream(dir / "huge.gfc") << "product_type gravity_field\nmax_degree 28000\nearth_gravity_constant 3.9e12\n"
+                                     "radius 1738000.0\nnorm fully_normalized\nend_of_head\ngfc 0 0 1.0 0.0\n";
+  const std::string gfc = error_of(dir / "huge.gfc");
+  EXPECT_NE(gfc.find("huge.gfc:6"), std::string::npos) << gfc;
+  EXPECT_NE(gfc.find("at most 3000"), std::string::npos) << gfc;
+}
+
 TEST(DataPath, MissingFileSaysWhereItLooked) {
   perilune::io::DataPath dp(fs::path("/nonexistent-dir"));
   try {
