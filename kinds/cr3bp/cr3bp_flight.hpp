@@ -1,0 +1,58 @@
+#pragma once
+// Flies one cr3bp scenario: initial state (Poincare-map start or a full state), the thrust
+// rule, every x-axis crossing recorded up to the campaign's count, closest approaches,
+// impact, escape, horizon; the modified Jacobi value checked against the jump rule at every
+// step end. Thread-safe for distinct samples.
+#include <atomic>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "campaigns/campaign.hpp"
+#include "io/sample_row.hpp"
+#include "kinds/cr3bp/cr3bp_inputs.hpp"
+#include "models/cr3bp/cr3bp_events.hpp"
+
+namespace perilune::cr3bp {
+
+struct Cr3bpOutcome {
+  io::SampleStatus status = io::SampleStatus::kPending;
+  std::string stop_event, message;
+  double end_tu = std::numeric_limits<double>::quiet_NaN();
+  double lifetime_days = std::numeric_limits<double>::quiet_NaN();
+  std::vector<models::Crossing> crossings;
+  double c0 = std::numeric_limits<double>::quiet_NaN();              // thrust-free 2 Omega - v^2 at t = 0
+  double jacobi_initial = std::numeric_limits<double>::quiet_NaN();  // modified, with the thrust
+  double jacobi_error_max = std::numeric_limits<double>::quiet_NaN();
+  double dmin_moon_km = std::numeric_limits<double>::quiet_NaN(), dmin_earth_km = std::numeric_limits<double>::quiet_NaN();
+  double mass_ratio_final = std::numeric_limits<double>::quiet_NaN();
+  long n_steps = 0, n_evals = 0;
+  double wall_seconds = 0.0;
+  models::Cr3bpState y0, y_end;
+  std::vector<std::vector<float>> trajectory;
+};
+
+struct FlightOptions {
+  int stop_after_crossings = 8;
+  double t_end_tu = std::numeric_limits<double>::quiet_NaN();  // NaN: the scenario's max_days
+  std::size_t n_out = 0;                                       // trajectory samples
+  double out_step_tu = 0.0;
+  std::vector<std::string> trajectory;                         // variable names
+};
+
+// The start of a Poincare-map sample: y = z = 0, x' = 0, y' = sign sqrt(2 Omega(x0) - C0).
+// Throws std::domain_error when x0 is inside a body or in the forbidden region of C0.
+models::Cr3bpState poincare_start(const Cr3bpInputs& in);
+
+Cr3bpOutcome fly_cr3bp(const Cr3bpSettings& settings, const Cr3bpInputs& in, const FlightOptions& o,
+                       const std::atomic<bool>* cancel);
+
+// The trajectory variables the kind can record: name, units, description.
+struct Cr3bpTrajectoryVariable {
+  const char* name;
+  const char* units;
+  const char* description;
+};
+const std::vector<Cr3bpTrajectoryVariable>& cr3bp_trajectory_table();
+
+}  // namespace perilune::cr3bp

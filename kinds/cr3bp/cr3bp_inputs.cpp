@@ -1,0 +1,78 @@
+#include "kinds/cr3bp/cr3bp_inputs.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "kinds/cr3bp/cr3bp_kind.hpp"
+
+namespace perilune::cr3bp {
+namespace {
+
+struct KeyField {
+  const char* name;
+  const char* unit;
+  double Cr3bpInputs::*field;
+};
+
+#define KEY(sec, k, unit, field) {sec "." k, unit, &Cr3bpInputs::field}
+const KeyField kFields[] = {
+    KEY("campaign", "max_days", "day", max_days),
+    KEY("system", "mu", "1", mu),
+    KEY("system", "du_km", "km", du_km),
+    KEY("system", "gm_km3s2", "km^3/s^2", gm_km3s2),
+    KEY("system", "r_earth_km", "km", r_earth_km),
+    KEY("system", "r_moon_km", "km", r_moon_km),
+    KEY("system", "escape_radius_du", "DU", escape_radius_du),
+    KEY("initial", "x0", "DU", x0),
+    KEY("initial", "c0", "DU^2/TU^2", c0),
+    KEY("initial", "ydot_sign", "1", ydot_sign),
+    KEY("initial", "x", "DU", x),
+    KEY("initial", "y", "DU", y),
+    KEY("initial", "z", "DU", z),
+    KEY("initial", "vx", "DU/TU", vx),
+    KEY("initial", "vy", "DU/TU", vy),
+    KEY("initial", "vz", "DU/TU", vz),
+    KEY("thrust", "a_lt", "DU/TU^2", a_lt),
+    KEY("thrust", "alpha_deg", "degree", alpha_deg),
+    KEY("thrust", "beta_deg", "degree", beta_deg),
+    KEY("thrust", "exhaust_kms", "km/s", exhaust_kms),
+    KEY("thrust", "mass_accel_mps2", "m/s^2", mass_accel_mps2),
+    KEY("thrust", "flip_crossing", "1", flip_crossing),
+    KEY("integrator", "tolerance", "1", tolerance),
+    KEY("integrator", "max_steps", "1", max_steps),
+};
+#undef KEY
+
+}  // namespace
+
+double Cr3bpInputs::tu_s() const { return std::sqrt(du_km * du_km * du_km / gm_km3s2); }
+
+const std::vector<campaigns::NumericKey>& cr3bp_keys() {
+  static const std::vector<campaigns::NumericKey> keys = [] {
+    std::vector<campaigns::NumericKey> k;
+    const Cr3bpInputs defaults;
+    for (const KeyField& f : kFields) k.push_back({f.name, f.unit, defaults.*(f.field)});
+    return k;
+  }();
+  return keys;
+}
+
+Cr3bpInputs cr3bp_inputs(const campaigns::Scenario& s) {
+  Cr3bpInputs in;
+  for (std::size_t k = 0; k < std::size(kFields); ++k) in.*(kFields[k].field) = s[k];
+  return in;
+}
+
+std::size_t cr3bp_key_index(const std::string& dotted) {
+  for (std::size_t k = 0; k < std::size(kFields); ++k)
+    if (dotted == kFields[k].name) return k;
+  throw std::out_of_range("no cr3bp key " + dotted);
+}
+
+const Cr3bpSettings& cr3bp_settings(const campaigns::Campaign& c) {
+  const auto* k = dynamic_cast<const Cr3bpKind*>(c.kind.get());
+  if (!k) throw std::logic_error("campaign " + c.name + " is not of kind cr3bp");
+  return k->settings();
+}
+
+}  // namespace perilune::cr3bp

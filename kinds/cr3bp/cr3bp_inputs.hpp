@@ -1,0 +1,45 @@
+#pragma once
+// The cr3bp kind's numeric inputs (one sample's values of cr3bp_keys()) and its
+// campaign-wide settings, as read from a campaign file with [campaign] kind = "cr3bp".
+#include <string>
+#include <vector>
+
+#include "campaigns/campaign.hpp"
+#include "models/cr3bp/cr3bp_events.hpp"
+
+namespace perilune::cr3bp {
+
+struct Cr3bpInputs {
+  double max_days = 400.0;
+  // System (reference section 1; the study's mu 1/82.27 by default, modern 0.012150585609624).
+  double mu = 0.0121550991;
+  double du_km = 384400.0, gm_km3s2 = 403503.24;  // TU = sqrt(DU^3 / GM) (choice)
+  double r_earth_km = 6378.1366, r_moon_km = 1737.4;
+  double escape_radius_du = 5.0;  // |r| beyond which the sample has escaped
+  // Initial state: "poincare" mode (y = z = 0, x' = 0, y' = sign sqrt(2 Omega - C0)) ...
+  double x0 = 0.99505, c0 = 3.17, ydot_sign = 1.0;
+  // ... or "state" mode: the full state in canonical units.
+  double x = 0.0, y = 0.0, z = 0.0, vx = 0.0, vy = 0.0, vz = 0.0;
+  // Thrust: canonical acceleration, angles in the rotating frame, exhaust speed, and the
+  // physical acceleration the mass ratio is computed from (0: a_lt in m/s^2).
+  double a_lt = 0.07, alpha_deg = 0.0, beta_deg = 0.0, exhaust_kms = 30.0, mass_accel_mps2 = 1.96e-4;
+  double flip_crossing = 1;  // rule "flip_once": the crossing at which alpha -> -alpha
+  double tolerance = 1e-12, max_steps = 1e7;
+
+  double tu_s() const;  // time unit in seconds
+};
+
+const std::vector<campaigns::NumericKey>& cr3bp_keys();
+Cr3bpInputs cr3bp_inputs(const campaigns::Scenario& s);
+std::size_t cr3bp_key_index(const std::string& dotted);
+
+struct Cr3bpSettings {
+  std::string initial_mode = "poincare";  // or "state"
+  models::ThrustRule rule = models::ThrustRule::kFlipEveryCrossing;
+  std::string rule_name = "flip_every_crossing";
+  int crossings = 8;  // record (and stop after) this many x-axis crossings
+};
+
+const Cr3bpSettings& cr3bp_settings(const campaigns::Campaign& c);
+
+}  // namespace perilune::cr3bp

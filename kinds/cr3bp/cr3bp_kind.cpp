@@ -1,0 +1,212 @@
+#include "kinds/cr3bp/cr3bp_kind.hpp"
+
+#include <cmath>
+
+#include "campaigns/campaign_parser.hpp"
+#include "kinds/cr3bp/cr3bp_flight.hpp"
+
+namespace perilune::cr3bp {
+
+using campaigns::Campaign;
+using campaigns::CampaignParser;
+using campaigns::Scenario;
+
+namespace {
+
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+io::ResultColumn col(const char* name, io::ColumnType t, const char* units, const char* description, double blank = kNaN,
+                     bool summary = false) {
+  io::ResultColumn c;
+  c.name = name;
+  c.type = t;
+  c.units = units;
+  c.description = description;
+  c.blank = blank;
+  c.summary = summary;
+  return c;
+}
+
+// The kind's column table: name, type, units, description, and how an outcome fills it.
+struct Column {
+  io::ResultColumn spec;
+  std::function<void(const Cr3bpOutcome&, double*)> fill;
+};
+
+std::vector<Column> table(std::size_t n) {
+  using io::ColumnType;
+  const ColumnType F = ColumnType::kFloat64;
+  std::vector<Column> t = {
+      {col("lifetime_days", F, "day", "time the sample ended (last crossing, impact, escape or horizon)", kNaN, true),
+       [](const Cr3bpOutcome& o, double* v) { v[0] = o.lifetime_days; }},
+      {col("end_time_tu", F, "TU", "the same in canonical time units"), [](const Cr3bpOutcome& o, double* v) { v[0] = o.end_tu; }},
+      {col("n_crossings", ColumnType::kInt32, "1", "x-axis crossings flown (every one, either direction)", 0.0, true),
+       [](const Cr3bpOutcome& o, double* v) { v[0] = static_cast<double>(o.crossings.size()); }},
+      {col("jacobi_c0", F, "DU^2/TU^2", "thrust-free Jacobi value 2 Omega - v^2 of the initial state", kNaN, true),
+       [](const Cr3bpOutcome& o, double* v) { v[0] = o.c0; }},
+      {col("jacobi_initial", F, "DU^2/TU^2", "modified Jacobi value 2 Omega + 2 a.r - v^2 of the initial state"),
+       [](const Cr3bpOutcome& o, double* v) { v[0] = o.jacobi_initial; }},
+      {col("jacobi_error_max", F, "DU^2/TU^2", "largest departure of the modified Jacobi value from C0 plus the jumps at thrust changes, over the step ends"),
+       [](const Cr3bpOutcome& o, double* v) { v[0] = o.jacobi_error_max; }},
+      {col("dmin_moon_km", F, "km", "closest approach to the Moon's surface (located)", kNaN, true),
+       [](const Cr3bpOutcome& o, double* v) { v[0] = o.dmin_moon_km; }},
+      {col("dmin_earth_km", F, "km", "closest approach to the Earth's surface (located)", kNaN, true),
+       [](const Cr3bpOutcome& o, double* v) { v[0] = o.dmin_earth_km; }},
+      {col("mass_ratio_final", F, "1", "m/m0 = exp(-a t / c) at the end (thrust on throughout)", kNaN, true),
+       [](const Cr3bpOutcome& o, double* v) { v[0] = o.mass_ratio_final; }},
+      {col("n_steps", ColumnType::kInt64, "1", "accepted integration steps", 0.0),
+       [](const Cr3bpOutcome& o, double* v) { v[0] = static_cast<double>(o.n_steps); }},
+      {col("n_force_evals", ColumnType::kInt64, "1", "right-hand-side evaluations", 0.0),
+       [](const Cr3bpOutcome& o, double* v) { v[0] = static_cast<double>(o.n_evals); }},
+  };
+  auto per_crossing = [&](const char* name, const char* units, const char* what, double models::Crossing::*field) {
+    Column c{col(name, F, units, what), [field, n](const Cr3bpOutcome& o, double* v) {
+               for (std::size_t k = 0; k < n && k < o.crossings.size(); ++k) v[k] = o.crossings[k].*field;
+             }};
+    c.spec.width = n;
+    c.spec.scale = "crossing";
+    t.push_back(c);
+  };
+  per_crossing("crossing_t_tu", "TU", "time of the k-th x-axis crossing (NaN after the last)", &models::Crossing::t);
+  per_crossing("crossing_x", "DU", "x at the k-th crossing", &models::Crossing::x);
+  per_crossing("crossing_xdot", "DU/TU", "x' at the k-th crossing (the Poincare map's ordinate)", &models::Crossing::xdot);
+  per_crossing("crossing_ydot", "DU/TU", "y' at the k-th crossing", &models::Crossing::ydot);
+  return t;
+}
+
+}  // namespace
+
+void Cr3bpKind::parse(const toml::table& root, CampaignParser& p, Scenario& s) {
+  auto numeric = [&](const char* section, std::set<std::string> allowed, const std::vector<std::string>& leaves) {
+    if (auto* t = root.get(section)) {
+      const auto& tb = p.table(*t, section);
+      for (const auto& l : leaves) allowed.insert(l);
+      p.check_keys(tb, section, allowed);
+      p.read_numerics(tb, section, leaves, s);
+      return &tb;
+    }
+    return static_cast<const toml::table*>(nullptr);
+  };
+  numeric("system", {}, {"mu", "du_km", "gm_km3s2", "r_earth_km", "r_moon_km", "escape_radius_du"});
+  if (const auto* tb = numeric("initial", {"mode"}, {"x0", "c0", "ydot_sign", "x", "y", "z", "vx", "vy", "vz"})) {
+    if (auto* n = tb->get("mode")) settings_.initial_mode = p.string(*n, "initial.mode", {"poincare", "state"});
+  }
+  if (const auto* tb = numeric("thrust", {"rule"}, {"a_lt", "alpha_deg", "beta_deg", "exhaust_kms", "mass_accel_mps2", "flip_crossing"})) {
+    if (auto* n = tb->get("rule")) {
+      settings_.rule_name = p.string(*n, "thrust.rule", {"flip_every_crossing", "flip_once", "fixed"});
+      settings_.rule = settings_.rule_name == "fixed"       ? models::ThrustRule::kFixed
+                       : settings_.rule_name == "flip_once" ? models::ThrustRule::kFlipOnce
+                                                            : models::ThrustRule::kFlipEveryCrossing;
+    }
+  }
+  if (const auto* tb = numeric("integrator", {"method"}, {"tolerance", "max_steps"})) {
+    if (auto* n = tb->get("method")) p.string(*n, "integrator.method", {"rkf78"});
+  }
+  if (auto* t = root.get("poincare")) {
+    const auto& tb = p.table(*t, "poincare");
+    p.check_keys(tb, "poincare", {"crossings"});
+    if (auto* n = tb.get("crossings")) settings_.crossings = static_cast<int>(p.integer(*n, "poincare.crossings", 1, 1000));
+  }
+}
+
+void Cr3bpKind::check(const Scenario& sc, const CampaignParser& p) const {
+  const Cr3bpInputs x = cr3bp_inputs(sc);
+  auto req = [&](bool ok, const char* key, const std::string& msg) { p.require(ok, key, msg); };
+  req(x.max_days > 0 && x.max_days <= 36500, "campaign.max_days", "must be in (0, 36500] days");
+  req(x.mu > 0 && x.mu < 0.5, "system.mu", "must be in (0, 0.5): the smaller primary's mass fraction (study 0.0121550991)");
+  req(x.du_km > 0 && x.gm_km3s2 > 0 && std::isfinite(x.du_km) && std::isfinite(x.gm_km3s2), "system.du_km", "DU and GM must be positive");
+  req(x.r_earth_km >= 0 && x.r_moon_km >= 0 && x.r_earth_km < x.du_km && x.r_moon_km < x.du_km, "system.r_moon_km", "radii must be in [0, DU)");
+  req(x.escape_radius_du > 1.0 && x.escape_radius_du <= 1e3, "system.escape_radius_du", "must be in (1, 1000] DU");
+  req(std::isfinite(x.x0) && std::abs(x.x0) < 100, "initial.x0", "must be a finite position in DU");
+  req(std::isfinite(x.c0) && std::abs(x.c0) < 1e3, "initial.c0", "must be a finite Jacobi value");
+  req(x.ydot_sign == 1.0 || x.ydot_sign == -1.0, "initial.ydot_sign", "must be +1 or -1");
+  for (const char* k : {"initial.x", "initial.y", "initial.z", "initial.vx", "initial.vy", "initial.vz"})
+    req(std::isfinite(sc[cr3bp_key_index(k)]) && std::abs(sc[cr3bp_key_index(k)]) < 1e3, k, "must be finite (canonical units)");
+  req(x.a_lt >= 0 && x.a_lt < 10, "thrust.a_lt", "must be in [0, 10) DU/TU^2 (the study: 0.07)");
+  req(std::isfinite(x.alpha_deg) && std::abs(x.alpha_deg) <= 720, "thrust.alpha_deg", "must be an angle in [-720, 720] degrees");
+  req(std::isfinite(x.beta_deg) && std::abs(x.beta_deg) <= 90, "thrust.beta_deg", "must be in [-90, 90] degrees");
+  req(x.exhaust_kms > 0 && std::isfinite(x.exhaust_kms), "thrust.exhaust_kms", "must be positive");
+  req(x.mass_accel_mps2 >= 0 && std::isfinite(x.mass_accel_mps2), "thrust.mass_accel_mps2", "must be >= 0 (0: a_lt in m/s^2)");
+  req(x.flip_crossing >= 1 && x.flip_crossing == std::floor(x.flip_crossing) && x.flip_crossing <= 1000, "thrust.flip_crossing", "must be an integer crossing number >= 1");
+  req(x.tolerance > 0 && x.tolerance <= 1e-3, "integrator.tolerance", "must be in (0, 1e-3]");
+  req(x.max_steps >= 1 && x.max_steps <= 1e12, "integrator.max_steps", "must be in [1, 1e12]");
+}
+
+io::ResultSchema Cr3bpKind::schema(const Campaign&) const {
+  io::ResultSchema s;
+  const std::size_t n = static_cast<std::size_t>(settings_.crossings);
+  io::ColumnScale crossing{"crossing", {}, "1", {}, {}};
+  for (std::size_t k = 1; k <= n; ++k) crossing.values.push_back(static_cast<double>(k));
+  s.scales = {crossing};
+  for (const Column& c : table(n)) s.columns.push_back(c.spec);
+  for (const auto& v : cr3bp_trajectory_table()) s.trajectory.push_back({v.name, v.units, v.description});
+  s.stop_events = {{"crossings", "flew the [poincare] crossings count (a complete map sample)"},
+                   {"impact_moon", "reached the Moon's surface"},
+                   {"impact_earth", "reached the Earth's surface"},
+                   {"escape", "left the sphere of system.escape_radius_du"},
+                   {"max_days", "flew to the campaign horizon"},
+                   {"forbidden_start", "x0 inside a body or in the forbidden region of C0: nothing flown"},
+                   {"failed", "the propagation failed (step limit, step underflow, non-finite state)"},
+                   {"error", "the sample could not be set up or flown (message says why)"}};
+  return s;
+}
+
+campaigns::StatisticsSpec Cr3bpKind::statistics() const {
+  campaigns::StatisticsSpec s;
+  s.metrics = {"lifetime_days", "dmin_moon_km", "dmin_earth_km"};
+  s.survival_column = "lifetime_days";
+  return s;
+}
+
+double Cr3bpKind::relative_cost(const Campaign&, const Scenario& s) const {
+  const Cr3bpInputs in = cr3bp_inputs(s);
+  return in.max_days * std::pow(1e-12 / in.tolerance, 0.125);
+}
+
+double Cr3bpKind::core_seconds(const Campaign&, const Scenario& s) const {
+  // About 2,000 RKF7(8) evaluations per TU at 1e-12 near the Moon and ~60 ns each
+  // (bench: cr3bp map preset); an upper bound, every sample flown to max_days.
+  const Cr3bpInputs in = cr3bp_inputs(s);
+  const double tu = in.max_days * 86400.0 / in.tu_s();
+  return tu * 2000.0 * std::pow(1e-12 / in.tolerance, 0.125) * 60e-9;
+}
+
+std::unique_ptr<campaigns::KindModels> Cr3bpKind::build_models(const Campaign& c, const io::DataPath&, bool) const {
+  auto m = std::make_unique<campaigns::KindModels>();
+  const Cr3bpInputs base = cr3bp_inputs(c.base);
+  m->string_attrs = {{"thrust_rule", settings_.rule_name}, {"initial_mode", settings_.initial_mode}};
+  m->number_attrs = {{"mu", base.mu}, {"du_km", base.du_km}, {"tu_s", base.tu_s()}, {"a_lt", base.a_lt},
+                     {"poincare_crossings", static_cast<double>(settings_.crossings)}};
+  return m;
+}
+
+io::SampleRow Cr3bpKind::fly(const Campaign& c, const campaigns::KindModels&, const Scenario& s, std::size_t index,
+                             const std::atomic<bool>* cancel, bool trajectories) const {
+  const Cr3bpInputs in = cr3bp_inputs(s);
+  FlightOptions o;
+  o.stop_after_crossings = settings_.crossings;
+  if (trajectories) {
+    o.n_out = c.trajectory_length();
+    o.out_step_tu = c.trajectory_step_min * 60.0 / in.tu_s();
+    o.trajectory = c.trajectory;
+  }
+  const Cr3bpOutcome out = fly_cr3bp(settings_, in, o, cancel);
+  const io::ResultSchema sc = schema(c);
+  io::SampleRow r;
+  r.index = index;
+  r.status = out.status;
+  r.stop_event = out.stop_event;
+  r.message = out.message;
+  r.wall_seconds = out.wall_seconds;
+  r.values = sc.blank_values();
+  std::size_t off = 0;
+  for (const Column& col : table(static_cast<std::size_t>(settings_.crossings))) {
+    col.fill(out, r.values.data() + off);
+    off += col.spec.width;
+  }
+  r.trajectory = out.trajectory;
+  if (r.trajectory.empty() && trajectories) r.trajectory.assign(c.trajectory.size(), std::vector<float>(o.n_out, std::nanf("")));
+  return r;
+}
+
+}  // namespace perilune::cr3bp
