@@ -15,6 +15,7 @@
 
 #include "apps/bench_command.hpp"
 #include "apps/columns_printer.hpp"
+#include "apps/cr3bp_commands.hpp"
 #include "apps/summary_printer.hpp"
 #include "campaigns/campaign.hpp"
 #include "campaigns/campaign_runner.hpp"
@@ -114,6 +115,20 @@ int main(int argc, char** argv) {
   auto* columns_file = columns->add_option("campaign", campaign_file, "campaign file whose kind (and histogram) to describe");
   columns->add_option("--kind", kind_name, "a kind by name instead (default layout)")->excludes(columns_file);
 
+  apps::EquilibriaOptions eq;
+  CLI::App* equilibria = app.add_subcommand("equilibria", "cr3bp: equilibria with thrust, gateway Jacobi values, and the angles where gateways open");
+  equilibria->add_option("--mu", eq.mu, "mass ratio (default the study's 0.0121550991)")->check(CLI::Range(1e-9, 0.5));
+  equilibria->add_option("--a-lt", eq.a_lt, "thrust acceleration, DU/TU^2 (default 0.07)")->check(CLI::Range(0.0, 10.0));
+  equilibria->add_option("--alpha-deg", eq.alpha_deg, "in-plane thrust angle, degrees (default 70)")->check(CLI::Range(-720.0, 720.0));
+  equilibria->add_option("--beta-deg", eq.beta_deg, "out-of-plane angle, degrees (default 0)")->check(CLI::Range(-90.0, 90.0));
+
+  std::string map_file;
+  double periodic_tol = 1e-10, mission_days = 1826.25;
+  CLI::App* periodic = app.add_subcommand("periodic", "cr3bp: refine periodic orbits from a Poincare-map results file into its /periodic_orbits table");
+  periodic->add_option("map", map_file, "results file of a cr3bp map campaign")->required()->check(CLI::ExistingFile);
+  periodic->add_option("--tolerance", periodic_tol, "|x'_k| at the refined x0 (default 1e-10)")->check(CLI::Range(1e-15, 1e-3));
+  periodic->add_option("--mission-days", mission_days, "mission time for the mass ratio (default 5 years)")->check(CLI::Range(0.0, 36500.0));
+
   CLI::App* summary = app.add_subcommand("summary", "print a results file as a table");
   summary->add_option("file", summary_file, "results file (HDF5)")->required()->check(CLI::ExistingFile);
 
@@ -127,6 +142,11 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
+    if (*equilibria) {
+      apps::print_equilibria(eq, std::cout);
+      return 0;
+    }
+    if (*periodic) return apps::run_periodic(map_file, periodic_tol, mission_days, std::cout);
     if (*columns) {
       const campaigns::Campaign c = campaign_file.empty()
           ? campaigns::parse_campaign("[campaign]\nkind = \"" + (kind_name.empty() ? std::string("lunar") : kind_name) + "\"\n", "--kind")

@@ -12,10 +12,15 @@
 
 namespace perilune::apps {
 
+namespace {
+
+void print_survival(const std::vector<const io::SampleRow*>& ok, const io::ResultSchema& schema,
+                    const campaigns::StatisticsSpec& spec, std::ostream& out);
+
 // The table and statistics of a results file, in the layout of the kind that wrote it
 // (read from its campaign_toml): the columns the kind marks `summary`, its metrics and
 // proportions, and the Kaplan-Meier median of its survival column.
-void print_summary(const std::filesystem::path& file, std::ostream& out, std::size_t max_rows) {
+void print_rows(const std::filesystem::path& file, std::ostream& out, std::size_t max_rows) {
   const io::RootAttributes attrs = io::read_root_attributes(file);
   const campaigns::Campaign c = campaigns::campaign_of_file(attrs, file);
   const io::ResultSchema schema = c.kind->schema(c);
@@ -93,7 +98,34 @@ void print_summary(const std::filesystem::path& file, std::ostream& out, std::si
     out << "  " << label << ": " << k << "/" << ok.size() << " = " << std::fixed << std::setprecision(3) << w.estimate
         << " [" << w.low << ", " << w.high << "] (Wilson)\n";
   }
-  if (spec.survival_column.empty()) return;
+  if (!spec.survival_column.empty()) print_survival(ok, schema, spec, out);
+}
+
+}  // namespace
+
+void print_summary(const std::filesystem::path& file, std::ostream& out, std::size_t max_rows) {
+  print_rows(file, out, max_rows);
+  // Analysis tables added after the run (e.g. /periodic_orbits of a Poincare map).
+  for (const auto& [group, cols] : io::read_tables(file)) {
+    const std::size_t n = cols.empty() ? 0 : (cols[0].is_string ? cols[0].strings.size() : cols[0].values.size());
+    out << "\n/" << group << " (" << n << " rows):\n";
+    for (const auto& c : cols) out << std::setw(15) << c.name.substr(0, 14);
+    out << "\n";
+    for (std::size_t r = 0; r < n && r < max_rows; ++r) {
+      for (const auto& c : cols) {
+        out << std::setw(15);
+        if (c.is_string) out << c.strings[r].substr(0, 14);
+        else out << std::setprecision(8) << c.values[r];
+      }
+      out << "\n";
+    }
+  }
+}
+
+namespace {
+
+void print_survival(const std::vector<const io::SampleRow*>& ok, const io::ResultSchema& schema,
+                    const campaigns::StatisticsSpec& spec, std::ostream& out) {
   std::vector<double> times;
   std::vector<bool> events;
   for (const io::SampleRow* r : ok) {
@@ -114,5 +146,7 @@ void print_summary(const std::filesystem::path& file, std::ostream& out, std::si
   else out << median << " days (0.1-day grid)\n";
   out << std::defaultfloat;
 }
+
+}  // namespace
 
 }  // namespace perilune::apps

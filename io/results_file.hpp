@@ -117,4 +117,19 @@ struct ResultsContents {
 ResultsContents read_results(const std::filesystem::path& path, const ResultSchema& schema,
                              bool trajectories);
 
+// An analysis table added to a finished results file (e.g. /periodic_orbits from a
+// Poincare map): 1-D columns of one length, numbers or strings, plus optional arrays (orbit
+// paths for plots). The group is replaced if it exists and marked as a table, so resume and
+// merge leave it alone and `perilune summary` prints it.
+struct TableColumn {
+  std::string name, unit, description;
+  bool is_string = false;
+  std::vector<double> values;
+  std::vector<std::string> strings;
+};
+void write_table(const std::filesystem::path& path, const std::string& group, const std::vector<TableColumn>& columns,
+                 const std::vector<FixedDataset>& arrays = {});
+// Every table group of a file with its 1-D columns, in creation order.
+std::vector<std::pair<std::string, std::vector<TableColumn>>> read_tables(const std::filesystem::path& path);
+
 }  // namespace perilune::io

@@ -20,6 +20,7 @@ perilune_test(campaign_test campaign_test.cpp results_file_test.cpp control_test
 perilune_test(campaign_engine_test campaign_engine_test.cpp)
 perilune_test(tuning_test tuning_test.cpp)
 perilune_test(mission_kind_test mission_kind_test.cpp)
+perilune_test(cr3bp_test cr3bp_test.cpp)
 target_include_directories(mission_kind_test PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(mission_kind_test PRIVATE ${HDF5_C_LIBRARIES})
 perilune_test(surrogate_test surrogate_test.cpp)

@@ -11,6 +11,11 @@
                                                               impacted with fuel left
     perilune-plot inclination-scan FILE.h5 --out PNG          maintained days against inclination,
                                                               one line per burnt fuel fraction
+    perilune-plot poincare FILE.h5 [--crossing K] [--select AXIS=VALUE ...] --out PNG
+                                                              cr3bp map: x' at the K-th x-axis crossing
+                                                              against x0, one line per thrust angle
+    perilune-plot orbits FILE.h5 --out PNG                    cr3bp: the refined /periodic_orbits in
+                                                              the synodic frame, Earth and Moon marked
 """
 import argparse
 import sys
@@ -148,19 +153,66 @@ def plot_inclination_scan(args):
         fig.savefig(args.out, dpi=110)
 
 
+def plot_poincare(args):
+    with h5py.File(args.file, "r", swmr=True) as f:
+        x0 = f["inputs/initial_x0"][...]
+        alpha = f["inputs/thrust_alpha_deg"][...]
+        keep = np.ones(x0.size, bool)
+        for sel in args.select:
+            axis, value = sel.split("=")
+            keep &= np.isclose(f["inputs/" + axis][...], float(value))
+        k = args.crossing
+        xd = f["results/crossing_xdot"][:, k - 1]
+        fig, ax = plt.subplots(figsize=(8, 5))
+        for a in np.unique(alpha[keep]):
+            m = keep & (alpha == a)
+            order = np.argsort(x0[m])
+            ax.plot(x0[m][order], xd[m][order], ".", ms=2, label=f"alpha {a:g} deg")
+        ax.axhline(0.0, color="k", lw=0.5)
+        ax.set_xlabel("x0 [DU]")
+        ax.set_ylabel(f"x' at crossing {k} [DU/TU]")
+        ax.legend(fontsize=7, ncol=3, markerscale=4)
+        ax.set_title(title_of(f, f": Poincare map, crossing {k}"))
+        fig.tight_layout()
+        fig.savefig(args.out, dpi=110)
+
+
+def plot_orbits(args):
+    with h5py.File(args.file, "r") as f:
+        g = f["periodic_orbits"]
+        px, py = g["path_x"][...], g["path_y"][...]
+        mu = float(f.attrs["mu"])
+        fig, ax = plt.subplots(figsize=(7, 7))
+        for r in range(px.shape[0]):
+            cls = g["class"][r]
+            cls = cls.decode() if isinstance(cls, bytes) else cls
+            ax.plot(px[r], py[r], lw=0.8,
+                    label=f"C0 {g['C0'][r]:g}, alpha {g['alpha_deg'][r]:g}, x0 {g['x0'][r]:.6f} ({cls}, {g['period_days'][r]:.1f} d)")
+        ax.plot([-mu], [0], "o", color="tab:blue", ms=6)
+        ax.plot([1 - mu], [0], "o", color="grey", ms=4)
+        ax.set_aspect("equal")
+        ax.set_xlabel("x [DU]")
+        ax.set_ylabel("y [DU]")
+        ax.legend(fontsize=6)
+        ax.set_title(title_of(f, ": periodic orbits (synodic frame)"))
+        fig.tight_layout()
+        fig.savefig(args.out, dpi=110)
+
+
 def main():
     p = argparse.ArgumentParser(prog="perilune-plot", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = p.add_subparsers(dest="kind", required=True)
-    for name in ("elements", "histogram", "lifetime-map", "inclination-scan"):
+    for name in ("elements", "histogram", "lifetime-map", "inclination-scan", "poincare", "orbits"):
         s = sub.add_parser(name)
         s.add_argument("file")
         s.add_argument("--out", required=True)
         s.add_argument("--sample", type=int, default=0)
         s.add_argument("--value", default="lifetime_days")
         s.add_argument("--select", action="append", default=[], help="AXIS=VALUE fixing an extra grid axis")
+        s.add_argument("--crossing", type=int, default=1, help="poincare: the crossing index k (1-based)")
     args = p.parse_args()
     {"elements": plot_elements, "histogram": plot_histogram, "lifetime-map": plot_map,
-     "inclination-scan": plot_inclination_scan}[args.kind](args)
+     "inclination-scan": plot_inclination_scan, "poincare": plot_poincare, "orbits": plot_orbits}[args.kind](args)
     print(f"wrote {args.out}")
 
 

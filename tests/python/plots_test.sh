@@ -15,11 +15,15 @@ plot="$root/tools/perilune-plot"
 "$plot" inclination-scan "$dir/fig11-inclination-scan.h5" --out "$dir/scan.png"
 "$plot" elements "$dir/fig13-14-lifetime-maps.h5" --sample 3 --out "$dir/elements.png"
 "$plot" histogram "$dir/fig13-14-lifetime-maps.h5" --sample 3 --out "$dir/hist.png"
-for png in map map20 lower scan elements hist; do
+"$bin" run "$root/campaigns/presets/deleo2022-lunar-a-quick.toml" --out "$dir/lunar-a.h5" --progress none > /dev/null 2>&1
+"$bin" periodic "$dir/lunar-a.h5" > /dev/null
+"$plot" poincare "$dir/lunar-a.h5" --crossing 5 --out "$dir/poincare.png"
+"$plot" orbits "$dir/lunar-a.h5" --out "$dir/orbits.png"
+for png in map map20 lower scan elements hist poincare orbits; do
   size=$(stat -c %s "$dir/$png.png")
   [ "$size" -gt 15000 ] || { echo "$png.png too small ($size bytes)"; exit 1; }
 done
-echo "6 plots rendered"
+echo "8 plots rendered"
 # perilune-compare: a file against itself is identical; against a different thrust level of the
 # same map it is not (the comparison can fail), and samples are matched by their grid inputs.
 cmp="$root/tools/perilune-compare"

@@ -1,0 +1,61 @@
+#include "apps/cr3bp_commands.hpp"
+
+#include <cmath>
+#include <iomanip>
+#include <ostream>
+
+#include "campaigns/campaign_runner.hpp"
+#include "campaigns/mission_kind.hpp"
+#include "io/results_file.hpp"
+#include "kinds/cr3bp/periodic_orbits.hpp"
+#include "models/cr3bp/equilibria.hpp"
+
+namespace perilune::apps {
+
+void print_equilibria(const EquilibriaOptions& o, std::ostream& out) {
+  const double deg = M_PI / 180.0;
+  const Eigen::Vector3d a = o.a_lt * Eigen::Vector3d(std::cos(o.alpha_deg * deg) * std::cos(o.beta_deg * deg),
+                                                      std::sin(o.alpha_deg * deg) * std::cos(o.beta_deg * deg), std::sin(o.beta_deg * deg));
+  out << std::setprecision(8) << "mu " << o.mu << ", a_lt " << o.a_lt << " DU/TU^2, alpha " << o.alpha_deg << " deg, beta "
+      << o.beta_deg << " deg\n\n  label           x           y           z     C_L  type\n";
+  for (const models::Equilibrium& e : models::equilibria(o.mu, a))
+    out << "  " << std::setw(5) << e.label << std::fixed << std::setprecision(6) << std::setw(12) << e.r.x() << std::setw(12)
+        << e.r.y() << std::setw(12) << e.r.z() << std::setw(12) << std::setprecision(5) << e.jacobi << "  "
+        << (e.saddle ? "saddle (gateway)" : "extremum") << std::defaultfloat << "\n";
+  if (o.beta_deg != 0.0) return;
+  // Gateway differences as functions of alpha (NaN where a gateway does not exist).
+  auto c_of = [&](double alpha, const char* label) {
+    const auto g = models::gateway(models::gateways(o.mu, models::in_plane_thrust(o.a_lt, alpha)), label);
+    return g ? g->jacobi : std::nan("");
+  };
+  auto print_roots = [&](const char* what, const std::function<double(double)>& f) {
+    out << "  " << what << ":";
+    const auto roots = models::roots_in_alpha(f, 0.5 * deg);
+    if (roots.empty()) out << " none";
+    for (double r : roots) out << " " << std::fixed << std::setprecision(2) << r / deg << std::defaultfloat;
+    out << " deg\n";
+  };
+  out << "\nthrust angles where two gateway values are equal (the ZVC through one opens at the other):\n";
+  print_roots("C_L2 = C_L1 (ZVC at the L1 level open at L2 where C_L2 > C_L1)",
+              [&](double al) { return c_of(al, "L2") - c_of(al, "L1"); });
+  print_roots("C_L3 = C_L2 (ZVC at the L2 level open at L3 where C_L3 > C_L2)",
+              [&](double al) { return c_of(al, "L3") - c_of(al, "L2"); });
+}
+
+int run_periodic(const std::filesystem::path& map, double tolerance, double mission_days, std::ostream& out) {
+  const io::RootAttributes attrs = io::read_root_attributes(map);
+  const campaigns::Campaign c = campaigns::campaign_of_file(attrs, map);
+  if (c.kind->name() != "cr3bp")
+    throw campaigns::CampaignError(map.string() + ": perilune periodic needs a Poincare map of kind cr3bp (this file is of kind " +
+                                   c.kind->name() + ")");
+  const io::ResultsContents contents = io::read_results(map, c.kind->schema(c), false);
+  cr3bp::PeriodicSearch s;
+  s.tolerance = tolerance;
+  s.mission_days = mission_days;
+  const auto orbits = cr3bp::find_periodic_orbits(c, contents, s, out);
+  cr3bp::write_periodic_orbits(map, orbits);
+  out << "wrote /periodic_orbits (" << orbits.size() << " rows) into " << map.string() << "\n";
+  return 0;
+}
+
+}  // namespace perilune::apps
