@@ -42,3 +42,12 @@ if(PERILUNE_BUILD_TESTS)
   add_test(NAME bench_peer_pipeline_quick COMMAND peer_pipeline_bench --quick)
   set_tests_properties(bench_peer_pipeline_quick PROPERTIES ENVIRONMENT "PERILUNE_CACHE=${CMAKE_BINARY_DIR}/surrogate-cache")
 endif()
+
+# The cr3bp kind's propagation against Boost.Odeint (dopri5, rkf78) at equal accuracy.
+add_executable(cr3bp_bench cr3bp_bench.cpp)
+target_link_libraries(cr3bp_bench PRIVATE perilune_campaigns)
+target_include_directories(cr3bp_bench PRIVATE ${Boost_INCLUDE_DIRS})
+target_compile_options(cr3bp_bench PRIVATE ${PERILUNE_WARNINGS})
+if(PERILUNE_BUILD_TESTS)
+  add_test(NAME bench_cr3bp_quick COMMAND cr3bp_bench --quick)
+endif()
