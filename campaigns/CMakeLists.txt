@@ -13,6 +13,7 @@ set(PERILUNE_KIND_SOURCES
   ${PROJECT_SOURCE_DIR}/kinds/cr3bp/cr3bp_kind.cpp
   ${PROJECT_SOURCE_DIR}/kinds/cr3bp/cr3bp_flight.cpp
   ${PROJECT_SOURCE_DIR}/kinds/cr3bp/periodic_orbits.cpp
+  ${PROJECT_SOURCE_DIR}/kinds/cr3bp/capture_escape.cpp
 )
 add_library(perilune_campaigns
   campaign.cpp

@@ -218,3 +218,32 @@ TEST(Cr3bp, MapCampaignFindsLunarOrbitA) {
   EXPECT_TRUE(found) << "lunar orbit (a) not among " << col("x0").values.size() << " orbits";
   EXPECT_EQ(perilune::testing::run_perilune({"summary", dir / "m.h5"}).exit_status, 0);
 }
+
+// Capture and escape (reference section 3) on the quick preset: at 2255 km and C = 3.184 the
+// 70-deg capture thrust closes both gateways at every periselene angle; the Jacobi check
+// follows the jumps at the escape burn and the cut-off (the departure stays at the
+// integrator's 1e-9 level); at the cut-off C equals the ballistic C_L2 (3.17220), so the gate
+// closes behind the craft; and at least one sample escapes through L2.
+TEST(Cr3bp, CaptureThenEscapeThroughL2) {
+  const fs::path dir = perilune::testing::temp_dir("cr3bp-capture");
+  const fs::path preset = perilune::testing::source_root() / "campaigns/presets/deleo2022-capture-escape-quick.toml";
+  ASSERT_EQ(perilune::testing::run_perilune({"run", preset, "--out", dir / "c.h5"}).exit_status, 0);
+  const auto f = perilune::testing::read_file(dir / "c.h5");
+  const double c_l2_ballistic = models::gateway(models::gateways(kMu, Eigen::Vector3d::Zero()), "L2")->jacobi;
+  EXPECT_NEAR(c_l2_ballistic, 3.17220, 5e-6);
+  int escaped = 0;
+  for (std::size_t k = 0; k < f.contents.rows.size(); ++k) {
+    EXPECT_EQ(f.get(k, "capture_trapped"), 1.0) << k;
+    EXPECT_LT(f.get(k, "jacobi_error_max"), 1e-9) << k;
+    if (!std::isnan(f.get(k, "escape_cutoff_days"))) {
+      EXPECT_NEAR(f.get(k, "escape_jacobi_after_cutoff"), c_l2_ballistic, 1e-9) << k;
+    }
+    if (f.contents.rows[k].stop_event == "escape") {
+      ++escaped;
+      EXPECT_EQ(f.get(k, "escape_admissible"), 1.0);
+      EXPECT_GT(f.get(k, "escape_cutoff_days"), f.get(k, "escape_exit_days"));
+      EXPECT_NEAR(f.get(k, "mass_ratio_final"), std::exp(-1.96e-4 * f.get(k, "burn_days") * 86400 / 30e3), 1e-12);
+    }
+  }
+  EXPECT_GE(escaped, 1);
+}

@@ -7,68 +7,13 @@
 
 #include "engine/propagator.hpp"
 #include "engine/rk_tableaus.hpp"
+#include "kinds/cr3bp/cr3bp_recorder.hpp"
 
 namespace perilune::cr3bp {
 namespace {
 
 using models::Cr3bpDynamics;
 using State = Cr3bpDynamics::State;
-using Segment = engine::HermiteSegment<Cr3bpDynamics::kDim, Cr3bpDynamics::kSecondOrderDim>;
-
-enum class Var { kX, kY, kZ, kVx, kVy, kVz, kJacobi, kDistMoon, kDistEarth, kAlpha };
-const std::vector<std::pair<std::string, Var>> kVars = {
-    {"x", Var::kX}, {"y", Var::kY}, {"z", Var::kZ}, {"vx", Var::kVx}, {"vy", Var::kVy}, {"vz", Var::kVz},
-    {"jacobi", Var::kJacobi}, {"dist_moon_km", Var::kDistMoon}, {"dist_earth_km", Var::kDistEarth}, {"alpha_deg", Var::kAlpha}};
-
-// Jacobi error at every step end against the jump-rule reference; trajectory samples.
-class Recorder final : public engine::StepHandler<Cr3bpDynamics::kDim, Cr3bpDynamics::kSecondOrderDim> {
- public:
-  Recorder(const Cr3bpDynamics& d, const models::Cr3bpLog& log, const Cr3bpInputs& in, const FlightOptions& o)
-      : d_(d), log_(log), in_(in), o_(o) {
-    for (const std::string& v : o.trajectory)
-      for (const auto& [name, var] : kVars)
-        if (name == v) vars_.push_back(var);
-    traj_.assign(vars_.size(), std::vector<float>(o.n_out, std::numeric_limits<float>::quiet_NaN()));
-  }
-  void on_step(const Segment& seg) override {
-    err_ = std::max(err_, std::abs(d_.jacobi(seg.y1) - log_.jacobi_reference));
-    while (next_ < o_.n_out) {
-      const double t = static_cast<double>(next_) * o_.out_step_tu;
-      if (t > seg.t1) break;
-      record(next_++, seg(t));
-    }
-  }
-  double jacobi_error() const { return err_; }
-  std::vector<std::vector<float>>& trajectory() { return traj_; }
-
- private:
-  void record(std::size_t k, const State& y) {
-    for (std::size_t v = 0; v < vars_.size(); ++v) {
-      double val = 0;
-      switch (vars_[v]) {
-        case Var::kX: val = y[0]; break;
-        case Var::kY: val = y[1]; break;
-        case Var::kZ: val = y[2]; break;
-        case Var::kVx: val = y[3]; break;
-        case Var::kVy: val = y[4]; break;
-        case Var::kVz: val = y[5]; break;
-        case Var::kJacobi: val = d_.jacobi(y); break;
-        case Var::kDistMoon: val = (y.head<3>() - d_.moon()).norm() * in_.du_km; break;
-        case Var::kDistEarth: val = (y.head<3>() - d_.earth()).norm() * in_.du_km; break;
-        case Var::kAlpha: val = d_.alpha() * 180.0 / M_PI; break;
-      }
-      traj_[v][k] = static_cast<float>(val);
-    }
-  }
-  const Cr3bpDynamics& d_;
-  const models::Cr3bpLog& log_;
-  const Cr3bpInputs& in_;
-  const FlightOptions& o_;
-  std::vector<Var> vars_;
-  std::vector<std::vector<float>> traj_;
-  std::size_t next_ = 0;
-  double err_ = 0.0;
-};
 
 }  // namespace
 
@@ -139,7 +84,7 @@ Cr3bpOutcome fly_cr3bp(const Cr3bpSettings& settings, const Cr3bpInputs& in, con
   models::EscapeDetector escape(in.escape_radius_du);
   models::Cr3bpDetector* detectors[] = {&crossing, &near_moon, &near_earth, &moon_surface, &earth_surface, &escape};
   const char* stop_names[] = {"crossings", "", "", "impact_moon", "impact_earth", "escape"};
-  Recorder rec(dyn, log, in, o);
+  Cr3bpRecorder rec(dyn, log, in, o);
   engine::StepHandler<6, 3>* handlers[] = {&rec};
 
   const double tu = in.tu_s();

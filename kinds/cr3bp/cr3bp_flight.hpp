@@ -30,6 +30,16 @@ struct Cr3bpOutcome {
   double wall_seconds = 0.0;
   models::Cr3bpState y0, y_end;
   std::vector<std::vector<float>> trajectory;
+  // "capture" mode only (NaN otherwise).
+  double capture_dmin_moon_km = std::numeric_limits<double>::quiet_NaN();
+  double capture_trapped = std::numeric_limits<double>::quiet_NaN();    // 1: C above both gateway values
+  double escape_admissible = std::numeric_limits<double>::quiet_NaN();  // 1: C_L1 < C_ph3 < C_L2 at alpha_out
+  double escape_jacobi = std::numeric_limits<double>::quiet_NaN();      // C_ph3
+  double escape_dmin_moon_km = std::numeric_limits<double>::quiet_NaN();
+  double escape_exit_days = std::numeric_limits<double>::quiet_NaN();   // escape burn to the L2 exit
+  double escape_cutoff_days = std::numeric_limits<double>::quiet_NaN(); // escape burn to the cut-off line
+  double escape_jacobi_after_cutoff = std::numeric_limits<double>::quiet_NaN();
+  double burn_days = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct FlightOptions {
@@ -46,6 +56,13 @@ models::Cr3bpState poincare_start(const Cr3bpInputs& in);
 
 Cr3bpOutcome fly_cr3bp(const Cr3bpSettings& settings, const Cr3bpInputs& in, const FlightOptions& o,
                        const std::atomic<bool>* cancel);
+
+// Reference section 3 (kinds/cr3bp/capture_escape.cpp): capture at alpha, escape burn at
+// alpha_out, exit through L2, cut-off on the line x cos alpha_out + y sin alpha_out =
+// (C_ph3 - C_L2,ballistic) / (2 a_lt), then ballistic flight to the escape sphere.
+Cr3bpOutcome fly_capture_escape(const Cr3bpInputs& in, const FlightOptions& o, const std::atomic<bool>* cancel);
+// The periselene arrival state of capture mode; std::domain_error if C is not reachable there.
+models::Cr3bpState capture_start(const Cr3bpInputs& in);
 
 // The trajectory variables the kind can record: name, units, description.
 struct Cr3bpTrajectoryVariable {

@@ -24,6 +24,13 @@ struct Cr3bpInputs {
   // physical acceleration the mass ratio is computed from (0: a_lt in m/s^2).
   double a_lt = 0.07, alpha_deg = 0.0, beta_deg = 0.0, exhaust_kms = 30.0, mass_accel_mps2 = 1.96e-4;
   double flip_crossing = 1;  // rule "flip_once": the crossing at which alpha -> -alpha
+  // "capture" mode (reference section 3): arrival at a periselene of the given altitude and
+  // ballistic Jacobi value, position angle about the Moon (from +x) and sense (+1
+  // counterclockwise in the synodic frame); capture thrust at alpha for `days`; then the
+  // escape burn at escape.alpha_deg, flown until the cut-off line and beyond for escape.days.
+  double capture_altitude_km = 2255.0, capture_c = 3.184, capture_angle_deg = 0.0, capture_sense = 1.0;
+  double capture_alpha_deg = 70.0, capture_days = 25.4;
+  double escape_alpha_deg = 0.0, escape_days = 120.0;
   double tolerance = 1e-12, max_steps = 1e7;
 
   double tu_s() const;  // time unit in seconds
@@ -34,7 +41,7 @@ Cr3bpInputs cr3bp_inputs(const campaigns::Scenario& s);
 std::size_t cr3bp_key_index(const std::string& dotted);
 
 struct Cr3bpSettings {
-  std::string initial_mode = "poincare";  // or "state"
+  std::string initial_mode = "poincare";  // or "state", "capture"
   models::ThrustRule rule = models::ThrustRule::kFlipEveryCrossing;
   std::string rule_name = "flip_every_crossing";
   int crossings = 8;  // record (and stop after) this many x-axis crossings

@@ -54,6 +54,24 @@ std::vector<Column> table(std::size_t n) {
        [](const Cr3bpOutcome& o, double* v) { v[0] = o.dmin_earth_km; }},
       {col("mass_ratio_final", F, "1", "m/m0 = exp(-a t / c) at the end (thrust on throughout)", kNaN, true),
        [](const Cr3bpOutcome& o, double* v) { v[0] = o.mass_ratio_final; }},
+      {col("capture_dmin_moon_km", F, "km", "capture mode: closest approach to the Moon's surface while capturing"),
+       [](const Cr3bpOutcome& o, double* v) { v[0] = o.capture_dmin_moon_km; }},
+      {col("capture_trapped", F, "1", "capture mode: 1 when the capture C lies above both gateway values (L1, L2 closed)"),
+       [](const Cr3bpOutcome& o, double* v) { v[0] = o.capture_trapped; }},
+      {col("escape_jacobi", F, "DU^2/TU^2", "capture mode: C_ph3, the modified Jacobi value after the escape burn"),
+       [](const Cr3bpOutcome& o, double* v) { v[0] = o.escape_jacobi; }},
+      {col("escape_admissible", F, "1", "capture mode: 1 when C_L1 < C_ph3 < C_L2 at escape.alpha_deg (L2 open, L1 closed)"),
+       [](const Cr3bpOutcome& o, double* v) { v[0] = o.escape_admissible; }},
+      {col("escape_dmin_moon_km", F, "km", "capture mode: closest approach to the Moon's surface after the escape burn"),
+       [](const Cr3bpOutcome& o, double* v) { v[0] = o.escape_dmin_moon_km; }},
+      {col("escape_exit_days", F, "day", "capture mode: escape burn to the exit through L2 (NaN: no exit)"),
+       [](const Cr3bpOutcome& o, double* v) { v[0] = o.escape_exit_days; }},
+      {col("escape_cutoff_days", F, "day", "capture mode: escape burn to the cut-off line, where the thrust stops"),
+       [](const Cr3bpOutcome& o, double* v) { v[0] = o.escape_cutoff_days; }},
+      {col("escape_jacobi_after_cutoff", F, "DU^2/TU^2", "capture mode: C after the cut-off (the ballistic C_L2 at the line)"),
+       [](const Cr3bpOutcome& o, double* v) { v[0] = o.escape_jacobi_after_cutoff; }},
+      {col("burn_days", F, "day", "capture mode: total thrusting time (capture and escape to the cut-off)"),
+       [](const Cr3bpOutcome& o, double* v) { v[0] = o.burn_days; }},
       {col("n_steps", ColumnType::kInt64, "1", "accepted integration steps", 0.0),
        [](const Cr3bpOutcome& o, double* v) { v[0] = static_cast<double>(o.n_steps); }},
       {col("n_force_evals", ColumnType::kInt64, "1", "right-hand-side evaluations", 0.0),
@@ -89,7 +107,7 @@ void Cr3bpKind::parse(const toml::table& root, CampaignParser& p, Scenario& s) {
   };
   numeric("system", {}, {"mu", "du_km", "gm_km3s2", "r_earth_km", "r_moon_km", "escape_radius_du"});
   if (const auto* tb = numeric("initial", {"mode"}, {"x0", "c0", "ydot_sign", "x", "y", "z", "vx", "vy", "vz"})) {
-    if (auto* n = tb->get("mode")) settings_.initial_mode = p.string(*n, "initial.mode", {"poincare", "state"});
+    if (auto* n = tb->get("mode")) settings_.initial_mode = p.string(*n, "initial.mode", {"poincare", "state", "capture"});
   }
   if (const auto* tb = numeric("thrust", {"rule"}, {"a_lt", "alpha_deg", "beta_deg", "exhaust_kms", "mass_accel_mps2", "flip_crossing"})) {
     if (auto* n = tb->get("rule")) {
@@ -102,6 +120,8 @@ void Cr3bpKind::parse(const toml::table& root, CampaignParser& p, Scenario& s) {
   if (const auto* tb = numeric("integrator", {"method"}, {"tolerance", "max_steps"})) {
     if (auto* n = tb->get("method")) p.string(*n, "integrator.method", {"rkf78"});
   }
+  numeric("capture", {}, {"altitude_km", "c_ballistic", "angle_deg", "sense", "alpha_deg", "days"});
+  numeric("escape", {}, {"alpha_deg", "days"});
   if (auto* t = root.get("poincare")) {
     const auto& tb = p.table(*t, "poincare");
     p.check_keys(tb, "poincare", {"crossings"});
@@ -128,6 +148,13 @@ void Cr3bpKind::check(const Scenario& sc, const CampaignParser& p) const {
   req(x.exhaust_kms > 0 && std::isfinite(x.exhaust_kms), "thrust.exhaust_kms", "must be positive");
   req(x.mass_accel_mps2 >= 0 && std::isfinite(x.mass_accel_mps2), "thrust.mass_accel_mps2", "must be >= 0 (0: a_lt in m/s^2)");
   req(x.flip_crossing >= 1 && x.flip_crossing == std::floor(x.flip_crossing) && x.flip_crossing <= 1000, "thrust.flip_crossing", "must be an integer crossing number >= 1");
+  req(x.capture_altitude_km > 0 && x.capture_altitude_km < 1e5, "capture.altitude_km", "must be in (0, 1e5) km");
+  req(std::isfinite(x.capture_c) && std::abs(x.capture_c) < 1e3, "capture.c_ballistic", "must be a finite Jacobi value");
+  req(x.capture_sense == 1.0 || x.capture_sense == -1.0, "capture.sense", "must be +1 (counterclockwise) or -1");
+  for (const char* k : {"capture.angle_deg", "capture.alpha_deg", "escape.alpha_deg"})
+    req(std::isfinite(sc[cr3bp_key_index(k)]) && std::abs(sc[cr3bp_key_index(k)]) <= 720, k, "must be an angle in [-720, 720] degrees");
+  req(x.capture_days >= 0 && x.capture_days <= 36500, "capture.days", "must be in [0, 36500]");
+  req(x.escape_days > 0 && x.escape_days <= 36500, "escape.days", "must be in (0, 36500]");
   req(x.tolerance > 0 && x.tolerance <= 1e-3, "integrator.tolerance", "must be in (0, 1e-3]");
   req(x.max_steps >= 1 && x.max_steps <= 1e12, "integrator.max_steps", "must be in [1, 1e12]");
 }
@@ -143,7 +170,8 @@ io::ResultSchema Cr3bpKind::schema(const Campaign&) const {
   s.stop_events = {{"crossings", "flew the [poincare] crossings count (a complete map sample)"},
                    {"impact_moon", "reached the Moon's surface"},
                    {"impact_earth", "reached the Earth's surface"},
-                   {"escape", "left the sphere of system.escape_radius_du"},
+                   {"escape", "left the sphere of system.escape_radius_du (capture mode: the escape succeeded, status max_duration)"},
+                   {"escape_during_capture", "capture mode: left the escape sphere while capturing"},
                    {"max_days", "flew to the campaign horizon"},
                    {"forbidden_start", "x0 inside a body or in the forbidden region of C0: nothing flown"},
                    {"failed", "the propagation failed (step limit, step underflow, non-finite state)"},
@@ -190,7 +218,8 @@ io::SampleRow Cr3bpKind::fly(const Campaign& c, const campaigns::KindModels&, co
     o.out_step_tu = c.trajectory_step_min * 60.0 / in.tu_s();
     o.trajectory = c.trajectory;
   }
-  const Cr3bpOutcome out = fly_cr3bp(settings_, in, o, cancel);
+  const Cr3bpOutcome out =
+      settings_.initial_mode == "capture" ? fly_capture_escape(in, o, cancel) : fly_cr3bp(settings_, in, o, cancel);
   const io::ResultSchema sc = schema(c);
   io::SampleRow r;
   r.index = index;

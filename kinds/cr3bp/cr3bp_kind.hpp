@@ -1,8 +1,9 @@
 #pragma once
 // Kind "cr3bp": the Earth-Moon restricted three-body problem with a constant low-thrust
 // acceleration fixed in the rotating frame (models/cr3bp/), flown from a Poincare-map start
-// or a full state, every x-axis crossing recorded (reference ../shared/reference/
-// cr3bp-low-thrust.md). Sections: [system], [initial], [thrust], [integrator], [poincare].
+// or a full state, every x-axis crossing recorded, or the capture-and-escape sequence
+// (reference ../shared/reference/cr3bp-low-thrust.md). Sections: [system], [initial],
+// [thrust], [integrator], [poincare], [capture], [escape].
 #include "campaigns/mission_kind.hpp"
 #include "kinds/cr3bp/cr3bp_inputs.hpp"
 
@@ -12,7 +13,9 @@ class Cr3bpKind final : public campaigns::MissionKind {
  public:
   std::string name() const override { return "cr3bp"; }
   const std::vector<campaigns::NumericKey>& keys() const override { return cr3bp_keys(); }
-  std::vector<std::string> sections() const override { return {"system", "initial", "thrust", "integrator", "poincare"}; }
+  std::vector<std::string> sections() const override {
+    return {"system", "initial", "thrust", "integrator", "poincare", "capture", "escape"};
+  }
   void parse(const toml::table& root, campaigns::CampaignParser& p, campaigns::Scenario& base) override;
   void check(const campaigns::Scenario& s, const campaigns::CampaignParser& p) const override;
 
