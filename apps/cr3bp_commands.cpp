@@ -1,6 +1,8 @@
 #include "apps/cr3bp_commands.hpp"
 
 #include <cmath>
+#include <fstream>
+#include <stdexcept>
 #include <iomanip>
 #include <ostream>
 
@@ -18,7 +20,18 @@ void print_equilibria(const EquilibriaOptions& o, std::ostream& out) {
                                                       std::sin(o.alpha_deg * deg) * std::cos(o.beta_deg * deg), std::sin(o.beta_deg * deg));
   out << std::setprecision(8) << "mu " << o.mu << ", a_lt " << o.a_lt << " DU/TU^2, alpha " << o.alpha_deg << " deg, beta "
       << o.beta_deg << " deg\n\n  label           x           y           z     C_L  type\n";
-  for (const models::Equilibrium& e : models::equilibria(o.mu, a))
+  const std::vector<models::Equilibrium> all = models::equilibria(o.mu, a);
+  if (!o.json.empty()) {
+    std::ofstream js(o.json);
+    if (!js) throw std::runtime_error("cannot write " + o.json);
+    js << std::setprecision(17) << "{\"mu\": " << o.mu << ", \"a_lt\": " << o.a_lt << ", \"alpha_deg\": " << o.alpha_deg
+       << ", \"beta_deg\": " << o.beta_deg << ", \"equilibria\": [";
+    for (std::size_t k = 0; k < all.size(); ++k)
+      js << (k ? ", " : "") << "{\"label\": \"" << all[k].label << "\", \"x\": " << all[k].r.x() << ", \"y\": " << all[k].r.y()
+         << ", \"z\": " << all[k].r.z() << ", \"jacobi\": " << all[k].jacobi << ", \"saddle\": " << (all[k].saddle ? "true" : "false") << "}";
+    js << "]}\n";
+  }
+  for (const models::Equilibrium& e : all)
     out << "  " << std::setw(5) << e.label << std::fixed << std::setprecision(6) << std::setw(12) << e.r.x() << std::setw(12)
         << e.r.y() << std::setw(12) << e.r.z() << std::setw(12) << std::setprecision(5) << e.jacobi << "  "
         << (e.saddle ? "saddle (gateway)" : "extremum") << std::defaultfloat << "\n";

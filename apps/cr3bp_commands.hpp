@@ -8,11 +8,13 @@
 //       /periodic_orbits table and printed.
 #include <filesystem>
 #include <iosfwd>
+#include <string>
 
 namespace perilune::apps {
 
 struct EquilibriaOptions {
   double mu = 0.0121550991, a_lt = 0.07, alpha_deg = 70.0, beta_deg = 0.0;
+  std::string json;  // also write the equilibria as JSON (tools/perilune-plot zvc reads it)
 };
 void print_equilibria(const EquilibriaOptions& o, std::ostream& out);
 

@@ -121,6 +121,7 @@ int main(int argc, char** argv) {
   equilibria->add_option("--a-lt", eq.a_lt, "thrust acceleration, DU/TU^2 (default 0.07)")->check(CLI::Range(0.0, 10.0));
   equilibria->add_option("--alpha-deg", eq.alpha_deg, "in-plane thrust angle, degrees (default 70)")->check(CLI::Range(-720.0, 720.0));
   equilibria->add_option("--beta-deg", eq.beta_deg, "out-of-plane angle, degrees (default 0)")->check(CLI::Range(-90.0, 90.0));
+  equilibria->add_option("--json", eq.json, "also write the equilibria as JSON");
 
   std::string map_file;
   double periodic_tol = 1e-10, mission_days = 1826.25;

@@ -16,7 +16,15 @@
                                                               against x0, one line per thrust angle
     perilune-plot orbits FILE.h5 --out PNG                    cr3bp: the refined /periodic_orbits in
                                                               the synodic frame, Earth and Moon marked
+    perilune-plot zvc --c C [--a-lt A] [--alpha-deg X] [--mu M] [--perilune BIN] --out PNG
+                                                              cr3bp: zero-velocity curve 2 Omega + 2 a.r = C,
+                                                              forbidden region shaded, equilibria marked
+                                                              (from `perilune equilibria --json`)
 """
+import json
+import os
+import subprocess
+import tempfile
 import argparse
 import sys
 
@@ -199,6 +207,34 @@ def plot_orbits(args):
         fig.savefig(args.out, dpi=110)
 
 
+def plot_zvc(args):
+    mu, a_lt, alpha = args.mu, args.a_lt, np.radians(args.alpha_deg)
+    binary = args.perilune or os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "build", "bin", "perilune")
+    with tempfile.NamedTemporaryFile(suffix=".json") as tmp:
+        subprocess.run([binary, "equilibria", "--mu", str(mu), "--a-lt", str(a_lt), "--alpha-deg", str(args.alpha_deg),
+                        "--json", tmp.name], check=True, stdout=subprocess.DEVNULL)
+        eq = json.load(open(tmp.name))["equilibria"]
+    x, y = np.meshgrid(np.linspace(-1.5, 1.5, 1201), np.linspace(-1.5, 1.5, 1201))
+    r1 = np.hypot(x + mu, y)
+    r2 = np.hypot(x - 1 + mu, y)
+    level = (x ** 2 + y ** 2) + 2 * (1 - mu) / r1 + 2 * mu / r2 + 2 * a_lt * (np.cos(alpha) * x + np.sin(alpha) * y)
+    fig, ax = plt.subplots(figsize=(7, 7))
+    ax.contourf(x, y, level < args.c, levels=[0.5, 1.5], colors=["#bbbbbb"])
+    ax.contour(x, y, level, levels=[args.c], colors="k", linewidths=0.8)
+    for e in eq:
+        ax.plot(e["x"], e["y"], "x" if e["saddle"] else "+", color="tab:red", ms=8)
+        if e["label"]:
+            ax.annotate(f"{e['label']} ({e['jacobi']:.5f})", (e["x"], e["y"]), fontsize=7, xytext=(4, 4), textcoords="offset points")
+    ax.plot([-mu], [0], "o", color="tab:blue", ms=6)
+    ax.plot([1 - mu], [0], "o", color="grey", ms=4)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [DU]")
+    ax.set_ylabel("y [DU]")
+    ax.set_title(f"zero-velocity curve C = {args.c:g}, a_lt = {a_lt:g}, alpha = {args.alpha_deg:g} deg (forbidden shaded)", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(args.out, dpi=110)
+
+
 def main():
     p = argparse.ArgumentParser(prog="perilune-plot", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = p.add_subparsers(dest="kind", required=True)
@@ -210,9 +246,16 @@ def main():
         s.add_argument("--value", default="lifetime_days")
         s.add_argument("--select", action="append", default=[], help="AXIS=VALUE fixing an extra grid axis")
         s.add_argument("--crossing", type=int, default=1, help="poincare: the crossing index k (1-based)")
+    z = sub.add_parser("zvc")
+    z.add_argument("--c", type=float, required=True, help="Jacobi value of the curve")
+    z.add_argument("--a-lt", type=float, default=0.07)
+    z.add_argument("--alpha-deg", type=float, default=0.0)
+    z.add_argument("--mu", type=float, default=0.0121550991)
+    z.add_argument("--perilune", default="", help="the perilune binary (default: build/bin/perilune)")
+    z.add_argument("--out", required=True)
     args = p.parse_args()
     {"elements": plot_elements, "histogram": plot_histogram, "lifetime-map": plot_map,
-     "inclination-scan": plot_inclination_scan, "poincare": plot_poincare, "orbits": plot_orbits}[args.kind](args)
+     "inclination-scan": plot_inclination_scan, "poincare": plot_poincare, "orbits": plot_orbits, "zvc": plot_zvc}[args.kind](args)
     print(f"wrote {args.out}")
 
 

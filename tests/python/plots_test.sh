@@ -19,11 +19,12 @@ plot="$root/tools/perilune-plot"
 "$bin" periodic "$dir/lunar-a.h5" > /dev/null
 "$plot" poincare "$dir/lunar-a.h5" --crossing 5 --out "$dir/poincare.png"
 "$plot" orbits "$dir/lunar-a.h5" --out "$dir/orbits.png"
-for png in map map20 lower scan elements hist poincare orbits; do
+"$plot" zvc --c 3.22948 --a-lt 0.07 --alpha-deg 70 --perilune "$bin" --out "$dir/zvc.png"
+for png in map map20 lower scan elements hist poincare orbits zvc; do
   size=$(stat -c %s "$dir/$png.png")
   [ "$size" -gt 15000 ] || { echo "$png.png too small ($size bytes)"; exit 1; }
 done
-echo "8 plots rendered"
+echo "9 plots rendered"
 # perilune-compare: a file against itself is identical; against a different thrust level of the
 # same map it is not (the comparison can fail), and samples are matched by their grid inputs.
 cmp="$root/tools/perilune-compare"
