@@ -16,6 +16,7 @@
 #include "apps/bench_command.hpp"
 #include "apps/columns_printer.hpp"
 #include "apps/cr3bp_commands.hpp"
+#include "apps/frozen_command.hpp"
 #include "apps/summary_printer.hpp"
 #include "campaigns/campaign.hpp"
 #include "campaigns/campaign_runner.hpp"
@@ -130,6 +131,19 @@ int main(int argc, char** argv) {
   periodic->add_option("--tolerance", periodic_tol, "|x'_k| at the refined x0 (default 1e-10)")->check(CLI::Range(1e-15, 1e-3));
   periodic->add_option("--mission-days", mission_days, "mission time for the mass ratio (default 5 years)")->check(CLI::Range(0.0, 36500.0));
 
+  apps::FrozenOptions fz;
+  std::string frozen_out;
+  bool no_earth = false;
+  CLI::App* frozen = app.add_subcommand("frozen", "frozen-orbit e-I diagram of the averaged zonal + Hill theory at one semi-major axis");
+  frozen->add_option("--a-km", fz.a_km, "semi-major axis, km")->required()->check(CLI::Range(1.0, 1e6));
+  frozen->add_option("--model", fz.model, "gravity file or model name (default LP150Q-zonals50.cof, through the data path)");
+  frozen->add_option("--degree", fz.degree, "zonal truncation N (default: every zonal of the file)")->check(CLI::Range(2, 3000));
+  frozen->add_option("--i-deg", fz.i_deg, "inclinations START:STOP:STEP in degrees (default 0.5:89.9:0.1)");
+  frozen->add_flag("--no-earth", no_earth, "leave out the Hill (Earth) term");
+  frozen->add_option("--sigma", fz.sigma, "also write e-vector diagrams (/evector) at these sigma = eta cos I")->delimiter(',');
+  frozen->add_option("--out", frozen_out, "HDF5 file to write (/frozen)")->required();
+  frozen->add_option("--data-dir", data_dir, "directory searched first for data files");
+
   CLI::App* summary = app.add_subcommand("summary", "print a results file as a table");
   summary->add_option("file", summary_file, "results file (HDF5)")->required()->check(CLI::ExistingFile);
 
@@ -143,6 +157,11 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
+    if (*frozen) {
+      fz.earth = !no_earth;
+      fz.out = frozen_out;
+      return apps::run_frozen(fz, data_path(data_dir), std::cout);
+    }
     if (*equilibria) {
       apps::print_equilibria(eq, std::cout);
       return 0;

@@ -105,10 +105,20 @@ models::GravityField read_gmat_cof(const fs::path& path) {
   std::string line;
   long ln = 0;
   bool header = false, ended = false;
+  long comment_lines = 0;  // "COMMENT n": the next n lines are free text (GMAT's format)
   while (std::getline(in, line)) {
     ++ln;
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.rfind("COMMENT", 0) == 0 || line.rfind("CC", 0) == 0 || trim(line).empty()) continue;
+    if (comment_lines > 0) {
+      --comment_lines;
+      continue;
+    }
+    if (line.rfind("COMMENT", 0) == 0) {
+      int n = 0;
+      if (parse_int(trim(line.substr(7)), n) && n > 0 && n < 100000) comment_lines = n;
+      continue;
+    }
+    if (line.rfind("CC", 0) == 0 || trim(line).empty()) continue;
     if (line.rfind("END", 0) == 0) {
       ended = true;
       break;

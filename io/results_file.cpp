@@ -637,6 +637,18 @@ void write_table(const std::filesystem::path& path, const std::string& group, co
   }
 }
 
+void create_table_file(const std::filesystem::path& path, const std::string& group, const std::vector<TableColumn>& columns,
+                       const std::map<std::string, std::string>& string_attrs, const std::map<std::string, double>& number_attrs) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  {
+    H5Handle f(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    if (!f.valid()) throw std::runtime_error("cannot create " + path.string());
+    for (const auto& [k, v] : string_attrs) attr_string(f, k, v);
+    for (const auto& [k, v] : number_attrs) attr_double(f, k, v);
+  }
+  write_table(path, group, columns);
+}
+
 std::vector<std::pair<std::string, std::vector<TableColumn>>> read_tables(const std::filesystem::path& path) {
   const H5Handle f = open_for_reading(path);
   std::vector<std::pair<std::string, std::vector<TableColumn>>> out;

@@ -129,6 +129,10 @@ struct TableColumn {
 };
 void write_table(const std::filesystem::path& path, const std::string& group, const std::vector<TableColumn>& columns,
                  const std::vector<FixedDataset>& arrays = {});
+// A new HDF5 file (replaced if it exists) holding one such table and root attributes: the
+// output of analysis commands that are not campaigns (perilune frozen).
+void create_table_file(const std::filesystem::path& path, const std::string& group, const std::vector<TableColumn>& columns,
+                       const std::map<std::string, std::string>& string_attrs, const std::map<std::string, double>& number_attrs);
 // Every table group of a file with its 1-D columns, in creation order.
 std::vector<std::pair<std::string, std::vector<TableColumn>>> read_tables(const std::filesystem::path& path);
 

@@ -11,6 +11,7 @@ add_library(perilune_models
   control_liu2022.cpp
   liu2022_strategy.cpp
   cr3bp/equilibria.cpp
+  frozen/averaged_zonal_hill.cpp
   lunar_dynamics.cpp
 )
 target_include_directories(perilune_models PUBLIC ${PROJECT_SOURCE_DIR})

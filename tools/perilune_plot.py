@@ -16,6 +16,9 @@
                                                               against x0, one line per thrust angle
     perilune-plot orbits FILE.h5 --out PNG                    cr3bp: the refined /periodic_orbits in
                                                               the synodic frame, Earth and Moon marked
+    perilune-plot frozen FILE.h5 --out PNG                    e-I diagram of `perilune frozen` (non-impact
+                                                              frozen orbits; argp 90 / 270, stable / not)
+    perilune-plot evector FILE.h5 --out PNG                   e-vector contour diagrams (its --sigma values)
     perilune-plot zvc --c C [--a-lt A] [--alpha-deg X] [--mu M] [--perilune BIN] --out PNG
                                                               cr3bp: zero-velocity curve 2 Omega + 2 a.r = C,
                                                               forbidden region shaded, equilibria marked
@@ -207,6 +210,46 @@ def plot_orbits(args):
         fig.savefig(args.out, dpi=110)
 
 
+def plot_frozen(args):
+    with h5py.File(args.file, "r") as f:
+        g = f["frozen"]
+        i, e, w, st, imp = (g[k][...] for k in ("i_deg", "e", "argp_deg", "stable", "impact"))
+        fig, ax = plt.subplots(figsize=(8, 5))
+        for argp, colour in ((90.0, "tab:blue"), (270.0, "tab:red")):
+            for stable, marker in ((1.0, "o"), (0.0, "x")):
+                m = (imp == 0) & (w == argp) & (st == stable)
+                ax.plot(i[m], e[m], marker, ms=2.5, color=colour, ls="none",
+                        label=f"w = {argp:g} deg, {'stable' if stable else 'unstable'}")
+        ax.set_xlabel("I [deg]")
+        ax.set_ylabel("frozen e")
+        ax.legend(fontsize=7)
+        ax.set_title(f"frozen orbits, a = {float(f.attrs['a_km']):g} km, {f.attrs['gravity_model']} "
+                     f"{int(f.attrs['degree'])}x0{' + Hill' if float(f.attrs['earth']) else ''}", fontsize=9)
+        fig.tight_layout()
+        fig.savefig(args.out, dpi=110)
+
+
+def plot_evector(args):
+    with h5py.File(args.file, "r") as f:
+        g = f["evector"]
+        q, p, sigma = g["q"][...], g["p"][...], g["sigma"][...]
+        n = len(sigma)
+        cols = min(3, n)
+        rows = (n + cols - 1) // cols
+        fig, axes = plt.subplots(rows, cols, figsize=(4 * cols, 4 * rows), squeeze=False)
+        for k in range(n):
+            ax = axes[k // cols][k % cols]
+            ax.contour(q, p, g[f"pt_{k}"][...], levels=30, linewidths=0.6)
+            ax.set_aspect("equal")
+            ax.set_title(f"sigma = {sigma[k]:g}", fontsize=9)
+            ax.set_xlabel("e cos w")
+            ax.set_ylabel("e sin w")
+        for k in range(n, rows * cols):
+            axes[k // cols][k % cols].axis("off")
+        fig.tight_layout()
+        fig.savefig(args.out, dpi=110)
+
+
 def plot_zvc(args):
     mu, a_lt, alpha = args.mu, args.a_lt, np.radians(args.alpha_deg)
     binary = args.perilune or os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "build", "bin", "perilune")
@@ -238,7 +281,7 @@ def plot_zvc(args):
 def main():
     p = argparse.ArgumentParser(prog="perilune-plot", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = p.add_subparsers(dest="kind", required=True)
-    for name in ("elements", "histogram", "lifetime-map", "inclination-scan", "poincare", "orbits"):
+    for name in ("elements", "histogram", "lifetime-map", "inclination-scan", "poincare", "orbits", "frozen", "evector"):
         s = sub.add_parser(name)
         s.add_argument("file")
         s.add_argument("--out", required=True)
@@ -255,7 +298,8 @@ def main():
     z.add_argument("--out", required=True)
     args = p.parse_args()
     {"elements": plot_elements, "histogram": plot_histogram, "lifetime-map": plot_map,
-     "inclination-scan": plot_inclination_scan, "poincare": plot_poincare, "orbits": plot_orbits, "zvc": plot_zvc}[args.kind](args)
+     "inclination-scan": plot_inclination_scan, "poincare": plot_poincare, "orbits": plot_orbits, "zvc": plot_zvc, "frozen": plot_frozen,
+     "evector": plot_evector}[args.kind](args)
     print(f"wrote {args.out}")
 
 
