@@ -240,3 +240,55 @@ TEST(MissionKind, FormatOneFilesReadSummarizeAndResume) {
     for (std::size_t v = 0; v < resumed.contents.rows[k].values.size(); ++v)
       EXPECT_TRUE(same_value(resumed.contents.rows[k].values[v], old.contents.rows[k].values[v]));
 }
+
+// Frozen seeding ([orbit] frozen = true): e and argp come from the averaged theory, dispersions
+// of e become offsets around it, the frozen orbit's eccentricity varies less than its
+// non-frozen neighbour's over 30 days of the full model, and a gap of the e-I diagram is one
+// clear error naming the key.
+TEST(MissionKind, FrozenSeedingFillsEAndArgp) {
+  const fs::path dir = perilune::testing::temp_dir("frozen-seed");
+  const fs::path preset = perilune::testing::source_root() / "campaigns/presets/frozen-seeding-quick.toml";
+  ASSERT_EQ(run_perilune({"run", preset, "--out", dir / "f.h5"}).exit_status, 0);
+  const auto f = read_file(dir / "f.h5");
+  ASSERT_EQ(f.contents.rows.size(), 2u);
+  EXPECT_EQ(f.input("orbit_frozen").values, (std::vector<double>{0.0, 1.0}));
+  EXPECT_EQ(f.input("orbit_e").values[0], 0.01);
+  EXPECT_NEAR(f.input("orbit_e").values[1], 0.0036, 1e-4);  // the study's I = 84 deg frozen e
+  EXPECT_EQ(f.input("orbit_argp_deg").values[1], 90.0);
+  auto e_range = [&](std::size_t k) {
+    const auto& e = f.contents.rows[k].trajectory.at(2);
+    float lo = e[0], hi = e[0];
+    for (float x : e)
+      if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
+    return hi - lo;
+  };
+  EXPECT_LT(e_range(1), e_range(0));
+  // Dispersed e around the frozen value.
+  std::string text;
+  {
+    std::ifstream in(preset);
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const std::string dispersed = text.substr(0, text.find("\n[grid]") + 1) +
+                                "[dispersion]\nsamples_per_point = 3\n\"orbit.e\" = { uniform = [0.0, 0.001] }\n" +
+                                "[output]\ntrajectory_step_min = 0.0\n";
+  std::string frozen_on = dispersed;
+  frozen_on.replace(frozen_on.find("frozen_model"), 0, "frozen = true\n");
+  frozen_on.replace(frozen_on.find("max_days = 30.0"), 15, "max_days = 0.2");
+  const fs::path c2 = write(dir, "d.toml", frozen_on);
+  ASSERT_EQ(run_perilune({"run", c2, "--out", dir / "d.h5"}).exit_status, 0);
+  const auto g = read_file(dir / "d.h5");
+  for (double e : g.input("orbit_e").values) {
+    EXPECT_GE(e, 0.0036 - 1e-4);
+    EXPECT_LE(e, 0.0036 + 0.001 + 1e-4);
+  }
+  // A gap: at a = 1861 km no non-impact frozen orbit exists near I = 35 deg.
+  std::string gap = frozen_on;
+  gap.replace(gap.find("i_deg = 84.0"), 12, "i_deg = 35.0");
+  const fs::path c3 = write(dir, "gap.toml", gap);
+  const auto [status, err] = run_capturing("run " + c3.string() + " --out " + (dir / "gap.h5").string());
+  EXPECT_EQ(status, 2);
+  EXPECT_NE(err.find("orbit.frozen"), std::string::npos) << err;
+  EXPECT_NE(err.find("i = 35"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir / "gap.h5"));
+}

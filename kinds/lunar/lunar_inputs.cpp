@@ -24,6 +24,7 @@ const KeyField kFields[] = {
     KEY("orbit", "raan_deg", "degree", raan_deg),
     KEY("orbit", "argp_deg", "degree", argp_deg),
     KEY("orbit", "mean_anomaly_deg", "degree", mean_anomaly_deg),
+    KEY("orbit", "frozen", "1", frozen),
     KEY("gravity", "degree", "1", degree),
     KEY("gravity", "order", "1", order),
     KEY("integrator", "tolerance", "1", tolerance),

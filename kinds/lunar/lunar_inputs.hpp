@@ -14,6 +14,9 @@ namespace perilune::lunar {
 struct LunarInputs {
   double max_days = 365.0;
   double a_km = 1788.0, e = 0.001, i_deg = 0.0, raan_deg = 0.0, argp_deg = 0.0, mean_anomaly_deg = 0.0;
+  // 1: e and argp come from the averaged zonal + Hill theory at this a and i (frozen
+  // seeding, models/frozen/); dispersions of e and argp are offsets around the frozen values.
+  double frozen = 0.0;
   double degree = 165, order = 165;
   double tolerance = 1e-10;
   double max_steps = 5e7;  // a sample taking more steps ends as failed
@@ -67,6 +70,11 @@ struct LunarSettings {
   TuningSpec tuning;
   std::string shadow = "cylindrical";
   HistogramSpec histogram;
+  // Frozen seeding: the zonal field of the theory (default: the campaign's gravity model),
+  // its truncation (0: every zonal) and the branch when an (a, i) has several frozen orbits.
+  std::string frozen_model;
+  int frozen_degree = 0;
+  std::string frozen_branch = "lowest_e";  // or "argp_90", "argp_270"
 };
 
 // The lunar settings of a campaign of kind "lunar" (std::logic_error for another kind).

@@ -8,6 +8,7 @@
 #include "kinds/lunar/lunar_columns.hpp"
 #include "kinds/lunar/lunar_flight.hpp"
 #include "kinds/lunar/lunar_models.hpp"
+#include "kinds/lunar/frozen_seeding.hpp"
 #include "kinds/lunar/tuning.hpp"
 #include "models/constants.hpp"
 
@@ -39,9 +40,18 @@ void LunarKind::parse(const toml::table& root, CampaignParser& p, Scenario& s) {
 
   if (auto* t = root.get("orbit")) {
     const auto& tb = p.table(*t, "orbit");
-    p.check_keys(tb, "orbit", {"frame", "a_km", "e", "i_deg", "raan_deg", "argp_deg", "mean_anomaly_deg"});
+    p.check_keys(tb, "orbit", {"frame", "a_km", "e", "i_deg", "raan_deg", "argp_deg", "mean_anomaly_deg", "frozen",
+                               "frozen_model", "frozen_degree", "frozen_branch"});
     if (auto* n = tb.get("frame")) c.frame = p.string(*n, "orbit.frame", {"moon_equator_epoch", "icrf"});
     p.read_numerics(tb, "orbit", {"a_km", "e", "i_deg", "raan_deg", "argp_deg", "mean_anomaly_deg"}, s);
+    if (auto* n = tb.get("frozen")) {
+      // true/false, or 0/1 as a number so that [grid] can fly frozen and non-frozen side by side
+      s[lunar_key_index("orbit.frozen")] = n->is_boolean() ? (p.boolean(*n, "orbit.frozen") ? 1.0 : 0.0) : p.number(*n, "orbit.frozen");
+      p.note("orbit.frozen", n->source());
+    }
+    if (auto* n = tb.get("frozen_model")) c.frozen_model = p.string(*n, "orbit.frozen_model");
+    if (auto* n = tb.get("frozen_degree")) c.frozen_degree = static_cast<int>(p.integer(*n, "orbit.frozen_degree", 2, 3000));
+    if (auto* n = tb.get("frozen_branch")) c.frozen_branch = p.string(*n, "orbit.frozen_branch", {"lowest_e", "argp_90", "argp_270"});
   }
 
   const std::size_t degree = lunar_key_index("gravity.degree"), order = lunar_key_index("gravity.order");
@@ -173,6 +183,8 @@ void LunarKind::check(const Scenario& sc, const CampaignParser& p) const {
   req(x.e >= 0.0 && x.e < 1.0, "orbit.e", "must satisfy 0 <= e < 1; got " + std::to_string(x.e));
   req(x.a_km * (1.0 - x.e) > R, "orbit.e", "periapsis a (1 - e) lies below the lunar surface (" + radius + " km)");
   req(x.i_deg >= 0.0 && x.i_deg <= 180.0, "orbit.i_deg", "must be in [0, 180] degrees");
+  req(x.frozen == 0.0 || x.frozen == 1.0, "orbit.frozen", "must be true/false (or 1/0)");
+  req(x.frozen == 0.0 || (x.i_deg > 0.0 && x.i_deg < 180.0), "orbit.frozen", "frozen seeding needs 0 < i_deg < 180");
   for (const char* k : {"orbit.raan_deg", "orbit.argp_deg", "orbit.mean_anomaly_deg"})
     req(std::isfinite(sc[lunar_key_index(k)]) && std::abs(sc[lunar_key_index(k)]) <= 1e6, k, "must be a finite angle in degrees");
   req(x.degree >= 0 && x.degree <= 2000 && x.degree == std::floor(x.degree), "gravity.degree", "must be an integer in [0, 2000]");
@@ -241,8 +253,10 @@ std::unique_ptr<campaigns::KindModels> LunarKind::build_models(const Campaign& c
 
 std::vector<io::FixedDataset> LunarKind::prepare(Campaign& c, const campaigns::KindModels& m, int threads, std::ostream& log,
                                                  const std::atomic<bool>* cancel) const {
+  const LunarModels& lm = dynamic_cast<const LunarModels&>(m);
+  if (lm.frozen_theory()) seed_frozen(c, lm, log);
   if (!settings_.tuning.enabled) return {};
-  return tuning_datasets(tune_campaign(c, dynamic_cast<const LunarModels&>(m), threads, log, cancel));
+  return tuning_datasets(tune_campaign(c, lm, threads, log, cancel));
 }
 
 io::SampleRow LunarKind::fly(const Campaign& c, const campaigns::KindModels& m, const Scenario& s, std::size_t index,

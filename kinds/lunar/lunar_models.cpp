@@ -109,6 +109,21 @@ LunarModels::LunarModels(const Campaign& c, const io::DataPath& data, bool build
                                                     t0 - margin, t0 + max_days * 86400.0 + margin);
   eq_to_icrf_ = models::equator_of_epoch_to_icrf(env_->icrf_to_body(t0));
 
+  bool frozen = base.frozen == 1.0;
+  for (std::size_t k = 0; k < c.sample_count() && !frozen && (!c.grid.empty() || !c.dispersion.keys.empty()); ++k)
+    frozen = lunar_inputs(c.sample(k)).frozen == 1.0;
+  if (frozen) {
+    // Frozen seeding (models/frozen/): the zonals of the named field, or of the flown one.
+    const models::GravityField zf = L.frozen_model.empty() ? field_ : io::load_gravity_model(L.frozen_model, data);
+    const int n = L.frozen_degree > 0 ? std::min(L.frozen_degree, zf.degree) : zf.degree;
+    std::vector<double> cn(static_cast<std::size_t>(n) + 1, 0.0);
+    for (int k = 2; k <= n; ++k) cn[static_cast<std::size_t>(k)] = std::sqrt(2.0 * k + 1.0) * zf.c(k, 0);
+    const double nu = L.earth ? 2.0 * M_PI / (27.321661 * 86400.0) : 0.0;
+    frozen_ = std::make_unique<models::AveragedZonalHill>(zf.mu_km3s2, zf.radius_km, cn, nu);
+    std::ostringstream o;
+    o << "frozen seeding from " << zf.name << " " << n << "x0" << (L.earth ? " + Hill (Earth)" : "") << ", branch " << L.frozen_branch;
+    notes.push_back(o.str());
+  }
   string_attrs = {{"gravity_model", field_.name},
                   {"gravity_sha256", field_.sha256},
                   {"gravity_surrogate", surrogate_summary.empty() ? "none" : surrogate_summary},

@@ -10,6 +10,7 @@
 #include "engine/time_scales.hpp"
 #include "kinds/lunar/lunar_inputs.hpp"
 #include "io/data_path.hpp"
+#include "models/frozen/averaged_zonal_hill.hpp"
 #include "models/gravity_field.hpp"
 #include "models/gravity_surrogate.hpp"
 #include "models/lunar_environment.hpp"
@@ -31,9 +32,12 @@ class LunarModels final : public campaigns::KindModels {
   const models::Mat3& equator_to_icrf() const { return eq_to_icrf_; }
   // One line per surrogate for the results file: spec, cache file, measured error.
   std::string surrogate_summary;
+  // The averaged zonal + Hill theory of frozen seeding, when some sample has orbit.frozen = 1.
+  const models::AveragedZonalHill* frozen_theory() const { return frozen_.get(); }
 
  private:
   models::GravityField field_;
+  std::unique_ptr<models::AveragedZonalHill> frozen_;
   std::map<std::pair<int, int>, std::unique_ptr<models::SphericalHarmonicGravity>> kernels_;
   std::map<std::pair<int, int>, std::unique_ptr<models::GravitySurrogate>> surrogates_;
   std::shared_ptr<const models::De405Data> de405_;

@@ -174,9 +174,10 @@ std::vector<TuningOutcome> tune_campaign(Campaign& c, const LunarModels& m, int 
   }
   const std::size_t ka = lunar_key_index("control.weights.a"), ke = lunar_key_index("control.weights.e"),
                     ki = lunar_key_index("control.weights.i");
-  c.overrides.assign(c.sample_count(), {});
+  if (c.overrides.empty()) c.overrides.assign(c.sample_count(), {});
   for (std::size_t k = 0; k < c.sample_count(); ++k)
-    c.overrides[k] = {{ka, weights[k][0]}, {ke, weights[k][1]}, {ki, weights[k][2]}};
+    for (const auto& kv : {std::pair{ka, weights[k][0]}, std::pair{ke, weights[k][1]}, std::pair{ki, weights[k][2]}})
+      c.overrides[k].push_back(kv);
   return outcomes;
 }
 

@@ -20,11 +20,14 @@ plot="$root/tools/perilune-plot"
 "$plot" poincare "$dir/lunar-a.h5" --crossing 5 --out "$dir/poincare.png"
 "$plot" orbits "$dir/lunar-a.h5" --out "$dir/orbits.png"
 "$plot" zvc --c 3.22948 --a-lt 0.07 --alpha-deg 70 --perilune "$bin" --out "$dir/zvc.png"
-for png in map map20 lower scan elements hist poincare orbits zvc; do
+"$bin" frozen --a-km 1861 --i-deg 75:90:0.5 --sigma 0.1736,0.9841 --out "$dir/frozen.h5" > /dev/null
+"$plot" frozen "$dir/frozen.h5" --out "$dir/frozen.png"
+"$plot" evector "$dir/frozen.h5" --out "$dir/evector.png"
+for png in map map20 lower scan elements hist poincare orbits zvc frozen evector; do
   size=$(stat -c %s "$dir/$png.png")
   [ "$size" -gt 15000 ] || { echo "$png.png too small ($size bytes)"; exit 1; }
 done
-echo "9 plots rendered"
+echo "11 plots rendered"
 # perilune-compare: a file against itself is identical; against a different thrust level of the
 # same map it is not (the comparison can fail), and samples are matched by their grid inputs.
 cmp="$root/tools/perilune-compare"

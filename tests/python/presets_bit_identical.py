@@ -29,8 +29,12 @@ with tempfile.TemporaryDirectory() as tmp:
         with open(os.path.join(golden, name)) as fh:
             want = json.load(fh)
         got = digest(out)
-        diff = sorted(k for k in set(want) | set(got) if want.get(k) != got.get(k))
-        print(f"{preset}: {len(want)} datasets, {'identical' if not diff else 'DIFFERENT: ' + ', '.join(diff)}")
+        # Every dataset the previous main wrote must be identical; datasets added since (a new
+        # input key, say) are listed, not compared.
+        diff = sorted(k for k in want if want.get(k) != got.get(k))
+        added = sorted(set(got) - set(want))
+        print(f"{preset}: {len(want)} datasets, {'identical' if not diff else 'DIFFERENT: ' + ', '.join(diff)}"
+              + (f" (new: {', '.join(added)})" if added else ""))
         if diff:
             failures.append(preset)
 if failures:
