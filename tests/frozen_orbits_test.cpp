@@ -11,6 +11,7 @@
 #include "io/data_path.hpp"
 #include "io/gravity_readers.hpp"
 #include "models/frozen/averaged_zonal_hill.hpp"
+#include "models/frozen/hill_zonal_dynamics.hpp"
 #include "models/orbital_elements.hpp"
 
 using namespace perilune;
@@ -106,20 +107,9 @@ struct ZonalSystem {
   static constexpr int kSecondOrderDim = 3;
   std::vector<double> cn;
   void derivative(double, const engine::Vec<6>& y, engine::Vec<6>& dy) const {
-    const Eigen::Vector3d r = y.head<3>();
-    const double rn = r.norm(), u = r.z() / rn;
-    const Eigen::Vector3d rh = r / rn, grad_u = (Eigen::Vector3d::UnitZ() - u * rh) / rn;
-    Eigen::Vector3d acc = -kMu / (rn * rn) * rh;
-    double p0 = 1, p1 = u, dp0 = 0, dp1 = 1;
-    for (int n = 1; n + 1 < static_cast<int>(cn.size()); ++n) {
-      const double p2 = ((2 * n + 1) * u * p1 - n * p0) / (n + 1), dp2 = dp0 + (2 * n + 1) * p1;
-      p0 = p1, p1 = p2, dp0 = dp1, dp1 = dp2;
-      const int m = n + 1;
-      const double k = kMu * cn[static_cast<std::size_t>(m)] * std::pow(kRho, m) / std::pow(rn, m + 1);
-      acc += k * (-(m + 1) / rn * p1 * rh + dp1 * grad_u);
-    }
+    const models::ZonalField f{kMu, kRho, cn};
     dy.head<3>() = y.segment<3>(3);
-    dy.segment<3>(3) = acc;
+    dy.segment<3>(3) = f.acceleration(y.head<3>());
   }
 };
 
@@ -210,4 +200,23 @@ TEST(FrozenOrbits, StudyCaseAt1861Km) {
     EXPECT_EQ(f[0].argp_deg, t.w) << t.i;
     EXPECT_EQ(f[0].stable, t.stable) << t.i;
   }
+}
+
+// The rotating Hill + zonal model conserves its Jacobi integral: a 30-day run at a = 1861 km,
+// I = 84 deg (LP150Q 50x0 + Hill, RKF7(8) at 1e-13 in km and s, about 360 revolutions) keeps
+// C to 1e-9 relative (at 1e-12 the drift was 5.4e-9: integration error, it falls with the
+// tolerance).
+TEST(FrozenOrbits, HillZonalModelConservesItsJacobiIntegral) {
+  const models::HillZonalDynamics d(models::ZonalField{kMu, kRho, lp150q_cn(50)}, kNu);
+  Eigen::Vector3d r, v;
+  models::kepler_to_cartesian({1861.0, 0.0036, 84.0 * M_PI / 180, 0.0, M_PI / 2, 0.0}, kMu, r, v);
+  const auto y0 = d.from_inertial(r, v);
+  engine::PropagatorSettings ps;
+  ps.tolerance = 1e-13;
+  ps.initial_step = 10.0;
+  engine::Propagator<engine::Rkf78Tableau, models::HillZonalDynamics> prop(ps);
+  models::HillZonalDynamics sys = d;
+  const auto out = prop.run(sys, 0.0, y0, 30 * 86400.0, {}, {});
+  RecordProperty("jacobi_relative_drift", std::to_string(d.jacobi(out.y) / d.jacobi(y0) - 1.0));
+  EXPECT_NEAR(d.jacobi(out.y) / d.jacobi(y0), 1.0, 1e-9);
 }

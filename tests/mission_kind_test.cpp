@@ -292,3 +292,22 @@ TEST(MissionKind, FrozenSeedingFillsEAndArgp) {
   EXPECT_NE(err.find("i = 35"), std::string::npos) << err;
   EXPECT_FALSE(fs::exists(dir / "gap.h5"));
 }
+
+// Kind hill (the frozen-orbit validation model) through `perilune run`: seeded at the study's
+// I = 84 deg frozen orbit, 30 days in the rotating Hill + 50x0 model keep the Jacobi integral
+// to 1e-8 (the integrator's error at 1e-12) and w librating about 90 deg, with the run's mean elements where the reference's
+// independent implementation averaged them (a 1861.48, e 0.0040, I 83.94, w 90.0; over three
+// years there, 30 days here: 0.1 km, 0.0003, 0.02 deg and 1 deg).
+TEST(MissionKind, HillKindFliesTheFrozenOrbit) {
+  const fs::path dir = perilune::testing::temp_dir("hill");
+  const fs::path preset = perilune::testing::source_root() / "campaigns/presets/lara-frozen-quick.toml";
+  ASSERT_EQ(run_perilune({"run", preset, "--out", dir / "h.h5"}).exit_status, 0);
+  const auto f = read_file(dir / "h.h5");
+  EXPECT_EQ(f.contents.rows.at(0).stop_event, "max_days");
+  EXPECT_LT(std::abs(f.get(0, "jacobi_error")), 1e-8);  // RKF7(8) at 1e-12: ~5e-9 in 30 days
+  EXPECT_EQ(f.get(0, "argp_librating"), 1.0);
+  EXPECT_NEAR(f.get(0, "mean_a_km"), 1861.48, 0.1);
+  EXPECT_NEAR(f.get(0, "mean_e"), 0.0040, 3e-4);
+  EXPECT_NEAR(f.get(0, "mean_i_deg"), 83.94, 0.02);
+  EXPECT_NEAR(f.get(0, "mean_argp_deg"), 90.0, 1.0);
+}

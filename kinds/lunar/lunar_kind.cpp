@@ -8,7 +8,7 @@
 #include "kinds/lunar/lunar_columns.hpp"
 #include "kinds/lunar/lunar_flight.hpp"
 #include "kinds/lunar/lunar_models.hpp"
-#include "kinds/lunar/frozen_seeding.hpp"
+#include "kinds/common/frozen_seeding.hpp"
 #include "kinds/lunar/tuning.hpp"
 #include "models/constants.hpp"
 
@@ -254,7 +254,7 @@ std::unique_ptr<campaigns::KindModels> LunarKind::build_models(const Campaign& c
 std::vector<io::FixedDataset> LunarKind::prepare(Campaign& c, const campaigns::KindModels& m, int threads, std::ostream& log,
                                                  const std::atomic<bool>* cancel) const {
   const LunarModels& lm = dynamic_cast<const LunarModels&>(m);
-  if (lm.frozen_theory()) seed_frozen(c, lm, log);
+  if (lm.frozen_theory()) kinds::seed_frozen(c, *lm.frozen_theory(), settings_.frozen_branch, log);
   if (!settings_.tuning.enabled) return {};
   return tuning_datasets(tune_campaign(c, lm, threads, log, cancel));
 }

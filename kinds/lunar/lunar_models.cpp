@@ -6,6 +6,7 @@
 #include "io/chebyshev_file.hpp"
 #include "io/gravity_readers.hpp"
 #include "io/surrogate_cache.hpp"
+#include "kinds/common/frozen_seeding.hpp"
 
 #include <sstream>
 
@@ -109,10 +110,7 @@ LunarModels::LunarModels(const Campaign& c, const io::DataPath& data, bool build
                                                     t0 - margin, t0 + max_days * 86400.0 + margin);
   eq_to_icrf_ = models::equator_of_epoch_to_icrf(env_->icrf_to_body(t0));
 
-  bool frozen = base.frozen == 1.0;
-  for (std::size_t k = 0; k < c.sample_count() && !frozen && (!c.grid.empty() || !c.dispersion.keys.empty()); ++k)
-    frozen = lunar_inputs(c.sample(k)).frozen == 1.0;
-  if (frozen) {
+  if (kinds::wants_frozen(c)) {
     // Frozen seeding (models/frozen/): the zonals of the named field, or of the flown one.
     const models::GravityField zf = L.frozen_model.empty() ? field_ : io::load_gravity_model(L.frozen_model, data);
     const int n = L.frozen_degree > 0 ? std::min(L.frozen_degree, zf.degree) : zf.degree;
