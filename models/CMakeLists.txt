@@ -10,6 +10,7 @@ add_library(perilune_models
   shadow.cpp
   control_liu2022.cpp
   liu2022_strategy.cpp
+  deadband_strategy.cpp
   cr3bp/equilibria.cpp
   frozen/averaged_zonal_hill.cpp
   lunar_dynamics.cpp

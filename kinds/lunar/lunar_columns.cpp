@@ -2,6 +2,8 @@
 
 #include <functional>
 #include <stdexcept>
+#include <tuple>
+#include <cmath>
 
 namespace perilune::lunar {
 namespace {
@@ -16,7 +18,8 @@ struct LunarColumn {
 
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-io::ResultColumn col(const char* name, ColumnType t, const char* units, const char* description, double blank = kNaN,
+// Not inlined: GCC 12 reports a false -Wrestrict on the inlined string copies (GCC PR 105329).
+[[gnu::noinline]] io::ResultColumn col(const char* name, ColumnType t, const char* units, const char* description, double blank = kNaN,
                      bool summary = false) {
   io::ResultColumn c;
   c.name = name;
@@ -56,6 +59,31 @@ std::vector<LunarColumn> build_table() {
       {col("n_force_evals", I64, "1", "force-model evaluations", 0.0),
        [](const LunarOutcome& o, double* v) { v[0] = static_cast<double>(o.n_force_evals); }},
   };
+  // Impulsive budget (law "deadband"; zero maneuvers otherwise).
+  auto dv_stat = [](const LunarOutcome& o, int which) {
+    if (o.burns.empty()) return std::numeric_limits<double>::quiet_NaN();
+    double sum = 0, lo = 1e300, hi = 0;
+    for (const auto& b : o.burns) sum += std::abs(b.dv_mps), lo = std::min(lo, std::abs(b.dv_mps)), hi = std::max(hi, std::abs(b.dv_mps));
+    return which == 0 ? sum / static_cast<double>(o.burns.size()) : which == 1 ? lo : hi;
+  };
+  t.push_back({col("maneuver_count", I32, "1", "impulsive burns (law deadband)", 0.0),
+               [](const LunarOutcome& o, double* v) { v[0] = static_cast<double>(o.burns.size()); }});
+  t.push_back({col("total_delta_v_mps", F, "m/s", "sum of the burns' magnitudes (law deadband)", 0.0), [](const LunarOutcome& o, double* v) {
+                 double sum = 0;
+                 for (const auto& b : o.burns) sum += std::abs(b.dv_mps);
+                 v[0] = sum;
+               }});
+  t.push_back({col("mean_delta_v_mps", F, "m/s", "mean burn magnitude"), [dv_stat](const LunarOutcome& o, double* v) { v[0] = dv_stat(o, 0); }});
+  t.push_back({col("min_delta_v_mps", F, "m/s", "smallest burn magnitude"), [dv_stat](const LunarOutcome& o, double* v) { v[0] = dv_stat(o, 1); }});
+  t.push_back({col("max_delta_v_mps", F, "m/s", "largest burn magnitude"), [dv_stat](const LunarOutcome& o, double* v) { v[0] = dv_stat(o, 2); }});
+  t.push_back({col("first_maneuver_days", F, "day", "time of the first burn"),
+               [](const LunarOutcome& o, double* v) { v[0] = o.burns.empty() ? std::nan("") : o.burns.front().t_days; }});
+  t.push_back({col("last_maneuver_days", F, "day", "time of the last burn"),
+               [](const LunarOutcome& o, double* v) { v[0] = o.burns.empty() ? std::nan("") : o.burns.back().t_days; }});
+  t.push_back({col("cadence_days", F, "day", "flown time / maneuver_count (the study's cadence)"),
+               [](const LunarOutcome& o, double* v) { v[0] = o.burns.empty() ? std::nan("") : o.lifetime_days / static_cast<double>(o.burns.size()); }});
+  t.push_back({col("apsis_merges", I32, "1", "spurious apsides merged (closer than a quarter period, or same type)", 0.0),
+               [](const LunarOutcome& o, double* v) { v[0] = static_cast<double>(o.apsis_merges); }});
   LunarColumn alt{col("altitude_fraction", F, "1", "time fraction per altitude bin during maintenance; one column per [output] altitude_histogram_km bin plus under- and overflow (attribute bin_edges_km)"),
                   [](const LunarOutcome& o, double* v) {
                     for (std::size_t k = 0; k < o.altitude_fraction.size(); ++k) v[k] = o.altitude_fraction[k];
@@ -111,7 +139,7 @@ TrajectoryVar trajectory_var(const std::string& name) {
   throw std::out_of_range("unknown lunar trajectory variable " + name);
 }
 
-io::ResultSchema lunar_schema(const HistogramSpec& h) {
+io::ResultSchema lunar_schema(const HistogramSpec& h, int max_maneuvers) {
   io::ResultSchema s;
   const std::vector<double> edges = h.edges();
   io::ColumnScale bins{"altitude_bin", {}, "", {}, {{"bin_edges_km", edges}}};
@@ -124,6 +152,26 @@ io::ResultSchema lunar_schema(const HistogramSpec& h) {
     if (c.spec.name == "altitude_fraction") {
       s.columns.back().width = edges.size() - 1;
       s.columns.back().double_attrs = {{"bin_edges_km", edges}};
+    }
+  }
+  if (max_maneuvers > 0) {
+    const std::size_t M = static_cast<std::size_t>(max_maneuvers);
+    io::ColumnScale burn{"maneuver", {}, "1", {}, {}};
+    for (std::size_t k = 1; k <= M; ++k) burn.values.push_back(static_cast<double>(k));
+    s.scales.push_back(burn);
+    struct PerBurn {
+      const char *name, *unit, *what;
+    };
+    static const PerBurn kPerBurn[] = {{"maneuver_t_days", "day", "time of the k-th burn (NaN after the last)"},
+                                       {"maneuver_dv_mps", "m/s", "signed delta-V of the k-th burn along the velocity"},
+                                       {"maneuver_apsis", "1", "+1 at an apoapsis, -1 at a periapsis"},
+                                       {"maneuver_iterations", "1", "corrector iterations of the k-th burn"},
+                                       {"maneuver_altitude_km", "km", "altitude reached at the targeted apsis"}};
+    for (const PerBurn& pb : kPerBurn) {
+      io::ResultColumn c = col(pb.name, io::ColumnType::kFloat64, pb.unit, pb.what);
+      c.width = M;
+      c.scale = "maneuver";
+      s.columns.push_back(c);
     }
   }
   for (const auto& v : lunar_trajectory_table()) s.trajectory.push_back({v.name, v.units, v.description});
@@ -145,6 +193,15 @@ io::SampleRow to_row(const LunarOutcome& o, const io::ResultSchema& schema) {
   r.values = schema.blank_values();
   std::size_t off = 0;
   for (const io::ResultColumn& spec : schema.columns) {
+    if (spec.scale == "maneuver") {
+      for (std::size_t k = 0; k < spec.width && k < o.burns.size(); ++k) {
+        const auto& b = o.burns[k];
+        r.values[off + k] = spec.name == "maneuver_t_days" ? b.t_days : spec.name == "maneuver_dv_mps" ? b.dv_mps
+                          : spec.name == "maneuver_apsis" ? b.apsis : spec.name == "maneuver_iterations" ? b.iterations : b.altitude_km;
+      }
+      off += spec.width;
+      continue;
+    }
     for (const LunarColumn& c : table()) {
       if (c.spec.name != spec.name) continue;
       if (spec.name != "altitude_fraction" || o.altitude_fraction.size() == spec.width) c.fill(o, r.values.data() + off);

@@ -22,7 +22,8 @@ struct LunarTrajectoryVariable {
 const std::vector<LunarTrajectoryVariable>& lunar_trajectory_table();
 TrajectoryVar trajectory_var(const std::string& name);  // std::out_of_range when unknown
 
-io::ResultSchema lunar_schema(const HistogramSpec& histogram);
+// max_maneuvers > 0 (law "deadband") adds the per-burn columns maneuver_* [n, max_maneuvers].
+io::ResultSchema lunar_schema(const HistogramSpec& histogram, int max_maneuvers = 0);
 io::SampleRow to_row(const LunarOutcome& o, const io::ResultSchema& schema);
 
 }  // namespace perilune::lunar

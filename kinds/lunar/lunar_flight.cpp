@@ -12,6 +12,7 @@
 #include "engine/stormer_cowell.hpp"
 #include "kinds/lunar/lunar_columns.hpp"
 #include "models/constants.hpp"
+#include "models/deadband_strategy.hpp"
 #include "models/liu2022_strategy.hpp"
 #include "models/lunar_events.hpp"
 
@@ -247,8 +248,63 @@ ScenarioSetup::ScenarioSetup(const Campaign& c, const LunarModels& m, const Luna
     impact->set_max_check(10.0 / T);
     owned.push_back(std::move(impact));
   }
+  if (lunar_settings(c).law == "deadband") strategy = make_deadband(c, s);
   strategy->attach(dyn, y0, log, owned);
   for (auto& d : owned) detectors.push_back(d.get());
+}
+
+namespace {
+
+// Stops at the first apsis of the wanted type at least a quarter period after the start
+// (the start is itself an apsis, and mascons can add spurious ones next to it).
+class NextApsisDetector final : public models::LunarDetector {
+ public:
+  NextApsisDetector(LunarDynamics& d, int type, double t_min) : d_(d), type_(type), t_min_(t_min) {}
+  double g(double, const State& y) override { return y.segment<3>(0).dot(y.segment<3>(3)); }
+  engine::EventAction on_event(double t, const State& y) override {
+    State dy;
+    d_.derivative(t, y, dy);
+    const int type = y.segment<3>(3).squaredNorm() + y.segment<3>(0).dot(dy.segment<3>(3)) < 0 ? +1 : -1;
+    return type == type_ && t >= t_min_ ? engine::EventAction::kStop : engine::EventAction::kContinue;
+  }
+
+ private:
+  LunarDynamics& d_;
+  int type_;
+  double t_min_;
+};
+
+}  // namespace
+
+std::unique_ptr<models::MaintenanceStrategy> ScenarioSetup::make_deadband(const Campaign& c, const LunarInputs& s) {
+  models::DeadbandSettings ds;
+  ds.h_ref_km = s.h_ref_km;
+  ds.band_km = s.band_km;
+  ds.radius_km = s.altitude_radius_km;
+  ds.propagate_prediction = lunar_settings(c).prediction == "propagate";
+  ds.tolerance_m = s.corrector_tolerance_m;
+  ds.perturbation_mps = s.corrector_perturbation_mps;
+  ds.max_iterations = static_cast<int>(s.corrector_max_iterations);
+  ds.isp_s = s.burn_isp_s;
+  // The targeting arc: a copy of this sample's dynamics (same field, environment and mode) flown
+  // with RKF7(8) at the sample's tolerance to the next apsis of the wanted type.
+  engine::PropagatorSettings ts = settings;
+  const double radius = ds.radius_km;
+  auto next = [this, ts, radius](double t, const State& y, int type) -> double {
+    LunarDynamics d = dyn;
+    const double mu = d.mu();
+    const models::OsculatingDetail osc = models::cartesian_to_osculating(d.position_km(y), d.velocity_kms(y), mu);
+    const double period = 2 * M_PI * std::sqrt(std::pow(std::abs(osc.el.a), 3) / mu) / d.units().time_s;
+    NextApsisDetector apsis(d, type, t + 0.25 * period);
+    models::ImpactDetector impact(d, models::constants::kRadiusMoon);
+    impact.set_max_check(10.0 / d.units().time_s);
+    models::LunarDetector* dets[] = {&impact, &apsis};
+    engine::Propagator<engine::Rkf78Tableau, LunarDynamics> prop(ts);
+    const auto out = prop.run(d, t, y, t + 1.5 * period, dets, {});
+    if (out.status != engine::PropagationStatus::kStoppedByEvent || out.stopped_by != 1) return std::nan("");
+    return d.position_km(out.y).norm() - radius;
+  };
+  return std::make_unique<models::DeadbandStrategy>(ds, next);
 }
 
 LunarOutcome fly_scenario(const Campaign& c, const LunarModels& m, const LunarInputs& s, std::size_t index,
@@ -280,9 +336,15 @@ LunarOutcome fly_scenario(const Campaign& c, const LunarModels& m, const LunarIn
   r.n_force_evals = out.stats.n_evals;
   switch (out.status) {
     case engine::PropagationStatus::kStoppedByEvent:
-      r.status = SampleStatus::kImpact;  // the impact detector is the only one that stops
-      r.stop_event = "impact";
       r.lifetime_days = out.t * days;
+      if (out.stopped_by == 0) {
+        r.status = SampleStatus::kImpact;
+        r.stop_event = "impact";
+      } else {  // a strategy stopped it: the deadband corrector failed
+        r.status = SampleStatus::kFailed;
+        r.stop_event = "corrector_failed";
+        if (const auto* db = dynamic_cast<const models::DeadbandStrategy*>(setup.strategy.get())) r.message = db->failure();
+      }
       break;
     case engine::PropagationStatus::kReachedEnd:
       r.status = SampleStatus::kMaxDuration;
@@ -305,6 +367,11 @@ LunarOutcome fly_scenario(const Campaign& c, const LunarModels& m, const LunarIn
     r.fuel_used_kg = (1.0 - out.y[6]) * dyn.units().mass_kg;
   }
   recorder.finish(r);
+  if (const auto* db = dynamic_cast<const models::DeadbandStrategy*>(setup.strategy.get())) {
+    for (const models::Maneuver& mv : db->maneuvers()) r.burns.push_back({mv.t * days, mv.dv_mps, mv.achieved_km, mv.apsis, mv.iterations});
+    r.apsis_merges = db->merged_apsides();
+    if (db->settings().isp_s > 0) r.fuel_used_kg = (1.0 - out.y[6]) * dyn.units().mass_kg;
+  }
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return r;
 }

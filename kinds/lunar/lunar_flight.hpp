@@ -48,6 +48,13 @@ struct LunarOutcome {
   double wall_seconds = 0.0;
   std::string message;
   std::vector<std::vector<float>> trajectory;  // [variable][n_out], NaN after the end
+  // law "deadband": every burn (time in days), and the spurious apsides merged.
+  struct Burn {
+    double t_days, dv_mps, altitude_km;
+    int apsis, iterations;
+  };
+  std::vector<Burn> burns;
+  long apsis_merges = 0;
 
   LunarOutcome() { days_at_fuel_fraction.fill(std::numeric_limits<double>::quiet_NaN()); }
 };
@@ -82,6 +89,9 @@ struct ScenarioSetup {
   std::unique_ptr<models::MaintenanceStrategy> strategy;
   std::vector<std::unique_ptr<models::LunarDetector>> owned;
   std::vector<models::LunarDetector*> detectors;  // detectors[0] is the impact detector
+
+ private:
+  std::unique_ptr<models::MaintenanceStrategy> make_deadband(const campaigns::Campaign& c, const LunarInputs& s);
 };
 
 // [integrator] method = "stormer": explicit Stormer (positions) / Adams-Bashforth (the

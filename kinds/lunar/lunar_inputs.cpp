@@ -43,6 +43,13 @@ const KeyField kFields[] = {
     KEY("control", "weights.a", "km^-2", weight_a),
     KEY("control", "weights.e", "1", weight_e),
     KEY("control", "weights.i", "rad^-2", weight_i),
+    KEY("control", "h_ref_km", "km", h_ref_km),
+    KEY("control", "band_km", "km", band_km),
+    KEY("control", "altitude_radius_km", "km", altitude_radius_km),
+    KEY("control", "corrector_tolerance_m", "m", corrector_tolerance_m),
+    KEY("control", "corrector_perturbation_mps", "m/s", corrector_perturbation_mps),
+    KEY("control", "corrector_max_iterations", "1", corrector_max_iterations),
+    KEY("control", "burn_isp_s", "s", burn_isp_s),
     KEY("output", "e_fraction_bound", "1", e_fraction_bound),
 };
 #undef KEY

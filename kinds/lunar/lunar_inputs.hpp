@@ -26,6 +26,12 @@ struct LunarInputs {
   double stop_a_km = 1.0, stop_e = 0.0005, stop_i_deg = 0.1;
   double weight_a = 0.0, weight_e = 0.0, weight_i = 0.0;  // 0: auto (1 / start_tol^2)
   double e_fraction_bound = 4e-3;
+  // law "deadband" (models/deadband_strategy.hpp): reference altitude and half band above a
+  // sphere of altitude_radius_km, the corrector's goal tolerance, first perturbation and
+  // iteration limit, and the Isp of the burns (0: no mass model).
+  double h_ref_km = 50.0, band_km = 5.0, altitude_radius_km = 1737.4;
+  double corrector_tolerance_m = 1.0, corrector_perturbation_mps = 0.01, corrector_max_iterations = 100;
+  double burn_isp_s = 0.0;
 };
 
 // The key table (name, unit, default) in /inputs order, and the typed view of a scenario.
@@ -75,6 +81,10 @@ struct LunarSettings {
   std::string frozen_model;
   int frozen_degree = 0;
   std::string frozen_branch = "lowest_e";  // or "argp_90", "argp_270"
+  // law "deadband": the apsis prediction ("osculating" or "propagate") and the most
+  // maneuvers a sample records in /results/maneuver_* (and /maneuvers).
+  std::string prediction = "osculating";
+  int max_maneuvers = 200;
 };
 
 // The lunar settings of a campaign of kind "lunar" (std::logic_error for another kind).

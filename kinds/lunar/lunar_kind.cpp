@@ -104,8 +104,14 @@ void LunarKind::parse(const toml::table& root, CampaignParser& p, Scenario& s) {
 
   if (auto* t = root.get("control")) {
     const auto& tb = p.table(*t, "control");
-    p.check_keys(tb, "control", {"law", "start_tolerance", "stop_tolerance", "weights", "shadow"});
-    if (auto* n = tb.get("law")) c.law = p.string(*n, "control.law", {"none", "liu2022"});
+    p.check_keys(tb, "control", {"law", "start_tolerance", "stop_tolerance", "weights", "shadow", "h_ref_km", "band_km",
+                                 "altitude_radius_km", "corrector_tolerance_m", "corrector_perturbation_mps",
+                                 "corrector_max_iterations", "burn_isp_s", "prediction", "max_maneuvers"});
+    if (auto* n = tb.get("law")) c.law = p.string(*n, "control.law", {"none", "liu2022", "deadband"});
+    p.read_numerics(tb, "control", {"h_ref_km", "band_km", "altitude_radius_km", "corrector_tolerance_m",
+                                    "corrector_perturbation_mps", "corrector_max_iterations", "burn_isp_s"}, s);
+    if (auto* n = tb.get("prediction")) c.prediction = p.string(*n, "control.prediction", {"osculating", "propagate"});
+    if (auto* n = tb.get("max_maneuvers")) c.max_maneuvers = static_cast<int>(p.integer(*n, "control.max_maneuvers", 1, 100000));
     if (auto* n = tb.get("shadow")) c.shadow = p.string(*n, "control.shadow", {"cylindrical", "conical", "none"});
     for (const char* tol : {"start_tolerance", "stop_tolerance"}) {
       if (auto* n = tb.get(tol)) {
@@ -202,11 +208,21 @@ void LunarKind::check(const Scenario& sc, const CampaignParser& p) const {
       "each stop tolerance must not exceed its start tolerance (hysteresis)");
   req(!settings_.weights_given || (x.weight_a > 0 && x.weight_e > 0 && x.weight_i > 0), "control.weights", "weights must be positive");
   req(x.e_fraction_bound > 0, "output.e_fraction_bound", "must be positive");
+  req(x.h_ref_km > 0 && x.h_ref_km < 1e4, "control.h_ref_km", "must be in (0, 1e4) km");
+  req(x.band_km > 0 && x.band_km < x.h_ref_km + x.altitude_radius_km, "control.band_km", "must be positive");
+  req(x.altitude_radius_km > 0 && x.altitude_radius_km < 1e4, "control.altitude_radius_km", "must be in (0, 1e4) km");
+  req(x.corrector_tolerance_m > 0, "control.corrector_tolerance_m", "must be positive");
+  req(x.corrector_perturbation_mps > 0 && x.corrector_perturbation_mps < 100, "control.corrector_perturbation_mps", "must be in (0, 100) m/s");
+  req(x.corrector_max_iterations >= 2 && x.corrector_max_iterations <= 10000 && x.corrector_max_iterations == std::floor(x.corrector_max_iterations),
+      "control.corrector_max_iterations", "must be an integer in [2, 10000]");
+  req(x.burn_isp_s >= 0, "control.burn_isp_s", "must be >= 0 (0: no mass model)");
 }
 
 void LunarKind::check_campaign(const Campaign&, const CampaignParser&) const {}
 
-io::ResultSchema LunarKind::schema(const Campaign&) const { return lunar_schema(settings_.histogram); }
+io::ResultSchema LunarKind::schema(const Campaign&) const {
+  return lunar_schema(settings_.histogram, settings_.law == "deadband" ? settings_.max_maneuvers : 0);
+}
 
 std::vector<std::string> LunarKind::default_trajectory() const {
   return {"altitude_km", "a_km", "e", "i_deg", "raan_deg", "argp_deg"};

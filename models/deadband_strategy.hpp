@@ -1,0 +1,76 @@
+#pragma once
+// Impulsive deadband station-keeping (Song et al. 2019; reference
+// ../shared/reference/impulsive-station-keeping.md, section 3) as a maintenance strategy.
+//
+// Apsis events: r.v (Moon-centred inertial) falling through zero is an apoapsis, rising a
+// periapsis, located like every event. Over mascons a near-circular orbit can show extra sign
+// changes: apsis types are kept alternating and events closer than a quarter period to the
+// last accepted apsis are merged (counted). At an apoapsis the engine burns when the
+// predicted next periapsis altitude falls below h_ref - band; at a periapsis when the
+// predicted next apoapsis rises above h_ref + band. Prediction: "osculating" (two-body
+// a (1 -+ e) - R, the default) or "propagate" (the real next apsis on the full model).
+// The burn is along the velocity, v+ = v + x V; x solves f(x) = altitude of the next apsis
+// of the other type (full force model) - h_ref by a secant corrector started from vis-viva,
+// x0 = sqrt(2 mu r_t / (r_b (r_b + r_t))) - |v_b|, with one forward-difference step (the
+// perturbation) first; converged when |f| <= tolerance; no convergence within the iteration
+// limit stops the sample as failed with the reason. With an Isp the mass drops by the rocket
+// equation m+ = m exp(-|x| / (Isp g0)). Altitude: |r| - R with R a key (1737.4 km here).
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "models/maintenance_strategy.hpp"
+
+namespace perilune::models {
+
+struct DeadbandSettings {
+  double h_ref_km = 50.0, band_km = 5.0, radius_km = 1737.4;
+  bool propagate_prediction = false;
+  double tolerance_m = 1.0, perturbation_mps = 0.01;
+  int max_iterations = 100;
+  double isp_s = 0.0;  // 0: no mass model
+};
+
+struct Maneuver {
+  double t = 0;          // normalized time of the burn
+  int apsis = 0;         // +1 apoapsis, -1 periapsis
+  double dv_mps = 0;     // signed, along the velocity
+  int iterations = 0;
+  double achieved_km = 0;  // altitude reached at the targeted apsis
+};
+
+class DeadbandStrategy final : public MaintenanceStrategy {
+ public:
+  // `next_apsis(t, y, type)`: propagates a copy of the dynamics from (t, y) on the full model
+  // to the next apsis of `type` (+1 apo, -1 peri) and returns its altitude above R, km (NaN
+  // if there is none before an impact). Supplied by the flight, which owns the propagator.
+  using NextApsis = std::function<double(double t, const LunarState& y, int type)>;
+  DeadbandStrategy(const DeadbandSettings& s, NextApsis next_apsis) : s_(s), next_apsis_(std::move(next_apsis)) {}
+
+  std::string name() const override { return "deadband"; }
+  void attach(LunarDynamics& d, const LunarState& y0, EventLog& log, std::vector<std::unique_ptr<LunarDetector>>& detectors) override;
+  bool maintains() const override { return true; }
+  bool out_of_band(const OsculatingDetail& osc) const override;
+
+  const std::vector<Maneuver>& maneuvers() const { return maneuvers_; }
+  long merged_apsides() const { return merged_; }
+  const std::string& failure() const { return failure_; }
+  const DeadbandSettings& settings() const { return s_; }
+
+  // Used by the apsis detector.
+  engine::EventAction on_apsis(double t, const LunarState& y, int type);
+  LunarState after_burn() const { return post_; }
+
+ private:
+  DeadbandSettings s_;
+  NextApsis next_apsis_;
+  LunarDynamics* d_ = nullptr;
+  std::vector<Maneuver> maneuvers_;
+  long merged_ = 0;
+  int last_type_ = 0;
+  double last_t_ = -1e300;
+  std::string failure_;
+  LunarState post_;
+};
+
+}  // namespace perilune::models
