@@ -109,16 +109,23 @@ void print_summary(const std::filesystem::path& file, std::ostream& out, std::si
   for (const auto& [group, cols] : io::read_tables(file)) {
     const std::size_t n = cols.empty() ? 0 : (cols[0].is_string ? cols[0].strings.size() : cols[0].values.size());
     out << "\n/" << group << " (" << n << " rows):\n";
-    for (const auto& c : cols) out << std::setw(15) << c.name.substr(0, 14);
+    std::vector<int> width;
+    for (const auto& c : cols) {
+      std::size_t w = std::max<std::size_t>(c.name.size(), 12);
+      for (std::size_t r = 0; c.is_string && r < n && r < max_rows; ++r) w = std::max(w, c.strings[r].size());
+      width.push_back(static_cast<int>(w + 2));
+    }
+    for (std::size_t k = 0; k < cols.size(); ++k) out << std::setw(width[k]) << cols[k].name;
     out << "\n";
     for (std::size_t r = 0; r < n && r < max_rows; ++r) {
-      for (const auto& c : cols) {
-        out << std::setw(15);
-        if (c.is_string) out << c.strings[r].substr(0, 14);
-        else out << std::setprecision(8) << c.values[r];
+      for (std::size_t k = 0; k < cols.size(); ++k) {
+        out << std::setw(width[k]);
+        if (cols[k].is_string) out << cols[k].strings[r];
+        else out << std::setprecision(8) << cols[k].values[r];
       }
       out << "\n";
     }
+    if (n > max_rows) out << "... (" << n - max_rows << " more rows)\n";
   }
 }
 

@@ -319,6 +319,7 @@ RunSummary run_campaign(const Campaign& c, const KindModels& m, const RunOptions
   sum.n_pending = sum.n_samples - finals.size();
   writer.write_statistics(compute_statistics(c, schema, finals));
   writer.close();
+  c.kind->finish(c, o.out);
   sum.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sum;
 }
@@ -365,6 +366,7 @@ std::size_t merge_results(const fs::path& out, const std::vector<fs::path>& shar
   }
   writer.write_statistics(compute_statistics(c, schema, finals));
   writer.close();
+  c.kind->finish(c, out);
   return c.sample_count() - finals.size();
 }
 

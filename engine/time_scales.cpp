@@ -101,4 +101,20 @@ std::string epoch_to_iso_tdb(const Epoch& e) {
   return buf;
 }
 
+std::string epoch_to_iso_utc(const Epoch& e) {
+  // TDB -> TT (TDB - TT evaluated at the TDB date: it varies by < 2 ms over a year, the
+  // difference between the two arguments is negligible), TT -> TAI -> UTC (leap seconds).
+  const double ut_frac = std::fmod(e.jd1 - 0.5, 1.0) + e.jd2;
+  const double dtdb = eraDtdb(e.jd1, e.jd2, ut_frac - std::floor(ut_frac), 0.0, 0.0, 0.0);
+  double t1, t2, a1, a2, u1, u2;
+  eraTdbtt(e.jd1, e.jd2, dtdb, &t1, &t2);
+  eraTttai(t1, t2, &a1, &a2);
+  eraTaiutc(a1, a2, &u1, &u2);
+  int iy, im, id, ihmsf[4];
+  eraD2dtf("UTC", 3, u1, u2, &iy, &im, &id, ihmsf);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", iy, im, id, ihmsf[0], ihmsf[1], ihmsf[2], ihmsf[3]);
+  return buf;
+}
+
 }  // namespace perilune::engine

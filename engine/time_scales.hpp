@@ -44,5 +44,8 @@ ScaleOffsets scale_offsets_at_utc(std::string_view text);
 
 // ISO-8601 TDB representation (for logs and result files).
 std::string epoch_to_iso_tdb(const Epoch& e);
+// ISO-8601 UTC to the millisecond ("2025-01-04T00:04:11.753Z"): the inverse of
+// epoch_from_utc_iso to well below a millisecond.
+std::string epoch_to_iso_utc(const Epoch& e);
 
 }  // namespace perilune::engine

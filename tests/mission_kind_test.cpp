@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <fstream>
 #include <set>
+#include <sstream>
 #include <type_traits>
 
 #include "campaigns/campaign.hpp"
@@ -310,4 +311,38 @@ TEST(MissionKind, HillKindFliesTheFrozenOrbit) {
   EXPECT_NEAR(f.get(0, "mean_e"), 0.0040, 3e-4);
   EXPECT_NEAR(f.get(0, "mean_i_deg"), 83.94, 0.02);
   EXPECT_NEAR(f.get(0, "mean_argp_deg"), 90.0, 1.0);
+}
+
+// Strategy deadband on a two-body Moon (point mass, no third bodies): started at periapsis
+// 40 km (apoapsis 54 km, inside the band) with h_ref 50 km +- 5 km, the first apoapsis predicts a periapsis below the band and
+// burns; the corrector's impulse equals vis-viva's (the exact two-body answer) to 1e-4 m/s
+// and reaches 50 km to its 1 m tolerance; the mass drops by the rocket equation.
+TEST(MissionKind, DeadbandBurnMatchesVisViva) {
+  const fs::path dir = perilune::testing::temp_dir("deadband");
+  const double R = 1737.4, rp = R + 40.0, ra = R + 54.0, a = 0.5 * (rp + ra), e = (ra - rp) / (ra + rp);
+  std::ostringstream t;
+  t.precision(17);
+  t << "[campaign]\nmax_days = 0.06\n[orbit]\na_km = " << a << "\ne = " << e << "\ni_deg = 90.0\n[gravity]\ndegree = 0\n"
+    << "[perturbations]\nearth = false\nsun = false\n[integrator]\ntolerance = 1e-12\n"
+    << "[control]\nlaw = \"deadband\"\nh_ref_km = 50.0\nband_km = 5.0\nburn_isp_s = 300.0\n[output]\ntrajectory_step_min = 0\n";
+  const fs::path c = write(dir, "d.toml", t.str());
+  ASSERT_EQ(run_perilune({"run", c, "--out", dir / "d.h5"}).exit_status, 0);
+  const auto f = read_file(dir / "d.h5");
+  ASSERT_EQ(f.get(0, "maneuver_count"), 1.0);
+  const double mu = perilune::testing::lp165p().mu_km3s2, rt = R + 50.0;
+  const double v_b = std::sqrt(mu * (2 / ra - 1 / a)), x = (std::sqrt(2 * mu * rt / (ra * (ra + rt))) - v_b) * 1e3;
+  const std::size_t o = f.schema.offset("maneuver_dv_mps");
+  EXPECT_NEAR(f.contents.rows[0].values[o], x, 1e-4);
+  EXPECT_NEAR(f.contents.rows[0].values[f.schema.offset("maneuver_altitude_km")], 50.0, 1e-3);
+  EXPECT_EQ(f.contents.rows[0].values[f.schema.offset("maneuver_apsis")], 1.0);
+  EXPECT_NEAR(f.get(0, "fuel_used_kg"), 100.0 * (1 - std::exp(-x / (300.0 * 9.80665))), 1e-9);
+  // The maneuver log: one row per burn, the UTC epoch to the millisecond.
+  const auto tables = io::read_tables(dir / "d.h5");
+  ASSERT_EQ(tables.size(), 1u);
+  EXPECT_EQ(tables[0].first, "maneuvers");
+  for (const auto& col : tables[0].second)
+    if (col.name == "epoch_utc") {
+      ASSERT_EQ(col.strings.size(), 1u);
+      EXPECT_EQ(col.strings[0].size(), std::string("2030-01-01T00:00:00.000Z").size()) << col.strings[0];
+    }
 }

@@ -155,6 +155,9 @@ io::ResultSchema lunar_schema(const HistogramSpec& h, int max_maneuvers) {
     }
   }
   if (max_maneuvers > 0) {
+    // The impulsive budget is what `perilune summary` shows for law deadband.
+    for (io::ResultColumn& c : s.columns)
+      if (c.name == "maneuver_count" || c.name == "total_delta_v_mps" || c.name == "mean_delta_v_mps" || c.name == "cadence_days") c.summary = true;
     const std::size_t M = static_cast<std::size_t>(max_maneuvers);
     io::ColumnScale burn{"maneuver", {}, "1", {}, {}};
     for (std::size_t k = 1; k <= M; ++k) burn.values.push_back(static_cast<double>(k));

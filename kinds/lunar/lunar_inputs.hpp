@@ -84,6 +84,7 @@ struct LunarSettings {
   // law "deadband": the apsis prediction ("osculating" or "propagate") and the most
   // maneuvers a sample records in /results/maneuver_* (and /maneuvers).
   std::string prediction = "osculating";
+  bool a_follows_h_ref = false;  // law deadband without orbit.a_km: a = altitude_radius_km + h_ref_km
   int max_maneuvers = 200;
 };
 

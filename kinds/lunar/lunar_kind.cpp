@@ -5,6 +5,8 @@
 #include <ostream>
 
 #include "campaigns/campaign_parser.hpp"
+#include "engine/time_scales.hpp"
+#include "io/results_file.hpp"
 #include "kinds/lunar/lunar_columns.hpp"
 #include "kinds/lunar/lunar_flight.hpp"
 #include "kinds/lunar/lunar_models.hpp"
@@ -158,6 +160,9 @@ void LunarKind::parse(const toml::table& root, CampaignParser& p, Scenario& s) {
     if (!c.tuning.enabled) p.fail(t->source(), "tuning", "[tuning] needs [control] weights = \"optimize\"");
   }
   if (c.tuning.enabled && c.law != "liu2022") p.fail({}, "control.weights", "\"optimize\" needs law = \"liu2022\"");
+  // Deadband orbits start on their reference altitude: a follows h_ref (and the sphere's
+  // radius) unless orbit.a_km is given, so a [grid] over control.h_ref_km moves the orbit.
+  c.a_follows_h_ref = c.law == "deadband" && !p.was_read("orbit.a_km");
 
   if (auto* t = root.get("output")) {
     const auto& tb = p.table(*t, "output");
@@ -173,10 +178,13 @@ void LunarKind::parse(const toml::table& root, CampaignParser& p, Scenario& s) {
     }
     if (tb.get("e_fraction_bound")) p.read_numeric(tb, "output", "e_fraction_bound", s);
   }
+  complete(s);
 }
 
 void LunarKind::complete(Scenario& s) const {
   if (!settings_.order_given) s[lunar_key_index("gravity.order")] = s[lunar_key_index("gravity.degree")];
+  if (settings_.a_follows_h_ref)
+    s[lunar_key_index("orbit.a_km")] = s[lunar_key_index("control.altitude_radius_km")] + s[lunar_key_index("control.h_ref_km")];
 }
 
 void LunarKind::check(const Scenario& sc, const CampaignParser& p) const {
@@ -273,6 +281,35 @@ std::vector<io::FixedDataset> LunarKind::prepare(Campaign& c, const campaigns::K
   if (lm.frozen_theory()) kinds::seed_frozen(c, *lm.frozen_theory(), settings_.frozen_branch, log);
   if (!settings_.tuning.enabled) return {};
   return tuning_datasets(tune_campaign(c, lm, threads, log, cancel));
+}
+
+void LunarKind::finish(const Campaign& c, const std::filesystem::path& results) const {
+  if (settings_.law != "deadband") return;
+  // The maneuver log: one row per burn of every final sample, pandas reads it in one call
+  // (pd.DataFrame({k: f["maneuvers"][k][...] for k in f["maneuvers"]})).
+  const io::ResultSchema sc = schema(c);
+  const io::ResultsContents rc = io::read_results(results, sc, false);
+  engine::Epoch epoch = engine::epoch_from_utc_iso(settings_.epoch_utc);
+  io::TableColumn sample{"sample", "1", "sample index", false, {}, {}}, utc{"epoch_utc", "", "UTC epoch of the burn", true, {}, {}};
+  io::TableColumn apsis{"apsis", "", "apoapsis or periapsis", true, {}, {}}, dv{"delta_v_mps", "m/s", "signed, along the velocity", false, {}, {}};
+  io::TableColumn it{"iterations", "1", "corrector iterations", false, {}, {}}, alt{"achieved_altitude_km", "km", "altitude reached at the targeted apsis", false, {}, {}};
+  io::TableColumn day{"t_days", "day", "days since the campaign epoch", false, {}, {}};
+  const std::size_t ot = sc.offset("maneuver_t_days"), od = sc.offset("maneuver_dv_mps"), oa = sc.offset("maneuver_apsis");
+  const std::size_t oi = sc.offset("maneuver_iterations"), oh = sc.offset("maneuver_altitude_km");
+  const std::size_t M = static_cast<std::size_t>(settings_.max_maneuvers);
+  for (const io::SampleRow& r : rc.rows) {
+    if (r.status == io::SampleStatus::kPending) continue;
+    for (std::size_t k = 0; k < M && std::isfinite(r.values[ot + k]); ++k) {
+      sample.values.push_back(static_cast<double>(r.index));
+      day.values.push_back(r.values[ot + k]);
+      utc.strings.push_back(engine::epoch_to_iso_utc(epoch.plus_seconds(r.values[ot + k] * 86400.0)));
+      apsis.strings.push_back(r.values[oa + k] > 0 ? "apoapsis" : "periapsis");
+      dv.values.push_back(r.values[od + k]);
+      it.values.push_back(r.values[oi + k]);
+      alt.values.push_back(r.values[oh + k]);
+    }
+  }
+  io::write_table(results, "maneuvers", {sample, utc, day, apsis, dv, it, alt});
 }
 
 io::SampleRow LunarKind::fly(const Campaign& c, const campaigns::KindModels& m, const Scenario& s, std::size_t index,
