@@ -19,6 +19,8 @@
     perilune-plot frozen FILE.h5 --out PNG                    e-I diagram of `perilune frozen` (non-impact
                                                               frozen orbits; argp 90 / 270, stable / not)
     perilune-plot evector FILE.h5 --out PNG                   e-vector contour diagrams (its --sigma values)
+    perilune-plot deadband FILE.h5 [--sample K] --out PNG    deadband station-keeping: osculating apsis
+                                                              altitudes with the band and the burns
     perilune-plot zvc --c C [--a-lt A] [--alpha-deg X] [--mu M] [--perilune BIN] --out PNG
                                                               cr3bp: zero-velocity curve 2 Omega + 2 a.r = C,
                                                               forbidden region shaded, equilibria marked
@@ -250,6 +252,36 @@ def plot_evector(args):
         fig.savefig(args.out, dpi=110)
 
 
+def plot_deadband(args):
+    with h5py.File(args.file, "r", swmr=True) as f:
+        k = args.sample
+        t = f["trajectories/time_days"][...]
+        tr = f["trajectories"]
+        h_ref = float(f["inputs/control_h_ref_km"][k])
+        band = float(f["inputs/control_band_km"][k])
+        shift = 1738.0 - float(f["inputs/control_altitude_radius_km"][k])  # trajectories are above 1738 km
+        fig, ax = plt.subplots(figsize=(9, 4.5))
+        for name, colour in (("periapsis_altitude_km", "tab:blue"), ("apoapsis_altitude_km", "tab:red")):
+            if name in tr:
+                ax.plot(t, tr[name][k] + shift, lw=0.7, color=colour, label=name.replace("_altitude_km", ""))
+        if "periapsis_altitude_km" not in tr and "altitude_km" in tr:
+            ax.plot(t, tr["altitude_km"][k] + shift, lw=0.5, color="grey", label="altitude")
+        ax.axhspan(h_ref - band, h_ref + band, color="green", alpha=0.1, label="band")
+        ax.axhline(h_ref, color="green", lw=0.6)
+        r = f["results"]
+        if "maneuver_t_days" in r:
+            tm = r["maneuver_t_days"][k]
+            tm = tm[np.isfinite(tm)]
+            for x in tm:
+                ax.axvline(x, color="k", lw=0.4, alpha=0.5)
+        ax.set_xlabel("days")
+        ax.set_ylabel(f"altitude above {1738.0 - shift:g} km [km]")
+        ax.legend(fontsize=7)
+        ax.set_title(title_of(f, f": sample {k}, {int(r['maneuver_count'][k])} burns, {float(r['total_delta_v_mps'][k]):.2f} m/s"), fontsize=9)
+        fig.tight_layout()
+        fig.savefig(args.out, dpi=110)
+
+
 def plot_zvc(args):
     mu, a_lt, alpha = args.mu, args.a_lt, np.radians(args.alpha_deg)
     binary = args.perilune or os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "build", "bin", "perilune")
@@ -281,7 +313,7 @@ def plot_zvc(args):
 def main():
     p = argparse.ArgumentParser(prog="perilune-plot", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = p.add_subparsers(dest="kind", required=True)
-    for name in ("elements", "histogram", "lifetime-map", "inclination-scan", "poincare", "orbits", "frozen", "evector"):
+    for name in ("elements", "histogram", "lifetime-map", "inclination-scan", "poincare", "orbits", "frozen", "evector", "deadband"):
         s = sub.add_parser(name)
         s.add_argument("file")
         s.add_argument("--out", required=True)
@@ -299,7 +331,7 @@ def main():
     args = p.parse_args()
     {"elements": plot_elements, "histogram": plot_histogram, "lifetime-map": plot_map,
      "inclination-scan": plot_inclination_scan, "poincare": plot_poincare, "orbits": plot_orbits, "zvc": plot_zvc, "frozen": plot_frozen,
-     "evector": plot_evector}[args.kind](args)
+     "evector": plot_evector, "deadband": plot_deadband}[args.kind](args)
     print(f"wrote {args.out}")
 
 

@@ -129,6 +129,8 @@ const std::vector<LunarTrajectoryVariable>& lunar_trajectory_table() {
       {"y_km", "km", "position y, ICRF axes, Moon-centred", TrajectoryVar::kY},
       {"z_km", "km", "position z, ICRF axes, Moon-centred", TrajectoryVar::kZ},
       {"lit_fraction", "1", "lit fraction of the Sun's disc", TrajectoryVar::kLit},
+      {"periapsis_altitude_km", "km", "osculating a (1 - e) above the 1738 km sphere", TrajectoryVar::kPeriapsisAlt},
+      {"apoapsis_altitude_km", "km", "osculating a (1 + e) above the 1738 km sphere", TrajectoryVar::kApoapsisAlt},
   };
   return t;
 }

@@ -12,7 +12,7 @@
 
 namespace perilune::lunar {
 
-enum class TrajectoryVar { kAltitude, kA, kE, kI, kRaan, kArgp, kMass, kThrusting, kX, kY, kZ, kLit };
+enum class TrajectoryVar { kAltitude, kA, kE, kI, kRaan, kArgp, kMass, kThrusting, kX, kY, kZ, kLit, kPeriapsisAlt, kApoapsisAlt };
 struct LunarTrajectoryVariable {
   const char* name;
   const char* units;

@@ -137,6 +137,8 @@ class SampleRecorder final : public engine::StepHandler<LunarDynamics::kDim, Lun
         case Var::kY: val = r.y(); break;
         case Var::kZ: val = r.z(); break;
         case Var::kLit: val = light_fraction(t, y); break;
+        case Var::kPeriapsisAlt: val = osc.el.a * (1 - osc.el.e) - models::constants::kRadiusMoon; break;
+        case Var::kApoapsisAlt: val = osc.el.a * (1 + osc.el.e) - models::constants::kRadiusMoon; break;
       }
       traj_[v][k] = static_cast<float>(val);
     }

@@ -23,11 +23,13 @@ plot="$root/tools/perilune-plot"
 "$bin" frozen --a-km 1861 --i-deg 75:90:0.5 --sigma 0.1736,0.9841 --out "$dir/frozen.h5" > /dev/null
 "$plot" frozen "$dir/frozen.h5" --out "$dir/frozen.png"
 "$plot" evector "$dir/frozen.h5" --out "$dir/evector.png"
-for png in map map20 lower scan elements hist poincare orbits zvc frozen evector; do
+"$bin" run "$root/campaigns/presets/song2019-quick.toml" --out "$dir/song.h5" --progress none > /dev/null 2>&1
+"$plot" deadband "$dir/song.h5" --sample 0 --out "$dir/deadband.png"
+for png in map map20 lower scan elements hist poincare orbits zvc frozen evector deadband; do
   size=$(stat -c %s "$dir/$png.png")
   [ "$size" -gt 15000 ] || { echo "$png.png too small ($size bytes)"; exit 1; }
 done
-echo "11 plots rendered"
+echo "12 plots rendered"
 # perilune-compare: a file against itself is identical; against a different thrust level of the
 # same map it is not (the comparison can fail), and samples are matched by their grid inputs.
 cmp="$root/tools/perilune-compare"
