@@ -64,10 +64,20 @@ engine::EventAction DeadbandStrategy::on_apsis(double t, const LunarState& y, in
   const double rb = r.norm(), rt = s_.radius_km + s_.h_ref_km;
   double x0 = (std::sqrt(2 * mu * rt / (rb * (rb + rt))) - v.norm()) * 1e3;  // vis-viva guess, m/s
   double f0 = f(x0);
+  for (int back = 0; !std::isfinite(f0) && back < 20; ++back) f0 = f(x0 *= 0.5);  // a guess that impacts
   int it = 1;
   double x1 = x0 + s_.perturbation_mps, f1 = f(x1);
   ++it;
-  while (std::isfinite(f1) && std::abs(f1) * 1e3 > s_.tolerance_m && it < s_.max_iterations) {
+  while (std::abs(f1) * 1e3 > s_.tolerance_m && it < s_.max_iterations) {
+    if (!std::isfinite(f1)) {
+      // No opposite apsis from this trial (it impacts, or the apsis moved past the search
+      // window): step back halfway towards the last trial that had one.
+      if (!std::isfinite(f0)) break;
+      x1 = 0.5 * (x0 + x1);
+      f1 = f(x1);
+      ++it;
+      continue;
+    }
     if (!std::isfinite(f0) || f1 == f0) break;
     const double x2 = x1 - f1 * (x1 - x0) / (f1 - f0);
     x0 = x1, f0 = f1;
