@@ -255,29 +255,6 @@ ScenarioSetup::ScenarioSetup(const Campaign& c, const LunarModels& m, const Luna
   for (auto& d : owned) detectors.push_back(d.get());
 }
 
-namespace {
-
-// Stops at the first apsis of the wanted type at least a quarter period after the start
-// (the start is itself an apsis, and mascons can add spurious ones next to it).
-class NextApsisDetector final : public models::LunarDetector {
- public:
-  NextApsisDetector(LunarDynamics& d, int type, double t_min) : d_(d), type_(type), t_min_(t_min) {}
-  double g(double, const State& y) override { return y.segment<3>(0).dot(y.segment<3>(3)); }
-  engine::EventAction on_event(double t, const State& y) override {
-    State dy;
-    d_.derivative(t, y, dy);
-    const int type = y.segment<3>(3).squaredNorm() + y.segment<3>(0).dot(dy.segment<3>(3)) < 0 ? +1 : -1;
-    return type == type_ && t >= t_min_ ? engine::EventAction::kStop : engine::EventAction::kContinue;
-  }
-
- private:
-  LunarDynamics& d_;
-  int type_;
-  double t_min_;
-};
-
-}  // namespace
-
 std::unique_ptr<models::MaintenanceStrategy> ScenarioSetup::make_deadband(const Campaign& c, const LunarInputs& s) {
   models::DeadbandSettings ds;
   ds.h_ref_km = s.h_ref_km;
@@ -292,19 +269,37 @@ std::unique_ptr<models::MaintenanceStrategy> ScenarioSetup::make_deadband(const 
   // with RKF7(8) at the sample's tolerance to the next apsis of the wanted type.
   engine::PropagatorSettings ts = settings;
   const double radius = ds.radius_km;
+  // The altitude of "the next apsis of the other type" is taken as the extreme radius over
+  // the window from a quarter to three quarters of a period after the burn (sampled 16 times
+  // per step on the dense output): the same apsis for a well-defined orbit, and continuous in
+  // the burn size when mascons add spurious r.v sign changes near a near-circular orbit's
+  // apsides (a first-sign-change search made the corrector jump between them).
   auto next = [this, ts, radius](double t, const State& y, int type) -> double {
     LunarDynamics d = dyn;
     const double mu = d.mu();
     const models::OsculatingDetail osc = models::cartesian_to_osculating(d.position_km(y), d.velocity_kms(y), mu);
     const double period = 2 * M_PI * std::sqrt(std::pow(std::abs(osc.el.a), 3) / mu) / d.units().time_s;
-    NextApsisDetector apsis(d, type, t + 0.25 * period);
+    struct Extreme final : engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim> {
+      double from, sign, best = std::nan("");
+      void on_step(const Segment& seg) override {
+        for (int k = 0; k <= 16; ++k) {
+          const double tt = seg.t0 + (seg.t1 - seg.t0) * k / 16.0;
+          if (tt < from) continue;
+          const double r = seg(tt).segment<3>(0).norm();
+          if (std::isnan(best) || sign * r > sign * best) best = r;
+        }
+      }
+    } extreme;
+    extreme.from = t + 0.25 * period;
+    extreme.sign = type > 0 ? 1.0 : -1.0;  // apoapsis: largest radius; periapsis: smallest
     models::ImpactDetector impact(d, models::constants::kRadiusMoon);
     impact.set_max_check(10.0 / d.units().time_s);
-    models::LunarDetector* dets[] = {&impact, &apsis};
+    models::LunarDetector* dets[] = {&impact};
+    engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>* handlers[] = {&extreme};
     engine::Propagator<engine::Rkf78Tableau, LunarDynamics> prop(ts);
-    const auto out = prop.run(d, t, y, t + 1.5 * period, dets, {});
-    if (out.status != engine::PropagationStatus::kStoppedByEvent || out.stopped_by != 1) return std::nan("");
-    return d.position_km(out.y).norm() - radius;
+    const auto out = prop.run(d, t, y, t + 0.75 * period, dets, handlers);
+    if (out.status != engine::PropagationStatus::kReachedEnd || std::isnan(extreme.best)) return std::nan("");
+    return extreme.best * d.units().length_km - radius;
   };
   return std::make_unique<models::DeadbandStrategy>(ds, next);
 }
