@@ -4,6 +4,18 @@
 
 namespace perilune::io {
 
+ResultColumn make_column(const char* name, ColumnType type, const char* units, const char* description, double blank,
+                         bool summary) {
+  ResultColumn c;
+  c.name = name;
+  c.type = type;
+  c.units = units;
+  c.description = description;
+  c.blank = blank;
+  c.summary = summary;
+  return c;
+}
+
 std::size_t ResultSchema::offset(const std::string& name) const {
   std::size_t o = 0;
   for (const ResultColumn& c : columns) {

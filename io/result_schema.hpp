@@ -38,6 +38,11 @@ struct ResultColumn {
   std::vector<std::pair<std::string, std::vector<double>>> double_attrs;
 };
 
+// A column declaration in one call (kinds' tables). Out of line: GCC 12 reports a false
+// -Wrestrict on the string copies when it is inlined into a long table (GCC PR 105329).
+ResultColumn make_column(const char* name, ColumnType type, const char* units, const char* description,
+                         double blank = std::numeric_limits<double>::quiet_NaN(), bool summary = false);
+
 struct TrajectoryVariable {
   std::string name;  // dataset /trajectories/<name>
   std::string units;

@@ -3,16 +3,13 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "campaigns/key_table.hpp"
 #include "kinds/cr3bp/cr3bp_kind.hpp"
 
 namespace perilune::cr3bp {
 namespace {
 
-struct KeyField {
-  const char* name;
-  const char* unit;
-  double Cr3bpInputs::*field;
-};
+using KeyField = campaigns::KeyField<Cr3bpInputs>;
 
 #define KEY(sec, k, unit, field) {sec "." k, unit, &Cr3bpInputs::field}
 const KeyField kFields[] = {
@@ -56,26 +53,13 @@ const KeyField kFields[] = {
 double Cr3bpInputs::tu_s() const { return std::sqrt(du_km * du_km * du_km / gm_km3s2); }
 
 const std::vector<campaigns::NumericKey>& cr3bp_keys() {
-  static const std::vector<campaigns::NumericKey> keys = [] {
-    std::vector<campaigns::NumericKey> k;
-    const Cr3bpInputs defaults;
-    for (const KeyField& f : kFields) k.push_back({f.name, f.unit, defaults.*(f.field)});
-    return k;
-  }();
+  static const std::vector<campaigns::NumericKey> keys = campaigns::numeric_keys_of(kFields);
   return keys;
 }
 
-Cr3bpInputs cr3bp_inputs(const campaigns::Scenario& s) {
-  Cr3bpInputs in;
-  for (std::size_t k = 0; k < std::size(kFields); ++k) in.*(kFields[k].field) = s[k];
-  return in;
-}
+Cr3bpInputs cr3bp_inputs(const campaigns::Scenario& s) { return campaigns::inputs_of(kFields, s); }
 
-std::size_t cr3bp_key_index(const std::string& dotted) {
-  for (std::size_t k = 0; k < std::size(kFields); ++k)
-    if (dotted == kFields[k].name) return k;
-  throw std::out_of_range("no cr3bp key " + dotted);
-}
+std::size_t cr3bp_key_index(const std::string& dotted) { return campaigns::key_index_of(kFields, dotted); }
 
 const Cr3bpSettings& cr3bp_settings(const campaigns::Campaign& c) {
   const auto* k = dynamic_cast<const Cr3bpKind*>(c.kind.get());

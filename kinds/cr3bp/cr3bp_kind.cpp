@@ -15,17 +15,6 @@ namespace {
 
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-io::ResultColumn col(const char* name, io::ColumnType t, const char* units, const char* description, double blank = kNaN,
-                     bool summary = false) {
-  io::ResultColumn c;
-  c.name = name;
-  c.type = t;
-  c.units = units;
-  c.description = description;
-  c.blank = blank;
-  c.summary = summary;
-  return c;
-}
 
 // The kind's column table: name, type, units, description, and how an outcome fills it.
 struct Column {
@@ -37,48 +26,48 @@ std::vector<Column> table(std::size_t n) {
   using io::ColumnType;
   const ColumnType F = ColumnType::kFloat64;
   std::vector<Column> t = {
-      {col("lifetime_days", F, "day", "time the sample ended (last crossing, impact, escape or horizon)", kNaN, true),
+      {io::make_column("lifetime_days", F, "day", "time the sample ended (last crossing, impact, escape or horizon)", kNaN, true),
        [](const Cr3bpOutcome& o, double* v) { v[0] = o.lifetime_days; }},
-      {col("end_time_tu", F, "TU", "the same in canonical time units"), [](const Cr3bpOutcome& o, double* v) { v[0] = o.end_tu; }},
-      {col("n_crossings", ColumnType::kInt32, "1", "x-axis crossings flown (every one, either direction)", 0.0, true),
+      {io::make_column("end_time_tu", F, "TU", "the same in canonical time units"), [](const Cr3bpOutcome& o, double* v) { v[0] = o.end_tu; }},
+      {io::make_column("n_crossings", ColumnType::kInt32, "1", "x-axis crossings flown (every one, either direction)", 0.0, true),
        [](const Cr3bpOutcome& o, double* v) { v[0] = static_cast<double>(o.crossings.size()); }},
-      {col("jacobi_c0", F, "DU^2/TU^2", "thrust-free Jacobi value 2 Omega - v^2 of the initial state", kNaN, true),
+      {io::make_column("jacobi_c0", F, "DU^2/TU^2", "thrust-free Jacobi value 2 Omega - v^2 of the initial state", kNaN, true),
        [](const Cr3bpOutcome& o, double* v) { v[0] = o.c0; }},
-      {col("jacobi_initial", F, "DU^2/TU^2", "modified Jacobi value 2 Omega + 2 a.r - v^2 of the initial state"),
+      {io::make_column("jacobi_initial", F, "DU^2/TU^2", "modified Jacobi value 2 Omega + 2 a.r - v^2 of the initial state"),
        [](const Cr3bpOutcome& o, double* v) { v[0] = o.jacobi_initial; }},
-      {col("jacobi_error_max", F, "DU^2/TU^2", "largest departure of the modified Jacobi value from C0 plus the jumps at thrust changes, over the step ends"),
+      {io::make_column("jacobi_error_max", F, "DU^2/TU^2", "largest departure of the modified Jacobi value from C0 plus the jumps at thrust changes, over the step ends"),
        [](const Cr3bpOutcome& o, double* v) { v[0] = o.jacobi_error_max; }},
-      {col("dmin_moon_km", F, "km", "closest approach to the Moon's surface (located)", kNaN, true),
+      {io::make_column("dmin_moon_km", F, "km", "closest approach to the Moon's surface (located)", kNaN, true),
        [](const Cr3bpOutcome& o, double* v) { v[0] = o.dmin_moon_km; }},
-      {col("dmin_earth_km", F, "km", "closest approach to the Earth's surface (located)", kNaN, true),
+      {io::make_column("dmin_earth_km", F, "km", "closest approach to the Earth's surface (located)", kNaN, true),
        [](const Cr3bpOutcome& o, double* v) { v[0] = o.dmin_earth_km; }},
-      {col("mass_ratio_final", F, "1", "m/m0 = exp(-a t / c) at the end (thrust on throughout)", kNaN, true),
+      {io::make_column("mass_ratio_final", F, "1", "m/m0 = exp(-a t / c) at the end (thrust on throughout)", kNaN, true),
        [](const Cr3bpOutcome& o, double* v) { v[0] = o.mass_ratio_final; }},
-      {col("capture_dmin_moon_km", F, "km", "capture mode: closest approach to the Moon's surface while capturing"),
+      {io::make_column("capture_dmin_moon_km", F, "km", "capture mode: closest approach to the Moon's surface while capturing"),
        [](const Cr3bpOutcome& o, double* v) { v[0] = o.capture_dmin_moon_km; }},
-      {col("capture_trapped", F, "1", "capture mode: 1 when the capture C lies above both gateway values (L1, L2 closed)"),
+      {io::make_column("capture_trapped", F, "1", "capture mode: 1 when the capture C lies above both gateway values (L1, L2 closed)"),
        [](const Cr3bpOutcome& o, double* v) { v[0] = o.capture_trapped; }},
-      {col("escape_jacobi", F, "DU^2/TU^2", "capture mode: C_ph3, the modified Jacobi value after the escape burn"),
+      {io::make_column("escape_jacobi", F, "DU^2/TU^2", "capture mode: C_ph3, the modified Jacobi value after the escape burn"),
        [](const Cr3bpOutcome& o, double* v) { v[0] = o.escape_jacobi; }},
-      {col("escape_admissible", F, "1", "capture mode: 1 when C_L1 < C_ph3 < C_L2 at escape.alpha_deg (L2 open, L1 closed)"),
+      {io::make_column("escape_admissible", F, "1", "capture mode: 1 when C_L1 < C_ph3 < C_L2 at escape.alpha_deg (L2 open, L1 closed)"),
        [](const Cr3bpOutcome& o, double* v) { v[0] = o.escape_admissible; }},
-      {col("escape_dmin_moon_km", F, "km", "capture mode: closest approach to the Moon's surface after the escape burn"),
+      {io::make_column("escape_dmin_moon_km", F, "km", "capture mode: closest approach to the Moon's surface after the escape burn"),
        [](const Cr3bpOutcome& o, double* v) { v[0] = o.escape_dmin_moon_km; }},
-      {col("escape_exit_days", F, "day", "capture mode: escape burn to the exit through L2 (NaN: no exit)"),
+      {io::make_column("escape_exit_days", F, "day", "capture mode: escape burn to the exit through L2 (NaN: no exit)"),
        [](const Cr3bpOutcome& o, double* v) { v[0] = o.escape_exit_days; }},
-      {col("escape_cutoff_days", F, "day", "capture mode: escape burn to the cut-off line, where the thrust stops"),
+      {io::make_column("escape_cutoff_days", F, "day", "capture mode: escape burn to the cut-off line, where the thrust stops"),
        [](const Cr3bpOutcome& o, double* v) { v[0] = o.escape_cutoff_days; }},
-      {col("escape_jacobi_after_cutoff", F, "DU^2/TU^2", "capture mode: C after the cut-off (the ballistic C_L2 at the line)"),
+      {io::make_column("escape_jacobi_after_cutoff", F, "DU^2/TU^2", "capture mode: C after the cut-off (the ballistic C_L2 at the line)"),
        [](const Cr3bpOutcome& o, double* v) { v[0] = o.escape_jacobi_after_cutoff; }},
-      {col("burn_days", F, "day", "capture mode: total thrusting time (capture and escape to the cut-off)"),
+      {io::make_column("burn_days", F, "day", "capture mode: total thrusting time (capture and escape to the cut-off)"),
        [](const Cr3bpOutcome& o, double* v) { v[0] = o.burn_days; }},
-      {col("n_steps", ColumnType::kInt64, "1", "accepted integration steps", 0.0),
+      {io::make_column("n_steps", ColumnType::kInt64, "1", "accepted integration steps", 0.0),
        [](const Cr3bpOutcome& o, double* v) { v[0] = static_cast<double>(o.n_steps); }},
-      {col("n_force_evals", ColumnType::kInt64, "1", "right-hand-side evaluations", 0.0),
+      {io::make_column("n_force_evals", ColumnType::kInt64, "1", "right-hand-side evaluations", 0.0),
        [](const Cr3bpOutcome& o, double* v) { v[0] = static_cast<double>(o.n_evals); }},
   };
   auto per_crossing = [&](const char* name, const char* units, const char* what, double models::Crossing::*field) {
-    Column c{col(name, F, units, what), [field, n](const Cr3bpOutcome& o, double* v) {
+    Column c{io::make_column(name, F, units, what), [field, n](const Cr3bpOutcome& o, double* v) {
                for (std::size_t k = 0; k < n && k < o.crossings.size(); ++k) v[k] = o.crossings[k].*field;
              }};
     c.spec.width = n;

@@ -5,6 +5,7 @@
 #include <functional>
 
 #include "campaigns/campaign_parser.hpp"
+#include "campaigns/key_table.hpp"
 #include "engine/propagator.hpp"
 #include "engine/rk_tableaus.hpp"
 #include "io/gravity_readers.hpp"
@@ -28,12 +29,7 @@ struct Inputs {
   double sample_min = 10.0;  // cadence of the element averages
 };
 
-struct KeyField {
-  const char* name;
-  const char* unit;
-  double Inputs::*field;
-};
-const KeyField kFields[] = {
+const campaigns::KeyField<Inputs> kFields[] = {
     {"campaign.max_days", "day", &Inputs::max_days},    {"orbit.a_km", "km", &Inputs::a_km},
     {"orbit.e", "1", &Inputs::e},                       {"orbit.i_deg", "degree", &Inputs::i_deg},
     {"orbit.raan_deg", "degree", &Inputs::raan_deg},    {"orbit.argp_deg", "degree", &Inputs::argp_deg},
@@ -43,17 +39,8 @@ const KeyField kFields[] = {
     {"integrator.max_steps", "1", &Inputs::max_steps},
 };
 
-std::size_t index_of(const std::string& dotted) {
-  for (std::size_t k = 0; k < std::size(kFields); ++k)
-    if (dotted == kFields[k].name) return k;
-  throw std::out_of_range("no hill key " + dotted);
-}
-
-Inputs inputs_of(const Scenario& s) {
-  Inputs in;
-  for (std::size_t k = 0; k < std::size(kFields); ++k) in.*(kFields[k].field) = s[k];
-  return in;
-}
+std::size_t index_of(const std::string& dotted) { return campaigns::key_index_of(kFields, dotted); }
+Inputs inputs_of(const Scenario& s) { return campaigns::inputs_of(kFields, s); }
 
 struct Outcome {
   io::SampleStatus status = io::SampleStatus::kPending;
@@ -70,28 +57,23 @@ struct Column {
   std::function<double(const Outcome&)> get;
 };
 
-io::ResultColumn col(const char* name, io::ColumnType t, const char* units, const char* what, double blank = kNaN, bool summary = false) {
-  io::ResultColumn c;
-  c.name = name, c.type = t, c.units = units, c.description = what, c.blank = blank, c.summary = summary;
-  return c;
-}
 
 const std::vector<Column>& table() {
   using io::ColumnType;
   const ColumnType F = ColumnType::kFloat64;
   static const std::vector<Column> t = {
-      {col("lifetime_days", F, "day", "impact time, or max_days", kNaN, true), [](const Outcome& o) { return o.lifetime_days; }},
-      {col("mean_a_km", F, "km", "osculating a averaged over the run", kNaN, true), [](const Outcome& o) { return o.mean_a; }},
-      {col("mean_e", F, "1", "osculating e averaged over the run", kNaN, true), [](const Outcome& o) { return o.mean_e; }},
-      {col("mean_i_deg", F, "degree", "osculating I averaged over the run", kNaN, true), [](const Outcome& o) { return o.mean_i; }},
-      {col("mean_argp_deg", F, "degree", "osculating w averaged over the run (unwrapped from its start)", kNaN, true),
+      {io::make_column("lifetime_days", F, "day", "impact time, or max_days", kNaN, true), [](const Outcome& o) { return o.lifetime_days; }},
+      {io::make_column("mean_a_km", F, "km", "osculating a averaged over the run", kNaN, true), [](const Outcome& o) { return o.mean_a; }},
+      {io::make_column("mean_e", F, "1", "osculating e averaged over the run", kNaN, true), [](const Outcome& o) { return o.mean_e; }},
+      {io::make_column("mean_i_deg", F, "degree", "osculating I averaged over the run", kNaN, true), [](const Outcome& o) { return o.mean_i; }},
+      {io::make_column("mean_argp_deg", F, "degree", "osculating w averaged over the run (unwrapped from its start)", kNaN, true),
        [](const Outcome& o) { return o.mean_w; }},
-      {col("min_altitude_km", F, "km", "lowest perilune altitude above the reference sphere", kNaN, true), [](const Outcome& o) { return o.min_alt; }},
-      {col("argp_librating", F, "1", "1 when w stayed within 90 deg of its start for the whole run"), [](const Outcome& o) { return o.librating; }},
-      {col("left_frozen_days", F, "day", "first time w left 90 deg of its start (NaN: never)"), [](const Outcome& o) { return o.left_frozen_days; }},
-      {col("jacobi_error", F, "1", "relative change of the rotating-frame Jacobi integral over the run"), [](const Outcome& o) { return o.jacobi_error; }},
-      {col("n_steps", ColumnType::kInt64, "1", "accepted integration steps", 0.0), [](const Outcome& o) { return static_cast<double>(o.n_steps); }},
-      {col("n_force_evals", ColumnType::kInt64, "1", "right-hand-side evaluations", 0.0), [](const Outcome& o) { return static_cast<double>(o.n_evals); }},
+      {io::make_column("min_altitude_km", F, "km", "lowest perilune altitude above the reference sphere", kNaN, true), [](const Outcome& o) { return o.min_alt; }},
+      {io::make_column("argp_librating", F, "1", "1 when w stayed within 90 deg of its start for the whole run"), [](const Outcome& o) { return o.librating; }},
+      {io::make_column("left_frozen_days", F, "day", "first time w left 90 deg of its start (NaN: never)"), [](const Outcome& o) { return o.left_frozen_days; }},
+      {io::make_column("jacobi_error", F, "1", "relative change of the rotating-frame Jacobi integral over the run"), [](const Outcome& o) { return o.jacobi_error; }},
+      {io::make_column("n_steps", ColumnType::kInt64, "1", "accepted integration steps", 0.0), [](const Outcome& o) { return static_cast<double>(o.n_steps); }},
+      {io::make_column("n_force_evals", ColumnType::kInt64, "1", "right-hand-side evaluations", 0.0), [](const Outcome& o) { return static_cast<double>(o.n_evals); }},
   };
   return t;
 }
@@ -179,12 +161,7 @@ class Recorder final : public engine::StepHandler<6, 3> {
 }  // namespace
 
 const std::vector<campaigns::NumericKey>& HillKind::keys() const {
-  static const std::vector<campaigns::NumericKey> k = [] {
-    std::vector<campaigns::NumericKey> out;
-    const Inputs d;
-    for (const KeyField& f : kFields) out.push_back({f.name, f.unit, d.*(f.field)});
-    return out;
-  }();
+  static const std::vector<campaigns::NumericKey> k = campaigns::numeric_keys_of(kFields);
   return k;
 }
 

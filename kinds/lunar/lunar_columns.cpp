@@ -18,45 +18,33 @@ struct LunarColumn {
 
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Not inlined: GCC 12 reports a false -Wrestrict on the inlined string copies (GCC PR 105329).
-[[gnu::noinline]] io::ResultColumn col(const char* name, ColumnType t, const char* units, const char* description, double blank = kNaN,
-                     bool summary = false) {
-  io::ResultColumn c;
-  c.name = name;
-  c.type = t;
-  c.units = units;
-  c.description = description;
-  c.blank = blank;
-  c.summary = summary;
-  return c;
-}
 
 std::vector<LunarColumn> build_table() {
   const ColumnType F = ColumnType::kFloat64, I32 = ColumnType::kInt32, I64 = ColumnType::kInt64;
   std::vector<LunarColumn> t = {
-      {col("lifetime_days", F, "day", "impact time; max_days when it did not impact", kNaN, true),
+      {io::make_column("lifetime_days", F, "day", "impact time; max_days when it did not impact", kNaN, true),
        [](const LunarOutcome& o, double* v) { v[0] = o.lifetime_days; }},
-      {col("fuel_depleted_days", F, "day", "time the fuel ran out; NaN while fuel remained"),
+      {io::make_column("fuel_depleted_days", F, "day", "time the fuel ran out; NaN while fuel remained"),
        [](const LunarOutcome& o, double* v) { v[0] = o.fuel_depleted_days; }},
-      {col("maintenance_days", F, "day", "start to fuel depletion, or to the end (0 for law none)", 0.0, true),
+      {io::make_column("maintenance_days", F, "day", "start to fuel depletion, or to the end (0 for law none)", 0.0, true),
        [](const LunarOutcome& o, double* v) { v[0] = o.maintenance_days; }},
-      {col("fuel_used_kg", F, "kg", "propellant burnt", 0.0, true),
+      {io::make_column("fuel_used_kg", F, "kg", "propellant burnt", 0.0, true),
        [](const LunarOutcome& o, double* v) { v[0] = o.fuel_used_kg; }},
-      {col("thrust_time_days", F, "day", "time thrust was produced", 0.0, true),
+      {io::make_column("thrust_time_days", F, "day", "time thrust was produced", 0.0, true),
        [](const LunarOutcome& o, double* v) { v[0] = o.thrust_time_days; }},
-      {col("burn_count", I32, "1", "number of thrust arcs", 0.0),
+      {io::make_column("burn_count", I32, "1", "number of thrust arcs", 0.0),
        [](const LunarOutcome& o, double* v) { v[0] = o.burn_count; }},
-      {col("min_altitude_km", F, "km", "lowest altitude above the 1738 km sphere", kNaN, true),
+      {io::make_column("min_altitude_km", F, "km", "lowest altitude above the 1738 km sphere", kNaN, true),
        [](const LunarOutcome& o, double* v) { v[0] = o.min_altitude_km; }},
-      {col("max_altitude_km", F, "km", "highest altitude above the 1738 km sphere", kNaN, true),
+      {io::make_column("max_altitude_km", F, "km", "highest altitude above the 1738 km sphere", kNaN, true),
        [](const LunarOutcome& o, double* v) { v[0] = o.max_altitude_km; }},
-      {col("e_below_fraction", F, "1", "time fraction with e below [output] e_fraction_bound, during maintenance"),
+      {io::make_column("e_below_fraction", F, "1", "time fraction with e below [output] e_fraction_bound, during maintenance"),
        [](const LunarOutcome& o, double* v) { v[0] = o.e_below_fraction; }},
-      {col("out_of_band_fraction", F, "1", "time fraction of maintenance with some deviation abs(Delta_k) above its start tolerance"),
+      {io::make_column("out_of_band_fraction", F, "1", "time fraction of maintenance with some deviation abs(Delta_k) above its start tolerance"),
        [](const LunarOutcome& o, double* v) { v[0] = o.out_of_band_fraction; }},
-      {col("n_steps", I64, "1", "accepted integration steps", 0.0),
+      {io::make_column("n_steps", I64, "1", "accepted integration steps", 0.0),
        [](const LunarOutcome& o, double* v) { v[0] = static_cast<double>(o.n_steps); }},
-      {col("n_force_evals", I64, "1", "force-model evaluations", 0.0),
+      {io::make_column("n_force_evals", I64, "1", "force-model evaluations", 0.0),
        [](const LunarOutcome& o, double* v) { v[0] = static_cast<double>(o.n_force_evals); }},
   };
   // Impulsive budget (law "deadband"; zero maneuvers otherwise).
@@ -66,38 +54,38 @@ std::vector<LunarColumn> build_table() {
     for (const auto& b : o.burns) sum += std::abs(b.dv_mps), lo = std::min(lo, std::abs(b.dv_mps)), hi = std::max(hi, std::abs(b.dv_mps));
     return which == 0 ? sum / static_cast<double>(o.burns.size()) : which == 1 ? lo : hi;
   };
-  t.push_back({col("maneuver_count", I32, "1", "impulsive burns (law deadband)", 0.0),
+  t.push_back({io::make_column("maneuver_count", I32, "1", "impulsive burns (law deadband)", 0.0),
                [](const LunarOutcome& o, double* v) { v[0] = static_cast<double>(o.burns.size()); }});
-  t.push_back({col("total_delta_v_mps", F, "m/s", "sum of the burns' magnitudes (law deadband)", 0.0), [](const LunarOutcome& o, double* v) {
+  t.push_back({io::make_column("total_delta_v_mps", F, "m/s", "sum of the burns' magnitudes (law deadband)", 0.0), [](const LunarOutcome& o, double* v) {
                  double sum = 0;
                  for (const auto& b : o.burns) sum += std::abs(b.dv_mps);
                  v[0] = sum;
                }});
-  t.push_back({col("mean_delta_v_mps", F, "m/s", "mean burn magnitude"), [dv_stat](const LunarOutcome& o, double* v) { v[0] = dv_stat(o, 0); }});
-  t.push_back({col("min_delta_v_mps", F, "m/s", "smallest burn magnitude"), [dv_stat](const LunarOutcome& o, double* v) { v[0] = dv_stat(o, 1); }});
-  t.push_back({col("max_delta_v_mps", F, "m/s", "largest burn magnitude"), [dv_stat](const LunarOutcome& o, double* v) { v[0] = dv_stat(o, 2); }});
-  t.push_back({col("first_maneuver_days", F, "day", "time of the first burn"),
+  t.push_back({io::make_column("mean_delta_v_mps", F, "m/s", "mean burn magnitude"), [dv_stat](const LunarOutcome& o, double* v) { v[0] = dv_stat(o, 0); }});
+  t.push_back({io::make_column("min_delta_v_mps", F, "m/s", "smallest burn magnitude"), [dv_stat](const LunarOutcome& o, double* v) { v[0] = dv_stat(o, 1); }});
+  t.push_back({io::make_column("max_delta_v_mps", F, "m/s", "largest burn magnitude"), [dv_stat](const LunarOutcome& o, double* v) { v[0] = dv_stat(o, 2); }});
+  t.push_back({io::make_column("first_maneuver_days", F, "day", "time of the first burn"),
                [](const LunarOutcome& o, double* v) { v[0] = o.burns.empty() ? std::nan("") : o.burns.front().t_days; }});
-  t.push_back({col("last_maneuver_days", F, "day", "time of the last burn"),
+  t.push_back({io::make_column("last_maneuver_days", F, "day", "time of the last burn"),
                [](const LunarOutcome& o, double* v) { v[0] = o.burns.empty() ? std::nan("") : o.burns.back().t_days; }});
-  t.push_back({col("cadence_days", F, "day", "flown time / maneuver_count (the study's cadence)"),
+  t.push_back({io::make_column("cadence_days", F, "day", "flown time / maneuver_count (the study's cadence)"),
                [](const LunarOutcome& o, double* v) { v[0] = o.burns.empty() ? std::nan("") : o.lifetime_days / static_cast<double>(o.burns.size()); }});
-  t.push_back({col("apsis_merges", I32, "1", "spurious apsides merged (closer than a quarter period, or same type)", 0.0),
+  t.push_back({io::make_column("apsis_merges", I32, "1", "spurious apsides merged (closer than a quarter period, or same type)", 0.0),
                [](const LunarOutcome& o, double* v) { v[0] = static_cast<double>(o.apsis_merges); }});
-  LunarColumn alt{col("altitude_fraction", F, "1", "time fraction per altitude bin during maintenance; one column per [output] altitude_histogram_km bin plus under- and overflow (attribute bin_edges_km)"),
+  LunarColumn alt{io::make_column("altitude_fraction", F, "1", "time fraction per altitude bin during maintenance; one column per [output] altitude_histogram_km bin plus under- and overflow (attribute bin_edges_km)"),
                   [](const LunarOutcome& o, double* v) {
                     for (std::size_t k = 0; k < o.altitude_fraction.size(); ++k) v[k] = o.altitude_fraction[k];
                   }};
   alt.spec.scale = "altitude_bin";
   t.push_back(alt);
-  LunarColumn w{col("control_weights", F, "km^-2, 1, rad^-2", "liu2022 weights W_a, W_e, W_i used (tuned or given)", 0.0),
+  LunarColumn w{io::make_column("control_weights", F, "km^-2, 1, rad^-2", "liu2022 weights W_a, W_e, W_i used (tuned or given)", 0.0),
                 [](const LunarOutcome& o, double* v) {
                   for (int k = 0; k < 3; ++k) v[k] = o.control_weights[static_cast<std::size_t>(k)];
                 }};
   w.spec.width = 3;
   w.spec.scale = "weight_component";
   t.push_back(w);
-  LunarColumn f{col("days_at_fuel_fraction", F, "day", "column k: day at which (k+1)% of the initial mass had been burnt"),
+  LunarColumn f{io::make_column("days_at_fuel_fraction", F, "day", "column k: day at which (k+1)% of the initial mass had been burnt"),
                 [](const LunarOutcome& o, double* v) {
                   for (int k = 0; k < 10; ++k) v[k] = o.days_at_fuel_fraction[static_cast<std::size_t>(k)];
                 }};
@@ -173,7 +161,7 @@ io::ResultSchema lunar_schema(const HistogramSpec& h, int max_maneuvers) {
                                        {"maneuver_iterations", "1", "corrector iterations of the k-th burn"},
                                        {"maneuver_altitude_km", "km", "altitude reached at the targeted apsis"}};
     for (const PerBurn& pb : kPerBurn) {
-      io::ResultColumn c = col(pb.name, io::ColumnType::kFloat64, pb.unit, pb.what);
+      io::ResultColumn c = io::make_column(pb.name, io::ColumnType::kFloat64, pb.unit, pb.what);
       c.width = M;
       c.scale = "maneuver";
       s.columns.push_back(c);

@@ -4,16 +4,13 @@
 #include <limits>
 #include <stdexcept>
 
+#include "campaigns/key_table.hpp"
 #include "kinds/lunar/lunar_kind.hpp"
 
 namespace perilune::lunar {
 namespace {
 
-struct KeyField {
-  const char* name;
-  const char* unit;
-  double LunarInputs::*field;
-};
+using KeyField = campaigns::KeyField<LunarInputs>;
 
 #define KEY(sec, k, unit, field) {sec "." k, unit, &LunarInputs::field}
 const KeyField kFields[] = {
@@ -57,26 +54,13 @@ const KeyField kFields[] = {
 }  // namespace
 
 const std::vector<campaigns::NumericKey>& lunar_keys() {
-  static const std::vector<campaigns::NumericKey> keys = [] {
-    std::vector<campaigns::NumericKey> k;
-    const LunarInputs defaults;
-    for (const KeyField& f : kFields) k.push_back({f.name, f.unit, defaults.*(f.field)});
-    return k;
-  }();
+  static const std::vector<campaigns::NumericKey> keys = campaigns::numeric_keys_of(kFields);
   return keys;
 }
 
-LunarInputs lunar_inputs(const campaigns::Scenario& s) {
-  LunarInputs in;
-  for (std::size_t k = 0; k < std::size(kFields); ++k) in.*(kFields[k].field) = s[k];
-  return in;
-}
+LunarInputs lunar_inputs(const campaigns::Scenario& s) { return campaigns::inputs_of(kFields, s); }
 
-std::size_t lunar_key_index(const std::string& dotted) {
-  for (std::size_t k = 0; k < std::size(kFields); ++k)
-    if (dotted == kFields[k].name) return k;
-  throw std::out_of_range("no lunar key " + dotted);
-}
+std::size_t lunar_key_index(const std::string& dotted) { return campaigns::key_index_of(kFields, dotted); }
 
 std::vector<double> HistogramSpec::edges() const {
   std::vector<double> e;
