@@ -185,7 +185,7 @@ std::string joined(const std::vector<std::string>& v) {
 // Reads [campaign] kind before anything else: the kind decides which sections are valid.
 std::unique_ptr<MissionKind> kind_of(const toml::table& root, const std::string& file) {
   std::string name = "lunar";
-  CampaignParser p0(file, {});
+  CampaignParser p0(file);
   if (const toml::node* t = root.get("campaign"); t && t->is_table()) {
     if (const toml::node* n = t->as_table()->get("kind")) {
       const std::vector<std::string> names = kind_names();
@@ -202,7 +202,7 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& na
   try {
     root = toml::parse(text, name.string());
   } catch (const toml::parse_error& e) {
-    CampaignParser(name.string(), {}).fail(e.source(), "", std::string("TOML syntax error: ") + std::string(e.description()));
+    CampaignParser(name.string()).fail(e.source(), "", std::string("TOML syntax error: ") + std::string(e.description()));
   }
   std::unique_ptr<MissionKind> kind = kind_of(root, name.string());
   const std::vector<NumericKey>& keys = kind->keys();

@@ -16,6 +16,8 @@ namespace perilune::campaigns {
 class CampaignParser {
  public:
   CampaignParser(std::string file, const std::vector<NumericKey>& keys) : file_(std::move(file)), keys_(keys) {}
+  // For messages before the kind (and so its keys) is known: no numeric keys to read.
+  explicit CampaignParser(std::string file) : CampaignParser(std::move(file), no_keys()) {}
 
   [[noreturn]] void fail(const toml::source_region& loc, const std::string& key, const std::string& msg) const;
   // Fails at the place `key` was read (or without a line when it was not).
@@ -45,8 +47,12 @@ class CampaignParser {
   const std::string& file() const { return file_; }
 
  private:
+  static const std::vector<NumericKey>& no_keys() {
+    static const std::vector<NumericKey> none;
+    return none;
+  }
   std::string file_;
-  const std::vector<NumericKey>& keys_;
+  const std::vector<NumericKey>& keys_;  // the kind's table: lives as long as the kind
   std::map<std::string, toml::source_region> where_;  // dotted key -> location
 };
 

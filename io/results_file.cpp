@@ -515,10 +515,8 @@ ResultsContents read_results(const std::filesystem::path& path, const ResultSche
   // Column by column into the row-major value table; a column the file lacks stays blank.
   const std::size_t width = schema.row_width();
   std::vector<double> table(n * width);
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::vector<double> blank = schema.blank_values();
-    std::copy(blank.begin(), blank.end(), table.begin() + static_cast<long>(k * width));
-  }
+  const std::vector<double> blank = schema.blank_values();
+  for (std::size_t k = 0; k < n; ++k) std::copy(blank.begin(), blank.end(), table.begin() + static_cast<long>(k * width));
   std::size_t o = 0;
   for (const ResultColumn& col : schema.columns) {
     const std::string name = "results/" + col.name;

@@ -196,8 +196,10 @@ void HillKind::check(const Scenario& sc, const campaigns::CampaignParser& p) con
   req(x.a_km > 0 && x.a_km < 1e5, "orbit.a_km", "must be in (0, 1e5) km");
   req(x.e >= 0 && x.e < 0.9, "orbit.e", "must be in [0, 0.9)");
   req(x.i_deg > 0 && x.i_deg < 180, "orbit.i_deg", "must be in (0, 180) degrees");
-  for (double ang : {x.raan_deg, x.argp_deg, x.mean_anomaly_deg})
-    req(std::isfinite(ang) && std::abs(ang) <= 720, "orbit.argp_deg", "angles must be finite, within [-720, 720] degrees");
+  for (const char* key : {"orbit.raan_deg", "orbit.argp_deg", "orbit.mean_anomaly_deg"}) {
+    const double ang = sc[index_of(key)];
+    req(std::isfinite(ang) && std::abs(ang) <= 720, key, "must be a finite angle within [-720, 720] degrees");
+  }
   req(x.frozen == 0.0 || x.frozen == 1.0, "orbit.frozen", "must be true/false (or 1/0)");
   req(x.degree >= 2 && x.degree <= 3000 && x.degree == std::floor(x.degree), "model.degree", "must be an integer in [2, 3000]");
   req(x.nu_rad_s >= 0 && x.nu_rad_s < 1e-3, "model.nu_rad_s", "must be in [0, 1e-3) rad/s (0: no Earth)");

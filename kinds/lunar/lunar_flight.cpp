@@ -234,8 +234,7 @@ ScenarioSetup::ScenarioSetup(const Campaign& c, const LunarModels& m, const Luna
 ScenarioSetup::ScenarioSetup(const Campaign& c, const LunarModels& m, const LunarInputs& s, const InitialState& x0)
     : dyn(m.kernel(static_cast<int>(s.degree), static_cast<int>(s.order)), m.environment(),
           {lunar_settings(c).earth, lunar_settings(c).earth_j2, lunar_settings(c).sun}, m.epoch().tdb_seconds_since_j2000(),
-          models::Spacecraft{s.mass_kg, s.fuel_kg, s.thrust_mN, s.isp_s}, shadow_of(c), m.equator_to_icrf()),
-      strategy(make_strategy(c, s, m, x0.r_km, x0.v_kms)) {
+          models::Spacecraft{s.mass_kg, s.fuel_kg, s.thrust_mN, s.isp_s}, shadow_of(c), m.equator_to_icrf()) {
   dyn.use_surrogate(m.surrogate(static_cast<int>(s.degree), static_cast<int>(s.order)));
   y0 = dyn.initial_state(x0.r_km, x0.v_kms);
   const double T = dyn.units().time_s;
@@ -250,7 +249,8 @@ ScenarioSetup::ScenarioSetup(const Campaign& c, const LunarModels& m, const Luna
     impact->set_max_check(10.0 / T);
     owned.push_back(std::move(impact));
   }
-  if (lunar_settings(c).law == "deadband") strategy = make_deadband(c, s);
+  // The deadband strategy's corrector flies copies of this setup's dynamics, so it is built here.
+  strategy = lunar_settings(c).law == "deadband" ? make_deadband(c, s) : make_strategy(c, s, m, x0.r_km, x0.v_kms);
   strategy->attach(dyn, y0, log, owned);
   for (auto& d : owned) detectors.push_back(d.get());
 }

@@ -59,7 +59,8 @@ struct LunarOutcome {
   LunarOutcome() { days_at_fuel_fraction.fill(std::numeric_limits<double>::quiet_NaN()); }
 };
 
-// The strategy [control] law names, for one scenario.
+// The strategy [control] law names, for one scenario: "none" or "liu2022" ("deadband" needs
+// the scenario's dynamics for its corrector: ScenarioSetup builds it).
 std::unique_ptr<models::MaintenanceStrategy> make_strategy(const campaigns::Campaign& c, const LunarInputs& s,
                                                            const LunarModels& m, const models::Vec3& r0_icrf,
                                                            const models::Vec3& v0_icrf);

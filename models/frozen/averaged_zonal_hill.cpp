@@ -31,7 +31,7 @@ double AveragedZonalHill::q_n(int n, double e, double s, double w) const {
 
 AveragedPartials AveragedZonalHill::pt(double a, double e, double s, double w) const {
   const int N = degree(), M = 2 * N + 2;
-  const double eta2 = 1.0 - e * e, eta = std::sqrt(eta2);
+  const double eta = std::sqrt(1.0 - e * e);
   // Per degree: sums over the quadrature of (1+e cos f)^(n-1) P_n, and their partials.
   std::vector<double> q(N + 1, 0.0), qe(N + 1, 0.0), qs(N + 1, 0.0), qw(N + 1, 0.0);
   std::vector<double> P(N + 1), dP(N + 1);
@@ -77,7 +77,6 @@ AveragedPartials AveragedZonalHill::pt(double a, double e, double s, double w) c
   r.de += K * ((2 - 3 * s * s) * 6 * e + 30 * e * s * s * c2w);
   r.ds += K * (-6 * s * (2 + 3 * e * e) + 30 * e * e * s * c2w);
   r.dw += K * (-30 * e * e * s * s * s2w);
-  (void)eta2;
   return r;
 }
 
