@@ -3,11 +3,13 @@
 //
 // The stepper knows the tableau and the state's size, nothing about the system's meaning
 // (Boost.Odeint's split). The error norm is Odeint's default so step counts can be compared
-// with runge_kutta_fehlberg78 at equal tolerance: err = max_i |e_i| / (tol (1 + |y_i|)).
+// with runge_kutta_fehlberg78 at equal tolerance: err = max_i |e_i| / (tol (1 + |y_i|));
+// error relative to the state is the other choice (engine/error_control.hpp).
 #include <algorithm>
 #include <array>
 #include <cmath>
 
+#include "engine/error_control.hpp"
 #include "engine/ode_types.hpp"
 
 namespace perilune::engine {
@@ -29,7 +31,7 @@ class EmbeddedRk {
 
   // Attempts (t, y) -> (t + h, y1) given f0 = f(t, y). Returns the scaled error norm
   // (<= 1 accepts) and leaves y1. Allocation-free: the stage vectors live in the object.
-  double attempt(System& sys, double t, const State& y, const State& f0, double h, double tol,
+  double attempt(System& sys, double t, const State& y, const State& f0, double h, const ErrorControl& ec,
                  State& y1) {
     k_[0] = f0;
     for (int s = 1; s < kStages; ++s) {
@@ -46,11 +48,7 @@ class EmbeddedRk {
       if (Tableau::b[s] != 0.0) y1.noalias() += (h * Tableau::b[s]) * k_[s];
       if (Tableau::e[s] != 0.0) err_.noalias() += (h * Tableau::e[s]) * k_[s];
     }
-    double norm = 0.0;
-    for (int i = 0; i < N; ++i) {
-      const double sc = tol * (1.0 + std::abs(y[i]));
-      norm = std::max(norm, std::abs(err_[i]) / sc);
-    }
+    const double norm = scaled_error_norm<N, System::kSecondOrderDim>(err_, y, ec);
     if (!std::isfinite(norm) || !y1.allFinite()) return std::numeric_limits<double>::infinity();
     return norm;
   }

@@ -59,6 +59,8 @@ class StepHandler {
 
 struct PropagatorSettings {
   double tolerance = 1e-10;
+  ErrorNorm error_norm = ErrorNorm::kMixed;  // engine/error_control.hpp
+  double absolute_tolerance = 0.0;           // kStateRelative: floor of the error scale
   double initial_step = 1e-2;
   double max_step = std::numeric_limits<double>::infinity();
   double event_time_tol = 1e-6;
@@ -87,7 +89,7 @@ struct PropagationOutcome {
   std::string message;
 };
 
-// Stepper concept: attempt(sys, t, y, f0, h, tol, y1) -> error norm (<= 1 accepts),
+// Stepper concept: attempt(sys, t, y, f0, h, error_control, y1) -> error norm (<= 1 accepts),
 // step_factor(err), last_evals(), reset() (history invalid: start, after every event) and
 // on_accept(t1, h, f0, f1). EmbeddedRk<Tableau> is one; AdamsStepper a multistep one.
 template <class Tableau, OdeSystem System>
@@ -151,7 +153,7 @@ class Propagator {
         h = t_end - t;
         last = true;
       }
-      const double err = stepper_.attempt(sys, t, y, f0, h, settings_.tolerance, y1);
+      const double err = stepper_.attempt(sys, t, y, f0, h, error_control(), y1);
       st.n_evals += stepper_.last_evals();
       if (!(err <= 1.0)) {
         ++st.n_rejected;
@@ -237,7 +239,7 @@ class Propagator {
       State y_event = y1;
       if (t_hit != t1) {
         if (h_event != 0.0) {
-          stepper_.attempt(sys, t, y, f0, h_event, settings_.tolerance, y_event);
+          stepper_.attempt(sys, t, y, f0, h_event, error_control(), y_event);
           st.n_evals += stepper_.last_evals();
         } else {
           y_event = y;
@@ -307,6 +309,9 @@ class Propagator {
  private:
   static constexpr double kMinRelStep = 1e-13;
   static int sign_of(double g) { return g > 0.0 ? 1 : (g < 0.0 ? -1 : 0); }
+  ErrorControl error_control() const {
+    return {settings_.tolerance, settings_.absolute_tolerance, settings_.error_norm};
+  }
 
   static PropagationOutcome<N>& fail(PropagationOutcome<N>& out, double t, const State& y,
                                      std::string msg) {

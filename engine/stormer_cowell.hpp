@@ -115,12 +115,12 @@ class StormerCowell {
   int last_evals() const { return last_evals_; }
   void reset() { count_ = 0; }
 
-  double attempt(System& sys, double t, const State& y, const State& f0, double h, double tol, State& y1) {
+  double attempt(System& sys, double t, const State& y, const State& f0, double h, const ErrorControl& ec, State& y1) {
     last_h_ = h;
     if (!rhs_smooth(sys)) {  // adaptive one-step steps until the system is smooth again
       count_ = 0;
       mode_ = Mode::kAdaptive;
-      return one_step(sys, t, y, f0, h, tol, y1);
+      return one_step(sys, t, y, f0, h, ec, y1);
     }
     if (h_fixed_ == 0.0) h_fixed_ = h;  // the caller's initial step is the fixed step
     // Exactly the fixed step: the propagator passes its step unchanged, while a re-step to an
@@ -137,7 +137,7 @@ class StormerCowell {
     y_n_ = y;
     if (count_ < kHistory || !have_previous_ || !on_grid) {
       mode_ = Mode::kStartup;
-      return one_step(sys, t, y, f0, h, tol, y1);
+      return one_step(sys, t, y, f0, h, ec, y1);
     }
     mode_ = Mode::kMultistep;
     // Predict.
@@ -207,9 +207,9 @@ class StormerCowell {
     }
   }
 
-  double one_step(System& sys, double t, const State& y, const State& f0, double h, double tol, State& y1) {
+  double one_step(System& sys, double t, const State& y, const State& f0, double h, const ErrorControl& ec, State& y1) {
     last_evals_ = rk_.last_evals();
-    return rk_.attempt(sys, t, y, f0, h, tol, y1);
+    return rk_.attempt(sys, t, y, f0, h, ec, y1);
   }
 
   inline static const StormerCowellWeights w_{Order};

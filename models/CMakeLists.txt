@@ -8,6 +8,7 @@ add_library(perilune_models
   lunar_environment.cpp
   orbital_elements.cpp
   shadow.cpp
+  solar_radiation_pressure.cpp
   control_liu2022.cpp
   liu2022_strategy.cpp
   deadband_strategy.cpp

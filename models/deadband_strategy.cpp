@@ -1,6 +1,10 @@
 #include "models/deadband_strategy.hpp"
 
+#include <boost/math/distributions/normal.hpp>
+
 #include <cmath>
+
+#include "engine/random_streams.hpp"
 
 namespace perilune::models {
 namespace {
@@ -90,9 +94,23 @@ engine::EventAction DeadbandStrategy::on_apsis(double t, const LunarState& y, in
     return engine::EventAction::kStop;
   }
   post_ = y;
-  post_.segment<3>(3) += (x1 * 1e-3 / vu) * V;
-  if (s_.isp_s > 0) post_[6] = y[6] * std::exp(-std::abs(x1) / (s_.isp_s * constants::kG0));
-  maneuvers_.push_back({t, type, x1, it, f1 + s_.h_ref_km});
+  double delivered = x1, achieved = f1 + s_.h_ref_km;
+  if (s_.magnitude_sigma > 0 || s_.pointing_sigma_rad > 0) {
+    static const boost::math::normal standard(0.0, 1.0);
+    const engine::RandomStream rs(s_.error_seed, engine::stream_id("control.burn_errors"));
+    const auto w = rs.bits(s_.error_sample, maneuvers_.size());
+    auto z = [&](int k) { return boost::math::quantile(standard, engine::RandomStream::to_unit(w[static_cast<std::size_t>(k)])); };
+    const Vec3 N = r.cross(v).normalized(), C = V.cross(N);
+    const Vec3 dir = (V + s_.pointing_sigma_rad * z(1) * N + s_.pointing_sigma_rad * z(2) * C).normalized();
+    delivered = x1 * (1.0 + s_.magnitude_sigma * z(0));
+    post_.segment<3>(3) += (delivered * 1e-3 / vu) * dir;
+    // Where the delivered burn leads (NaN when it has no opposite apsis before an impact).
+    achieved = next_apsis_(t, post_, -type);
+  } else {
+    post_.segment<3>(3) += (x1 * 1e-3 / vu) * V;
+  }
+  if (s_.isp_s > 0) post_[6] = y[6] * std::exp(-std::abs(delivered) / (s_.isp_s * constants::kG0));
+  maneuvers_.push_back({t, type, delivered, x1, it, achieved});
   return engine::EventAction::kResetState;
 }
 

@@ -15,6 +15,15 @@
 // perturbation) first; converged when |f| <= tolerance; no convergence within the iteration
 // limit stops the sample as failed with the reason. With an Isp the mass drops by the rocket
 // equation m+ = m exp(-|x| / (Isp g0)). Altitude: |r| - R with R a key (1737.4 km here).
+//
+// Execution errors (a Monte Carlo beyond the study): the engine delivers
+// dv = x (1 + eps) (V + d1 N + d2 C) / |V + d1 N + d2 C| with eps ~ N(0, magnitude_sigma) and
+// d1, d2 ~ N(0, pointing_sigma) (radians, small-angle pointing error about the velocity;
+// VNC axes as in the reference), drawn from the Philox stream "control.burn_errors" at counter
+// (sample, maneuver number): reproducible per sample and independent of thread count. The
+// corrector does not know the errors; the logged dv is the delivered magnitude (signed as x),
+// the logged altitude the one the delivered burn reaches.
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -29,12 +38,15 @@ struct DeadbandSettings {
   double tolerance_m = 1.0, perturbation_mps = 0.01;
   int max_iterations = 100;
   double isp_s = 0.0;  // 0: no mass model
+  double magnitude_sigma = 0.0, pointing_sigma_rad = 0.0;  // execution errors, 1 sigma
+  std::uint64_t error_seed = 0, error_sample = 0;          // their stream: campaign seed, sample index
 };
 
 struct Maneuver {
   double t = 0;          // normalized time of the burn
   int apsis = 0;         // +1 apoapsis, -1 periapsis
-  double dv_mps = 0;     // signed, along the velocity
+  double dv_mps = 0;     // signed delivered magnitude (along the velocity without pointing errors)
+  double planned_dv_mps = 0;  // the corrector's solution (= dv_mps without execution errors)
   int iterations = 0;
   double achieved_km = 0;  // altitude reached at the targeted apsis
 };

@@ -3,6 +3,8 @@
 #include <cmath>
 
 #include "models/constants.hpp"
+#include "models/solar_radiation_pressure.hpp"
+#include "models/solid_tide.hpp"
 #include "models/third_body.hpp"
 
 namespace perilune::models {
@@ -67,6 +69,11 @@ void LunarDynamics::derivative(double t, const State& y, State& dy) {
                           : third_body_point_mass(constants::kMuEarth, r, env.earth_km);
   }
   if (pert_.sun) acc += third_body_point_mass(constants::kMuSun, r, env.sun_km);
+  if (pert_.srp) acc += srp_acceleration(r, env.sun_km, env.earth_km, pert_.cr * pert_.area_m2 / mass_kg(y));
+  if (pert_.solid_tide) {
+    acc += solid_tide_acceleration(r, env.earth_km, constants::kMuEarth, pert_.love_k2, gravity_.radius()) +
+           solid_tide_acceleration(r, env.sun_km, constants::kMuSun, pert_.love_k2, gravity_.radius());
+  }
 
   double mdot = 0.0;
   const double lit = thrust_ && mode_.engine_commanded && mode_.fuel_left ? lit_fraction(r, env.sun_km) : 0.0;

@@ -3,10 +3,13 @@
 // OdeSystem in normalized units: length L = 1738 km, time T = sqrt(L^3 / mu_M), mass in
 // units of the initial mass. State y = (r / L, v / (L/T), m / m0), ICRF axes, Moon-centred.
 //
-//   r'' = a_M + a_E + a_S + a_T,    m' = -|T| f_lit / (Isp g0) while thrust is produced
+//   r'' = a_M + a_E + a_S [+ a_SRP + a_tide] + a_T,    m' = -|T| f_lit / (Isp g0) while thrust is produced
 //
 // a_M: spherical-harmonic field evaluated in the body-fixed frame and rotated back;
-// a_E, a_S: third bodies (direct minus indirect); a_T = |T| f_lit / m along the direction a
+// a_E, a_S: third bodies (direct minus indirect); a_SRP: cannonball solar radiation pressure
+// with the Moon and the Earth as occulters (models/solar_radiation_pressure.hpp), off by
+// default; a_tide: the degree-2 solid tide raised by the Earth and the Sun
+// (models/solid_tide.hpp), off by default; a_T = |T| f_lit / m along the direction a
 // ThrustDirection gives (the maintenance strategy's: models/maintenance_strategy.hpp; the
 // dynamics does not know which strategy it flies). The discrete mode (engine commanded on,
 // fuel left, light) changes only at events, so within a step the right-hand side is smooth.
@@ -23,10 +26,16 @@
 
 namespace perilune::models {
 
+// Which terms beyond the Moon's field are on, and the parameters of the optional ones.
 struct PerturbationSwitches {
   bool earth = true;
   bool earth_j2 = true;
   bool sun = true;
+  bool srp = false;
+  bool solid_tide = false;
+  double cr = 1.0;        // SRP: radiation pressure coefficient (1 absorber, 2 mirror)
+  double area_m2 = 0.0;   // SRP: cross-section; divided by the current mass
+  double love_k2 = 0.0;   // solid tide: degree-2 Love number
 };
 
 enum class LightMode { kLit, kPenumbra, kUmbra };

@@ -346,3 +346,40 @@ TEST(MissionKind, DeadbandBurnMatchesVisViva) {
       EXPECT_EQ(col.strings[0].size(), std::string("2030-01-01T00:00:00.000Z").size()) << col.strings[0];
     }
 }
+
+// SRP and the solid tide switched on in a campaign: each moves a 50 km polar orbit by more
+// than a metre in a quarter day and by less than twice a t^2 (a its largest acceleration:
+// 9.1e-6 m/s^2 for A/m = 2 m^2/kg, 100 times the study's so that the float32 trajectory
+// resolves it; 3 k2 GM_E R^5 / (r_E^3 r^4) for the tide), and the file
+// records what was flown.
+TEST(MissionKind, SrpAndSolidTideMoveTheOrbitByTheirSize) {
+  const fs::path dir = perilune::testing::temp_dir("srp_tide");
+  const std::string common =
+      "[campaign]\nmax_days = 0.25\n[epoch]\nutc = \"2025-01-01T00:00:00\"\n[orbit]\na_km = 1788.0\ne = 0.0\ni_deg = 90.0\n"
+      "[gravity]\ndegree = 2\n[integrator]\ntolerance = 1e-13\nerror_control = \"relative_state\"\nabsolute_tolerance = 1e-13\n"
+      "initial_step_s = 60.0\nmax_step_s = 600.0\n[output]\ntrajectory_step_min = 360.0\ntrajectory = [\"x_km\", \"y_km\", \"z_km\"]\n";
+  const double t = 0.25 * 86400.0;
+  struct Case {
+    const char* name;
+    std::string extra;
+    double accel_mps2;
+  };
+  const double R = 1738.0, r = 1788.0, rE = 356000.0, k2 = 0.024116;
+  const double tide = 3 * k2 * models::constants::kMuEarth * std::pow(R, 5) / (std::pow(rE, 3) * std::pow(r, 4)) * 1e3;
+  for (const Case& k : {Case{"srp", "[perturbations]\nsrp = true\n[grid]\n\"spacecraft.area_m2\" = [0.0, 200.0]\n", 9.2e-6},
+                        Case{"tide", "[perturbations]\nsolid_tide = true\n[grid]\n\"perturbations.love_k2\" = [0.0, 0.024116]\n", tide}}) {
+    const fs::path c = write(dir, std::string(k.name) + ".toml", common + k.extra);
+    ASSERT_EQ(run_perilune({"run", c, "--out", dir / (std::string(k.name) + ".h5")}).exit_status, 0) << k.name;
+    const auto f = read_file(dir / (std::string(k.name) + ".h5"));
+    const auto& a = f.contents.rows[0].trajectory;
+    const auto& b = f.contents.rows[1].trajectory;
+    const std::size_t last = a[0].size() - 1;
+    double d2 = 0;
+    for (int v = 0; v < 3; ++v) d2 += std::pow((static_cast<double>(a[v][last]) - b[v][last]) * 1e3, 2);
+    const double moved = std::sqrt(d2);
+    EXPECT_GT(moved, 1.0) << k.name;
+    EXPECT_LT(moved, 2.0 * k.accel_mps2 * t * t) << k.name;
+    EXPECT_NE(f.contents.attrs.strings.at(k.name == std::string("srp") ? "srp" : "solid_tide"), "off");
+    EXPECT_EQ(f.contents.attrs.strings.at("integrator_error_control"), "relative_state");
+  }
+}

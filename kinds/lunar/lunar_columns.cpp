@@ -106,6 +106,7 @@ std::vector<LunarColumn> build_table() {
   using Burn = LunarOutcome::Burn;
   per_burn("maneuver_t_days", "day", "time of the k-th burn (NaN after the last)", [](const Burn& b) { return b.t_days; });
   per_burn("maneuver_dv_mps", "m/s", "signed delta-V of the k-th burn along the velocity", [](const Burn& b) { return b.dv_mps; });
+  per_burn("maneuver_planned_dv_mps", "m/s", "the corrector's k-th burn before execution errors", [](const Burn& b) { return b.planned_dv_mps; });
   per_burn("maneuver_apsis", "1", "+1 at an apoapsis, -1 at a periapsis", [](const Burn& b) { return static_cast<double>(b.apsis); });
   per_burn("maneuver_iterations", "1", "corrector iterations of the k-th burn", [](const Burn& b) { return static_cast<double>(b.iterations); });
   per_burn("maneuver_altitude_km", "km", "altitude reached at the targeted apsis", [](const Burn& b) { return b.altitude_km; });

@@ -204,6 +204,17 @@ ScenarioSetup::InitialState initial_state_of(const Campaign& c, const LunarModel
   return x;
 }
 
+models::PerturbationSwitches perturbations_of(const Campaign& c, const LunarInputs& s) {
+  const LunarSettings& L = lunar_settings(c);
+  models::PerturbationSwitches p{L.earth, L.earth_j2, L.sun};
+  p.srp = L.srp;
+  p.solid_tide = L.solid_tide;
+  p.cr = s.cr;
+  p.area_m2 = s.area_m2;
+  p.love_k2 = s.love_k2;
+  return p;
+}
+
 }  // namespace
 
 std::unique_ptr<models::MaintenanceStrategy> make_strategy(const Campaign& c, const LunarInputs& s, const LunarModels& m,
@@ -228,20 +239,25 @@ engine::PropagationOutcome<LunarDynamics::kDim> propagate(
   return prop.run(dyn, 0.0, y0, t_end, detectors, handlers);
 }
 
-ScenarioSetup::ScenarioSetup(const Campaign& c, const LunarModels& m, const LunarInputs& s)
-    : ScenarioSetup(c, m, s, initial_state_of(c, m, s)) {}
+ScenarioSetup::ScenarioSetup(const Campaign& c, const LunarModels& m, const LunarInputs& s, std::size_t sample_index)
+    : ScenarioSetup(c, m, s, initial_state_of(c, m, s), sample_index) {}
 
-ScenarioSetup::ScenarioSetup(const Campaign& c, const LunarModels& m, const LunarInputs& s, const InitialState& x0)
-    : dyn(m.kernel(static_cast<int>(s.degree), static_cast<int>(s.order)), m.environment(),
-          {lunar_settings(c).earth, lunar_settings(c).earth_j2, lunar_settings(c).sun}, m.epoch().tdb_seconds_since_j2000(),
+ScenarioSetup::ScenarioSetup(const Campaign& c, const LunarModels& m, const LunarInputs& s, const InitialState& x0,
+                             std::size_t sample_index)
+    : dyn(m.kernel(static_cast<int>(s.degree), static_cast<int>(s.order)), m.environment(), perturbations_of(c, s),
+          m.epoch().tdb_seconds_since_j2000(),
           models::Spacecraft{s.mass_kg, s.fuel_kg, s.thrust_mN, s.isp_s}, shadow_of(c), m.equator_to_icrf()) {
   dyn.use_surrogate(m.surrogate(static_cast<int>(s.degree), static_cast<int>(s.order)));
   y0 = dyn.initial_state(x0.r_km, x0.v_kms);
   const double T = dyn.units().time_s;
   t_end = s.max_days * 86400.0 / T;
   settings.tolerance = s.tolerance;
+  settings.error_norm =
+      lunar_settings(c).error_control == "relative_state" ? engine::ErrorNorm::kStateRelative : engine::ErrorNorm::kMixed;
+  settings.absolute_tolerance = s.absolute_tolerance;
   settings.event_time_tol = 1e-3 / T;
-  settings.initial_step = 10.0 / T;
+  settings.initial_step = s.initial_step_s / T;
+  if (s.max_step_s > 0) settings.max_step = s.max_step_s / T;
   settings.max_steps = static_cast<long>(s.max_steps);
   fixed_step = s.step_s / T;
   {
@@ -250,12 +266,13 @@ ScenarioSetup::ScenarioSetup(const Campaign& c, const LunarModels& m, const Luna
     owned.push_back(std::move(impact));
   }
   // The deadband strategy's corrector flies copies of this setup's dynamics, so it is built here.
-  strategy = lunar_settings(c).law == "deadband" ? make_deadband(c, s) : make_strategy(c, s, m, x0.r_km, x0.v_kms);
+  strategy = lunar_settings(c).law == "deadband" ? make_deadband(c, s, sample_index) : make_strategy(c, s, m, x0.r_km, x0.v_kms);
   strategy->attach(dyn, y0, log, owned);
   for (auto& d : owned) detectors.push_back(d.get());
 }
 
-std::unique_ptr<models::MaintenanceStrategy> ScenarioSetup::make_deadband(const Campaign& c, const LunarInputs& s) {
+std::unique_ptr<models::MaintenanceStrategy> ScenarioSetup::make_deadband(const Campaign& c, const LunarInputs& s,
+                                                                          std::size_t sample_index) {
   models::DeadbandSettings ds;
   ds.h_ref_km = s.h_ref_km;
   ds.band_km = s.band_km;
@@ -265,6 +282,10 @@ std::unique_ptr<models::MaintenanceStrategy> ScenarioSetup::make_deadband(const 
   ds.perturbation_mps = s.corrector_perturbation_mps;
   ds.max_iterations = static_cast<int>(s.corrector_max_iterations);
   ds.isp_s = s.burn_isp_s;
+  ds.magnitude_sigma = s.burn_magnitude_sigma;
+  ds.pointing_sigma_rad = s.burn_pointing_sigma_deg * M_PI / 180.0;
+  ds.error_seed = c.seed;
+  ds.error_sample = sample_index;
   // The targeting arc: a copy of this sample's dynamics (same field, environment and mode) flown
   // with RKF7(8) at the sample's tolerance to the next apsis of the wanted type.
   engine::PropagatorSettings ts = settings;
@@ -309,7 +330,7 @@ LunarOutcome fly_scenario(const Campaign& c, const LunarModels& m, const LunarIn
   const auto wall0 = std::chrono::steady_clock::now();
   LunarOutcome r;
   r.index = index;
-  ScenarioSetup setup(c, m, s);
+  ScenarioSetup setup(c, m, s, index);
   LunarDynamics& dyn = setup.dyn;
   if (const auto* liu = dynamic_cast<const models::Liu2022Strategy*>(setup.strategy.get()))
     r.control_weights = {liu->law().weights.a_km, liu->law().weights.e, liu->law().weights.i_rad};
@@ -365,7 +386,7 @@ LunarOutcome fly_scenario(const Campaign& c, const LunarModels& m, const LunarIn
   }
   recorder.finish(r);
   if (const auto* db = dynamic_cast<const models::DeadbandStrategy*>(setup.strategy.get())) {
-    for (const models::Maneuver& mv : db->maneuvers()) r.burns.push_back({mv.t * days, mv.dv_mps, mv.achieved_km, mv.apsis, mv.iterations});
+    for (const models::Maneuver& mv : db->maneuvers()) r.burns.push_back({mv.t * days, mv.dv_mps, mv.achieved_km, mv.apsis, mv.iterations, mv.planned_dv_mps});
     r.apsis_merges = db->merged_apsides();
     if (db->settings().isp_s > 0) r.fuel_used_kg = (1.0 - out.y[6]) * dyn.units().mass_kg;
   }

@@ -52,6 +52,7 @@ struct LunarOutcome {
   struct Burn {
     double t_days, dv_mps, altitude_km;
     int apsis, iterations;
+    double planned_dv_mps;
   };
   std::vector<Burn> burns;
   long apsis_merges = 0;
@@ -69,7 +70,8 @@ std::unique_ptr<models::MaintenanceStrategy> make_strategy(const campaigns::Camp
 // initial state and mode, the strategy and the detectors (impact, then the strategy's),
 // ready for a propagator. Benches fly the same set-up with other integrators.
 struct ScenarioSetup {
-  ScenarioSetup(const campaigns::Campaign& c, const LunarModels& m, const LunarInputs& s);
+  // sample_index seeds the per-burn execution errors of law "deadband" (with the campaign seed).
+  ScenarioSetup(const campaigns::Campaign& c, const LunarModels& m, const LunarInputs& s, std::size_t sample_index = 0);
   ScenarioSetup(const ScenarioSetup&) = delete;
   ScenarioSetup& operator=(const ScenarioSetup&) = delete;
 
@@ -78,7 +80,8 @@ struct ScenarioSetup {
   };
 
  private:
-  ScenarioSetup(const campaigns::Campaign& c, const LunarModels& m, const LunarInputs& s, const InitialState& x0);
+  ScenarioSetup(const campaigns::Campaign& c, const LunarModels& m, const LunarInputs& s, const InitialState& x0,
+                std::size_t sample_index);
 
  public:
   models::LunarDynamics dyn;
@@ -92,7 +95,8 @@ struct ScenarioSetup {
   std::vector<models::LunarDetector*> detectors;  // detectors[0] is the impact detector
 
  private:
-  std::unique_ptr<models::MaintenanceStrategy> make_deadband(const campaigns::Campaign& c, const LunarInputs& s);
+  std::unique_ptr<models::MaintenanceStrategy> make_deadband(const campaigns::Campaign& c, const LunarInputs& s,
+                                                             std::size_t sample_index);
 };
 
 // [integrator] method = "stormer": explicit Stormer (positions) / Adams-Bashforth (the

@@ -21,7 +21,16 @@ struct LunarInputs {
   double tolerance = 1e-10;
   double max_steps = 5e7;  // a sample taking more steps ends as failed
   double step_s = 12.0;    // method "stormer": the fixed step (its accuracy; tolerance unused)
+  // error_control "relative_state": floor of the error scale (normalized units; 0: none).
+  double absolute_tolerance = 0.0;
+  double initial_step_s = 10.0;  // first trial step of rkf78
+  double max_step_s = 0.0;       // longest step of rkf78 (0: no limit)
+  // [perturbations] srp / solid_tide: the degree-2 Love number (grgm900c.tide: 0.024116).
+  double love_k2 = 0.024116;
   double mass_kg = 100.0, fuel_kg = 10.0, thrust_mN = 20.0, isp_s = 1000.0;
+  // Cannonball SRP: cross-section and coefficient (1 absorber, 2 mirror); 2 m^2 on the
+  // default 100 kg is the station-keeping study's choice A/m = 0.02 m^2/kg.
+  double area_m2 = 2.0, cr = 1.0;
   double start_a_km = 3.0, start_e = 0.0015, start_i_deg = 0.5;
   double stop_a_km = 1.0, stop_e = 0.0005, stop_i_deg = 0.1;
   double weight_a = 0.0, weight_e = 0.0, weight_i = 0.0;  // 0: auto (1 / start_tol^2)
@@ -32,6 +41,9 @@ struct LunarInputs {
   double h_ref_km = 50.0, band_km = 5.0, altitude_radius_km = 1737.4;
   double corrector_tolerance_m = 1.0, corrector_perturbation_mps = 0.01, corrector_max_iterations = 100;
   double burn_isp_s = 0.0;
+  // Execution errors of each burn (1 sigma): relative magnitude error and pointing error off
+  // the velocity direction (each of the two perpendicular components), drawn per maneuver.
+  double burn_magnitude_sigma = 0.0, burn_pointing_sigma_deg = 0.0;
 };
 
 // The key table (name, unit, default) in /inputs order, and the typed view of a scenario.
@@ -67,9 +79,11 @@ struct LunarSettings {
   std::optional<std::array<double, 2>> surrogate_altitude_km;
   std::string surrogate_cache;
   bool earth = true, earth_j2 = true, sun = true;
+  bool srp = false, solid_tide = false;  // models/solar_radiation_pressure.hpp, models/solid_tide.hpp
   std::string ephemeris = "erfa";
   std::string orientation = "iau2009";
   std::string method = "rkf78";
+  std::string error_control = "mixed";  // or "relative_state" (engine/error_control.hpp)
   std::string law = "none";
   bool weights_given = false;
   bool order_given = false;  // [gravity] order absent: order = degree

@@ -83,8 +83,11 @@ void LunarKind::parse(const toml::table& root, CampaignParser& p, Scenario& s) {
 
   if (auto* t = root.get("perturbations")) {
     const auto& tb = p.table(*t, "perturbations");
-    p.check_keys(tb, "perturbations", {"earth", "earth_j2", "sun", "ephemeris", "orientation"});
+    p.check_keys(tb, "perturbations", {"earth", "earth_j2", "sun", "ephemeris", "orientation", "srp", "solid_tide", "love_k2"});
     if (auto* n = tb.get("earth")) c.earth = p.boolean(*n, "perturbations.earth");
+    if (auto* n = tb.get("srp")) c.srp = p.boolean(*n, "perturbations.srp");
+    if (auto* n = tb.get("solid_tide")) c.solid_tide = p.boolean(*n, "perturbations.solid_tide");
+    p.read_numerics(tb, "perturbations", {"love_k2"}, s);
     if (auto* n = tb.get("earth_j2")) c.earth_j2 = p.boolean(*n, "perturbations.earth_j2");
     if (auto* n = tb.get("sun")) c.sun = p.boolean(*n, "perturbations.sun");
     if (auto* n = tb.get("ephemeris")) c.ephemeris = p.string(*n, "perturbations.ephemeris", {"erfa", "de405"});
@@ -93,25 +96,29 @@ void LunarKind::parse(const toml::table& root, CampaignParser& p, Scenario& s) {
 
   if (auto* t = root.get("integrator")) {
     const auto& tb = p.table(*t, "integrator");
-    p.check_keys(tb, "integrator", {"method", "tolerance", "max_steps", "step_s"});
+    p.check_keys(tb, "integrator", {"method", "tolerance", "max_steps", "step_s", "error_control", "absolute_tolerance",
+                                    "initial_step_s", "max_step_s"});
     if (auto* n = tb.get("method")) c.method = p.string(*n, "integrator.method", {"rkf78", "stormer"});
-    p.read_numerics(tb, "integrator", {"tolerance", "max_steps", "step_s"}, s);
+    if (auto* n = tb.get("error_control")) c.error_control = p.string(*n, "integrator.error_control", {"mixed", "relative_state"});
+    p.read_numerics(tb, "integrator", {"tolerance", "max_steps", "step_s", "absolute_tolerance", "initial_step_s", "max_step_s"}, s);
   }
 
   if (auto* t = root.get("spacecraft")) {
     const auto& tb = p.table(*t, "spacecraft");
-    p.check_keys(tb, "spacecraft", {"mass_kg", "fuel_kg", "thrust_mN", "isp_s"});
-    p.read_numerics(tb, "spacecraft", {"mass_kg", "fuel_kg", "thrust_mN", "isp_s"}, s);
+    p.check_keys(tb, "spacecraft", {"mass_kg", "fuel_kg", "thrust_mN", "isp_s", "area_m2", "cr"});
+    p.read_numerics(tb, "spacecraft", {"mass_kg", "fuel_kg", "thrust_mN", "isp_s", "area_m2", "cr"}, s);
   }
 
   if (auto* t = root.get("control")) {
     const auto& tb = p.table(*t, "control");
     p.check_keys(tb, "control", {"law", "start_tolerance", "stop_tolerance", "weights", "shadow", "h_ref_km", "band_km",
                                  "altitude_radius_km", "corrector_tolerance_m", "corrector_perturbation_mps",
-                                 "corrector_max_iterations", "burn_isp_s", "prediction", "max_maneuvers"});
+                                 "corrector_max_iterations", "burn_isp_s", "burn_magnitude_sigma", "burn_pointing_sigma_deg",
+                                 "prediction", "max_maneuvers"});
     if (auto* n = tb.get("law")) c.law = p.string(*n, "control.law", {"none", "liu2022", "deadband"});
     p.read_numerics(tb, "control", {"h_ref_km", "band_km", "altitude_radius_km", "corrector_tolerance_m",
-                                    "corrector_perturbation_mps", "corrector_max_iterations", "burn_isp_s"}, s);
+                                    "corrector_perturbation_mps", "corrector_max_iterations", "burn_isp_s",
+                                    "burn_magnitude_sigma", "burn_pointing_sigma_deg"}, s);
     if (auto* n = tb.get("prediction")) c.prediction = p.string(*n, "control.prediction", {"osculating", "propagate"});
     if (auto* n = tb.get("max_maneuvers")) c.max_maneuvers = static_cast<int>(p.integer(*n, "control.max_maneuvers", 1, 100000));
     if (auto* n = tb.get("shadow")) c.shadow = p.string(*n, "control.shadow", {"cylindrical", "conical", "none"});
@@ -206,6 +213,13 @@ void LunarKind::check(const Scenario& sc, const CampaignParser& p) const {
   req(x.tolerance > 0 && x.tolerance <= 1e-3, "integrator.tolerance", "must be in (0, 1e-3]");
   req(x.max_steps >= 1 && x.max_steps <= 1e12, "integrator.max_steps", "must be in [1, 1e12]");
   req(x.step_s > 0 && x.step_s <= 600, "integrator.step_s", "must be in (0, 600] seconds");
+  req(x.absolute_tolerance >= 0 && x.absolute_tolerance <= 1e-3, "integrator.absolute_tolerance", "must be in [0, 1e-3] (0: no floor)");
+  req(x.initial_step_s > 0 && x.initial_step_s <= 86400, "integrator.initial_step_s", "must be in (0, 86400] seconds");
+  req(x.max_step_s == 0 || (x.max_step_s >= x.initial_step_s && x.max_step_s <= 86400), "integrator.max_step_s",
+      "must be 0 (no limit) or in [initial_step_s, 86400] seconds");
+  req(x.love_k2 >= 0 && x.love_k2 < 2, "perturbations.love_k2", "must be in [0, 2) (the Moon's is about 0.024)");
+  req(x.area_m2 >= 0 && std::isfinite(x.area_m2), "spacecraft.area_m2", "must be >= 0");
+  req(x.cr >= 0 && x.cr <= 2, "spacecraft.cr", "must be in [0, 2] (1: absorber, 2: mirror)");
   req(x.mass_kg > 0 && std::isfinite(x.mass_kg), "spacecraft.mass_kg", "must be positive");
   req(x.fuel_kg >= 0 && x.fuel_kg < x.mass_kg, "spacecraft.fuel_kg", "must be >= 0 and below mass_kg");
   req(x.thrust_mN >= 0 && std::isfinite(x.thrust_mN), "spacecraft.thrust_mN", "must be >= 0");
@@ -224,6 +238,8 @@ void LunarKind::check(const Scenario& sc, const CampaignParser& p) const {
   req(x.corrector_max_iterations >= 2 && x.corrector_max_iterations <= 10000 && x.corrector_max_iterations == std::floor(x.corrector_max_iterations),
       "control.corrector_max_iterations", "must be an integer in [2, 10000]");
   req(x.burn_isp_s >= 0, "control.burn_isp_s", "must be >= 0 (0: no mass model)");
+  req(x.burn_magnitude_sigma >= 0 && x.burn_magnitude_sigma < 0.5, "control.burn_magnitude_sigma", "must be in [0, 0.5) (a fraction of the burn)");
+  req(x.burn_pointing_sigma_deg >= 0 && x.burn_pointing_sigma_deg < 30, "control.burn_pointing_sigma_deg", "must be in [0, 30) degrees");
 }
 
 void LunarKind::check_campaign(const Campaign&, const CampaignParser&) const {}
@@ -294,8 +310,10 @@ void LunarKind::finish(const Campaign& c, const std::filesystem::path& results) 
   io::TableColumn apsis{"apsis", "", "apoapsis or periapsis", true, {}, {}}, dv{"delta_v_mps", "m/s", "signed, along the velocity", false, {}, {}};
   io::TableColumn it{"iterations", "1", "corrector iterations", false, {}, {}}, alt{"achieved_altitude_km", "km", "altitude reached at the targeted apsis", false, {}, {}};
   io::TableColumn day{"t_days", "day", "days since the campaign epoch", false, {}, {}};
+  io::TableColumn planned{"planned_delta_v_mps", "m/s", "the corrector's burn before execution errors", false, {}, {}};
   const std::size_t ot = sc.offset("maneuver_t_days"), od = sc.offset("maneuver_dv_mps"), oa = sc.offset("maneuver_apsis");
   const std::size_t oi = sc.offset("maneuver_iterations"), oh = sc.offset("maneuver_altitude_km");
+  const std::size_t op = sc.offset("maneuver_planned_dv_mps");
   const std::size_t M = static_cast<std::size_t>(settings_.max_maneuvers);
   for (const io::SampleRow& r : rc.rows) {
     if (r.status == io::SampleStatus::kPending) continue;
@@ -307,9 +325,10 @@ void LunarKind::finish(const Campaign& c, const std::filesystem::path& results) 
       dv.values.push_back(r.values[od + k]);
       it.values.push_back(r.values[oi + k]);
       alt.values.push_back(r.values[oh + k]);
+      planned.values.push_back(r.values[op + k]);
     }
   }
-  io::write_table(results, "maneuvers", {sample, utc, day, apsis, dv, it, alt});
+  io::write_table(results, "maneuvers", {sample, utc, day, apsis, dv, planned, it, alt});
 }
 
 io::SampleRow LunarKind::fly(const Campaign& c, const campaigns::KindModels& m, const Scenario& s, std::size_t index,

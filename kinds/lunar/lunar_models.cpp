@@ -128,7 +128,10 @@ LunarModels::LunarModels(const Campaign& c, const io::DataPath& data, bool build
                   {"epoch_utc", L.epoch_utc},
                   {"ephemeris", L.ephemeris},
                   {"orientation", L.orientation},
-                  {"control_law", L.law}};
+                  {"control_law", L.law},
+                  {"integrator_error_control", L.error_control},
+                  {"srp", L.srp ? "cannonball, conical shadow of the Moon and the Earth, geometric Sun, L = 3.839e26 W" : "off"},
+                  {"solid_tide", L.solid_tide ? "degree 2, Earth and Sun, elastic, full tide (permanent part not removed)" : "off"}};
   number_attrs = {{"gravity_degree", base.degree}, {"gravity_order", base.order}};
 }
 
