@@ -50,23 +50,25 @@ void print_rows(const std::filesystem::path& file, std::ostream& out, std::size_
   std::vector<std::string> cols;
   for (const io::ResultColumn& col : schema.columns)
     if (col.summary && col.width == 1) cols.push_back(col.name);
+  // Each column at least two characters wider than its name, so long names stay apart.
+  auto width_of = [](const std::string& name, int least) { return std::max(least, static_cast<int>(name.size()) + 2); };
   out << std::setw(6) << "sample";
-  for (std::size_t k : varying) out << std::setw(18) << s.inputs[k].name;
+  for (std::size_t k : varying) out << std::setw(width_of(s.inputs[k].name, 18)) << s.inputs[k].name;
   out << std::setw(13) << "status";
-  for (const std::string& col : cols) out << std::setw(17) << col;
+  for (const std::string& col : cols) out << std::setw(width_of(col, 17)) << col;
   out << std::setw(17) << "wall_seconds" << "\n";
-  auto cell = [&](double v) {
-    out << std::setw(17);
+  auto cell = [&](double v, int width) {
+    out << std::setw(width);
     if (std::isnan(v)) out << "-";
     else out << std::fixed << std::setprecision(4) << v << std::defaultfloat;
   };
   for (std::size_t r = 0; r < s.n_samples && r < max_rows; ++r) {
     const io::SampleRow& row = s.rows[r];
     out << std::setw(6) << r;
-    for (std::size_t k : varying) out << std::setw(18) << std::setprecision(6) << s.inputs[k].values[r];
+    for (std::size_t k : varying) out << std::setw(width_of(s.inputs[k].name, 18)) << std::setprecision(6) << s.inputs[k].values[r];
     out << std::setw(13) << kStatus[status_of(row)];
-    for (const std::string& col : cols) cell(row.get(schema, col));
-    cell(row.wall_seconds);
+    for (const std::string& col : cols) cell(row.get(schema, col), width_of(col, 17));
+    cell(row.wall_seconds, 17);
     out << "\n";
     if (!row.message.empty()) out << "        message: " << row.message << "\n";
   }

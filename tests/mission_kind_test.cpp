@@ -383,3 +383,38 @@ TEST(MissionKind, SrpAndSolidTideMoveTheOrbitByTheirSize) {
     EXPECT_EQ(f.contents.attrs.strings.at("integrator_error_control"), "relative_state");
   }
 }
+
+// frozen_correction = "averaged": the flown orbit's osculating e-vector, averaged over the month
+// from the results file's own trajectory, sits on the theory's frozen point (within 2e-5; the
+// trajectory's 10-minute sampling against the corrector's 60 s grid), where the default (mean
+// elements flown as osculating) misses it by more than 1e-3 at a = 1861 km, i = 84 deg.
+TEST(MissionKind, FrozenAveragingCorrectionPutsTheMeanOnTheFrozenPoint) {
+  const fs::path dir = perilune::testing::temp_dir("frozen_avg");
+  const std::string base =
+      "[campaign]\nmax_days = 30.0\n[orbit]\na_km = 1861.0\ni_deg = 84.0\nfrozen = true\nfrozen_model = \"LP150Q-zonals50.cof\"\n"
+      "[gravity]\nmodel = \"LP165P\"\ndegree = 20\n[integrator]\ntolerance = 1e-10\n"
+      "[output]\ntrajectory_step_min = 10.0\ntrajectory = [\"e\", \"argp_deg\"]\n";
+  auto mean_evector = [&](const std::string& name, const std::string& extra) {
+    std::string text = base;
+    text.insert(text.find("[gravity]"), extra);
+    const fs::path c = write(dir, name + ".toml", text);
+    EXPECT_EQ(run_perilune({"run", c, "--out", dir / (name + ".h5")}).exit_status, 0);
+    const auto f = read_file(dir / (name + ".h5"));
+    const auto& tr = f.contents.rows.at(0).trajectory;
+    double sx = 0, sy = 0;
+    std::size_t n = 0;
+    for (std::size_t k = 0; k < tr[0].size(); ++k) {
+      if (!std::isfinite(tr[0][k])) continue;
+      sx += tr[0][k] * std::cos(tr[1][k] * M_PI / 180.0);
+      sy += tr[0][k] * std::sin(tr[1][k] * M_PI / 180.0);
+      ++n;
+    }
+    return std::pair{sx / static_cast<double>(n), sy / static_cast<double>(n)};
+  };
+  const double e_frozen = 0.00357689;  // the theory at (1861 km, 84 deg), argp 90 (docs/frozen-orbits.md)
+  const auto corrected = mean_evector("corrected", "frozen_correction = \"averaged\"\n");
+  EXPECT_NEAR(corrected.first, 0.0, 2e-5);
+  EXPECT_NEAR(corrected.second, e_frozen, 2e-5);
+  const auto plain = mean_evector("plain", "");
+  EXPECT_GT(std::hypot(plain.first, plain.second - e_frozen), 1e-3);
+}

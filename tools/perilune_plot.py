@@ -21,6 +21,9 @@
     perilune-plot evector FILE.h5 --out PNG                   e-vector contour diagrams (its --sigma values)
     perilune-plot deadband FILE.h5 [--sample K] --out PNG    deadband station-keeping: osculating apsis
                                                               altitudes with the band and the burns
+    perilune-plot budget FILE.h5 --out PNG                   deadband: the month's delta-V and burn count over
+                                                              the h_ref x band grid (bars; the table is also
+                                                              printed, as Markdown, to stdout)
     perilune-plot zvc --c C [--a-lt A] [--alpha-deg X] [--mu M] [--perilune BIN] --out PNG
                                                               cr3bp: zero-velocity curve 2 Omega + 2 a.r = C,
                                                               forbidden region shaded, equilibria marked
@@ -282,6 +285,45 @@ def plot_deadband(args):
         fig.savefig(args.out, dpi=110)
 
 
+def plot_budget(args):
+    with h5py.File(args.file, "r", swmr=True) as f:
+        h = f["inputs/control_h_ref_km"][...]
+        b = f["inputs/control_band_km"][...]
+        r = f["results"]
+        done = np.isin(r["status"][...], (1, 2))
+        dv, n = r["total_delta_v_mps"][...], r["maneuver_count"][...]
+        hs, bs = np.unique(h[done]), np.unique(b[done])
+        if hs.size == 0:
+            sys.exit(f"{args.file}: no finished deadband samples")
+        mean = np.full((hs.size, bs.size), np.nan)
+        count = np.full((hs.size, bs.size), np.nan)
+        samples = np.zeros((hs.size, bs.size), dtype=int)
+        print(f"| h_ref [km] | band [km] | samples | burns (mean) | total delta-V [m/s] (mean) | per burn [m/s] |")
+        print("|---|---|---|---|---|---|")
+        for i, hv in enumerate(hs):
+            for j, bv in enumerate(bs):
+                sel = done & (h == hv) & (b == bv)
+                samples[i, j] = sel.sum()
+                if sel.any():
+                    mean[i, j], count[i, j] = dv[sel].mean(), n[sel].mean()
+                    print(f"| {hv:g} | +-{bv:g} | {sel.sum()} | {count[i, j]:.1f} | {mean[i, j]:.2f} | {mean[i, j] / count[i, j]:.2f} |")
+        fig, ax = plt.subplots(figsize=(8, 4.5))
+        width = 0.8 / bs.size
+        for j, bv in enumerate(bs):
+            x = np.arange(hs.size) + (j - (bs.size - 1) / 2) * width
+            bars = ax.bar(x, mean[:, j], width, label=f"band +-{bv:g} km")
+            for xi, yi, ci in zip(x, mean[:, j], count[:, j]):
+                if np.isfinite(yi):
+                    ax.annotate(f"{ci:.0f}", (xi, yi), ha="center", va="bottom", fontsize=7)
+        ax.set_xticks(np.arange(hs.size), [f"{v:g}" for v in hs])
+        ax.set_xlabel("reference altitude h_ref [km]")
+        ax.set_ylabel("total delta-V [m/s] (mean over samples)")
+        ax.legend(fontsize=8)
+        ax.set_title(title_of(f, ": delta-V budget (numbers: burns)"), fontsize=9)
+        fig.tight_layout()
+        fig.savefig(args.out, dpi=110)
+
+
 def plot_zvc(args):
     mu, a_lt, alpha = args.mu, args.a_lt, np.radians(args.alpha_deg)
     binary = args.perilune or os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "build", "bin", "perilune")
@@ -313,7 +355,7 @@ def plot_zvc(args):
 def main():
     p = argparse.ArgumentParser(prog="perilune-plot", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = p.add_subparsers(dest="kind", required=True)
-    for name in ("elements", "histogram", "lifetime-map", "inclination-scan", "poincare", "orbits", "frozen", "evector", "deadband"):
+    for name in ("elements", "histogram", "lifetime-map", "inclination-scan", "poincare", "orbits", "frozen", "evector", "deadband", "budget"):
         s = sub.add_parser(name)
         s.add_argument("file")
         s.add_argument("--out", required=True)
@@ -331,7 +373,7 @@ def main():
     args = p.parse_args()
     {"elements": plot_elements, "histogram": plot_histogram, "lifetime-map": plot_map,
      "inclination-scan": plot_inclination_scan, "poincare": plot_poincare, "orbits": plot_orbits, "zvc": plot_zvc, "frozen": plot_frozen,
-     "evector": plot_evector, "deadband": plot_deadband}[args.kind](args)
+     "evector": plot_evector, "deadband": plot_deadband, "budget": plot_budget}[args.kind](args)
     print(f"wrote {args.out}")
 
 

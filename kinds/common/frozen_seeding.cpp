@@ -5,6 +5,21 @@
 
 namespace perilune::kinds {
 
+std::optional<FrozenMean> frozen_mean_elements(const models::AveragedZonalHill& theory, double a, double i,
+                                               const std::string& branch) {
+  const double e_imp = 1.0 - theory.radius() / a;
+  const std::vector<models::FrozenOrbit> roots = models::frozen_orbits(theory, a, i, 1.25 * e_imp, 300);
+  const models::FrozenOrbit* best = nullptr;
+  for (const models::FrozenOrbit& r : roots) {
+    if (r.impact) continue;
+    if (branch == "argp_90" && r.argp_deg != 90.0) continue;
+    if (branch == "argp_270" && r.argp_deg != 270.0) continue;
+    if (!best || r.e < best->e) best = &r;
+  }
+  if (!best) return std::nullopt;
+  return FrozenMean{best->e, best->argp_deg, best->stable};
+}
+
 bool wants_frozen(const campaigns::Campaign& c, const FrozenKeys& keys) {
   const std::size_t kf = c.key_index(keys.frozen);
   if (c.base[kf] == 1.0) return true;
@@ -30,15 +45,7 @@ void seed_frozen(campaigns::Campaign& c, const models::AveragedZonalHill& theory
       const double a = s[ka], i = s[ki];
       auto it = solved.find({a, i});
       if (it == solved.end()) {
-        const double e_imp = 1.0 - theory.radius() / a;
-        const std::vector<models::FrozenOrbit> roots = models::frozen_orbits(theory, a, i, 1.25 * e_imp, 300);
-        const models::FrozenOrbit* best = nullptr;
-        for (const models::FrozenOrbit& r : roots) {
-          if (r.impact) continue;
-          if (branch == "argp_90" && r.argp_deg != 90.0) continue;
-          if (branch == "argp_270" && r.argp_deg != 270.0) continue;
-          if (!best || r.e < best->e) best = &r;
-        }
+        const std::optional<FrozenMean> best = frozen_mean_elements(theory, a, i, branch);
         if (!best)
           throw campaigns::CampaignError(c.path.string() + ": key '" + keys.frozen + "': no non-impact frozen orbit" +
                                          (branch == "lowest_e" ? std::string() : " on branch " + branch) + " at a = " +

@@ -8,6 +8,7 @@
 // non-impact frozen orbits, or the lowest-e one with argp 90 ("argp_90") or 270 ("argp_270").
 // No frozen orbit at (a, i) (a gap of the e-I diagram) is a CampaignError naming the key.
 #include <iosfwd>
+#include <optional>
 #include <string>
 
 #include "campaigns/campaign.hpp"
@@ -18,6 +19,14 @@ namespace perilune::kinds {
 struct FrozenKeys {
   std::string frozen = "orbit.frozen", a = "orbit.a_km", i = "orbit.i_deg", e = "orbit.e", argp = "orbit.argp_deg";
 };
+
+// The frozen orbit (e, argp deg) of `branch` at (a, i), or nothing in a gap.
+struct FrozenMean {
+  double e, argp_deg;
+  bool stable;
+};
+std::optional<FrozenMean> frozen_mean_elements(const models::AveragedZonalHill& theory, double a_km, double i_deg,
+                                               const std::string& branch);
 
 // True when some sample of the campaign asks for seeding.
 bool wants_frozen(const campaigns::Campaign& c, const FrozenKeys& keys = {});

@@ -239,11 +239,12 @@ engine::PropagationOutcome<LunarDynamics::kDim> propagate(
   return prop.run(dyn, 0.0, y0, t_end, detectors, handlers);
 }
 
-ScenarioSetup::ScenarioSetup(const Campaign& c, const LunarModels& m, const LunarInputs& s, std::size_t sample_index)
-    : ScenarioSetup(c, m, s, initial_state_of(c, m, s), sample_index) {}
+ScenarioSetup::ScenarioSetup(const Campaign& c, const LunarModels& m, const LunarInputs& s, std::size_t sample_index,
+                             bool coast)
+    : ScenarioSetup(c, m, s, initial_state_of(c, m, s), sample_index, coast) {}
 
 ScenarioSetup::ScenarioSetup(const Campaign& c, const LunarModels& m, const LunarInputs& s, const InitialState& x0,
-                             std::size_t sample_index)
+                             std::size_t sample_index, bool coast)
     : dyn(m.kernel(static_cast<int>(s.degree), static_cast<int>(s.order)), m.environment(), perturbations_of(c, s),
           m.epoch().tdb_seconds_since_j2000(),
           models::Spacecraft{s.mass_kg, s.fuel_kg, s.thrust_mN, s.isp_s}, shadow_of(c), m.equator_to_icrf()) {
@@ -266,7 +267,10 @@ ScenarioSetup::ScenarioSetup(const Campaign& c, const LunarModels& m, const Luna
     owned.push_back(std::move(impact));
   }
   // The deadband strategy's corrector flies copies of this setup's dynamics, so it is built here.
-  strategy = lunar_settings(c).law == "deadband" ? make_deadband(c, s, sample_index) : make_strategy(c, s, m, x0.r_km, x0.v_kms);
+  if (coast)
+    strategy = std::make_unique<models::NoMaintenance>();
+  else
+    strategy = lunar_settings(c).law == "deadband" ? make_deadband(c, s, sample_index) : make_strategy(c, s, m, x0.r_km, x0.v_kms);
   strategy->attach(dyn, y0, log, owned);
   for (auto& d : owned) detectors.push_back(d.get());
 }

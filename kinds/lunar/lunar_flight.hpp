@@ -70,8 +70,10 @@ std::unique_ptr<models::MaintenanceStrategy> make_strategy(const campaigns::Camp
 // initial state and mode, the strategy and the detectors (impact, then the strategy's),
 // ready for a propagator. Benches fly the same set-up with other integrators.
 struct ScenarioSetup {
-  // sample_index seeds the per-burn execution errors of law "deadband" (with the campaign seed).
-  ScenarioSetup(const campaigns::Campaign& c, const LunarModels& m, const LunarInputs& s, std::size_t sample_index = 0);
+  // sample_index seeds the per-burn execution errors of law "deadband" (with the campaign seed);
+  // coast: fly without the campaign's maintenance law (the frozen-orbit averaging flights).
+  ScenarioSetup(const campaigns::Campaign& c, const LunarModels& m, const LunarInputs& s, std::size_t sample_index = 0,
+                bool coast = false);
   ScenarioSetup(const ScenarioSetup&) = delete;
   ScenarioSetup& operator=(const ScenarioSetup&) = delete;
 
@@ -81,7 +83,7 @@ struct ScenarioSetup {
 
  private:
   ScenarioSetup(const campaigns::Campaign& c, const LunarModels& m, const LunarInputs& s, const InitialState& x0,
-                std::size_t sample_index);
+                std::size_t sample_index, bool coast);
 
  public:
   models::LunarDynamics dyn;

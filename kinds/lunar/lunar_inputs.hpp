@@ -95,6 +95,10 @@ struct LunarSettings {
   std::string frozen_model;
   int frozen_degree = 0;
   std::string frozen_branch = "lowest_e";  // or "argp_90", "argp_270"
+  // "none" (mean elements flown as osculating) or "averaged" (kinds/lunar/frozen_averaging.hpp),
+  // with the averaging window of each flight.
+  std::string frozen_correction = "none";
+  double frozen_average_days = 30.0;
   // law "deadband": the apsis prediction ("osculating" or "propagate") and the most
   // maneuvers a sample records in /results/maneuver_* (and /maneuvers).
   std::string prediction = "osculating";

@@ -7,6 +7,7 @@
 #include "campaigns/campaign_parser.hpp"
 #include "engine/time_scales.hpp"
 #include "io/results_file.hpp"
+#include "kinds/lunar/frozen_averaging.hpp"
 #include "kinds/lunar/lunar_columns.hpp"
 #include "kinds/lunar/lunar_flight.hpp"
 #include "kinds/lunar/lunar_models.hpp"
@@ -43,7 +44,7 @@ void LunarKind::parse(const toml::table& root, CampaignParser& p, Scenario& s) {
   if (auto* t = root.get("orbit")) {
     const auto& tb = p.table(*t, "orbit");
     p.check_keys(tb, "orbit", {"frame", "a_km", "e", "i_deg", "raan_deg", "argp_deg", "mean_anomaly_deg", "frozen",
-                               "frozen_model", "frozen_degree", "frozen_branch"});
+                               "frozen_model", "frozen_degree", "frozen_branch", "frozen_correction", "frozen_average_days"});
     if (auto* n = tb.get("frame")) c.frame = p.string(*n, "orbit.frame", {"moon_equator_epoch", "icrf"});
     p.read_numerics(tb, "orbit", {"a_km", "e", "i_deg", "raan_deg", "argp_deg", "mean_anomaly_deg"}, s);
     if (auto* n = tb.get("frozen")) {
@@ -54,6 +55,12 @@ void LunarKind::parse(const toml::table& root, CampaignParser& p, Scenario& s) {
     if (auto* n = tb.get("frozen_model")) c.frozen_model = p.string(*n, "orbit.frozen_model");
     if (auto* n = tb.get("frozen_degree")) c.frozen_degree = static_cast<int>(p.integer(*n, "orbit.frozen_degree", 2, 3000));
     if (auto* n = tb.get("frozen_branch")) c.frozen_branch = p.string(*n, "orbit.frozen_branch", {"lowest_e", "argp_90", "argp_270"});
+    if (auto* n = tb.get("frozen_correction")) c.frozen_correction = p.string(*n, "orbit.frozen_correction", {"none", "averaged"});
+    if (auto* n = tb.get("frozen_average_days")) {
+      c.frozen_average_days = p.number(*n, "orbit.frozen_average_days");
+      if (!(c.frozen_average_days >= 1.0 && c.frozen_average_days <= 365.0))
+        p.fail(n->source(), "orbit.frozen_average_days", "must be in [1, 365] days");
+    }
   }
 
   const std::size_t degree = lunar_key_index("gravity.degree"), order = lunar_key_index("gravity.order");
@@ -255,6 +262,8 @@ std::vector<std::string> LunarKind::default_trajectory() const {
 campaigns::StatisticsSpec LunarKind::statistics() const {
   campaigns::StatisticsSpec s;
   s.metrics = {"lifetime_days", "maintenance_days", "fuel_used_kg"};
+  // Impulsive maintenance: the budget is the quantity a dispersion campaign asks about.
+  if (settings_.law == "deadband") s.metrics.insert(s.metrics.end(), {"total_delta_v_mps", "maneuver_count"});
   s.proportions.push_back({"impacted_with_fuel_left", [](const io::SampleRow& r, const io::ResultSchema& sc) {
                              return r.status == io::SampleStatus::kImpact && r.get(sc, "maintenance_days") > 0 &&
                                     std::isnan(r.get(sc, "fuel_depleted_days"));
@@ -294,7 +303,12 @@ std::unique_ptr<campaigns::KindModels> LunarKind::build_models(const Campaign& c
 std::vector<io::FixedDataset> LunarKind::prepare(Campaign& c, const campaigns::KindModels& m, int threads, std::ostream& log,
                                                  const std::atomic<bool>* cancel) const {
   const LunarModels& lm = dynamic_cast<const LunarModels&>(m);
-  if (lm.frozen_theory()) kinds::seed_frozen(c, *lm.frozen_theory(), settings_.frozen_branch, log);
+  if (lm.frozen_theory()) {
+    kinds::seed_frozen(c, *lm.frozen_theory(), settings_.frozen_branch, log);
+    if (settings_.frozen_correction == "averaged")
+      correct_frozen_by_averaging(c, lm, *lm.frozen_theory(), settings_.frozen_branch, {settings_.frozen_average_days, 6, 1e-6},
+                                  log, cancel);
+  }
   if (!settings_.tuning.enabled) return {};
   return tuning_datasets(tune_campaign(c, lm, threads, log, cancel));
 }

@@ -119,7 +119,9 @@ LunarModels::LunarModels(const Campaign& c, const io::DataPath& data, bool build
     const double nu = L.earth ? 2.0 * M_PI / (27.321661 * 86400.0) : 0.0;
     frozen_ = std::make_unique<models::AveragedZonalHill>(zf.mu_km3s2, zf.radius_km, cn, nu);
     std::ostringstream o;
-    o << "frozen seeding from " << zf.name << " " << n << "x0" << (L.earth ? " + Hill (Earth)" : "") << ", branch " << L.frozen_branch;
+    o << "frozen seeding from " << zf.name << " " << n << "x0" << (L.earth ? " + Hill (Earth)" : "") << ", branch " << L.frozen_branch
+      << (L.frozen_correction == "averaged" ? ", mean-to-osculating by averaging over " + std::to_string(L.frozen_average_days) + " d flights"
+                                             : ", mean elements as osculating");
     notes.push_back(o.str());
   }
   string_attrs = {{"gravity_model", field_.name},

@@ -25,11 +25,14 @@ plot="$root/tools/perilune-plot"
 "$plot" evector "$dir/frozen.h5" --out "$dir/evector.png"
 "$bin" run "$root/campaigns/presets/song2019-quick.toml" --out "$dir/song.h5" --progress none > /dev/null 2>&1
 "$plot" deadband "$dir/song.h5" --sample 0 --out "$dir/deadband.png"
-for png in map map20 lower scan elements hist poincare orbits zvc frozen evector deadband; do
+# The budget table: one Markdown row per (h_ref, band) of the quick grid (2 x 2).
+rows=$("$plot" budget "$dir/song.h5" --out "$dir/budget.png" | grep -c '^| [0-9]')
+[ "$rows" -eq 4 ] || { echo "budget table has $rows rows, expected 4"; exit 1; }
+for png in map map20 lower scan elements hist poincare orbits zvc frozen evector deadband budget; do
   size=$(stat -c %s "$dir/$png.png")
   [ "$size" -gt 15000 ] || { echo "$png.png too small ($size bytes)"; exit 1; }
 done
-echo "12 plots rendered"
+echo "13 plots rendered"
 # perilune-compare: a file against itself is identical; against a different thrust level of the
 # same map it is not (the comparison can fail), and samples are matched by their grid inputs.
 cmp="$root/tools/perilune-compare"
