@@ -17,6 +17,7 @@
 #include "apps/columns_printer.hpp"
 #include "apps/cr3bp_commands.hpp"
 #include "apps/frozen_command.hpp"
+#include "apps/mpi_run.hpp"
 #include "apps/summary_printer.hpp"
 #include "campaigns/campaign.hpp"
 #include "campaigns/campaign_runner.hpp"
@@ -156,6 +157,22 @@ int main(int argc, char** argv) {
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+#ifdef PERILUNE_MPI
+  // Under mpirun/srun, `run` is one rank of an MPI campaign: rank 0 writes, the others fly.
+  std::unique_ptr<campaigns::MpiSession> mpi;
+  if (*run && campaigns::launched_by_mpi()) {
+    mpi = std::make_unique<campaigns::MpiSession>(&argc, &argv);
+    if (mpi->rank() > 0) {
+      try {
+        return apps::run_mpi_worker(data_path(data_dir), threads, &g_stop);
+      } catch (const std::exception& e) {
+        std::cerr << "error (rank " << mpi->rank() << "): " << e.what() << "\n";
+        return 1;
+      }
+    }
+  }
+  apps::MpiStartGuard mpi_start(mpi.get());
+#endif
   try {
     if (*frozen) {
       fz.earth = !no_earth;
@@ -256,11 +273,22 @@ int main(int argc, char** argv) {
     opt.extra = prepared;
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
+#ifdef PERILUNE_MPI
+    std::unique_ptr<campaigns::MpiDispatcher> dispatcher;
+    if (mpi && mpi->size() > 1) {
+      dispatcher = std::make_unique<campaigns::MpiDispatcher>(mpi->size());
+      opt.executor = dispatcher.get();
+      mpi_start.start(c);
+    }
+#endif
     opt.progress = progress == "bar" ? campaigns::ProgressMode::kBar
                    : progress == "log" ? campaigns::ProgressMode::kLog
                    : progress == "none" ? campaigns::ProgressMode::kNone
                                         : campaigns::ProgressMode::kAuto;
     const auto s = campaigns::run_campaign(c, *models, opt, std::cerr);
+#ifdef PERILUNE_MPI
+    if (dispatcher) apps::print_dispatcher_stats(*dispatcher, s.n_run, mpi->size(), std::cerr);
+#endif
     std::cout << "\n";
     apps::print_summary(out, std::cout, 20);
     std::cout << "\nwall time: " << std::fixed << std::setprecision(2) << s.wall_seconds + setup << " s ("

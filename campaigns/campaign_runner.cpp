@@ -197,6 +197,39 @@ std::vector<io::SampleRow> rows_to_resume(const Campaign& c, const io::ResultSch
 
 }  // namespace
 
+io::SampleRow fly_or_fail(const Campaign& c, const KindModels& m, std::size_t k, const std::atomic<bool>* cancel,
+                          const io::ResultSchema& schema) {
+  io::SampleRow r;
+  r.index = k;
+  if (cancel && cancel->load()) {
+    r.status = io::SampleStatus::kPending;
+    return r;
+  }
+  try {
+    r = c.kind->fly(c, m, c.sample(k), k, cancel, true);
+  } catch (const std::exception& e) {
+    // A sample that cannot be flown is recorded as failed; the campaign goes on.
+    r = io::SampleRow{};
+    r.index = k;
+    r.status = io::SampleStatus::kFailed;
+    r.stop_event = "error";
+    r.message = e.what();
+    r.values = schema.blank_values();
+  }
+  return r;
+}
+
+void ThreadExecutor::run(const Campaign& c, const KindModels& m, const std::vector<std::size_t>& todo, int threads,
+                         const std::atomic<bool>* cancel, const std::function<void(io::SampleRow&&)>& deliver) {
+  const io::ResultSchema schema = c.kind->schema(c);
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, todo.size(), 1), [&](const auto& range) {
+      for (std::size_t k = range.begin(); k != range.end(); ++k) deliver(fly_or_fail(c, m, todo[k], cancel, schema));
+    });
+  });
+}
+
 RunSummary run_campaign(const Campaign& c, const KindModels& m, const RunOptions& o, std::ostream& log) {
   const auto t0 = std::chrono::steady_clock::now();
   RunSummary sum;
@@ -249,32 +282,10 @@ RunSummary run_campaign(const Campaign& c, const KindModels& m, const RunOptions
 
   tbb::concurrent_bounded_queue<io::SampleRow> queue;
   queue.set_capacity(4 * sum.threads + 4);
+  ThreadExecutor threaded;
+  SampleExecutor& executor = o.executor ? *o.executor : threaded;
   std::thread workers([&] {
-    tbb::task_arena arena(sum.threads);
-    arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, todo.size(), 1), [&](const auto& range) {
-        for (std::size_t k = range.begin(); k != range.end(); ++k) {
-          io::SampleRow r;
-          r.index = todo[k];
-          if (o.cancel && o.cancel->load()) {
-            r.status = io::SampleStatus::kPending;
-          } else {
-            try {
-              r = c.kind->fly(c, m, c.sample(todo[k]), todo[k], o.cancel, true);
-            } catch (const std::exception& e) {
-              // A sample that cannot be flown is recorded as failed; the campaign goes on.
-              r = io::SampleRow{};
-              r.index = todo[k];
-              r.status = io::SampleStatus::kFailed;
-              r.stop_event = "error";
-              r.message = e.what();
-              r.values = schema.blank_values();
-            }
-          }
-          queue.push(std::move(r));
-        }
-      });
-    });
+    executor.run(c, m, todo, sum.threads, o.cancel, [&](io::SampleRow&& r) { queue.push(std::move(r)); });
   });
 
   const bool tty = isatty(STDERR_FILENO);

@@ -13,6 +13,7 @@
 // abandon those in flight (they stay pending) and close the file consistently.
 #include <atomic>
 #include <filesystem>
+#include <functional>
 #include <iosfwd>
 #include <stdexcept>
 #include <string>
@@ -31,6 +32,31 @@ class RunRefused : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Where the samples are flown: this process's TBB threads (the default, ThreadExecutor) or
+// other processes (campaigns/mpi_campaign.hpp). The writer, checkpoints, progress, resume and
+// statistics stay in run_campaign whichever executor flies.
+class SampleExecutor {
+ public:
+  virtual ~SampleExecutor() = default;
+  // Flies every index of `todo` (listed longest expected cost first) and hands each row -
+  // final, failed, or pending when cancelled - to `deliver` exactly once per index. deliver is
+  // thread-safe and may be called from several threads at once.
+  virtual void run(const Campaign& c, const KindModels& m, const std::vector<std::size_t>& todo, int threads,
+                   const std::atomic<bool>* cancel, const std::function<void(io::SampleRow&&)>& deliver) = 0;
+};
+
+// Flies todo on `threads` TBB threads of this process.
+class ThreadExecutor final : public SampleExecutor {
+ public:
+  void run(const Campaign& c, const KindModels& m, const std::vector<std::size_t>& todo, int threads,
+           const std::atomic<bool>* cancel, const std::function<void(io::SampleRow&&)>& deliver) override;
+};
+
+// Sample k flown by its kind; a sample that throws is recorded as failed with the reason (the
+// campaign goes on), one not started because of `cancel` is pending.
+io::SampleRow fly_or_fail(const Campaign& c, const KindModels& m, std::size_t k, const std::atomic<bool>* cancel,
+                          const io::ResultSchema& schema);
+
 struct RunOptions {
   std::filesystem::path out;
   int threads = 0;  // 0: every CPU this process may use
@@ -40,6 +66,7 @@ struct RunOptions {
   ProgressMode progress = ProgressMode::kAuto;
   const std::atomic<bool>* cancel = nullptr;
   std::vector<io::FixedDataset> extra;  // e.g. /tuning (MissionKind::prepare), written with the layout
+  SampleExecutor* executor = nullptr;   // nullptr: a ThreadExecutor with `threads`
 };
 
 struct RunSummary {

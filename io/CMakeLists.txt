@@ -8,6 +8,7 @@ add_library(perilune_io
   gravity_readers.cpp
   chebyshev_file.cpp
   result_schema.cpp
+  sample_row_codec.cpp
   results_file.cpp
 )
 target_include_directories(perilune_io PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${HDF5_INCLUDE_DIRS})

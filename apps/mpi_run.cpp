@@ -1,0 +1,39 @@
+#include "apps/mpi_run.hpp"
+
+#ifdef PERILUNE_MPI
+#include <iomanip>
+
+#include "campaigns/campaign.hpp"
+#include "campaigns/campaign_runner.hpp"
+#include "campaigns/mission_kind.hpp"
+
+namespace perilune::apps {
+
+int run_mpi_worker(const io::DataPath& data, int threads, const std::atomic<bool>* cancel) {
+  const campaigns::MpiCampaignMessage msg = campaigns::mpi_receive_campaign(cancel);
+  if (!msg.go) return msg.exit_code;
+  campaigns::Campaign c = campaigns::parse_campaign(msg.text, msg.path);
+  c.overrides = msg.overrides;  // what rank 0's prepare (tuning, frozen seeding) decided
+  const auto models = c.kind->build_models(c, data, true);
+  return campaigns::serve_mpi_worker(c, *models, threads > 0 ? threads : campaigns::available_cpus(), cancel);
+}
+
+MpiStartGuard::~MpiStartGuard() {
+  if (s_ && s_->size() > 1 && !started_) campaigns::mpi_announce_failure(code_, s_->size());
+}
+
+void MpiStartGuard::start(const campaigns::Campaign& c) {
+  if (s_ && s_->size() > 1) campaigns::mpi_announce_campaign(c, s_->size());
+  started_ = true;
+}
+
+void print_dispatcher_stats(const campaigns::MpiDispatcher& d, std::size_t samples, int size, std::ostream& out) {
+  const double n = samples > 0 ? static_cast<double>(samples) : 1.0;
+  out << "mpi: " << size - 1 << " worker rank(s); coordinator received " << d.messages_received() << " messages, "
+      << d.bytes_received() << " bytes (" << std::fixed << std::setprecision(0) << static_cast<double>(d.bytes_received()) / n
+      << " per sample), busy " << std::setprecision(3) << d.busy_seconds() << " s (" << std::setprecision(1)
+      << 1e6 * d.busy_seconds() / n << " us per sample)\n";
+}
+
+}  // namespace perilune::apps
+#endif

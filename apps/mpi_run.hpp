@@ -1,0 +1,37 @@
+#pragma once
+// The command line's side of MPI campaigns (campaigns/mpi_campaign.hpp): the workers' whole
+// run, and rank 0's promise to tell them whether to start. Without PERILUNE_MPI these are
+// not compiled and `perilune run` is the threaded run only.
+#ifdef PERILUNE_MPI
+#include <atomic>
+#include <ostream>
+
+#include "campaigns/mpi_campaign.hpp"
+#include "io/data_path.hpp"
+
+namespace perilune::apps {
+
+// Ranks > 0 of `mpirun -n N perilune run ...`: wait for rank 0's campaign, build the models,
+// fly batches. Returns the exit status (rank 0's when it failed before starting).
+int run_mpi_worker(const io::DataPath& data, int threads, const std::atomic<bool>* cancel);
+
+// Rank 0: unless start() was called, the destructor tells the workers to exit with `code`
+// (a campaign error, an existing output file, ...), so that no worker waits forever.
+class MpiStartGuard {
+ public:
+  explicit MpiStartGuard(const campaigns::MpiSession* s) : s_(s) {}
+  ~MpiStartGuard();
+  void start(const campaigns::Campaign& c);
+  void set_failure_code(int code) { code_ = code; }
+
+ private:
+  const campaigns::MpiSession* s_;
+  bool started_ = false;
+  int code_ = 2;
+};
+
+// One line on the coordinator's work (for docs/performance.md's measurements).
+void print_dispatcher_stats(const campaigns::MpiDispatcher& d, std::size_t samples, int size, std::ostream& out);
+
+}  // namespace perilune::apps
+#endif

@@ -1,0 +1,260 @@
+#include "campaigns/mpi_campaign.hpp"
+
+// The C API only (Open MPI and MPICH would otherwise pull in the deprecated C++ bindings).
+#define OMPI_SKIP_MPICXX 1
+#define MPICH_SKIP_MPICXX 1
+#include <mpi.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+#include "io/sample_row_codec.hpp"
+
+namespace perilune::campaigns {
+namespace {
+
+enum Tag : int { kCampaign = 11, kReady = 12, kBatch = 13, kRows = 14, kStop = 15 };
+
+using Clock = std::chrono::steady_clock;
+
+void check(int rc, const char* what) {
+  if (rc != MPI_SUCCESS) throw std::runtime_error(std::string("MPI error in ") + what);
+}
+
+// Waits for a message from `source` (or any) with MPI_Iprobe and a short sleep, so that a
+// waiting rank leaves its core to the ranks that fly. False when `give_up` says so first.
+template <class GiveUp>
+bool wait_message(int source, MPI_Status& st, GiveUp give_up) {
+  for (;;) {
+    int flag = 0;
+    check(MPI_Iprobe(source, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st), "MPI_Iprobe");
+    if (flag) return true;
+    if (give_up()) return false;
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+}
+
+std::vector<char> receive_bytes(const MPI_Status& st) {
+  int n = 0;
+  check(MPI_Get_count(&st, MPI_BYTE, &n), "MPI_Get_count");
+  std::vector<char> buf(static_cast<std::size_t>(n));
+  check(MPI_Recv(buf.data(), n, MPI_BYTE, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "MPI_Recv");
+  return buf;
+}
+
+void send_bytes(const std::vector<char>& b, int dest, int tag) {
+  check(MPI_Send(b.data(), static_cast<int>(b.size()), MPI_BYTE, dest, tag, MPI_COMM_WORLD), "MPI_Send");
+}
+
+// Plain byte packing for the small control messages.
+struct Packer {
+  std::vector<char> b;
+  template <class T>
+  void put(const T& v) {
+    const std::size_t at = b.size();
+    b.resize(at + sizeof(T));
+    std::memcpy(b.data() + at, &v, sizeof(T));
+  }
+  void put(const std::string& s) {
+    put(static_cast<std::uint64_t>(s.size()));
+    const std::size_t at = b.size();
+    b.resize(at + s.size());
+    if (!s.empty()) std::memcpy(b.data() + at, s.data(), s.size());
+  }
+};
+struct Unpacker {
+  const std::vector<char>& b;
+  std::size_t pos = 0;
+  template <class T>
+  T get() {
+    if (b.size() - pos < sizeof(T)) throw std::runtime_error("truncated MPI control message");
+    T v;
+    std::memcpy(&v, b.data() + pos, sizeof(T));
+    pos += sizeof(T);
+    return v;
+  }
+  std::string get_string() {
+    const auto n = get<std::uint64_t>();
+    if (b.size() - pos < n) throw std::runtime_error("truncated MPI control message");
+    std::string s(b.data() + pos, n);
+    pos += n;
+    return s;
+  }
+};
+
+}  // namespace
+
+bool launched_by_mpi() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_SIZE", "PMI_RANK"})
+    if (const char* s = std::getenv(v); s && *s) return true;
+  return false;
+}
+
+MpiSession::MpiSession(int* argc, char*** argv) {
+  int provided = 0;
+  check(MPI_Init_thread(argc, argv, MPI_THREAD_SERIALIZED, &provided), "MPI_Init_thread");
+  if (provided < MPI_THREAD_SERIALIZED) throw std::runtime_error("this MPI library does not provide MPI_THREAD_SERIALIZED");
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+  MPI_Comm_size(MPI_COMM_WORLD, &size_);
+}
+
+MpiSession::~MpiSession() { MPI_Finalize(); }
+
+void mpi_announce_campaign(const Campaign& c, int size) {
+  Packer p;
+  p.put(std::int32_t{1});
+  p.put(std::int32_t{0});
+  p.put(c.text);
+  p.put(c.path.string());
+  p.put(static_cast<std::uint64_t>(c.overrides.size()));
+  for (const auto& o : c.overrides) {
+    p.put(static_cast<std::uint64_t>(o.size()));
+    for (const auto& [k, v] : o) {
+      p.put(static_cast<std::uint64_t>(k));
+      p.put(v);
+    }
+  }
+  for (int w = 1; w < size; ++w) send_bytes(p.b, w, kCampaign);
+}
+
+void mpi_announce_failure(int exit_code, int size) {
+  Packer p;
+  p.put(std::int32_t{0});
+  p.put(static_cast<std::int32_t>(exit_code));
+  for (int w = 1; w < size; ++w) send_bytes(p.b, w, kCampaign);
+}
+
+MpiCampaignMessage mpi_receive_campaign(const std::atomic<bool>* cancel) {
+  MpiCampaignMessage m;
+  MPI_Status st;
+  if (!wait_message(0, st, [&] { return cancel && cancel->load(); })) {
+    m.exit_code = 130;
+    return m;
+  }
+  const std::vector<char> b = receive_bytes(st);
+  Unpacker u{b};
+  m.go = u.get<std::int32_t>() != 0;
+  m.exit_code = u.get<std::int32_t>();
+  if (!m.go) return m;
+  m.text = u.get_string();
+  m.path = u.get_string();
+  m.overrides.resize(u.get<std::uint64_t>());
+  for (auto& o : m.overrides) {
+    o.resize(u.get<std::uint64_t>());
+    for (auto& [k, v] : o) {
+      k = static_cast<std::size_t>(u.get<std::uint64_t>());
+      v = u.get<double>();
+    }
+  }
+  return m;
+}
+
+void MpiDispatcher::run(const Campaign&, const KindModels&, const std::vector<std::size_t>& todo, int,
+                        const std::atomic<bool>* cancel, const std::function<void(io::SampleRow&&)>& deliver) {
+  const int workers = size_ - 1;
+  std::size_t next = 0, delivered = 0;
+  std::map<int, std::vector<std::size_t>> in_flight;
+  std::map<int, int> batch_size;
+  std::deque<int> idle;
+  bool cancelling = false;
+  Clock::time_point cancelled_at;
+  auto pending = [&](std::size_t k) {
+    io::SampleRow r;
+    r.index = k;
+    r.status = io::SampleStatus::kPending;
+    deliver(std::move(r));
+    ++delivered;
+  };
+  auto busy_since = Clock::now();
+  auto add_busy = [&] { busy_ += std::chrono::duration<double>(Clock::now() - busy_since).count(); };
+  while (delivered < todo.size()) {
+    if (!cancelling && cancel && cancel->load()) {
+      cancelling = true;
+      cancelled_at = Clock::now();
+      for (; next < todo.size(); ++next) pending(todo[next]);  // never sent: pending at once
+    }
+    if (cancelling && Clock::now() - cancelled_at > std::chrono::seconds(5)) break;
+    MPI_Status st;
+    const bool got = wait_message(MPI_ANY_SOURCE, st, [&] {
+      return (cancel && cancel->load() && !cancelling) || (cancelling && Clock::now() - cancelled_at > std::chrono::seconds(5));
+    });
+    if (!got) continue;
+    busy_since = Clock::now();
+    const std::vector<char> b = receive_bytes(st);
+    ++messages_;
+    bytes_ += b.size();
+    const int w = st.MPI_SOURCE;
+    if (st.MPI_TAG == kReady) {
+      Unpacker u{b};
+      batch_size[w] = std::max(1, static_cast<int>(u.get<std::int32_t>()));
+    } else if (st.MPI_TAG == kRows) {
+      for (io::SampleRow& r : io::decode_rows(b)) {
+        deliver(std::move(r));
+        ++delivered;
+      }
+      in_flight.erase(w);
+    }
+    idle.push_back(w);
+    // Hand out the next batches, longest expected cost first, to whoever is idle.
+    while (!cancelling && !idle.empty() && next < todo.size()) {
+      const int to = idle.front();
+      idle.pop_front();
+      const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(batch_size[to]), todo.size() - next);
+      std::vector<std::uint64_t> batch(todo.begin() + static_cast<std::ptrdiff_t>(next),
+                                       todo.begin() + static_cast<std::ptrdiff_t>(next + n));
+      next += n;
+      in_flight[to] = {batch.begin(), batch.end()};
+      check(MPI_Send(batch.data(), static_cast<int>(batch.size() * sizeof(std::uint64_t)), MPI_BYTE, to, kBatch, MPI_COMM_WORLD),
+            "MPI_Send");
+    }
+    add_busy();
+  }
+  // Batches that never came back (cancelled and out of time): pending.
+  for (auto& [w, ks] : in_flight)
+    for (std::size_t k : ks) pending(k);
+  // Everyone stops; drain rows that were on their way, so no worker blocks in a send.
+  for (int w = 1; w <= workers; ++w) check(MPI_Send(nullptr, 0, MPI_BYTE, w, kStop, MPI_COMM_WORLD), "MPI_Send");
+  const auto drain_until = Clock::now() + std::chrono::milliseconds(cancelling ? 1000 : 0);
+  MPI_Status st;
+  while (wait_message(MPI_ANY_SOURCE, st, [&] { return Clock::now() > drain_until; })) receive_bytes(st);
+}
+
+int serve_mpi_worker(const Campaign& c, const KindModels& m, int threads, const std::atomic<bool>* cancel) {
+  {
+    Packer p;
+    p.put(static_cast<std::int32_t>(threads));
+    send_bytes(p.b, 0, kReady);
+  }
+  ThreadExecutor executor;
+  const auto cancelled = [&] { return cancel && cancel->load(); };
+  for (;;) {
+    MPI_Status st;
+    // Cancelled: keep listening for rank 0's stop (it closes the file first), 10 s at most.
+    const Clock::time_point limit = Clock::now() + std::chrono::seconds(10);
+    if (!wait_message(0, st, [&] { return cancelled() && Clock::now() > limit; })) return 130;
+    const std::vector<char> b = receive_bytes(st);
+    if (st.MPI_TAG == kStop) return cancelled() ? 130 : 0;
+    if (st.MPI_TAG != kBatch) continue;
+    std::vector<std::size_t> batch(b.size() / sizeof(std::uint64_t));
+    for (std::size_t k = 0; k < batch.size(); ++k) {
+      std::uint64_t v;
+      std::memcpy(&v, b.data() + k * sizeof v, sizeof v);
+      batch[k] = static_cast<std::size_t>(v);
+    }
+    std::mutex mu;
+    std::vector<io::SampleRow> rows;
+    executor.run(c, m, batch, threads, cancel, [&](io::SampleRow&& r) {
+      std::lock_guard<std::mutex> lock(mu);
+      rows.push_back(std::move(r));
+    });
+    send_bytes(io::encode_rows(rows), 0, kRows);
+  }
+}
+
+}  // namespace perilune::campaigns
