@@ -22,6 +22,10 @@ namespace {
 enum Tag : int { kCampaign = 11, kReady = 12, kBatch = 13, kRows = 14, kStop = 15 };
 
 using Clock = std::chrono::steady_clock;
+// How long a cancelled rank 0 waits for batches in flight (their workers, cancelled too,
+// return them as pending within a step). mpirun SIGKILLs the job 1 s after forwarding
+// SIGINT/SIGTERM (Open MPI's odls_base_sigkill_timeout), so the file must be closed before.
+constexpr auto kCancelGrace = std::chrono::milliseconds(600);
 
 void check(int rc, const char* what) {
   if (rc != MPI_SUCCESS) throw std::runtime_error(std::string("MPI error in ") + what);
@@ -179,10 +183,10 @@ void MpiDispatcher::run(const Campaign&, const KindModels&, const std::vector<st
       cancelled_at = Clock::now();
       for (; next < todo.size(); ++next) pending(todo[next]);  // never sent: pending at once
     }
-    if (cancelling && Clock::now() - cancelled_at > std::chrono::seconds(5)) break;
+    if (cancelling && Clock::now() - cancelled_at > kCancelGrace) break;
     MPI_Status st;
     const bool got = wait_message(MPI_ANY_SOURCE, st, [&] {
-      return (cancel && cancel->load() && !cancelling) || (cancelling && Clock::now() - cancelled_at > std::chrono::seconds(5));
+      return (cancel && cancel->load() && !cancelling) || (cancelling && Clock::now() - cancelled_at > kCancelGrace);
     });
     if (!got) continue;
     busy_since = Clock::now();
@@ -216,11 +220,12 @@ void MpiDispatcher::run(const Campaign&, const KindModels&, const std::vector<st
     add_busy();
   }
   // Batches that never came back (cancelled and out of time): pending.
+  const bool abandoned = !in_flight.empty();
   for (auto& [w, ks] : in_flight)
     for (std::size_t k : ks) pending(k);
-  // Everyone stops; drain rows that were on their way, so no worker blocks in a send.
+  // Everyone stops; if rows are still on their way, drain them so no worker blocks in a send.
   for (int w = 1; w <= workers; ++w) check(MPI_Send(nullptr, 0, MPI_BYTE, w, kStop, MPI_COMM_WORLD), "MPI_Send");
-  const auto drain_until = Clock::now() + std::chrono::milliseconds(cancelling ? 1000 : 0);
+  const auto drain_until = Clock::now() + std::chrono::milliseconds(abandoned ? 200 : 0);
   MPI_Status st;
   while (wait_message(MPI_ANY_SOURCE, st, [&] { return Clock::now() > drain_until; })) receive_bytes(st);
 }

@@ -19,8 +19,9 @@
 //   w -> 0  kRows:     the batch's rows (io/sample_row_codec.hpp); also asks for the next batch
 //   0 -> w  kStop:     no more work
 // Cancel (SIGINT/SIGTERM, which mpirun forwards): rank 0 stops handing out batches, marks the
-// samples never sent as pending, waits up to 5 s for batches in flight (the workers, cancelled
-// too, return them as pending), writes and closes the file; a later --resume completes it.
+// samples never sent as pending, waits up to 0.6 s for batches in flight (the workers, cancelled
+// too, return them as pending), writes and closes the file - within the 1 s mpirun grants
+// before its SIGKILL - and a later --resume completes it.
 // A worker that dies makes mpirun abort the job: rank 0 is signalled and closes the file the
 // same way (consistent up to its last checkpoint, every 2 s).
 #include <atomic>

@@ -16,7 +16,7 @@ include(GoogleTest)
 
 perilune_test(gravity_test gravity_vs_geographiclib_test.cpp gravity_readers_test.cpp)
 perilune_test(models_test time_frames_ephemeris_test.cpp third_body_shadow_test.cpp integrator_elements_test.cpp stormer_cowell_test.cpp impulse_event_test.cpp)
-perilune_test(campaign_test campaign_test.cpp results_file_test.cpp control_test.cpp)
+perilune_test(campaign_test campaign_test.cpp results_file_test.cpp control_test.cpp sample_row_codec_test.cpp)
 perilune_test(campaign_engine_test campaign_engine_test.cpp)
 perilune_test(tuning_test tuning_test.cpp)
 perilune_test(mission_kind_test mission_kind_test.cpp)
@@ -46,3 +46,11 @@ add_test(NAME plots_from_quick_presets
 add_test(NAME bench_quick_json
   COMMAND ${PERILUNE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/check_bench_json.py $<TARGET_FILE:perilune>)
 set_tests_properties(bench_quick_json PROPERTIES ENVIRONMENT "PERILUNE_CACHE=${CMAKE_BINARY_DIR}/surrogate-cache")
+
+# MPI campaigns (built when MPI is found): equality with the threaded run, failing samples,
+# SIGINT and kill -9 with resume, a dead worker; mpirun --oversubscribe -n 3 on any machine.
+if(PERILUNE_MPI)
+  add_test(NAME mpi_campaigns COMMAND ${CMAKE_COMMAND} -E env MPIEXEC=${MPIEXEC_EXECUTABLE}
+    bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_test.sh $<TARGET_FILE:perilune> ${PERILUNE_PYTHON})
+  set_tests_properties(mpi_campaigns PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+endif()
