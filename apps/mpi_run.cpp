@@ -27,12 +27,13 @@ void MpiStartGuard::start(const campaigns::Campaign& c) {
   started_ = true;
 }
 
-void print_dispatcher_stats(const campaigns::MpiDispatcher& d, std::size_t samples, int size, std::ostream& out) {
-  const double n = samples > 0 ? static_cast<double>(samples) : 1.0;
+void print_dispatcher_stats(const campaigns::MpiDispatcher& d, const campaigns::RunSummary& s, int size, std::ostream& out) {
+  const double n = s.n_run > 0 ? static_cast<double>(s.n_run) : 1.0;
   out << "mpi: " << size - 1 << " worker rank(s); coordinator received " << d.messages_received() << " messages, "
       << d.bytes_received() << " bytes (" << std::fixed << std::setprecision(0) << static_cast<double>(d.bytes_received()) / n
-      << " per sample), busy " << std::setprecision(3) << d.busy_seconds() << " s (" << std::setprecision(1)
-      << 1e6 * d.busy_seconds() / n << " us per sample)\n";
+      << " per sample), dispatch " << std::setprecision(3) << d.busy_seconds() << " s (" << std::setprecision(1)
+      << 1e6 * d.busy_seconds() / n << " us per sample), writer " << std::setprecision(3) << s.writer_seconds << " s ("
+      << std::setprecision(1) << 1e6 * s.writer_seconds / n << " us per sample)\n";
 }
 
 }  // namespace perilune::apps

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <ostream>
 
+#include "campaigns/campaign_runner.hpp"
 #include "campaigns/mpi_campaign.hpp"
 #include "io/data_path.hpp"
 
@@ -31,7 +32,7 @@ class MpiStartGuard {
 };
 
 // One line on the coordinator's work (for docs/performance.md's measurements).
-void print_dispatcher_stats(const campaigns::MpiDispatcher& d, std::size_t samples, int size, std::ostream& out);
+void print_dispatcher_stats(const campaigns::MpiDispatcher& d, const campaigns::RunSummary& s, int size, std::ostream& out);
 
 }  // namespace perilune::apps
 #endif

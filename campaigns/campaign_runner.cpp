@@ -308,6 +308,7 @@ RunSummary run_campaign(const Campaign& c, const KindModels& m, const RunOptions
       last_checkpoint = now;
       since_checkpoint = 0;
     }
+    sum.writer_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - now).count();
     const double elapsed = std::chrono::duration<double>(now - t0).count();
     const double per_min = elapsed > 0 ? 60.0 * static_cast<double>(finished) / elapsed : 0.0;
     const double eta = per_min > 0 ? 60.0 * static_cast<double>(todo.size() - received - 1) / per_min : 0.0;

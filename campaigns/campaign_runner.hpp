@@ -77,6 +77,7 @@ struct RunSummary {
   std::size_t n_pending = 0;    // left pending (interrupted, or other shards)
   bool interrupted = false;
   double wall_seconds = 0.0;
+  double writer_seconds = 0.0;  // inside the writer (rows, checkpoints), the single writer's load
   int threads = 0;
 };
 

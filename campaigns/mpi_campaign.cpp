@@ -6,6 +6,7 @@
 #include <mpi.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <deque>
@@ -95,6 +96,7 @@ struct Unpacker {
 }  // namespace
 
 bool launched_by_mpi() {
+  if (const char* s = std::getenv("PERILUNE_NO_MPI"); s && *s && std::string(s) != "0") return false;
   for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_SIZE", "PMI_RANK"})
     if (const char* s = std::getenv(v); s && *s) return true;
   return false;
@@ -165,18 +167,29 @@ void MpiDispatcher::run(const Campaign&, const KindModels&, const std::vector<st
   std::size_t next = 0, delivered = 0;
   std::map<int, std::vector<std::size_t>> in_flight;
   std::map<int, int> batch_size;
+  std::map<int, double> mean_wall;  // seconds per sample of each worker's last batch
   std::deque<int> idle;
   bool cancelling = false;
   Clock::time_point cancelled_at;
+  // Time inside deliver is the writer's (a full queue blocks it): kept out of busy_.
+  double in_deliver = 0.0;
+  auto hand_over = [&](io::SampleRow&& r) {
+    const auto t = Clock::now();
+    deliver(std::move(r));
+    in_deliver += std::chrono::duration<double>(Clock::now() - t).count();
+    ++delivered;
+  };
   auto pending = [&](std::size_t k) {
     io::SampleRow r;
     r.index = k;
     r.status = io::SampleStatus::kPending;
-    deliver(std::move(r));
-    ++delivered;
+    hand_over(std::move(r));
   };
   auto busy_since = Clock::now();
-  auto add_busy = [&] { busy_ += std::chrono::duration<double>(Clock::now() - busy_since).count(); };
+  auto add_busy = [&] {
+    busy_ += std::chrono::duration<double>(Clock::now() - busy_since).count() - in_deliver;
+    in_deliver = 0.0;
+  };
   while (delivered < todo.size()) {
     if (!cancelling && cancel && cancel->load()) {
       cancelling = true;
@@ -198,10 +211,14 @@ void MpiDispatcher::run(const Campaign&, const KindModels&, const std::vector<st
       Unpacker u{b};
       batch_size[w] = std::max(1, static_cast<int>(u.get<std::int32_t>()));
     } else if (st.MPI_TAG == kRows) {
+      double wall = 0.0;
+      std::size_t n_rows = 0;
       for (io::SampleRow& r : io::decode_rows(b)) {
-        deliver(std::move(r));
-        ++delivered;
+        wall += r.wall_seconds;
+        ++n_rows;
+        hand_over(std::move(r));
       }
+      if (n_rows > 0) mean_wall[w] = wall / static_cast<double>(n_rows);
       in_flight.erase(w);
     }
     idle.push_back(w);
@@ -209,7 +226,18 @@ void MpiDispatcher::run(const Campaign&, const KindModels&, const std::vector<st
     while (!cancelling && !idle.empty() && next < todo.size()) {
       const int to = idle.front();
       idle.pop_front();
-      const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(batch_size[to]), todo.size() - next);
+      // One sample per worker thread, or more when samples are short: enough for ~50 ms of work
+      // per batch (so that message latency does not dominate), but at most a quarter of each
+      // worker's share of what is left (so that the last batches still balance).
+      const double threads_w = static_cast<double>(batch_size[to]);
+      const std::size_t left = todo.size() - next;
+      std::size_t n = static_cast<std::size_t>(batch_size[to]);
+      if (mean_wall.count(to) && mean_wall[to] > 0) {
+        const double want = threads_w * std::ceil(0.05 / mean_wall[to]);
+        const double cap = static_cast<double>(left) / (4.0 * workers);
+        n = std::max(n, static_cast<std::size_t>(std::min(want, cap)));
+      }
+      n = std::min(n, left);
       std::vector<std::uint64_t> batch(todo.begin() + static_cast<std::ptrdiff_t>(next),
                                        todo.begin() + static_cast<std::ptrdiff_t>(next + n));
       next += n;

@@ -6,8 +6,9 @@
 // Rank 0 does what a threaded run does - checks, models, prepare (tuning, frozen seeding),
 // the results file, checkpoints, progress, resume, statistics - except flying: its
 // MpiDispatcher (a SampleExecutor) hands the samples, longest expected cost first, in batches
-// of one per worker thread, to whichever worker asks, and delivers the rows they return to the
-// writer. Ranks 1..N-1 wait for the campaign (its text and rank 0's per-sample overrides, so
+// of one per worker thread (more when samples prove shorter than ~50 ms, at most a quarter of a
+// worker's share of what is left) to whichever worker asks, and delivers the rows they return
+// to the writer. Ranks 1..N-1 wait for the campaign (its text and rank 0's per-sample overrides, so
 // they fly exactly what rank 0 prepared), build their models (from the surrogate cache rank 0
 // has filled, when the file system is shared), then fly batch after batch on T TBB threads.
 // A row depends only on its sample's inputs, so the file equals a threaded run's bit for bit.
@@ -34,7 +35,8 @@
 
 namespace perilune::campaigns {
 
-// True when this process was started by mpirun/srun (Open MPI, PMIx or PMI environment).
+// True when this process was started by mpirun/srun (Open MPI, PMIx or PMI environment) and
+// PERILUNE_NO_MPI is not set (a launcher that starts independent shard runs sets it).
 bool launched_by_mpi();
 
 // MPI_Init_thread (MPI_THREAD_SERIALIZED: only the dispatcher thread calls MPI on rank 0) and
@@ -73,7 +75,8 @@ class MpiDispatcher final : public SampleExecutor {
            const std::atomic<bool>* cancel, const std::function<void(io::SampleRow&&)>& deliver) override;
   std::uint64_t messages_received() const { return messages_; }
   std::uint64_t bytes_received() const { return bytes_; }
-  double busy_seconds() const { return busy_; }  // receiving, decoding, delivering, sending batches
+  // Receiving, decoding and sending batches; not the writer's time (RunSummary::writer_seconds).
+  double busy_seconds() const { return busy_; }
 
  private:
   int size_;
