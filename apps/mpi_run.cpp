@@ -19,12 +19,7 @@ int run_mpi_worker(const io::DataPath& data, int threads, const std::atomic<bool
 }
 
 MpiStartGuard::~MpiStartGuard() {
-  if (s_ && s_->size() > 1 && !started_) campaigns::mpi_announce_failure(code_, s_->size());
-}
-
-void MpiStartGuard::start(const campaigns::Campaign& c) {
-  if (s_ && s_->size() > 1) campaigns::mpi_announce_campaign(c, s_->size());
-  started_ = true;
+  if (s_ && s_->size() > 1 && !(d_ && d_->announced())) campaigns::mpi_announce_failure(2, s_->size());
 }
 
 void print_dispatcher_stats(const campaigns::MpiDispatcher& d, const campaigns::RunSummary& s, int size, std::ostream& out) {

@@ -16,19 +16,18 @@ namespace perilune::apps {
 // fly batches. Returns the exit status (rank 0's when it failed before starting).
 int run_mpi_worker(const io::DataPath& data, int threads, const std::atomic<bool>* cancel);
 
-// Rank 0: unless start() was called, the destructor tells the workers to exit with `code`
-// (a campaign error, an existing output file, ...), so that no worker waits forever.
+// Rank 0: unless the dispatcher announced the campaign (it does when run_campaign starts it),
+// the destructor tells the workers to exit with status 2 (a campaign error, an existing output
+// file, a held lock, ...), so that no worker waits forever.
 class MpiStartGuard {
  public:
   explicit MpiStartGuard(const campaigns::MpiSession* s) : s_(s) {}
   ~MpiStartGuard();
-  void start(const campaigns::Campaign& c);
-  void set_failure_code(int code) { code_ = code; }
+  void watch(const campaigns::MpiDispatcher* d) { d_ = d; }
 
  private:
   const campaigns::MpiSession* s_;
-  bool started_ = false;
-  int code_ = 2;
+  const campaigns::MpiDispatcher* d_ = nullptr;
 };
 
 // One line on the coordinator's work (for docs/performance.md's measurements).

@@ -171,6 +171,7 @@ int main(int argc, char** argv) {
       }
     }
   }
+  std::unique_ptr<campaigns::MpiDispatcher> dispatcher;  // outlives the guard that reads it
   apps::MpiStartGuard mpi_start(mpi.get());
 #endif
   try {
@@ -274,11 +275,10 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
 #ifdef PERILUNE_MPI
-    std::unique_ptr<campaigns::MpiDispatcher> dispatcher;
     if (mpi && mpi->size() > 1) {
       dispatcher = std::make_unique<campaigns::MpiDispatcher>(mpi->size());
       opt.executor = dispatcher.get();
-      mpi_start.start(c);
+      mpi_start.watch(dispatcher.get());
     }
 #endif
     opt.progress = progress == "bar" ? campaigns::ProgressMode::kBar

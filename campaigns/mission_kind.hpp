@@ -90,8 +90,9 @@ class MissionKind {
   // --- running
   // build = false (perilune validate): check data and describe what a run would build.
   virtual std::unique_ptr<KindModels> build_models(const Campaign& c, const io::DataPath& data, bool build) const = 0;
-  // Before the samples fly: may set c.overrides (lunar: tuned weights) and return datasets
-  // for the results file (lunar: /tuning).
+  // Before the samples fly: may set c.overrides (lunar: tuned weights, frozen seeding) and
+  // return datasets for the results file (lunar: /tuning). It must change the campaign through
+  // c.overrides only: MPI worker ranks receive those, not a rerun of prepare.
   virtual std::vector<io::FixedDataset> prepare(Campaign& /*c*/, const KindModels& /*m*/, int /*threads*/,
                                                 std::ostream& /*log*/, const std::atomic<bool>* /*cancel*/) const {
     return {};

@@ -161,8 +161,10 @@ MpiCampaignMessage mpi_receive_campaign(const std::atomic<bool>* cancel) {
   return m;
 }
 
-void MpiDispatcher::run(const Campaign&, const KindModels&, const std::vector<std::size_t>& todo, int,
+void MpiDispatcher::run(const Campaign& c, const KindModels&, const std::vector<std::size_t>& todo, int,
                         const std::atomic<bool>* cancel, const std::function<void(io::SampleRow&&)>& deliver) {
+  mpi_announce_campaign(c, size_);
+  announced_ = true;
   const int workers = size_ - 1;
   std::size_t next = 0, delivered = 0;
   std::map<int, std::vector<std::size_t>> in_flight;

@@ -67,10 +67,13 @@ void mpi_announce_failure(int exit_code, int size);
 // Ranks > 0: wait for rank 0's announcement (polling; a cancel returns !go with code 130).
 MpiCampaignMessage mpi_receive_campaign(const std::atomic<bool>* cancel);
 
-// Rank 0's executor. Counters for docs/performance.md's coordinator measurements.
+// Rank 0's executor. run() first announces the campaign to the workers (so a run_campaign
+// refusal - a held lock, a resume of another campaign - happens before any worker starts and
+// the start guard releases them), then dispatches. Counters for docs/performance.md.
 class MpiDispatcher final : public SampleExecutor {
  public:
   explicit MpiDispatcher(int size) : size_(size) {}
+  bool announced() const { return announced_; }
   void run(const Campaign& c, const KindModels& m, const std::vector<std::size_t>& todo, int threads,
            const std::atomic<bool>* cancel, const std::function<void(io::SampleRow&&)>& deliver) override;
   std::uint64_t messages_received() const { return messages_; }
@@ -80,6 +83,7 @@ class MpiDispatcher final : public SampleExecutor {
 
  private:
   int size_;
+  bool announced_ = false;
   std::uint64_t messages_ = 0, bytes_ = 0;
   double busy_ = 0.0;
 };

@@ -4,7 +4,8 @@
 # timing columns excluded) for a maintained preset and for a campaign with failing samples; a
 # SIGINT to mpirun closes the file with the rest pending and --resume under MPI completes it
 # identically; after kill -9 of the whole job a threaded --resume completes it identically; a
-# worker killed mid-run takes the job down with a non-zero status, no hang, the file resumable.
+# worker killed mid-run takes the job down with a non-zero status, no hang, the file resumable;
+# a run rank 0 refuses ends every rank with one error.
 # Usage: mpi_test.sh PERILUNE_BINARY PYTHON
 set -uo pipefail
 bin="$1"; py="$2"; here=$(cd "$(dirname "$0")" && pwd); root=$(cd "$here/../.." && pwd)
@@ -78,4 +79,11 @@ wait $pid; rc=$?
 [ $rc -ne 0 ] || fail "the job exited 0 after a worker died"
 "$bin" run "$long" --out "$dir/m5.h5" --resume --threads 2 --progress none > /dev/null 2>&1 || fail "--resume after a dead worker"
 same "$dir/m5.h5" "$dir/t3.h5"
-echo "MPI: equality, failing samples, SIGINT + resume, kill -9 + resume, dead worker: OK"
+# 6. Rank 0 refuses the run after the workers are up (a resume of another campaign's file): one
+#    error, exit status 2, every rank gone within 60 s.
+timeout 60 "${mpi[@]}" "$bin" run "$here/failing-sample.toml" --out "$dir/t3.h5" --resume --threads 1 --progress none \
+  > /dev/null 2> "$dir/m6.log"; rc=$?
+[ $rc -eq 124 ] && fail "a refused MPI run hung"
+[ $rc -ne 0 ] || fail "a refused MPI run exited 0"
+[ "$(grep -c '^error: cannot resume' "$dir/m6.log")" -eq 1 ] || { cat "$dir/m6.log"; fail "expected one 'cannot resume' error"; }
+echo "MPI: equality, failing samples, SIGINT + resume, kill -9 + resume, dead worker, refused run: OK"
