@@ -418,3 +418,38 @@ TEST(MissionKind, FrozenAveragingCorrectionPutsTheMeanOnTheFrozenPoint) {
   const auto plain = mean_evector("plain", "");
   EXPECT_GT(std::hypot(plain.first, plain.second - e_frozen), 1e-3);
 }
+
+// Burn execution errors: per-maneuver draws with the configured spread (64 burns of 5 %: the
+// sample standard deviation of delivered / planned - 1 within 0.035-0.065, the 99.9 % range of
+// a chi distribution with 63 degrees of freedom), the reached altitude off the target, and the
+// draws the same on 1 and 2 threads.
+TEST(MissionKind, DeadbandBurnErrorsHaveTheirSpreadAndDoNotDependOnThreads) {
+  const fs::path dir = perilune::testing::temp_dir("deadband_errors");
+  const double R = 1737.4, rp = R + 40.0, ra = R + 54.0, a = 0.5 * (rp + ra), e = (ra - rp) / (ra + rp);
+  std::ostringstream t;
+  t.precision(17);
+  t << "[campaign]\nmax_days = 0.06\nseed = 11\n[orbit]\na_km = " << a << "\ne = " << e << "\ni_deg = 90.0\n[gravity]\ndegree = 0\n"
+    << "[perturbations]\nearth = false\nsun = false\n[integrator]\ntolerance = 1e-12\n"
+    << "[control]\nlaw = \"deadband\"\nh_ref_km = 50.0\nband_km = 5.0\nburn_magnitude_sigma = 0.05\nburn_pointing_sigma_deg = 2.0\n"
+    << "[dispersion]\nsamples_per_point = 64\n\"orbit.raan_deg\" = { uniform = [0.0, 1e-9] }\n[output]\ntrajectory_step_min = 0\n";
+  const fs::path c = write(dir, "e.toml", t.str());
+  ASSERT_EQ(run_perilune({"run", c, "--out", dir / "e1.h5", "--threads", "1"}).exit_status, 0);
+  ASSERT_EQ(run_perilune({"run", c, "--out", dir / "e2.h5", "--threads", "2"}).exit_status, 0);
+  const auto f1 = read_file(dir / "e1.h5"), f2 = read_file(dir / "e2.h5");
+  const std::size_t od = f1.schema.offset("maneuver_dv_mps"), op = f1.schema.offset("maneuver_planned_dv_mps");
+  const std::size_t oh = f1.schema.offset("maneuver_altitude_km");
+  double s = 0, s2 = 0, off = 0;
+  int n = 0;
+  for (std::size_t k = 0; k < f1.contents.rows.size(); ++k) {
+    const auto& r = f1.contents.rows[k].values;
+    ASSERT_EQ(f1.get(k, "maneuver_count"), 1.0) << k;
+    EXPECT_TRUE(same_value(r[od], f2.contents.rows[k].values[od])) << k;
+    const double x = r[od] / r[op] - 1.0;
+    s += x, s2 += x * x, ++n;
+    off = std::max(off, std::abs(r[oh] - 50.0));
+  }
+  const double sd = std::sqrt((s2 - s * s / n) / (n - 1));
+  EXPECT_GT(sd, 0.035);
+  EXPECT_LT(sd, 0.065);
+  EXPECT_GT(off, 0.1);  // a 5 % error on a ~1 m/s burn misses the target by ~100s of metres
+}
