@@ -45,6 +45,19 @@ std::pair<int, std::string> run_capturing(const std::string& args) {
   return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
 }
 
+// A polar orbit about a two-body Moon with its periapsis 40 km and apoapsis 54 km above the
+// 1737.4 km sphere, flown 0.06 days with law deadband (50 km +-5 km): one burn at the first
+// apoapsis. `campaign`, `control` and `tail` add keys to [campaign], [control] and the end.
+std::string two_body_deadband_campaign(const std::string& campaign, const std::string& control, const std::string& tail) {
+  const double R = 1737.4, rp = R + 40.0, ra = R + 54.0, a = 0.5 * (rp + ra), e = (ra - rp) / (ra + rp);
+  std::ostringstream t;
+  t.precision(17);
+  t << "[campaign]\nmax_days = 0.06\n" << campaign << "[orbit]\na_km = " << a << "\ne = " << e << "\ni_deg = 90.0\n[gravity]\ndegree = 0\n"
+    << "[perturbations]\nearth = false\nsun = false\n[integrator]\ntolerance = 1e-12\n"
+    << "[control]\nlaw = \"deadband\"\nh_ref_km = 50.0\nband_km = 5.0\n" << control << tail << "[output]\ntrajectory_step_min = 0\n";
+  return t.str();
+}
+
 }  // namespace
 
 TEST(MissionKind, RegistryKnowsLunarAndEveryKindHasTheHorizonKey) {
@@ -319,13 +332,8 @@ TEST(MissionKind, HillKindFliesTheFrozenOrbit) {
 // and reaches 50 km to its 1 m tolerance; the mass drops by the rocket equation.
 TEST(MissionKind, DeadbandBurnMatchesVisViva) {
   const fs::path dir = perilune::testing::temp_dir("deadband");
-  const double R = 1737.4, rp = R + 40.0, ra = R + 54.0, a = 0.5 * (rp + ra), e = (ra - rp) / (ra + rp);
-  std::ostringstream t;
-  t.precision(17);
-  t << "[campaign]\nmax_days = 0.06\n[orbit]\na_km = " << a << "\ne = " << e << "\ni_deg = 90.0\n[gravity]\ndegree = 0\n"
-    << "[perturbations]\nearth = false\nsun = false\n[integrator]\ntolerance = 1e-12\n"
-    << "[control]\nlaw = \"deadband\"\nh_ref_km = 50.0\nband_km = 5.0\nburn_isp_s = 300.0\n[output]\ntrajectory_step_min = 0\n";
-  const fs::path c = write(dir, "d.toml", t.str());
+  const double R = 1737.4, ra = R + 54.0, a = R + 47.0;
+  const fs::path c = write(dir, "d.toml", two_body_deadband_campaign("", "burn_isp_s = 300.0\n", ""));
   ASSERT_EQ(run_perilune({"run", c, "--out", dir / "d.h5"}).exit_status, 0);
   const auto f = read_file(dir / "d.h5");
   ASSERT_EQ(f.get(0, "maneuver_count"), 1.0);
@@ -425,14 +433,8 @@ TEST(MissionKind, FrozenAveragingCorrectionPutsTheMeanOnTheFrozenPoint) {
 // draws the same on 1 and 2 threads.
 TEST(MissionKind, DeadbandBurnErrorsHaveTheirSpreadAndDoNotDependOnThreads) {
   const fs::path dir = perilune::testing::temp_dir("deadband_errors");
-  const double R = 1737.4, rp = R + 40.0, ra = R + 54.0, a = 0.5 * (rp + ra), e = (ra - rp) / (ra + rp);
-  std::ostringstream t;
-  t.precision(17);
-  t << "[campaign]\nmax_days = 0.06\nseed = 11\n[orbit]\na_km = " << a << "\ne = " << e << "\ni_deg = 90.0\n[gravity]\ndegree = 0\n"
-    << "[perturbations]\nearth = false\nsun = false\n[integrator]\ntolerance = 1e-12\n"
-    << "[control]\nlaw = \"deadband\"\nh_ref_km = 50.0\nband_km = 5.0\nburn_magnitude_sigma = 0.05\nburn_pointing_sigma_deg = 2.0\n"
-    << "[dispersion]\nsamples_per_point = 64\n\"orbit.raan_deg\" = { uniform = [0.0, 1e-9] }\n[output]\ntrajectory_step_min = 0\n";
-  const fs::path c = write(dir, "e.toml", t.str());
+  const fs::path c = write(dir, "e.toml", two_body_deadband_campaign("seed = 11\n", "burn_magnitude_sigma = 0.05\nburn_pointing_sigma_deg = 2.0\n",
+                                                                       "[dispersion]\nsamples_per_point = 64\n\"orbit.raan_deg\" = { uniform = [0.0, 1e-9] }\n"));
   ASSERT_EQ(run_perilune({"run", c, "--out", dir / "e1.h5", "--threads", "1"}).exit_status, 0);
   ASSERT_EQ(run_perilune({"run", c, "--out", dir / "e2.h5", "--threads", "2"}).exit_status, 0);
   const auto f1 = read_file(dir / "e1.h5"), f2 = read_file(dir / "e2.h5");
