@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "io/byte_buffer.hpp"
 #include "io/sample_row_codec.hpp"
 
 namespace perilune::campaigns {
@@ -57,42 +58,6 @@ void send_bytes(const std::vector<char>& b, int dest, int tag) {
   check(MPI_Send(b.data(), static_cast<int>(b.size()), MPI_BYTE, dest, tag, MPI_COMM_WORLD), "MPI_Send");
 }
 
-// Plain byte packing for the small control messages.
-struct Packer {
-  std::vector<char> b;
-  template <class T>
-  void put(const T& v) {
-    const std::size_t at = b.size();
-    b.resize(at + sizeof(T));
-    std::memcpy(b.data() + at, &v, sizeof(T));
-  }
-  void put(const std::string& s) {
-    put(static_cast<std::uint64_t>(s.size()));
-    const std::size_t at = b.size();
-    b.resize(at + s.size());
-    if (!s.empty()) std::memcpy(b.data() + at, s.data(), s.size());
-  }
-};
-struct Unpacker {
-  const std::vector<char>& b;
-  std::size_t pos = 0;
-  template <class T>
-  T get() {
-    if (b.size() - pos < sizeof(T)) throw std::runtime_error("truncated MPI control message");
-    T v;
-    std::memcpy(&v, b.data() + pos, sizeof(T));
-    pos += sizeof(T);
-    return v;
-  }
-  std::string get_string() {
-    const auto n = get<std::uint64_t>();
-    if (b.size() - pos < n) throw std::runtime_error("truncated MPI control message");
-    std::string s(b.data() + pos, n);
-    pos += n;
-    return s;
-  }
-};
-
 }  // namespace
 
 bool launched_by_mpi() {
@@ -113,11 +78,11 @@ MpiSession::MpiSession(int* argc, char*** argv) {
 MpiSession::~MpiSession() { MPI_Finalize(); }
 
 void mpi_announce_campaign(const Campaign& c, int size) {
-  Packer p;
+  io::ByteWriter p;
   p.put(std::int32_t{1});
   p.put(std::int32_t{0});
-  p.put(c.text);
-  p.put(c.path.string());
+  p.put_string(c.text);
+  p.put_string(c.path.string());
   p.put(static_cast<std::uint64_t>(c.overrides.size()));
   for (const auto& o : c.overrides) {
     p.put(static_cast<std::uint64_t>(o.size()));
@@ -126,14 +91,14 @@ void mpi_announce_campaign(const Campaign& c, int size) {
       p.put(v);
     }
   }
-  for (int w = 1; w < size; ++w) send_bytes(p.b, w, kCampaign);
+  for (int w = 1; w < size; ++w) send_bytes(p.data(), w, kCampaign);
 }
 
 void mpi_announce_failure(int exit_code, int size) {
-  Packer p;
+  io::ByteWriter p;
   p.put(std::int32_t{0});
   p.put(static_cast<std::int32_t>(exit_code));
-  for (int w = 1; w < size; ++w) send_bytes(p.b, w, kCampaign);
+  for (int w = 1; w < size; ++w) send_bytes(p.data(), w, kCampaign);
 }
 
 MpiCampaignMessage mpi_receive_campaign(const std::atomic<bool>* cancel) {
@@ -144,7 +109,7 @@ MpiCampaignMessage mpi_receive_campaign(const std::atomic<bool>* cancel) {
     return m;
   }
   const std::vector<char> b = receive_bytes(st);
-  Unpacker u{b};
+  io::ByteReader u(b);
   m.go = u.get<std::int32_t>() != 0;
   m.exit_code = u.get<std::int32_t>();
   if (!m.go) return m;
@@ -210,7 +175,7 @@ void MpiDispatcher::run(const Campaign& c, const KindModels&, const std::vector<
     bytes_ += b.size();
     const int w = st.MPI_SOURCE;
     if (st.MPI_TAG == kReady) {
-      Unpacker u{b};
+      io::ByteReader u(b);
       batch_size[w] = std::max(1, static_cast<int>(u.get<std::int32_t>()));
     } else if (st.MPI_TAG == kRows) {
       double wall = 0.0;
@@ -262,9 +227,9 @@ void MpiDispatcher::run(const Campaign& c, const KindModels&, const std::vector<
 
 int serve_mpi_worker(const Campaign& c, const KindModels& m, int threads, const std::atomic<bool>* cancel) {
   {
-    Packer p;
+    io::ByteWriter p;
     p.put(static_cast<std::int32_t>(threads));
-    send_bytes(p.b, 0, kReady);
+    send_bytes(p.data(), 0, kReady);
   }
   ThreadExecutor executor;
   const auto cancelled = [&] { return cancel && cancel->load(); };

@@ -1,82 +1,14 @@
 #include "io/sample_row_codec.hpp"
 
 #include <cstdint>
-#include <cstring>
 #include <string>
 
+#include "io/byte_buffer.hpp"
+
 namespace perilune::io {
-namespace {
-
-class Writer {
- public:
-  explicit Writer(std::vector<char>& out) : out_(out) {}
-  template <class T>
-  void put(const T& v) {
-    bytes(&v, sizeof(T));
-  }
-  void put_string(const std::string& s) {
-    put(static_cast<std::uint32_t>(s.size()));
-    bytes(s.data(), s.size());
-  }
-  template <class T>
-  void put_array(const std::vector<T>& v) {
-    put(static_cast<std::uint32_t>(v.size()));
-    bytes(v.data(), v.size() * sizeof(T));
-  }
-
- private:
-  // resize + memcpy rather than insert: GCC 12 reports a false -Wstringop-overflow on the latter.
-  void bytes(const void* p, std::size_t n) {
-    if (n == 0) return;
-    const std::size_t at = out_.size();
-    out_.resize(at + n);
-    std::memcpy(out_.data() + at, p, n);
-  }
-  std::vector<char>& out_;
-};
-
-class Reader {
- public:
-  explicit Reader(std::span<const char> in) : in_(in) {}
-  template <class T>
-  T get() {
-    need(sizeof(T));
-    T v;
-    std::memcpy(&v, in_.data() + pos_, sizeof(T));
-    pos_ += sizeof(T);
-    return v;
-  }
-  std::string get_string() {
-    const std::uint32_t n = get<std::uint32_t>();
-    need(n);
-    std::string s(in_.data() + pos_, n);
-    pos_ += n;
-    return s;
-  }
-  template <class T>
-  std::vector<T> get_array() {
-    const std::uint32_t n = get<std::uint32_t>();
-    need(static_cast<std::size_t>(n) * sizeof(T));
-    std::vector<T> v(n);
-    std::memcpy(v.data(), in_.data() + pos_, static_cast<std::size_t>(n) * sizeof(T));
-    pos_ += static_cast<std::size_t>(n) * sizeof(T);
-    return v;
-  }
-  bool done() const { return pos_ == in_.size(); }
-
- private:
-  void need(std::size_t n) const {
-    if (in_.size() - pos_ < n) throw std::runtime_error("sample row message truncated (" + std::to_string(in_.size()) + " bytes)");
-  }
-  std::span<const char> in_;
-  std::size_t pos_ = 0;
-};
-
-}  // namespace
 
 std::vector<char> encode_rows(std::span<const SampleRow> rows) {
-  std::vector<char> out;
-  Writer w(out);
+  ByteWriter w;
   w.put(static_cast<std::uint32_t>(rows.size()));
   for (const SampleRow& r : rows) {
     w.put(static_cast<std::uint64_t>(r.index));
@@ -88,11 +20,11 @@ std::vector<char> encode_rows(std::span<const SampleRow> rows) {
     w.put(static_cast<std::uint32_t>(r.trajectory.size()));
     for (const auto& v : r.trajectory) w.put_array(v);
   }
-  return out;
+  return std::move(w.data());
 }
 
 std::vector<SampleRow> decode_rows(std::span<const char> bytes) {
-  Reader rd(bytes);
+  ByteReader rd(bytes);
   const std::uint32_t n = rd.get<std::uint32_t>();
   std::vector<SampleRow> rows;
   rows.reserve(n);
