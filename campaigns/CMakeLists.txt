@@ -22,6 +22,7 @@ add_library(perilune_campaigns
   campaign.cpp
   dispersion.cpp
   statistics.cpp
+  sensitivity.cpp
   campaign_runner.cpp
   ${PERILUNE_KIND_SOURCES}
 )

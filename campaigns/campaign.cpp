@@ -11,6 +11,7 @@
 
 #include "campaigns/campaign_parser.hpp"
 #include "campaigns/mission_kind.hpp"
+#include "campaigns/sensitivity.hpp"
 #include "io/sha256.hpp"
 
 namespace perilune::campaigns {
@@ -195,6 +196,40 @@ std::unique_ptr<MissionKind> kind_of(const toml::table& root, const std::string&
   return make_kind(name);
 }
 
+// [statistics]: sensitivity = "none" | "sobol", sensitivity_columns, bootstrap_resamples.
+void read_statistics_section(CampaignParser& p, const toml::table& t, Campaign& c) {
+  p.check_keys(t, "statistics", {"sensitivity", "sensitivity_columns", "bootstrap_resamples"});
+  SensitivitySettings& s = c.sensitivity;
+  if (auto* n = t.get("sensitivity")) s.method = p.string(*n, "statistics.sensitivity", {"none", "sobol"});
+  if (auto* n = t.get("bootstrap_resamples"))
+    s.bootstrap = static_cast<std::size_t>(p.integer(*n, "statistics.bootstrap_resamples", 0, 100000));
+  const io::ResultSchema schema = c.kind->schema(c);
+  std::set<std::string> valid;
+  for (const io::ResultColumn& col : schema.columns)
+    if (col.width == 1) valid.insert(col.name);
+  if (auto* n = t.get("sensitivity_columns")) {
+    const toml::array* arr = n->as_array();
+    if (!arr || arr->empty()) p.fail(n->source(), "statistics.sensitivity_columns", "expected a non-empty list of result column names");
+    for (const toml::node& v : *arr) {
+      const std::string col = p.string(v, "statistics.sensitivity_columns", valid);
+      if (std::find(s.columns.begin(), s.columns.end(), col) != s.columns.end())
+        p.fail(v.source(), "statistics.sensitivity_columns", "'" + col + "' given twice");
+      s.columns.push_back(col);
+    }
+  }
+  if (!s.enabled()) return;
+  if (s.columns.empty()) s.columns = c.kind->statistics().metrics;
+  const toml::source_region& where = t.get("sensitivity")->source();
+  if (c.dispersion.keys.empty())
+    p.fail(where, "statistics.sensitivity", "\"sobol\" needs dispersed inputs: add keys to [dispersion]");
+  if (c.dispersion.samples_per_point < 2)
+    p.fail(where, "statistics.sensitivity", "\"sobol\" needs [dispersion] samples_per_point >= 2 (the base sample size N; the campaign flies N (d + 2) per grid point)");
+  s.base_samples = c.dispersion.samples_per_point;
+  const double total = static_cast<double>(c.grid_point_count()) * static_cast<double>(s.base_samples) *
+                       static_cast<double>(c.dispersion.keys.size() + 2);
+  if (total > 100'000'000) p.fail(where, "statistics.sensitivity", "the Saltelli design would fly more than 1e8 samples");
+}
+
 }  // namespace
 
 Campaign parse_campaign(const std::string& text, const std::filesystem::path& name) {
@@ -214,7 +249,7 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& na
   Scenario& s = c.base;
   for (const NumericKey& k : keys) s.values.push_back(k.default_value);
 
-  std::set<std::string> sections = {"campaign", "output", "grid", "dispersion"};
+  std::set<std::string> sections = {"campaign", "output", "grid", "dispersion", "statistics"};
   for (const std::string& sec : kind->sections()) sections.insert(sec);
   p.check_keys(root, "", sections);
   auto with_kind_keys = [&](std::set<std::string> generic, const std::string& section) {
@@ -337,11 +372,14 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& na
     if (total > 100'000'000) p.fail({}, "grid", "more than 1e8 samples (grid points x samples_per_point)");
   }
 
+  if (auto* t = root.get("statistics")) read_statistics_section(p, p.table(*t, "statistics"), c);
+
   // Dispersed values, drawn once (the input table): value of key d for sample k.
   const std::size_t nk = c.dispersion.keys.size(), n_points = c.grid_point_count();
   const std::size_t N = c.dispersion.samples_per_point;
-  c.dispersed.assign(c.sample_count() * nk, 0.0);
-  for (std::size_t d = 0; d < nk; ++d) {
+  if (!c.sensitivity.enabled()) c.dispersed.assign(c.sample_count() * nk, 0.0);
+  else draw_saltelli_design(c);
+  for (std::size_t d = 0; d < nk && !c.sensitivity.enabled(); ++d) {
     const DispersionSpec& spec = c.dispersion.keys[d];
     const std::vector<double> u = c.dispersion.units(c.seed, spec, n_points);
     const std::size_t field = c.key_index(spec.key);

@@ -2,8 +2,8 @@
 // A campaign file (TOML, ../shared/spec/interface.md) parsed and validated into a base
 // scenario plus the axes that turn it into samples. What a scenario holds is the mission
 // kind's business ([campaign] kind, campaigns/mission_kind.hpp); this layer reads
-// [campaign], [grid], [dispersion] and the trajectory keys of [output], and hands every other
-// section to the kind.
+// [campaign], [grid], [dispersion], [statistics] and the trajectory keys of [output], and
+// hands every other section to the kind.
 //
 // Every numeric scalar key of the kind ("orbit.i_deg", "spacecraft.thrust_mN", ...) is
 // addressable by its dotted name, so [grid] can vary any of them and /inputs records all of
@@ -50,6 +50,16 @@ struct GridAxis {
   std::vector<double> values;
 };
 
+// [statistics] sensitivity = "sobol": the Saltelli design and Sobol' indices
+// (campaigns/sensitivity.hpp).
+struct SensitivitySettings {
+  std::string method = "none";       // "none" or "sobol"
+  std::size_t base_samples = 0;      // N: [dispersion] samples_per_point as written
+  std::vector<std::string> columns;  // [statistics] sensitivity_columns (default: the kind's metrics)
+  std::size_t bootstrap = 1000;      // [statistics] bootstrap_resamples
+  bool enabled() const { return method == "sobol"; }
+};
+
 struct Campaign {
   std::filesystem::path path;
   std::string text;    // the file as read
@@ -61,7 +71,8 @@ struct Campaign {
   std::vector<std::string> trajectory;  // [output] trajectory (the kind's default when absent)
   Scenario base;
   std::vector<GridAxis> grid;
-  DispersionSet dispersion;        // samples_per_point = 1 and no keys: none
+  DispersionSet dispersion;        // samples_per_point = 1 and no keys: none (N (d + 2) with sensitivity)
+  SensitivitySettings sensitivity;
   std::vector<double> dispersed;   // [sample][dispersion key] values, built at parse time
   // Per-sample values set before the run by the kind (MissionKind::prepare: the lunar kind's
   // tuned weights), applied after grid and dispersion: (key index, value) pairs.

@@ -43,13 +43,15 @@ std::vector<std::uint64_t> sobol_digits(unsigned dim, std::size_t n) {
 
 }  // namespace
 
-std::vector<double> DispersionSet::units(std::uint64_t seed, const DispersionSpec& k, std::size_t n_points) const {
-  const std::uint64_t id = engine::stream_id(k.key);
+std::vector<double> DispersionSet::units(std::uint64_t seed, const DispersionSpec& k, std::size_t n_points, int matrix) const {
+  const std::uint64_t id = engine::stream_id(matrix == 0 ? k.key : k.key + "/saltelli_B");
   const engine::RandomStream rs(seed, id);
   const std::size_t N = samples_per_point;
   std::vector<double> u(n_points * N);
   std::vector<std::uint64_t> digits;
-  if (sampler == Sampler::kSobol) digits = sobol_digits(static_cast<unsigned>(id % kSobolDimensions), N);
+  const std::uint64_t own_dim = engine::stream_id(k.key) % kSobolDimensions;
+  const std::uint64_t dim = matrix == 0 ? own_dim : (own_dim + kSobolDimensions / 2) % kSobolDimensions;
+  if (sampler == Sampler::kSobol) digits = sobol_digits(static_cast<unsigned>(dim), N);
   for (std::size_t g = 0; g < n_points; ++g) {
     std::vector<std::size_t> perm;
     if (sampler == Sampler::kLhs) perm = lhs_permutation(rs, g, N);

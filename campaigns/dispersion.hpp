@@ -11,6 +11,8 @@
 //   sobol  - Boost.Random's Sobol sequence; each key uses the Sobol dimension picked by its
 //            name's hash, scrambled by a random digital shift (XOR) per (key, grid point).
 // Every key's draws depend only on (seed, key name, sample index), never on other keys.
+// With [statistics] sensitivity = "sobol" each grid point draws two such sets, A and B
+// (campaigns/sensitivity.hpp).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -32,8 +34,10 @@ struct DispersionSet {
   std::vector<DispersionSpec> keys;
 
   // Unit variates u[g * N + j] in (0, 1) of key k for every sample j < N of every grid
-  // point g < n_points (N = samples_per_point).
-  std::vector<double> units(std::uint64_t seed, const DispersionSpec& k, std::size_t n_points) const;
+  // point g < n_points (N = samples_per_point). `matrix` 1 draws an independent second set
+  // (the Saltelli design's B): the key's stream salted with "/saltelli_B", and with the
+  // Sobol sampler the dimension 512 away from the key's own.
+  std::vector<double> units(std::uint64_t seed, const DispersionSpec& k, std::size_t n_points, int matrix = 0) const;
   // The dispersed value for unit variate u around `nominal`.
   static double value(const DispersionSpec& k, double u, double nominal);
 };

@@ -109,5 +109,8 @@ class MissionKind {
 // kinds/registry.cpp: a fresh kind by name (nullptr when unknown), and the known names.
 std::unique_ptr<MissionKind> make_kind(const std::string& name);
 std::vector<std::string> kind_names();
+// Adds a kind by name (before any campaign is parsed; not thread-safe): tests register
+// analytic kinds this way so they run through the same engine as the built-in ones.
+void register_kind(const std::string& name, std::function<std::unique_ptr<MissionKind>()> make);
 
 }  // namespace perilune::campaigns

@@ -5,6 +5,8 @@
 #include <limits>
 #include <set>
 
+#include "campaigns/sensitivity.hpp"
+
 namespace perilune::campaigns {
 namespace {
 
@@ -134,6 +136,7 @@ SurvivalCurve kaplan_meier(const std::vector<double>& times, const std::vector<b
 }
 
 void plan_statistics(const Campaign& c, io::ResultsLayout& L) {
+  plan_sensitivity(c, L);
   const std::vector<std::string> dims = grid_dims(c);
   if (c.grid.empty()) {
     L.stat_scales.push_back({"grid_point", {0.0}, "1"});
@@ -169,7 +172,7 @@ void plan_statistics(const Campaign& c, io::ResultsLayout& L) {
 std::map<std::string, std::vector<double>> compute_statistics(const Campaign& c, const io::ResultSchema& schema,
                                                               const std::vector<io::SampleRow>& rows) {
   const StatisticsSpec spec = c.kind->statistics();
-  std::map<std::string, std::vector<double>> out;
+  std::map<std::string, std::vector<double>> out = compute_sensitivity(c, schema, rows);
   const std::size_t points = c.grid_point_count(), N = c.dispersion.samples_per_point;
   const bool dispersed = N > 1;
   // rows indexed by sample

@@ -9,6 +9,7 @@
 #include <limits>
 #include <set>
 #include <stdexcept>
+#include <tuple>
 
 #include "io/h5_handle.hpp"
 
@@ -20,7 +21,7 @@ constexpr std::size_t kStopEventLength = 32;
 constexpr const char* kTableAttribute = "perilune_table";  // marks a group written by write_table
 // Groups and root datasets of the standard layout; any other group (e.g. /tuning) holds
 // fixed datasets that a merge carries over.
-const std::set<std::string> kStandardGroups = {"inputs", "results", "trajectories", "statistics"};
+const std::set<std::string> kStandardGroups = {"inputs", "results", "trajectories", "statistics", "sensitivity"};
 
 void check(herr_t st, const std::string& what) {
   if (st < 0) throw std::runtime_error("HDF5: " + what + " failed");
@@ -259,6 +260,70 @@ std::vector<std::string> read_fixed_strings(hid_t f, const std::string& name, st
   return out;
 }
 
+// /sensitivity: the per-sample design datasets (written now) and every index dataset (NaN
+// until write_statistics), keyed "sensitivity/<column>/<dataset>". Each column's group holds
+// its own copies of the scales (the input names and the grid axes), so
+// xarray.open_dataset(group="sensitivity/<column>") shows them as coordinates.
+H5Handle string_scale(hid_t group, const std::string& name, const std::vector<std::string>& values) {
+  const hsize_t n = values.size();
+  H5Handle st = variable_string_type();
+  H5Handle sp = checked_handle(H5Screate_simple(1, &n, nullptr), H5Sclose, "dataspace");
+  H5Handle d = checked_handle(H5Dcreate2(group, name.c_str(), st, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose, "dataset " + name);
+  std::vector<const char*> ptrs;
+  for (const std::string& x : values) ptrs.push_back(x.c_str());
+  if (n) write_all(d, st, ptrs.data());
+  check(H5DSset_scale(d, name.c_str()), "set dimension scale");
+  return d;
+}
+
+std::map<std::string, H5Handle> create_sensitivity(hid_t file, const SensitivityLayout& S, std::size_t n, hid_t sample,
+                                                   const std::vector<StatScale>& stat_scales) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  H5Handle g = checked_handle(H5Gcreate2(file, "sensitivity", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group sensitivity");
+  for (const auto& [k, v] : S.string_attrs) attr_string(g, k, v);
+  for (const auto& [k, v] : S.number_attrs) attr_double(g, k, v);
+
+  const std::int32_t zero = 0;
+  const hsize_t chunk = std::min<std::size_t>(std::max<std::size_t>(n, 1), 65536);
+  for (const auto& [name, values, what] :
+       {std::tuple{"saltelli_matrix", &S.matrix, "Saltelli design matrix of the sample: 0 = A, 1 = B, 2 + i = A_B^(i) (input i from B)"},
+        std::tuple{"saltelli_row", &S.row, "row of the sample within its design matrix"}}) {
+    H5Handle d = make_dataset(g, name, H5T_NATIVE_INT32, {n}, {chunk}, &zero, n > 4096, "1");
+    if (n) write_all(d, H5T_NATIVE_INT32, values->data());
+    attr_string(d, "description", what);
+    H5DSattach_scale(d, sample, 0);
+  }
+
+  std::map<std::string, H5Handle> out;
+  const hsize_t ni = S.inputs.size();
+  for (std::size_t c = 0; c < S.columns.size(); ++c) {
+    const std::string& col = S.columns[c];
+    H5Handle gc = checked_handle(H5Gcreate2(g, col.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group sensitivity/" + col);
+    H5Handle input = string_scale(gc, "input", S.inputs);
+    attr_string(input, "description", "the dispersed inputs, in the order of [dispersion]");
+    std::vector<H5Handle> grid;
+    std::vector<hsize_t> shape;
+    for (const std::string& dim : S.grid_dims)
+      for (const StatScale& sc : stat_scales)
+        if (sc.name == dim) {
+          grid.push_back(make_scale(gc, sc.name, sc.values, sc.unit));
+          shape.push_back(sc.values.size());
+        }
+    auto add = [&](const std::string& ds, bool per_input, const std::string& unit) {
+      std::vector<hsize_t> sh = shape;
+      if (per_input) sh.push_back(ni);
+      if (sh.empty()) sh.push_back(1);  // a campaign without a grid: one value
+      H5Handle d = make_dataset(gc, ds, H5T_NATIVE_DOUBLE, sh, sh, &nan, false, unit);
+      for (std::size_t a = 0; a < grid.size(); ++a) H5DSattach_scale(d, grid[a], static_cast<unsigned>(a));
+      if (per_input) H5DSattach_scale(d, input, static_cast<unsigned>(grid.size()));
+      out.emplace("sensitivity/" + col + "/" + ds, std::move(d));
+    };
+    for (const std::string& ds : S.datasets) add(ds, true, "1");
+    for (const auto& [ds, own_unit] : S.grid_datasets) add(ds, false, own_unit ? S.column_units[c] : "1");
+  }
+  return out;
+}
+
 }  // namespace
 
 struct ResultsWriter::Impl {
@@ -383,9 +448,9 @@ ResultsWriter::ResultsWriter(const std::filesystem::path& path, const ResultsLay
 
   // /statistics: datasets over their scales, filled by write_statistics().
   {
-    H5Handle gst = checked_handle(H5Gcreate2(I.file, "statistics", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group statistics");
     std::map<std::string, H5Handle> scales;
     std::map<std::string, std::size_t> sizes;
+    H5Handle gst = checked_handle(H5Gcreate2(I.file, "statistics", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group statistics");
     for (const StatScale& sc : L.stat_scales) {
       scales.emplace(sc.name, make_scale(gst, sc.name, sc.values, sc.unit));
       sizes[sc.name] = sc.values.size();
@@ -398,6 +463,9 @@ ResultsWriter::ResultsWriter(const std::filesystem::path& path, const ResultsLay
       I.stats.emplace(sp.name, std::move(sd));
     }
   }
+
+  if (L.has_sensitivity)
+    for (auto& [name, d] : create_sensitivity(I.file, L.sensitivity, n, sample, L.stat_scales)) I.stats.emplace(name, std::move(d));
 
   std::map<std::string, H5Handle> fixed_groups;
   for (const FixedDataset& fx : L.fixed) {
@@ -485,6 +553,37 @@ void ResultsWriter::close() {
 RootAttributes read_root_attributes(const std::filesystem::path& path) {
   const H5Handle f = open_for_reading(path);
   return root_attributes(f, path);
+}
+
+SensitivityContents read_sensitivity(const std::filesystem::path& path) {
+  const H5Handle f = open_for_reading(path);
+  SensitivityContents out;
+  if (!exists(f, "sensitivity")) return out;
+  H5Handle g = checked_handle(H5Gopen2(f, "sensitivity", H5P_DEFAULT), H5Gclose, "open /sensitivity");
+  for (const std::string& col : link_names(g, H5_INDEX_NAME)) {
+    H5Handle gc(H5Gopen2(g, col.c_str(), H5P_DEFAULT), H5Gclose);
+    if (!gc.valid()) continue;  // a dataset of /sensitivity itself
+    out.columns.push_back(col);
+    if (out.inputs.empty()) {
+      H5Handle d = checked_handle(H5Dopen2(gc, "input", H5P_DEFAULT), H5Dclose, "open /sensitivity/" + col + "/input");
+      const std::size_t n = static_cast<std::size_t>(dims_of(d).at(0));
+      H5Handle t = variable_string_type();
+      std::vector<char*> ptrs(n, nullptr);
+      check(H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()), "read /sensitivity/" + col + "/input");
+      for (char* p : ptrs) out.inputs.emplace_back(p ? p : "");
+      H5Handle sp = checked_handle(H5Dget_space(d), H5Sclose, "dataspace");
+      H5Dvlen_reclaim(t, sp, H5P_DEFAULT, ptrs.data());
+    }
+    for (const std::string& name : link_names(gc, H5_INDEX_NAME)) {
+      H5Handle d = checked_handle(H5Dopen2(gc, name.c_str(), H5P_DEFAULT), H5Dclose, "open /sensitivity/" + col + "/" + name);
+      H5Handle type(H5Dget_type(d), H5Tclose);
+      if (H5Tget_class(type) != H5T_FLOAT || H5DSis_scale(d) > 0) continue;  // the scales
+      std::size_t count = 1;
+      for (hsize_t x : dims_of(d)) count *= static_cast<std::size_t>(x);
+      out.values[col + "/" + name] = read_all<double>(gc, name, H5T_NATIVE_DOUBLE, count);
+    }
+  }
+  return out;
 }
 
 ResultsContents read_results(const std::filesystem::path& path, const ResultSchema& schema, bool trajectories) {

@@ -11,6 +11,7 @@
 // Format 2 = format 1 plus /results/stop_event (which event ended each sample), the root
 // attribute `kind`, and a description attribute on every /results column. Files of
 // format 1 read as format 2 with stop_event "" and kind "lunar".
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -52,6 +53,22 @@ struct FixedDataset {
   std::vector<double> values;  // row-major
 };
 
+// /sensitivity (variance-based sensitivity, campaigns/sensitivity.hpp): the Saltelli design's
+// role of every sample, and per analysed column datasets over the /statistics grid scales
+// (none without a grid) and the string dimension scale /sensitivity/input.
+struct SensitivityLayout {
+  std::vector<std::string> inputs;             // scale /sensitivity/input (dotted key names)
+  std::vector<std::string> columns;            // one group /sensitivity/<column> each
+  std::vector<std::string> column_units;       // their units
+  std::vector<std::string> datasets;           // per column, over [grid dims..., input], unit 1
+  // Per column, over [grid dims...]: (name, true when it has the column's unit, else unit 1).
+  std::vector<std::pair<std::string, bool>> grid_datasets;
+  std::vector<std::string> grid_dims;          // /statistics scale names, outermost first
+  std::vector<std::int32_t> matrix, row;       // per sample: 0 = A, 1 = B, 2 + i = A_B^(i); row in it
+  std::map<std::string, std::string> string_attrs;  // on /sensitivity
+  std::map<std::string, double> number_attrs;
+};
+
 struct ResultsLayout {
   std::map<std::string, std::string> string_attrs;  // root attributes
   std::map<std::string, double> number_attrs;
@@ -65,6 +82,8 @@ struct ResultsLayout {
   std::vector<StatScale> stat_scales;
   std::vector<StatSpec> stat_specs;
   std::vector<FixedDataset> fixed;
+  bool has_sensitivity = false;
+  SensitivityLayout sensitivity;
 };
 
 class ResultsWriter {
@@ -80,7 +99,8 @@ class ResultsWriter {
   void write(const SampleRow& row);
   // Makes every row written so far final for readers: data flushed first, then statuses.
   void checkpoint();
-  // Fills /statistics datasets by name (values row-major over their dims).
+  // Fills /statistics datasets by name (values row-major over their dims), and /sensitivity
+  // datasets by their path below it ("<column>/<dataset>").
   void write_statistics(const std::map<std::string, std::vector<double>>& values);
   // Checkpoints and closes.
   void close();
@@ -116,6 +136,15 @@ struct ResultsContents {
 };
 ResultsContents read_results(const std::filesystem::path& path, const ResultSchema& schema,
                              bool trajectories);
+
+// /sensitivity of a results file (empty `inputs` when the campaign had none): the input
+// names and every index dataset keyed "<column>/<dataset>", row-major [grid..., input].
+struct SensitivityContents {
+  std::vector<std::string> inputs;
+  std::vector<std::string> columns;
+  std::map<std::string, std::vector<double>> values;
+};
+SensitivityContents read_sensitivity(const std::filesystem::path& path);
 
 // An analysis table added to a finished results file (e.g. /periodic_orbits from a
 // Poincare map): 1-D columns of one length, numbers or strings, plus optional arrays (orbit
