@@ -5,6 +5,7 @@
 #include <iomanip>
 #include <limits>
 #include <ostream>
+#include <sstream>
 
 #include "campaigns/campaign_runner.hpp"
 #include "campaigns/statistics.hpp"
@@ -103,10 +104,39 @@ void print_rows(const std::filesystem::path& file, std::ostream& out, std::size_
   if (!spec.survival_column.empty()) print_survival(ok, schema, spec, out);
 }
 
+// /sensitivity: per analysed column, first and total Sobol' indices of each input with their
+// bootstrap intervals (the first grid point's; the file holds every point's).
+void print_sensitivity(const std::filesystem::path& file, std::ostream& out) {
+  const io::SensitivityContents s = io::read_sensitivity(file);
+  if (s.inputs.empty()) return;
+  const std::size_t d = s.inputs.size();
+  std::size_t name_width = 10;
+  for (const std::string& in : s.inputs) name_width = std::max(name_width, in.size() + 2);
+  for (const std::string& col : s.columns) {
+    const auto& S = s.values.at(col + "/first_order");
+    const std::size_t points = S.size() / d;
+    out << "\nSobol' indices of " << col << " (95% bootstrap intervals" << (points > 1 ? "; grid point 0 of " + std::to_string(points) : "")
+        << ", " << static_cast<long>(s.values.at(col + "/rows_used")[0]) << " design rows):\n"
+        << std::left << std::setw(static_cast<int>(name_width)) << "  input" << std::right << std::setw(28) << "first order"
+        << std::setw(28) << "total order" << "\n";
+    for (std::size_t i = 0; i < d; ++i) {
+      auto idx = [&](const std::string& w) {
+        std::ostringstream o;
+        o << std::fixed << std::setprecision(3) << s.values.at(col + "/" + w)[i] << " [" << s.values.at(col + "/" + w + "_ci_low")[i]
+          << ", " << s.values.at(col + "/" + w + "_ci_high")[i] << "]";
+        return o.str();
+      };
+      out << "  " << std::left << std::setw(static_cast<int>(name_width - 2)) << s.inputs[i] << std::right << std::setw(28)
+          << idx("first_order") << std::setw(28) << idx("total_order") << "\n";
+    }
+  }
+}
+
 }  // namespace
 
 void print_summary(const std::filesystem::path& file, std::ostream& out, std::size_t max_rows) {
   print_rows(file, out, max_rows);
+  print_sensitivity(file, out);
   // Analysis tables added after the run (e.g. /periodic_orbits of a Poincare map).
   for (const auto& [group, cols] : io::read_tables(file)) {
     const std::size_t n = cols.empty() ? 0 : (cols[0].is_string ? cols[0].strings.size() : cols[0].values.size());

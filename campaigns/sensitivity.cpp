@@ -53,7 +53,9 @@ SobolIndices sobol_indices(const std::vector<double>& fA, const std::vector<doub
   for (std::size_t i = 0; i < d; ++i) {
     double first = 0.0, total = 0.0;
     for (std::size_t j = 0; j < n; ++j) {
-      first += fB[j] * (fAB[i][j] - fA[j]);
+      // f(B) centred: the estimator's expectation does not change, its variance does not grow
+      // with the mean (a 50 km altitude varying by 1 km would otherwise swamp it).
+      first += (fB[j] - mean) * (fAB[i][j] - fA[j]);
       total += (fA[j] - fAB[i][j]) * (fA[j] - fAB[i][j]);
     }
     out.first[i] = first / static_cast<double>(n) / var;

@@ -10,7 +10,9 @@
 // saltelli_row say which row of which matrix each sample is.
 //
 // Estimators, f the column's value, V the variance of f over A and B together:
-//   first order  S_i  = (1/N) sum_j f(B)_j (f(A_B^(i))_j - f(A)_j) / V   (Saltelli 2010, table 2 b)
+//   first order  S_i  = (1/N) sum_j (f(B)_j - f0) (f(A_B^(i))_j - f(A)_j) / V   (Saltelli 2010,
+//                table 2 b; f0 the mean over A and B, subtracted so the estimator's variance does
+//                not grow with the column's mean)
 //   total order  ST_i = (1/2N) sum_j (f(A)_j - f(A_B^(i))_j)^2 / V       (Jansen 1999, table 2 f)
 // Rows j with any of their d + 2 samples failed, pending or non-finite are left out (rows_used).
 // 95% intervals: percentile bootstrap over the rows (Efron & Tibshirani 1993), resamples drawn

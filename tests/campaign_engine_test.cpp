@@ -226,3 +226,45 @@ TEST(CampaignEngine, TwentyThousandSamplesStayInBoundedMemory) {
   EXPECT_EQ(perilune::testing::read_file(dir / "big.h5", false).contents.n_samples, 20000u);
   EXPECT_LT(r.max_rss_kb, 200 * 1024);
 }
+
+// A Sobol' sensitivity campaign keeps the engine's guarantees: 1 and 2 threads, three shards
+// merged, and a half-flown file resumed give the same rows and the same /sensitivity.
+TEST(CampaignEngine, SensitivityCampaignIsIdenticalAcrossThreadsShardsAndResume) {
+  const fs::path dir = perilune::testing::temp_dir("sobol");
+  const fs::path c = write(dir, "c.toml",
+                           "[campaign]\nname = \"sobol\"\nseed = 5\nmax_days = 0.3\n[orbit]\na_km = 1788.0\ne = 0.001\n"
+                           "[gravity]\ndegree = 8\n[control]\nlaw = \"liu2022\"\n[grid]\n\"orbit.i_deg\" = [0.0, 45.0]\n"
+                           "[dispersion]\nsamples_per_point = 16\n\"orbit.a_km\" = { normal = 2.0 }\n\"orbit.e\" = { uniform = [0.0, 0.002] }\n"
+                           "\"spacecraft.thrust_mN\" = { normal_pct = 5.0 }\n[statistics]\nsensitivity = \"sobol\"\n"
+                           "sensitivity_columns = [\"min_altitude_km\", \"max_altitude_km\"]\n[output]\ntrajectory_step_min = 0.0\n");
+  ASSERT_EQ(run_perilune({"run", c, "--out", dir / "t1.h5", "--threads", "1"}).exit_status, 0);
+  ASSERT_EQ(run_perilune({"run", c, "--out", dir / "t2.h5", "--threads", "2"}).exit_status, 0);
+  expect_same_rows(dir / "t1.h5", dir / "t2.h5");
+  const io::SensitivityContents s1 = io::read_sensitivity(dir / "t1.h5");
+  ASSERT_EQ(s1.inputs, (std::vector<std::string>{"orbit.a_km", "orbit.e", "spacecraft.thrust_mN"}));
+  ASSERT_EQ(s1.columns, (std::vector<std::string>{"max_altitude_km", "min_altitude_km"}));
+  const std::vector<double>& st = s1.values.at("min_altitude_km/total_order");
+  ASSERT_EQ(st.size(), 6u);  // [2 inclinations, 3 inputs]
+  // r_p = a (1 - e): the 2 km sigma of a against a e (sd 1 km) and a thrust that barely acts.
+  for (int g = 0; g < 2; ++g) {
+    EXPECT_GT(st[3 * g], st[3 * g + 1]) << g;
+    EXPECT_LT(st[3 * g + 2], 0.1) << g;
+  }
+  EXPECT_EQ(s1.values.at("min_altitude_km/rows_used"), (std::vector<double>{16.0, 16.0}));
+  auto same = [](const io::SensitivityContents& a, const io::SensitivityContents& b) {
+    ASSERT_EQ(a.values.size(), b.values.size());
+    for (const auto& [k, v] : a.values) {
+      ASSERT_EQ(v.size(), b.values.at(k).size()) << k;
+      for (std::size_t i = 0; i < v.size(); ++i) EXPECT_TRUE(perilune::testing::same_value(v[i], b.values.at(k)[i])) << k << " " << i;
+    }
+  };
+  same(s1, io::read_sensitivity(dir / "t2.h5"));
+  for (const char* k : {"1", "2", "3"})
+    ASSERT_EQ(run_perilune({"run", c, "--out", dir / (std::string("s") + k + ".h5"), "--shard", std::string(k) + "/3"}).exit_status, 0);
+  ASSERT_EQ(run_perilune({"merge", dir / "m.h5", dir / "s1.h5", dir / "s2.h5", dir / "s3.h5"}).exit_status, 0);
+  expect_same_rows(dir / "t1.h5", dir / "m.h5");
+  same(s1, io::read_sensitivity(dir / "m.h5"));
+  ASSERT_EQ(run_perilune({"run", c, "--out", dir / "s1.h5", "--resume"}).exit_status, 0);
+  expect_same_rows(dir / "t1.h5", dir / "s1.h5");
+  same(s1, io::read_sensitivity(dir / "s1.h5"));
+}

@@ -24,6 +24,11 @@
     perilune-plot budget FILE.h5 --out PNG                   deadband: the month's delta-V and burn count over
                                                               the h_ref x band grid (bars; the table is also
                                                               printed, as Markdown, to stdout)
+    perilune-plot sensitivity FILE.h5 [--value COLUMN] [--select AXIS=VALUE ...] --out PNG
+                                                              Sobol' first and total indices of one
+                                                              analysed column per input, with their
+                                                              95% bootstrap intervals (first grid point
+                                                              unless --select picks one)
     perilune-plot zvc --c C [--a-lt A] [--alpha-deg X] [--mu M] [--perilune BIN] --out PNG
                                                               cr3bp: zero-velocity curve 2 Omega + 2 a.r = C,
                                                               forbidden region shaded, equilibria marked
@@ -324,6 +329,48 @@ def plot_budget(args):
         fig.savefig(args.out, dpi=110)
 
 
+def plot_sensitivity(args):
+    """First and total Sobol' indices of one column with their 95% bootstrap intervals, per input."""
+    with h5py.File(args.file, "r", swmr=True) as f:
+        if "sensitivity" not in f:
+            sys.exit(f"error: {args.file} has no /sensitivity (run the campaign with [statistics] sensitivity = \"sobol\")")
+        g = f["sensitivity"]
+        columns = [k for k in g if isinstance(g[k], h5py.Group)]
+        column = args.value if args.value in columns else None
+        if column is None:
+            if args.value != "lifetime_days" or not columns:
+                sys.exit(f"error: /sensitivity/{args.value} not found; analysed columns: {', '.join(columns)}")
+            column = columns[0]
+        c = g[column]
+        inputs = [x.decode() if isinstance(x, bytes) else str(x) for x in c["input"][...]]
+        sel = [slice(None)] * c["first_order"].ndim
+        title_extra = []
+        fixed = dict(s.split("=", 1) for s in args.select)
+        for k in range(c["first_order"].ndim - 1):  # grid axes: the --select value or the first point
+            scale = c["first_order"].dims[k][0]
+            name = h5py.h5ds.get_scale_name(scale.id).decode()
+            values = scale[...]
+            idx = int(np.argmin(np.abs(values - float(fixed[name])))) if name in fixed else 0
+            sel[k] = idx
+            title_extra.append(f"{name} = {values[idx]:g}")
+        sel = tuple(sel)
+        fig, ax = plt.subplots(figsize=(max(6, 1.2 * len(inputs) + 2), 4.5))
+        x = np.arange(len(inputs))
+        for off, which, label in ((-0.2, "first_order", "first order S_i"), (0.2, "total_order", "total order ST_i")):
+            est = c[which][sel]
+            lo, hi = c[which + "_ci_low"][sel], c[which + "_ci_high"][sel]
+            ax.bar(x + off, est, 0.4, label=label, yerr=[est - lo, hi - est], capsize=3)
+        ax.axhline(0, color="k", linewidth=0.5)
+        ax.set_xticks(x, inputs, rotation=20, ha="right", fontsize=8)
+        ax.set_ylabel("Sobol' index (95% bootstrap interval)")
+        ax.legend(fontsize=8)
+        extra = (" (" + ", ".join(title_extra) + ")") if title_extra else ""
+        rows = int(np.ravel(c["rows_used"][...])[0])
+        ax.set_title(title_of(f, f": sensitivity of {column}{extra}, {rows} design rows"), fontsize=9)
+        fig.tight_layout()
+        fig.savefig(args.out, dpi=110)
+
+
 def plot_zvc(args):
     mu, a_lt, alpha = args.mu, args.a_lt, np.radians(args.alpha_deg)
     binary = args.perilune or os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "build", "bin", "perilune")
@@ -355,7 +402,7 @@ def plot_zvc(args):
 def main():
     p = argparse.ArgumentParser(prog="perilune-plot", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = p.add_subparsers(dest="kind", required=True)
-    for name in ("elements", "histogram", "lifetime-map", "inclination-scan", "poincare", "orbits", "frozen", "evector", "deadband", "budget"):
+    for name in ("elements", "histogram", "lifetime-map", "inclination-scan", "poincare", "orbits", "frozen", "evector", "deadband", "budget", "sensitivity"):
         s = sub.add_parser(name)
         s.add_argument("file")
         s.add_argument("--out", required=True)
@@ -373,7 +420,7 @@ def main():
     args = p.parse_args()
     {"elements": plot_elements, "histogram": plot_histogram, "lifetime-map": plot_map,
      "inclination-scan": plot_inclination_scan, "poincare": plot_poincare, "orbits": plot_orbits, "zvc": plot_zvc, "frozen": plot_frozen,
-     "evector": plot_evector, "deadband": plot_deadband, "budget": plot_budget}[args.kind](args)
+     "evector": plot_evector, "deadband": plot_deadband, "budget": plot_budget, "sensitivity": plot_sensitivity}[args.kind](args)
     print(f"wrote {args.out}")
 
 
