@@ -287,7 +287,10 @@ int main(int argc, char** argv) {
                                         : campaigns::ProgressMode::kAuto;
     const auto s = campaigns::run_campaign(c, *models, opt, std::cerr);
 #ifdef PERILUNE_MPI
-    if (dispatcher) apps::print_dispatcher_stats(*dispatcher, s, mpi->size(), std::cerr);
+    if (dispatcher) {
+      dispatcher->stop();
+      apps::print_dispatcher_stats(*dispatcher, s, mpi->size(), std::cerr);
+    }
 #endif
     std::cout << "\n";
     apps::print_summary(out, std::cout, 20);

@@ -26,9 +26,9 @@ void print_rows(const std::filesystem::path& file, std::ostream& out, std::size_
   const campaigns::Campaign c = campaigns::campaign_of_file(attrs, file);
   const io::ResultSchema schema = c.kind->schema(c);
   const io::ResultsContents s = io::read_results(file, schema, false);
-  static const char* kStatus[] = {"pending", "impact", "max_duration", "failed"};
-  auto status_of = [](const io::SampleRow& r) { return std::clamp(static_cast<int>(r.status), 0, 3); };
-  std::size_t counts[4] = {0, 0, 0, 0};
+  static const char* kStatus[] = {"pending", "impact", "max_duration", "failed", "skipped"};
+  auto status_of = [](const io::SampleRow& r) { return std::clamp(static_cast<int>(r.status), 0, 4); };
+  std::size_t counts[5] = {0, 0, 0, 0, 0};
   for (const io::SampleRow& r : s.rows) counts[status_of(r)]++;
   out << "file:      " << file.string() << "\n"
       << "campaign:  " << attrs.get("campaign_name") << "  (sha256 " << attrs.get("campaign_sha256").substr(0, 12)
@@ -36,7 +36,9 @@ void print_rows(const std::filesystem::path& file, std::ostream& out, std::size_
   if (!attrs.get("gravity_model").empty())
     out << "gravity:   " << attrs.get("gravity_model") << " degree " << attrs.get("gravity_degree") << "\n";
   out << "samples:   " << s.n_samples << "  (impact " << counts[1] << ", max_duration " << counts[2] << ", failed "
-      << counts[3] << ", pending " << counts[0] << ")\n\n";
+      << counts[3] << ", pending " << counts[0];
+  if (counts[4]) out << ", skipped by refinement " << counts[4];
+  out << ")\n\n";
 
   // Inputs that vary between samples.
   std::vector<std::size_t> varying;

@@ -23,6 +23,7 @@ add_library(perilune_campaigns
   dispersion.cpp
   statistics.cpp
   sensitivity.cpp
+  grid_refinement.cpp
   campaign_runner.cpp
   ${PERILUNE_KIND_SOURCES}
 )

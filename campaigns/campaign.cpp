@@ -11,6 +11,7 @@
 
 #include "campaigns/campaign_parser.hpp"
 #include "campaigns/mission_kind.hpp"
+#include "campaigns/grid_refinement.hpp"
 #include "campaigns/sensitivity.hpp"
 #include "io/sha256.hpp"
 
@@ -120,6 +121,7 @@ std::size_t Campaign::grid_point_count() const {
 }
 
 std::vector<int> Campaign::grid_index(std::size_t k) const {
+  if (k >= base_sample_count()) return std::vector<int>(grid.size(), -1);
   k /= dispersion.samples_per_point;
   std::vector<int> idx(grid.size());
   for (std::size_t ax = grid.size(); ax-- > 0;) {
@@ -130,6 +132,23 @@ std::vector<int> Campaign::grid_index(std::size_t k) const {
 }
 
 Scenario Campaign::sample(std::size_t k) const {
+  if (k >= base_sample_count()) {
+    const RefineSlot& slot = refine_slots[k - base_sample_count()];
+    Scenario s = base;
+    const int step = 1 << refine.levels;
+    for (std::size_t ax = 0; ax < grid.size(); ++ax) {
+      const std::vector<double>& v = grid[ax].values;
+      const bool refined = std::find(refine.axes.begin(), refine.axes.end(), ax) != refine.axes.end();
+      const int f = slot.fine[ax];
+      const std::size_t b = static_cast<std::size_t>(refined ? f / step : f);
+      const int rem = refined ? f % step : 0;
+      s[key_index(grid[ax].key)] = rem == 0 ? v[b] : v[b] + (v[b + 1] - v[b]) * rem / static_cast<double>(step);
+    }
+    kind->complete(s);
+    if (!overrides.empty() && k < overrides.size())
+      for (const auto& [key, val] : overrides[k]) s[key] = val;
+    return s;
+  }
   Scenario s = grid_point(k / dispersion.samples_per_point);
   const std::size_t nk = dispersion.keys.size();
   for (std::size_t d = 0; d < nk; ++d) s[key_index(dispersion.keys[d].key)] = dispersed[k * nk + d];
@@ -230,6 +249,41 @@ void read_statistics_section(CampaignParser& p, const toml::table& t, Campaign& 
   if (total > 100'000'000) p.fail(where, "statistics.sensitivity", "the Saltelli design would fly more than 1e8 samples");
 }
 
+// [grid] refine = { value = "<column>", levels = K, threshold = t, axes = ["<grid key>", ...] }.
+void read_refinement(CampaignParser& p, const toml::node& n, Campaign& c) {
+  const std::string where = "grid.refine";
+  const toml::table& t = p.table(n, where);
+  p.check_keys(t, where, {"value", "levels", "threshold", "axes"});
+  GridRefinement& r = c.refine;
+  const io::ResultSchema schema = c.kind->schema(c);
+  std::set<std::string> columns;
+  for (const io::ResultColumn& col : schema.columns)
+    if (col.width == 1) columns.insert(col.name);
+  if (!t.get("value") || !t.get("levels")) p.fail(n.source(), where, "needs value (a result column) and levels (1-8)");
+  r.value = p.string(*t.get("value"), where + ".value", columns);
+  r.levels = static_cast<int>(p.integer(*t.get("levels"), where + ".levels", 1, 8));
+  if (auto* x = t.get("threshold")) {
+    r.threshold = p.number(*x, where + ".threshold");
+    if (!(r.threshold > 0) || !std::isfinite(r.threshold)) p.fail(x->source(), where + ".threshold", "must be a finite relative difference > 0");
+  }
+  std::vector<std::string> names;
+  for (std::size_t a = 0; a < c.grid.size(); ++a)
+    if (c.grid[a].values.size() >= 2) names.push_back(c.grid[a].key);
+  if (names.empty()) p.fail(n.source(), where, "needs a grid axis with at least two values");
+  std::vector<std::string> chosen = names;
+  if (auto* x = t.get("axes")) {
+    const toml::array* arr = x->as_array();
+    if (!arr || arr->empty()) p.fail(x->source(), where + ".axes", "expected a non-empty list of grid keys");
+    chosen.clear();
+    for (const toml::node& v : *arr) chosen.push_back(p.string(v, where + ".axes", std::set<std::string>(names.begin(), names.end())));
+  }
+  for (std::size_t a = 0; a < c.grid.size(); ++a)
+    if (std::find(chosen.begin(), chosen.end(), c.grid[a].key) != chosen.end()) r.axes.push_back(a);
+  if (c.dispersion.samples_per_point != 1 || !c.dispersion.keys.empty())
+    p.fail(n.source(), where, "refines a map of single samples; remove [dispersion] (or refine its mean in a separate campaign)");
+  if (c.sensitivity.enabled()) p.fail(n.source(), where, "cannot be combined with [statistics] sensitivity");
+}
+
 }  // namespace
 
 Campaign parse_campaign(const std::string& text, const std::filesystem::path& name) {
@@ -294,11 +348,16 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& na
 
   std::vector<std::string> key_names;
   for (const NumericKey& k : keys) key_names.push_back(k.name);
+  const toml::node* refine_node = nullptr;
   if (auto* t = root.get("grid")) {
     const auto& tb = p.table(*t, "grid");
     for (auto&& [k, v] : tb) {
       const std::string key(k.str());
-      if (!c.find_key(key)) p.fail(k.source(), "grid." + key, "not a numeric campaign key; valid: " + joined(key_names));
+      if (key == "refine") {
+        refine_node = &v;
+        continue;
+      }
+      if (!c.find_key(key)) p.fail(k.source(), "grid." + key, "not a numeric campaign key (nor refine); valid: " + joined(key_names));
       for (const GridAxis& ax : c.grid)
         if (ax.key == key) p.fail(k.source(), "grid." + key, "given twice");
       c.grid.push_back({key, range_values(p, v, "grid." + key)});
@@ -373,6 +432,18 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& na
   }
 
   if (auto* t = root.get("statistics")) read_statistics_section(p, p.table(*t, "statistics"), c);
+  if (refine_node) {
+    read_refinement(p, *refine_node, c);
+    c.refine_slots = refinement_slots(c);
+    for (std::size_t slot = 0; slot < c.refine_slots.size(); ++slot) {
+      try {
+        K.check(c.sample(c.base_sample_count() + slot), p);
+      } catch (const CampaignError& e) {
+        p.fail(refine_node->source(), "grid.refine", std::string("a refined grid point is invalid: ") + e.what());
+      }
+    }
+    if (static_cast<double>(c.sample_count()) > 100'000'000) p.fail(refine_node->source(), "grid.refine", "more than 1e8 samples with every refinement candidate");
+  }
 
   // Dispersed values, drawn once (the input table): value of key d for sample k.
   const std::size_t nk = c.dispersion.keys.size(), n_points = c.grid_point_count();

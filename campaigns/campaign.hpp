@@ -60,6 +60,25 @@ struct SensitivitySettings {
   bool enabled() const { return method == "sobol"; }
 };
 
+// [grid] refine = { value, levels, threshold, axes }: adaptive refinement of a grid map
+// (campaigns/grid_refinement.hpp). Level L halves the spacing of the refined axes; a
+// candidate point is flown only where its two neighbours along its axis disagree.
+struct GridRefinement {
+  std::string value;                 // result column compared
+  int levels = 0;                    // 0: no refinement
+  double threshold = 0.1;            // relative difference that calls for a midpoint
+  std::vector<std::size_t> axes;     // refined grid axes (indices into Campaign::grid)
+  bool enabled() const { return levels > 0; }
+};
+// A refinement candidate: the sample after the base grid's. `fine` holds its index on every
+// grid axis at the finest level's spacing (2^levels per base step on refined axes, the base
+// index on the others); it lies between two points of coarser levels along `axis`.
+struct RefineSlot {
+  int level = 0;
+  std::size_t axis = 0;
+  std::vector<int> fine;
+};
+
 struct Campaign {
   std::filesystem::path path;
   std::string text;    // the file as read
@@ -73,6 +92,8 @@ struct Campaign {
   std::vector<GridAxis> grid;
   DispersionSet dispersion;        // samples_per_point = 1 and no keys: none (N (d + 2) with sensitivity)
   SensitivitySettings sensitivity;
+  GridRefinement refine;
+  std::vector<RefineSlot> refine_slots;  // samples base_sample_count() ... sample_count() - 1
   std::vector<double> dispersed;   // [sample][dispersion key] values, built at parse time
   // Per-sample values set before the run by the kind (MissionKind::prepare: the lunar kind's
   // tuned weights), applied after grid and dispersion: (key index, value) pairs.
@@ -88,11 +109,15 @@ struct Campaign {
   double value(const Scenario& s, const std::string& dotted) const { return s[key_index(dotted)]; }
 
   std::size_t grid_point_count() const;
-  std::size_t sample_count() const { return grid_point_count() * dispersion.samples_per_point; }
+  // The grid's samples (what /statistics reduces), then any refinement candidates.
+  std::size_t base_sample_count() const { return grid_point_count() * dispersion.samples_per_point; }
+  std::size_t sample_count() const { return base_sample_count() + refine_slots.size(); }
   // Inputs of sample k: grid point k / samples_per_point (row-major, last axis fastest),
-  // then that point's dispersion draw k % samples_per_point, then any overrides.
+  // then that point's dispersion draw k % samples_per_point, then any overrides. A refinement
+  // candidate takes its axes' values between the base grid's (linear in the fine index).
   Scenario sample(std::size_t k) const;
   Scenario grid_point(std::size_t g) const;
+  // Base-grid index of sample k on every axis (-1 on every axis for refinement candidates).
   std::vector<int> grid_index(std::size_t k) const;
   // Number of trajectory output times (0 when trajectories are off).
   std::size_t trajectory_length() const;

@@ -22,6 +22,7 @@
 #include <sstream>
 #include <thread>
 
+#include "campaigns/grid_refinement.hpp"
 #include "campaigns/statistics.hpp"
 
 namespace perilune::campaigns {
@@ -93,6 +94,19 @@ io::ResultsLayout make_layout(const Campaign& c, const KindModels* models) {
     for (std::size_t s = 0; s < n; ++s) col.values[s] = samples[s][k];
     L.inputs.push_back(std::move(col));
   }
+  if (c.refine.enabled()) {
+    // Which level each sample belongs to (0: the base grid), and the rule that chose them.
+    io::InputColumn level{"refine_level", "1", std::vector<double>(n, 0.0)};
+    for (std::size_t s = 0; s < c.refine_slots.size(); ++s) level.values[c.base_sample_count() + s] = c.refine_slots[s].level;
+    L.inputs.push_back(std::move(level));
+    std::string axes;
+    for (std::size_t a : c.refine.axes) axes += (axes.empty() ? "" : ",") + c.grid[a].key;
+    L.string_attrs["refine_value"] = c.refine.value;
+    L.string_attrs["refine_axes"] = axes;
+    L.number_attrs["refine_levels"] = c.refine.levels;
+    L.number_attrs["refine_threshold"] = c.refine.threshold;
+    L.number_attrs["base_samples"] = static_cast<double>(c.base_sample_count());
+  }
   for (const GridAxis& ax : c.grid) L.grid_axes.push_back(ax.key);
   L.grid_index.resize(n);
   for (std::size_t s = 0; s < n; ++s) L.grid_index[s] = c.grid_index(s);
@@ -107,7 +121,7 @@ io::ResultsLayout make_layout(const Campaign& c, const KindModels* models) {
 }
 
 std::vector<std::size_t> shard_samples(const Campaign& c, int k, int n) {
-  const std::size_t total = c.sample_count();
+  const std::size_t total = c.base_sample_count();  // refinement candidates: after the merge
   std::vector<std::size_t> order(total);
   std::iota(order.begin(), order.end(), 0);
   std::vector<double> cost(total);
@@ -270,7 +284,7 @@ RunSummary run_campaign(const Campaign& c, const KindModels& m, const RunOptions
   std::vector<std::size_t> todo = o.shard_count > 1 ? shard_samples(c, o.shard_index, o.shard_count)
                                                     : std::vector<std::size_t>();
   if (o.shard_count <= 1) {
-    todo.resize(sum.n_samples);
+    todo.resize(c.base_sample_count());  // refinement candidates fly level by level below
     std::iota(todo.begin(), todo.end(), 0);
   }
   todo.erase(std::remove_if(todo.begin(), todo.end(), [&](std::size_t k) { return done[k] != 0; }), todo.end());
@@ -280,52 +294,82 @@ RunSummary run_campaign(const Campaign& c, const KindModels& m, const RunOptions
     std::stable_sort(todo.begin(), todo.end(), [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
   }
 
-  tbb::concurrent_bounded_queue<io::SampleRow> queue;
-  queue.set_capacity(4 * sum.threads + 4);
   ThreadExecutor threaded;
   SampleExecutor& executor = o.executor ? *o.executor : threaded;
-  std::thread workers([&] {
-    executor.run(c, m, todo, sum.threads, o.cancel, [&](io::SampleRow&& r) { queue.push(std::move(r)); });
-  });
-
   const bool tty = isatty(STDERR_FILENO);
   const ProgressMode mode = o.progress == ProgressMode::kAuto ? (tty ? ProgressMode::kBar : ProgressMode::kLog) : o.progress;
   auto last_log = std::chrono::steady_clock::now();
   auto last_checkpoint = last_log;
   std::size_t since_checkpoint = 0, finished = 0;
-  for (std::size_t received = 0; received < todo.size(); ++received) {
-    io::SampleRow r;
-    queue.pop(r);
-    const auto now = std::chrono::steady_clock::now();
-    if (r.status != io::SampleStatus::kPending) {
+  // Flies `list` through the executor while this thread writes the rows as they come.
+  auto fly_all = [&](const std::vector<std::size_t>& list) {
+    tbb::concurrent_bounded_queue<io::SampleRow> queue;
+    queue.set_capacity(4 * sum.threads + 4);
+    std::thread workers([&] {
+      executor.run(c, m, list, sum.threads, o.cancel, [&](io::SampleRow&& r) { queue.push(std::move(r)); });
+    });
+    for (std::size_t received = 0; received < list.size(); ++received) {
+      io::SampleRow r;
+      queue.pop(r);
+      const auto now = std::chrono::steady_clock::now();
+      if (r.status != io::SampleStatus::kPending) {
+        writer.write(r);
+        keep(std::move(r));
+        ++finished;
+        ++since_checkpoint;
+      }
+      if (since_checkpoint >= 256 || now - last_checkpoint > std::chrono::seconds(2)) {
+        writer.checkpoint();
+        last_checkpoint = now;
+        since_checkpoint = 0;
+      }
+      sum.writer_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - now).count();
+      const double elapsed = std::chrono::duration<double>(now - t0).count();
+      const double per_min = elapsed > 0 ? 60.0 * static_cast<double>(finished) / elapsed : 0.0;
+      const double eta = per_min > 0 ? 60.0 * static_cast<double>(list.size() - received - 1) / per_min : 0.0;
+      const bool last = received + 1 == list.size();
+      std::ostringstream line;
+      line << finished + sum.n_reused + sum.n_skipped << "/" << sum.n_samples << " done, " << sum.n_failed << " failed, " << std::fixed
+           << std::setprecision(1) << per_min << " samples/min, elapsed " << format_duration(elapsed) << ", ETA "
+           << format_duration(eta);
+      if (mode == ProgressMode::kBar) {
+        log << "\r" << line.str() << "   " << std::flush;
+        if (last) log << "\n";
+      } else if (mode == ProgressMode::kLog && (now - last_log > std::chrono::seconds(30) || last)) {
+        log << line.str() << "\n" << std::flush;
+        last_log = now;
+      }
+    }
+    workers.join();
+  };
+  fly_all(todo);
+  // Grid refinement: level L's candidates once level L - 1 is final (not in a shard, which
+  // lacks the other shards' rows; a --resume of the merged file flies them).
+  for (int level = 1; level <= c.refine.levels && o.shard_count <= 1; ++level) {
+    if (o.cancel && o.cancel->load()) break;
+    std::vector<const io::SampleRow*> by_index(sum.n_samples, nullptr);
+    for (const io::SampleRow& r : finals) by_index[r.index] = &r;
+    const LevelPlan plan = plan_refinement_level(c, level, by_index, schema);
+    std::vector<std::size_t> fly_now;
+    for (std::size_t k : plan.fly)
+      if (!done[k]) fly_now.push_back(k);
+    for (std::size_t k : plan.skip) {
+      if (done[k]) continue;
+      io::SampleRow r;
+      r.index = k;
+      r.status = io::SampleStatus::kSkipped;
+      r.stop_event = "skipped";
+      r.values = schema.blank_values();
       writer.write(r);
       keep(std::move(r));
-      ++finished;
-      ++since_checkpoint;
+      ++sum.n_skipped;
     }
-    if (since_checkpoint >= 256 || now - last_checkpoint > std::chrono::seconds(2)) {
-      writer.checkpoint();
-      last_checkpoint = now;
-      since_checkpoint = 0;
-    }
-    sum.writer_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - now).count();
-    const double elapsed = std::chrono::duration<double>(now - t0).count();
-    const double per_min = elapsed > 0 ? 60.0 * static_cast<double>(finished) / elapsed : 0.0;
-    const double eta = per_min > 0 ? 60.0 * static_cast<double>(todo.size() - received - 1) / per_min : 0.0;
-    const bool last = received + 1 == todo.size();
-    std::ostringstream line;
-    line << finished + sum.n_reused << "/" << sum.n_samples << " done, " << sum.n_failed << " failed, " << std::fixed
-         << std::setprecision(1) << per_min << " samples/min, elapsed " << format_duration(elapsed) << ", ETA "
-         << format_duration(eta);
-    if (mode == ProgressMode::kBar) {
-      log << "\r" << line.str() << "   " << std::flush;
-      if (last) log << "\n";
-    } else if (mode == ProgressMode::kLog && (now - last_log > std::chrono::seconds(30) || last)) {
-      log << line.str() << "\n" << std::flush;
-      last_log = now;
-    }
+    writer.checkpoint();
+    if (mode != ProgressMode::kNone)
+      log << "refinement level " << level << ": " << plan.fly.size() << " candidate(s) to fly, " << plan.skip.size()
+          << " skipped (neighbours agree)\n" << std::flush;
+    fly_all(fly_now);
   }
-  workers.join();
   sum.n_run = finished;
   sum.interrupted = o.cancel && o.cancel->load();
   sum.n_pending = sum.n_samples - finals.size();

@@ -75,6 +75,7 @@ struct RunSummary {
   std::size_t n_reused = 0;     // taken from the file being resumed
   std::size_t n_failed = 0;
   std::size_t n_pending = 0;    // left pending (interrupted, or other shards)
+  std::size_t n_skipped = 0;    // refinement candidates written as skipped now
   bool interrupted = false;
   double wall_seconds = 0.0;
   double writer_seconds = 0.0;  // inside the writer (rows, checkpoints), the single writer's load
@@ -87,7 +88,8 @@ io::ResultsLayout make_layout(const Campaign& c, const KindModels* models);
 RunSummary run_campaign(const Campaign& c, const KindModels& m, const RunOptions& o, std::ostream& log);
 
 // The sample indices shard k of n runs: longest-processing-time-first assignment of the
-// samples by expected cost, so shards take about equal time.
+// base grid's samples by expected cost, so shards take about equal time (refinement
+// candidates are flown by a --resume of the merged file).
 std::vector<std::size_t> shard_samples(const Campaign& c, int k, int n);
 
 // Builds one results file from shard files of the same campaign; returns rows still pending.

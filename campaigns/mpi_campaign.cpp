@@ -128,14 +128,16 @@ MpiCampaignMessage mpi_receive_campaign(const std::atomic<bool>* cancel) {
 
 void MpiDispatcher::run(const Campaign& c, const KindModels&, const std::vector<std::size_t>& todo, int,
                         const std::atomic<bool>* cancel, const std::function<void(io::SampleRow&&)>& deliver) {
-  mpi_announce_campaign(c, size_);
+  if (stopped_) throw std::logic_error("MpiDispatcher::run after the workers were stopped");
+  if (!announced_) mpi_announce_campaign(c, size_);
   announced_ = true;
   const int workers = size_ - 1;
   std::size_t next = 0, delivered = 0;
   std::map<int, std::vector<std::size_t>> in_flight;
-  std::map<int, int> batch_size;
-  std::map<int, double> mean_wall;  // seconds per sample of each worker's last batch
-  std::deque<int> idle;
+  // Workers idle since the last run (refinement levels call run again) get work first.
+  std::map<int, int>& batch_size = batch_size_;
+  std::map<int, double>& mean_wall = mean_wall_;  // seconds per sample of each worker's last batch
+  std::deque<int>& idle = idle_;
   bool cancelling = false;
   Clock::time_point cancelled_at;
   // Time inside deliver is the writer's (a full queue blocks it): kept out of busy_.
@@ -157,7 +159,33 @@ void MpiDispatcher::run(const Campaign& c, const KindModels&, const std::vector<
     busy_ += std::chrono::duration<double>(Clock::now() - busy_since).count() - in_deliver;
     in_deliver = 0.0;
   };
+  // Hand out the next batches, longest expected cost first, to whoever is idle.
+  auto hand_out = [&] {
+    while (!cancelling && !idle.empty() && next < todo.size()) {
+      const int to = idle.front();
+      idle.pop_front();
+      // One sample per worker thread, or more when samples are short: enough for ~50 ms of work
+      // per batch (so that message latency does not dominate), but at most a quarter of each
+      // worker's share of what is left (so that the last batches still balance).
+      const double threads_w = static_cast<double>(batch_size[to]);
+      const std::size_t left = todo.size() - next;
+      std::size_t n = static_cast<std::size_t>(batch_size[to]);
+      if (mean_wall.count(to) && mean_wall[to] > 0) {
+        const double want = threads_w * std::ceil(0.05 / mean_wall[to]);
+        const double cap = static_cast<double>(left) / (4.0 * workers);
+        n = std::max(n, static_cast<std::size_t>(std::min(want, cap)));
+      }
+      n = std::min(n, left);
+      std::vector<std::uint64_t> batch(todo.begin() + static_cast<std::ptrdiff_t>(next),
+                                       todo.begin() + static_cast<std::ptrdiff_t>(next + n));
+      next += n;
+      in_flight[to] = {batch.begin(), batch.end()};
+      check(MPI_Send(batch.data(), static_cast<int>(batch.size() * sizeof(std::uint64_t)), MPI_BYTE, to, kBatch, MPI_COMM_WORLD),
+            "MPI_Send");
+    }
+  };
   while (delivered < todo.size()) {
+    hand_out();  // workers left idle by an earlier run (refinement levels)
     if (!cancelling && cancel && cancel->load()) {
       cancelling = true;
       cancelled_at = Clock::now();
@@ -189,40 +217,33 @@ void MpiDispatcher::run(const Campaign& c, const KindModels&, const std::vector<
       in_flight.erase(w);
     }
     idle.push_back(w);
-    // Hand out the next batches, longest expected cost first, to whoever is idle.
-    while (!cancelling && !idle.empty() && next < todo.size()) {
-      const int to = idle.front();
-      idle.pop_front();
-      // One sample per worker thread, or more when samples are short: enough for ~50 ms of work
-      // per batch (so that message latency does not dominate), but at most a quarter of each
-      // worker's share of what is left (so that the last batches still balance).
-      const double threads_w = static_cast<double>(batch_size[to]);
-      const std::size_t left = todo.size() - next;
-      std::size_t n = static_cast<std::size_t>(batch_size[to]);
-      if (mean_wall.count(to) && mean_wall[to] > 0) {
-        const double want = threads_w * std::ceil(0.05 / mean_wall[to]);
-        const double cap = static_cast<double>(left) / (4.0 * workers);
-        n = std::max(n, static_cast<std::size_t>(std::min(want, cap)));
-      }
-      n = std::min(n, left);
-      std::vector<std::uint64_t> batch(todo.begin() + static_cast<std::ptrdiff_t>(next),
-                                       todo.begin() + static_cast<std::ptrdiff_t>(next + n));
-      next += n;
-      in_flight[to] = {batch.begin(), batch.end()};
-      check(MPI_Send(batch.data(), static_cast<int>(batch.size() * sizeof(std::uint64_t)), MPI_BYTE, to, kBatch, MPI_COMM_WORLD),
-            "MPI_Send");
-    }
+    hand_out();
     add_busy();
   }
   // Batches that never came back (cancelled and out of time): pending.
   const bool abandoned = !in_flight.empty();
   for (auto& [w, ks] : in_flight)
     for (std::size_t k : ks) pending(k);
-  // Everyone stops; if rows are still on their way, drain them so no worker blocks in a send.
-  for (int w = 1; w <= workers; ++w) check(MPI_Send(nullptr, 0, MPI_BYTE, w, kStop, MPI_COMM_WORLD), "MPI_Send");
-  const auto drain_until = Clock::now() + std::chrono::milliseconds(abandoned ? 200 : 0);
+  // Cancelled: everyone stops now. Otherwise the workers wait for the next run (a refinement
+  // level) or for stop().
+  if (cancelling || abandoned) stop(abandoned);
+}
+
+void MpiDispatcher::stop(bool rows_in_flight) {
+  if (stopped_ || !announced_) return;
+  stopped_ = true;
+  // If rows are still on their way, drain them so no worker blocks in a send.
+  for (int w = 1; w < size_; ++w) check(MPI_Send(nullptr, 0, MPI_BYTE, w, kStop, MPI_COMM_WORLD), "MPI_Send");
+  const auto drain_until = Clock::now() + std::chrono::milliseconds(rows_in_flight ? 200 : 0);
   MPI_Status st;
   while (wait_message(MPI_ANY_SOURCE, st, [&] { return Clock::now() > drain_until; })) receive_bytes(st);
+}
+
+MpiDispatcher::~MpiDispatcher() {
+  try {
+    stop(false);
+  } catch (...) {
+  }
 }
 
 int serve_mpi_worker(const Campaign& c, const KindModels& m, int threads, const std::atomic<bool>* cancel) {

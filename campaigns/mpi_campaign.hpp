@@ -26,6 +26,8 @@
 // A worker that dies makes mpirun abort the job: rank 0 is signalled and closes the file the
 // same way (consistent up to its last checkpoint, every 2 s).
 #include <atomic>
+#include <deque>
+#include <map>
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -73,7 +75,13 @@ MpiCampaignMessage mpi_receive_campaign(const std::atomic<bool>* cancel);
 class MpiDispatcher final : public SampleExecutor {
  public:
   explicit MpiDispatcher(int size) : size_(size) {}
+  ~MpiDispatcher() override;  // stop() if not yet
+  MpiDispatcher(const MpiDispatcher&) = delete;
+  MpiDispatcher& operator=(const MpiDispatcher&) = delete;
   bool announced() const { return announced_; }
+  // run() may be called again (grid refinement flies level by level); the workers stay
+  // until stop() (or a cancelled run) tells them to exit.
+  void stop(bool rows_in_flight = false);
   void run(const Campaign& c, const KindModels& m, const std::vector<std::size_t>& todo, int threads,
            const std::atomic<bool>* cancel, const std::function<void(io::SampleRow&&)>& deliver) override;
   std::uint64_t messages_received() const { return messages_; }
@@ -83,7 +91,10 @@ class MpiDispatcher final : public SampleExecutor {
 
  private:
   int size_;
-  bool announced_ = false;
+  bool announced_ = false, stopped_ = false;
+  std::map<int, int> batch_size_;   // threads of each worker (its ready message)
+  std::map<int, double> mean_wall_;  // seconds per sample of each worker's last batch
+  std::deque<int> idle_;
   std::uint64_t messages_ = 0, bytes_ = 0;
   double busy_ = 0.0;
 };

@@ -38,7 +38,7 @@ std::vector<double> group_levels(const Campaign& c, const StatisticsSpec& spec) 
   if (spec.group_key.empty()) return {};
   const std::size_t key = c.key_index(spec.group_key);
   std::set<double> levels;
-  for (std::size_t k = 0; k < c.sample_count(); ++k) levels.insert(c.sample(k)[key]);
+  for (std::size_t k = 0; k < c.base_sample_count(); ++k) levels.insert(c.sample(k)[key]);
   return {levels.begin(), levels.end()};
 }
 
@@ -176,7 +176,8 @@ std::map<std::string, std::vector<double>> compute_statistics(const Campaign& c,
   const std::size_t points = c.grid_point_count(), N = c.dispersion.samples_per_point;
   const bool dispersed = N > 1;
   // rows indexed by sample
-  std::vector<const io::SampleRow*> by_index(c.sample_count(), nullptr);
+  // The base grid's samples (refinement candidates are not on the grid the maps are over).
+  std::vector<const io::SampleRow*> by_index(c.base_sample_count(), nullptr);
   for (const io::SampleRow& r : rows)
     if (r.index < by_index.size()) by_index[r.index] = &r;
 

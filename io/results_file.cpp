@@ -118,8 +118,8 @@ void write_row(hid_t ds, hid_t memtype, std::size_t row, const void* data) {
 
 H5Handle status_enum_type() {
   H5Handle t = checked_handle(H5Tenum_create(H5T_NATIVE_INT8), H5Tclose, "enum type");
-  const char* names[] = {"pending", "impact", "max_duration", "failed"};
-  for (std::int8_t v = 0; v < 4; ++v) H5Tenum_insert(t, names[v], &v);
+  const char* names[] = {"pending", "impact", "max_duration", "failed", "skipped"};
+  for (std::int8_t v = 0; v < 5; ++v) H5Tenum_insert(t, names[v], &v);
   return t;
 }
 

@@ -9,10 +9,11 @@
 
 namespace perilune::io {
 
-// /results/status: the contract's enum (pending 0, impact 1, max_duration 2, failed 3).
-// "impact" is any terminal event of the kind (stop_event says which); "max_duration" is a
-// sample that reached the campaign horizon.
-enum class SampleStatus : std::int8_t { kPending = 0, kImpact = 1, kMaxDuration = 2, kFailed = 3 };
+// /results/status: the contract's enum (pending 0, impact 1, max_duration 2, failed 3) plus
+// skipped 4. "impact" is any terminal event of the kind (stop_event says which);
+// "max_duration" is a sample that reached the campaign horizon; "skipped" is a candidate of
+// grid refinement ([grid] refine) whose neighbours agreed, so it was never flown (final).
+enum class SampleStatus : std::int8_t { kPending = 0, kImpact = 1, kMaxDuration = 2, kFailed = 3, kSkipped = 4 };
 
 struct SampleRow {
   std::size_t index = 0;
