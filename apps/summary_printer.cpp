@@ -77,10 +77,12 @@ void print_rows(const std::filesystem::path& file, std::ostream& out, std::size_
   }
   if (s.n_samples > max_rows) out << "... (" << s.n_samples - max_rows << " more rows; read the file with h5py for all)\n";
 
-  // Campaign-wide statistics with their 95% intervals (per grid point: /statistics).
+  // Campaign-wide statistics with their 95% intervals (per grid point: /statistics), over the
+  // base grid (refinement candidates sit where the map changes, not uniformly).
   std::vector<const io::SampleRow*> ok;
   for (const io::SampleRow& r : s.rows)
-    if (r.status == io::SampleStatus::kImpact || r.status == io::SampleStatus::kMaxDuration) ok.push_back(&r);
+    if ((r.status == io::SampleStatus::kImpact || r.status == io::SampleStatus::kMaxDuration) && r.index < c.base_sample_count())
+      ok.push_back(&r);
   if (ok.size() < 2) return;
   const campaigns::StatisticsSpec spec = c.kind->statistics();
   out << "\nstatistics over " << ok.size() << " finished samples (95% intervals):\n";

@@ -268,3 +268,51 @@ TEST(CampaignEngine, SensitivityCampaignIsIdenticalAcrossThreadsShardsAndResume)
   expect_same_rows(dir / "t1.h5", dir / "s1.h5");
   same(s1, io::read_sensitivity(dir / "s1.h5"));
 }
+
+// Grid refinement: candidates fly exactly where their two neighbours along the refined axis
+// disagree (class or > threshold relative difference), the rest are skipped; 1 and 2 threads,
+// two shards merged then resumed (the resume flies the levels) give the same file.
+TEST(CampaignEngine, GridRefinementFliesWhereNeighboursDisagree) {
+  const fs::path dir = perilune::testing::temp_dir("refine");
+  const fs::path c = write(dir, "c.toml",
+                           "[campaign]\nname = \"refine\"\nmax_days = 20.0\n[orbit]\na_km = 1758.0\ne = 0.001\n"
+                           "[gravity]\ndegree = 12\n[control]\nlaw = \"none\"\n[grid]\n"
+                           "\"orbit.i_deg\" = { start = 0.0, stop = 90.0, step = 15.0 }\n\"orbit.raan_deg\" = [0.0, 90.0]\n"
+                           "refine = { value = \"lifetime_days\", levels = 2, threshold = 0.2, axes = [\"orbit.i_deg\"] }\n"
+                           "[output]\ntrajectory_step_min = 0.0\n");
+  ASSERT_EQ(run_perilune({"run", c, "--out", dir / "t1.h5", "--threads", "1"}).exit_status, 0);
+  ASSERT_EQ(run_perilune({"run", c, "--out", dir / "t2.h5", "--threads", "2"}).exit_status, 0);
+  expect_same_rows(dir / "t1.h5", dir / "t2.h5");
+  const auto f = perilune::testing::read_file(dir / "t1.h5", false);
+  // 7 x 2 base points; candidates at 7.5, 22.5, ... (level 1: 12) and 3.75, 11.25, ... (level 2: 24).
+  ASSERT_EQ(f.contents.n_samples, 14u + 12u + 24u);
+  const auto& inc = f.input("orbit_i_deg").values;
+  const auto& raan = f.input("orbit_raan_deg").values;
+  const auto& level = f.input("refine_level").values;
+  auto find = [&](double i, double r) {
+    for (std::size_t k = 0; k < inc.size(); ++k)
+      if (std::abs(inc[k] - i) < 1e-9 && raan[k] == r) return k;
+    return inc.size();
+  };
+  std::size_t flown = 0, skipped = 0;
+  for (std::size_t k = 14; k < inc.size(); ++k) {
+    const double h = level[k] == 1 ? 7.5 : 3.75;
+    const std::size_t lo = find(inc[k] - h, raan[k]), hi = find(inc[k] + h, raan[k]);
+    ASSERT_LT(lo, inc.size());
+    ASSERT_LT(hi, inc.size());
+    const auto &p = f.contents.rows[lo], &q = f.contents.rows[hi];
+    const bool both = p.status != io::SampleStatus::kSkipped && q.status != io::SampleStatus::kSkipped;
+    const double u = f.get(lo, "lifetime_days"), v = f.get(hi, "lifetime_days");
+    const bool differ = both && (p.status != q.status || std::abs(u - v) > 0.2 * std::max(u, v));
+    EXPECT_EQ(f.contents.rows[k].status != io::SampleStatus::kSkipped, differ) << "i " << inc[k] << " raan " << raan[k];
+    (differ ? flown : skipped)++;
+  }
+  EXPECT_GT(flown, 0u);
+  EXPECT_GT(skipped, 0u);
+  for (const char* k : {"1", "2"})
+    ASSERT_EQ(run_perilune({"run", c, "--out", dir / (std::string("s") + k + ".h5"), "--shard", std::string(k) + "/2"}).exit_status, 0);
+  run_perilune({"merge", dir / "m.h5", dir / "s1.h5", dir / "s2.h5"});  // candidates still pending
+  EXPECT_EQ(final_rows(dir / "m.h5"), 14u);
+  ASSERT_EQ(run_perilune({"run", c, "--out", dir / "m.h5", "--resume"}).exit_status, 0);
+  expect_same_rows(dir / "t1.h5", dir / "m.h5");
+}

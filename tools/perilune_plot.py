@@ -123,6 +123,9 @@ def plot_map(args):
                 del names[k], scales[k]
         if data.ndim != 2:
             sys.exit(f"error: the map has axes {names}; fix all but two with --select AXIS=VALUE")
+        refined_xy = None
+        if "refine_level" in f["inputs"] and (f["inputs/refine_level"][...] > 0).any():
+            data, fuel_left, scales, refined_xy = refined_map(f, args, names, scales, fixed)
         # inclination on the vertical axis when present, like the study's figures
         if "orbit_i_deg" in names and names.index("orbit_i_deg") == 1:
             data, fuel_left, names, scales = data.T, fuel_left.T, names[::-1], scales[::-1]
@@ -140,6 +143,9 @@ def plot_map(args):
             for yi, xi in zip(ys, xs):
                 ax.add_patch(plt.Rectangle((x[xi] - dx / 2, y[yi] - dy / 2), dx, dy, fill=False, hatch="///",
                                            edgecolor="white", linewidth=0))
+        if refined_xy is not None and refined_xy[0].size:
+            ax.plot(refined_xy[1], refined_xy[0], ".", color="white", ms=2, label="refined samples")
+            ax.legend(fontsize=7, loc="lower right")
         cb = fig.colorbar(mesh, ax=ax)
         cb.set_label(f"{args.value} [days, log scale, capped at 365]")
         units = {n: st[n].attrs.get("units", "") for n in names}
@@ -150,6 +156,46 @@ def plot_map(args):
         ax.set_title(title_of(f, f": {args.value}{extra}; hatched: impacted with fuel left"))
         fig.tight_layout()
         fig.savefig(args.out, dpi=110)
+
+
+def refined_map(f, args, names, scales, fixed):
+    """A map on the finest grid of a refined campaign ([grid] refine): every flown sample in its
+    cell, cells between flown samples along a refined axis take the nearest flown value (the
+    neighbours agreed there, so refinement stopped)."""
+    inputs, res = f["inputs"], f["results"]
+    status = res["status"][...]
+    flown = np.isin(status, (1, 2))
+    value = np.minimum(res[args.value][...], 365.0)
+    if "fuel_depleted_days" in res and "maintenance_days" in res:
+        left = (status == 1) & (res["maintenance_days"][...] > 0) & np.isnan(res["fuel_depleted_days"][...])
+    else:
+        left = np.zeros(status.shape, bool)
+    keep = flown.copy()
+    for name, v in fixed.items():  # the --select axes
+        col = inputs[name][...]
+        levels = np.unique(col)
+        keep &= col == levels[np.argmin(np.abs(levels - float(v)))]
+    coords = [inputs[n][...] for n in names]
+    fine = [np.unique(np.round(c, 9)) for c in coords]
+    grid = np.full((fine[0].size, fine[1].size), np.nan)
+    grid_left = np.zeros_like(grid)
+    idx = [np.searchsorted(fine[a], np.round(coords[a], 9)) for a in range(2)]
+    grid[idx[0][keep], idx[1][keep]] = value[keep]
+    grid_left[idx[0][keep], idx[1][keep]] = left[keep]
+    axes = str(f.attrs.get("refine_axes", "")).split(",")
+    for a in range(2):
+        if names[a].replace("_", ".", 1) not in axes and names[a] not in [x.replace(".", "_") for x in axes]:
+            continue
+        g, gl = np.moveaxis(grid, a, 0), np.moveaxis(grid_left, a, 0)
+        for j in range(g.shape[1]):
+            known = np.nonzero(np.isfinite(g[:, j]))[0]
+            if known.size == 0:
+                continue
+            near = known[np.abs(np.arange(g.shape[0])[:, None] - known[None, :]).argmin(axis=1)]
+            g[:, j], gl[:, j] = g[near, j], gl[near, j]
+    level = inputs["refine_level"][...]
+    sel = keep & (level > 0)
+    return grid, grid_left, fine, (coords[0][sel], coords[1][sel])
 
 
 def plot_inclination_scan(args):

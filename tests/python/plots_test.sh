@@ -26,13 +26,17 @@ plot="$root/tools/perilune-plot"
 "$bin" run "$root/campaigns/presets/song2019-quick.toml" --out "$dir/song.h5" --progress none > /dev/null 2>&1
 "$plot" deadband "$dir/song.h5" --sample 0 --out "$dir/deadband.png"
 # The budget table: one Markdown row per (h_ref, band) of the quick grid (2 x 2).
+"$bin" run "$root/campaigns/presets/sensitivity-quick.toml" --out "$dir/sobol.h5" --progress none > /dev/null 2>&1
+"$plot" sensitivity "$dir/sobol.h5" --value min_altitude_km --select orbit_i_deg=45 --out "$dir/sensitivity.png"
+"$bin" run "$root/campaigns/presets/refine-quick.toml" --out "$dir/refine.h5" --progress none > /dev/null 2>&1
+"$plot" lifetime-map "$dir/refine.h5" --out "$dir/refined.png"
 rows=$("$plot" budget "$dir/song.h5" --out "$dir/budget.png" | grep -c '^| [0-9]')
 [ "$rows" -eq 4 ] || { echo "budget table has $rows rows, expected 4"; exit 1; }
-for png in map map20 lower scan elements hist poincare orbits zvc frozen evector deadband budget; do
+for png in map map20 lower scan elements hist poincare orbits zvc frozen evector deadband budget sensitivity refined; do
   size=$(stat -c %s "$dir/$png.png")
   [ "$size" -gt 15000 ] || { echo "$png.png too small ($size bytes)"; exit 1; }
 done
-echo "13 plots rendered"
+echo "15 plots rendered"
 # perilune-compare: a file against itself is identical; against a different thrust level of the
 # same map it is not (the comparison can fail), and samples are matched by their grid inputs.
 cmp="$root/tools/perilune-compare"
