@@ -21,6 +21,7 @@
 #include "apps/summary_printer.hpp"
 #include "campaigns/campaign.hpp"
 #include "campaigns/campaign_runner.hpp"
+#include "models/gravity_surrogate.hpp"
 #include "campaigns/mission_kind.hpp"
 #include "io/data_path.hpp"
 #include "io/gravity_readers.hpp"
@@ -99,6 +100,7 @@ int main(int argc, char** argv) {
   tune->add_option("--out", tuned_out, "campaign file to write (default: <campaign>-tuned.toml)");
   tune->add_option("--threads", threads, "worker threads (default: every CPU this process may use)")->check(kThreadRange);
   tune->add_option("--data-dir", data_dir, "directory searched first for data files");
+  tune->add_option("--progress", progress, "progress display")->check(CLI::IsMember({"auto", "bar", "log", "none"}));
 
   bool quick = false;
   std::string json_file;
@@ -111,6 +113,7 @@ int main(int argc, char** argv) {
   merge->add_option("out", out_file, "merged results file")->required();
   merge->add_option("shards", shard_files, "shard files")->required()->check(CLI::ExistingFile);
   merge->add_flag("--overwrite", overwrite, "replace an existing output");
+  merge->add_option("--progress", progress, "progress display")->check(CLI::IsMember({"auto", "bar", "log", "none"}));
 
   std::string kind_name;
   CLI::App* columns = app.add_subcommand("columns", "print a mission kind's result columns, trajectory variables and stop events (Markdown)");
@@ -197,6 +200,13 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*bench) return apps::run_bench(quick, json_file, data_path(data_dir), std::cout);
+    // Long steps before and after the samples (surrogate build, tuning, merge) report on
+    // stderr in the samples' style and stop on SIGINT/SIGTERM.
+    const campaigns::ProgressMode progress_mode = progress == "bar" ? campaigns::ProgressMode::kBar
+                                                  : progress == "log" ? campaigns::ProgressMode::kLog
+                                                  : progress == "none" ? campaigns::ProgressMode::kNone
+                                                                       : campaigns::ProgressMode::kAuto;
+    campaigns::set_setup_channel(&std::cerr, progress_mode, &g_stop);
     if (*merge) {
       const std::size_t pending = campaigns::merge_results(out_file, {shard_files.begin(), shard_files.end()}, overwrite);
       std::cout << "merged " << shard_files.size() << " file(s) into " << out_file;
@@ -211,7 +221,9 @@ int main(int argc, char** argv) {
       if (c.grid_point_count() != 1) throw campaigns::CampaignError(campaign_file + ": perilune tune takes a one-orbit campaign (no [grid]); for grids use weights = \"optimize\" with perilune run");
       const lunar::LunarModels models(c, data);
       const int n = threads > 0 ? threads : campaigns::available_cpus();
-      const lunar::TuningOutcome o = lunar::tune_sample(c, models, 0, n);
+      const auto line = campaigns::setup_progress("weight tuning", lunar::lunar_settings(c).tuning.budget, "evaluations");
+      const lunar::TuningOutcome o = lunar::tune_sample(c, models, 0, n, &g_stop, line.get());
+      if (line) line->finish();
       std::cout << std::setprecision(10) << "best weights: a = " << o.best_weights[0] << ", e = " << o.best_weights[1]
                 << ", i = " << o.best_weights[2] << "\nobjective: " << o.default_objective << " (default weights) -> "
                 << o.best_objective << " in " << o.history.size() << " evaluations, " << std::setprecision(4)
@@ -281,10 +293,7 @@ int main(int argc, char** argv) {
       mpi_start.watch(dispatcher.get());
     }
 #endif
-    opt.progress = progress == "bar" ? campaigns::ProgressMode::kBar
-                   : progress == "log" ? campaigns::ProgressMode::kLog
-                   : progress == "none" ? campaigns::ProgressMode::kNone
-                                        : campaigns::ProgressMode::kAuto;
+    opt.progress = progress_mode;
     const auto s = campaigns::run_campaign(c, *models, opt, std::cerr);
 #ifdef PERILUNE_MPI
     if (dispatcher) {
@@ -301,6 +310,9 @@ int main(int argc, char** argv) {
       return 130;
     }
     return s.n_failed > 0 ? 3 : 0;
+  } catch (const models::SurrogateBuildCancelled& e) {
+    std::cerr << "interrupted: " << e.what() << " (nothing cached; the next run builds it again)\n";
+    return 130;
   } catch (const campaigns::RunRefused& e) {
     return input_error(e);
   } catch (const campaigns::CampaignError& e) {

@@ -24,6 +24,7 @@ add_library(perilune_campaigns
   statistics.cpp
   sensitivity.cpp
   grid_refinement.cpp
+  progress.cpp
   campaign_runner.cpp
   ${PERILUNE_KIND_SOURCES}
 )

@@ -145,14 +145,6 @@ std::vector<std::size_t> shard_samples(const Campaign& c, int k, int n) {
 
 namespace {
 
-std::string format_duration(double s) {
-  std::ostringstream o;
-  const long t = static_cast<long>(s + 0.5);
-  if (t >= 3600) o << t / 3600 << "h" << std::setw(2) << std::setfill('0') << (t % 3600) / 60 << "m";
-  else if (t >= 60) o << t / 60 << "m" << std::setw(2) << std::setfill('0') << t % 60 << "s";
-  else o << t << "s";
-  return o.str();
-}
 
 // An exclusive advisory lock on FILE.lock for the lifetime of the run.
 class FileLock {
@@ -388,6 +380,9 @@ std::size_t merge_results(const fs::path& out, const std::vector<fs::path>& shar
   io::ResultsLayout layout = make_layout(c, nullptr);
   const io::ResultSchema& schema = layout.schema;
   std::map<std::size_t, io::SampleRow> rows;
+  // Reading and writing large files takes minutes: progress on the set-up channel.
+  std::unique_ptr<ProgressLine> reading = setup_progress("merge: reading", static_cast<double>(shards.size()), "files");
+  double files_read = 0.0;
   for (const fs::path& p : shards) {
     io::ResultsContents sc = io::read_results(p, schema, true);
     if (sc.attrs.get("campaign_sha256") != c.sha256) {
@@ -411,15 +406,21 @@ std::size_t merge_results(const fs::path& out, const std::vector<fs::path>& shar
     }
     for (io::SampleRow& r : sc.rows)
       if (r.status != io::SampleStatus::kPending) rows.emplace(r.index, std::move(r));
+    if (reading) reading->update(++files_read, std::to_string(rows.size()) + " final rows");
   }
+  if (reading) reading->finish(std::to_string(rows.size()) + " final rows");
   FileLock lock(out);
   io::ResultsWriter writer(out, layout, overwrite);
   std::vector<io::SampleRow> finals;
+  std::unique_ptr<ProgressLine> writing = setup_progress("merge: writing", static_cast<double>(rows.size()), "rows");
+  double written = 0.0;
   for (auto& [k, r] : rows) {
+    if (writing) writing->update(++written);
     writer.write(r);
     r.trajectory.clear();
     finals.push_back(std::move(r));
   }
+  if (writing) writing->finish();
   writer.write_statistics(compute_statistics(c, schema, finals));
   writer.close();
   c.kind->finish(c, out);

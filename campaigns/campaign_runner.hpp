@@ -21,11 +21,11 @@
 
 #include "campaigns/campaign.hpp"
 #include "campaigns/mission_kind.hpp"
+#include "campaigns/progress.hpp"
 #include "io/results_file.hpp"
 
 namespace perilune::campaigns {
 
-enum class ProgressMode { kAuto, kBar, kLog, kNone };
 
 class RunRefused : public std::runtime_error {
  public:

@@ -111,7 +111,8 @@ fs::path surrogate_cache_file(const fs::path& dir, const models::GravityField& f
 
 SurrogateLoad load_or_build_surrogate(const fs::path& dir, const models::GravityField& field,
                                       const models::SphericalHarmonicGravity& exact,
-                                      const models::SurrogateSpec& spec) {
+                                      const models::SurrogateSpec& spec,
+                                      const models::SurrogateBuildMonitor& monitor) {
   const std::string key = cache_key(field, exact, spec);
   SurrogateLoad out;
   out.file = surrogate_cache_file(dir, field, exact, spec);
@@ -122,7 +123,7 @@ SurrogateLoad load_or_build_surrogate(const fs::path& dir, const models::Gravity
     out.surrogate = std::make_unique<models::GravitySurrogate>(exact, spec, std::move(v));
     return out;
   }
-  out.surrogate = std::make_unique<models::GravitySurrogate>(exact, spec);
+  out.surrogate = std::make_unique<models::GravitySurrogate>(exact, spec, monitor);
   out.built = true;
   out.max_error_kms2 = out.surrogate->max_error(20000, 1);
   try {

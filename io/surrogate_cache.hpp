@@ -32,10 +32,12 @@ struct SurrogateLoad {
 };
 
 // Reads the surrogate from `dir` if present, else builds it (in parallel), measures its
-// worst error at 20,000 random points of the shell and stores it.
+// worst error at 20,000 random points of the shell and stores it. `monitor` sees the build's
+// progress and may interrupt it (nothing is stored then).
 SurrogateLoad load_or_build_surrogate(const std::filesystem::path& dir,
                                       const models::GravityField& field,
                                       const models::SphericalHarmonicGravity& exact,
-                                      const models::SurrogateSpec& spec);
+                                      const models::SurrogateSpec& spec,
+                                      const models::SurrogateBuildMonitor& monitor = {});
 
 }  // namespace perilune::io

@@ -214,7 +214,7 @@ void GravitySurrogate::lay_out() {
 }
 
 GravitySurrogate::GravitySurrogate(const SphericalHarmonicGravity& exact,
-                                   const SurrogateSpec& spec)
+                                   const SurrogateSpec& spec, const SurrogateBuildMonitor& monitor)
     : exact_(exact), spec_(spec) {
   const auto t0 = std::chrono::steady_clock::now();
   lay_out();
@@ -224,9 +224,13 @@ GravitySurrogate::GravitySurrogate(const SphericalHarmonicGravity& exact,
   row_of.reserve(rows);
   for (int i = 0; i < spec_.levels(); ++i)
     for (int j = 0; j < levels_[i].nlat; ++j) row_of.emplace_back(i, j);
+  std::atomic<std::size_t> rows_done{0};
+  auto cancelled = [&] { return monitor.cancel && monitor.cancel->load(); };
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, row_of.size()), [&](const tbb::blocked_range<std::size_t>& rg) {
     auto ws = exact.make_workspace();
     for (std::size_t q = rg.begin(); q != rg.end(); ++q) {
+      if (cancelled()) return;  // the rest of the rows are abandoned; the constructor throws
+      if (monitor.progress) monitor.progress(rows_done.fetch_add(1) + 1, row_of.size());
       const auto [i, j] = row_of[q];
       const Level& l = levels_[i];
       const double r = spec_.r0_km() + i * spec_.dr_km;
@@ -241,6 +245,7 @@ GravitySurrogate::GravitySurrogate(const SphericalHarmonicGravity& exact,
       }
     }
   });
+  if (cancelled()) throw SurrogateBuildCancelled();
   build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 

@@ -28,6 +28,9 @@
 #include <cstddef>
 #include <memory>
 #include <string>
+#include <atomic>
+#include <functional>
+#include <stdexcept>
 #include <vector>
 
 #include "models/spherical_harmonic_gravity.hpp"
@@ -54,6 +57,16 @@ SurrogateSpec default_surrogate_spec(double radius_km, double alt_lo_km, double 
 SurrogateSpec uniform_surrogate_spec(double radius_km, double alt_lo_km, double alt_hi_km, double dr_km,
                                      int lat_cells);
 
+// What a long surrogate build reports to and is stopped by: progress(rows done, rows total)
+// from any thread (several at once), and a flag that abandons the build (SurrogateBuildCancelled).
+struct SurrogateBuildMonitor {
+  std::function<void(std::size_t, std::size_t)> progress;
+  const std::atomic<bool>* cancel = nullptr;
+};
+struct SurrogateBuildCancelled : std::runtime_error {
+  SurrogateBuildCancelled() : std::runtime_error("gravity surrogate build interrupted") {}
+};
+
 class GravitySurrogate {
  public:
   static constexpr int kStencil = 8;  // nodes per axis: degree-7 Lagrange interpolation
@@ -66,8 +79,8 @@ class GravitySurrogate {
     std::size_t offset = 0;  // first float of this level in values()
   };
 
-  // Builds every node with the exact kernel, in parallel (TBB).
-  GravitySurrogate(const SphericalHarmonicGravity& exact, const SurrogateSpec& spec);
+  // Builds every node with the exact kernel, in parallel (TBB), one latitude row per task.
+  GravitySurrogate(const SphericalHarmonicGravity& exact, const SurrogateSpec& spec, const SurrogateBuildMonitor& monitor = {});
   // Adopts node values read from a cache file (io/surrogate_cache.hpp); the size is checked.
   GravitySurrogate(const SphericalHarmonicGravity& exact, const SurrogateSpec& spec,
                    std::vector<float> values);

@@ -6,8 +6,10 @@ two leading date words, so a 1-based JPL pointer p is at 0-based index p - 3). T
 slices the bodies Perilune uses into [record, sub-interval, component, coefficient] arrays.
 Layout of the output: docs/models.md and io/chebyshev_file.hpp.
 """
+import argparse
 import os
 import sys
+import time
 
 import h5py
 import numpy as np
@@ -23,16 +25,45 @@ BODIES = {
 }
 
 
+class Progress:
+    """perilune's progress style on stderr: a bar on a terminal, a line per step otherwise."""
+
+    def __init__(self, mode, label, total, unit):
+        self.mode = ("bar" if sys.stderr.isatty() else "log") if mode == "auto" else mode
+        self.label, self.total, self.unit, self.t0, self.done = label, total, unit, time.monotonic(), 0
+
+    def step(self, what):
+        self.done += 1
+        if self.mode == "none":
+            return
+        elapsed = time.monotonic() - self.t0
+        eta = elapsed / self.done * (self.total - self.done)
+        line = f"{self.label}: {self.done}/{self.total} {self.unit}, elapsed {elapsed:.0f}s"
+        line += f", ETA {eta:.0f}s, {what}" if self.done < self.total else f", {what}"
+        if self.mode == "bar":
+            sys.stderr.write("\r" + line + "   " + ("\n" if self.done == self.total else ""))
+        else:
+            sys.stderr.write(line + "\n")
+        sys.stderr.flush()
+
+
 def main():
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(root, "data", "de405.h5")
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("out", nargs="?", default=os.path.join(root, "data", "de405.h5"))
+    ap.add_argument("--progress", choices=("auto", "bar", "log", "none"), default="auto")
+    args = ap.parse_args()
+    out = args.out
+    progress = Progress(args.progress, "DE405 conversion", 2 + len(BODIES), "steps")
     if not os.path.isdir(TABLE):
         sys.exit(f"error: {TABLE} not found; install Debian's casacore-data-jpl-de405")
     t = table(TABLE, ack=False)
     kw = t.getkeywords()
     mjd = np.asarray(t.getcol("MJD"), dtype=float)
+    progress.step(f"read {len(mjd)} record dates")
     x = np.asarray(t.getcol("x"), dtype=float)
     t.close()
+    progress.step(f"read {x.size * 8 / 1e6:.0f} MB of coefficients")
     step = float(kw["dMJD"])
     if not np.allclose(np.diff(mjd), step):
         sys.exit("error: DE405 records are not contiguous")
@@ -54,6 +85,7 @@ def main():
             d.attrs["n_sub"] = float(nsub)
             d.attrs["n_coef"] = float(ncoef)
             d.attrs["units"] = "rad" if name == "librations" else "km"
+            progress.step(f"wrote {name}")
     os.replace(tmp, out)
     print(f"wrote {out}: {len(mjd)} records, JD {mjd[0] + 2400000.5} to {mjd[-1] + step + 2400000.5}")
 

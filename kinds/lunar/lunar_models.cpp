@@ -5,6 +5,7 @@
 
 #include "io/chebyshev_file.hpp"
 #include "io/gravity_readers.hpp"
+#include "campaigns/progress.hpp"
 #include "io/surrogate_cache.hpp"
 #include "kinds/common/frozen_seeding.hpp"
 
@@ -72,7 +73,26 @@ LunarModels::LunarModels(const Campaign& c, const io::DataPath& data, bool build
         notes.push_back(o.str());
         continue;
       }
-      io::SurrogateLoad got = io::load_or_build_surrogate(dir, field_, *kernel, spec);
+      // A build takes minutes at degree 165: its progress on the set-up channel (perilune run
+      // --progress), and SIGINT/SIGTERM stop it.
+      std::unique_ptr<campaigns::ProgressLine> line;
+      models::SurrogateBuildMonitor monitor;
+      monitor.cancel = campaigns::setup_cancel();
+      monitor.progress = [&](std::size_t done, std::size_t total) {
+        if (!line) return;
+        line->update(static_cast<double>(done));
+        (void)total;
+      };
+      {
+        std::size_t floats = 0, rows = 0;
+        for (const auto& l : models::GravitySurrogate::layout(spec, floats)) rows += static_cast<std::size_t>(l.nlat);
+        std::ostringstream label;
+        label << "gravity surrogate " << key.first << "x" << key.second << " build";
+        if (!std::filesystem::exists(io::surrogate_cache_file(dir, field_, *kernel, spec)))
+          line = campaigns::setup_progress(label.str(), static_cast<double>(rows), "latitude rows");
+      }
+      io::SurrogateLoad got = io::load_or_build_surrogate(dir, field_, *kernel, spec, monitor);
+      if (line) line->finish();
       std::ostringstream o;
       o.precision(3);
       o << "gravity surrogate " << key.first << "x" << key.second << ", altitude " << band[0] << "-" << band[1]

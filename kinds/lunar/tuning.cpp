@@ -1,5 +1,9 @@
 #include "kinds/lunar/tuning.hpp"
 
+#include <sstream>
+
+#include "campaigns/progress.hpp"
+
 #include <pagmo/algorithms/cmaes.hpp>
 #include <pagmo/algorithms/pso_gen.hpp>
 #include <pagmo/batch_evaluators/member_bfe.hpp>
@@ -41,6 +45,17 @@ struct Shared {
   std::mutex mu;
   std::vector<std::array<double, 4>> history;
   double core_seconds = 0.0;
+  campaigns::ProgressLine* progress = nullptr;  // evaluations so far (offset + history), best J
+  double progress_offset = 0.0;
+  // Called with mu held after history grew.
+  void report() const {
+    if (!progress) return;
+    double best = history.front()[3];
+    for (const auto& h : history) best = std::min(best, h[3]);
+    std::ostringstream extra;
+    extra << "best objective " << best;
+    progress->update(progress_offset + static_cast<double>(history.size()), extra.str());
+  }
 };
 
 double evaluate(Shared& sh, const double* x, double& seconds) {
@@ -65,6 +80,7 @@ struct WeightProblem {
     std::lock_guard<std::mutex> lock(sh->mu);
     sh->history.push_back({x[0], x[1], x[2], J});
     sh->core_seconds += sec;
+    sh->report();
     return {J};
   }
   pagmo::vector_double batch_fitness(const pagmo::vector_double& dvs) const {
@@ -86,6 +102,7 @@ struct WeightProblem {
       sh->history.push_back({dvs[3 * k], dvs[3 * k + 1], dvs[3 * k + 2], J[k]});
       sh->core_seconds += sec[k];
     }
+    sh->report();
     return J;
   }
   std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
@@ -97,8 +114,10 @@ struct WeightProblem {
 }  // namespace
 
 TuningOutcome tune_sample(const Campaign& c, const LunarModels& m, std::size_t sample, int threads,
-                          const std::atomic<bool>* cancel) {
+                          const std::atomic<bool>* cancel, campaigns::ProgressLine* progress, double progress_offset) {
   auto sh = std::make_shared<Shared>();
+  sh->progress = progress;
+  sh->progress_offset = progress_offset;
   sh->c = &c;
   sh->m = &m;
   sh->base = lunar_inputs(c.sample(sample));
@@ -155,11 +174,19 @@ std::vector<TuningOutcome> tune_campaign(Campaign& c, const LunarModels& m, int 
   const std::size_t N = c.dispersion.samples_per_point;
   const bool per_sample = lunar_settings(c).tuning.per == "sample";
   const std::size_t targets = per_sample ? c.sample_count() : c.grid_point_count();
+  if (c.refine.enabled())
+    throw campaigns::CampaignError(c.path.string() + ": key 'grid.refine': cannot be combined with [control] weights = \"optimize\" "
+                                   "(refinement candidates are not tuned orbits); tune the orbits first (perilune tune) and refine with the weights given");
   std::vector<TuningOutcome> outcomes;
   std::vector<std::array<double, 3>> weights(c.sample_count());
+  // Evaluations done of the whole budget, best objective of the orbit being tuned, ETA.
+  const std::unique_ptr<campaigns::ProgressLine> line = campaigns::setup_progress(
+      "weight tuning", static_cast<double>(targets) * lunar_settings(c).tuning.budget, "evaluations");
+  double evaluations = 0.0;
   for (std::size_t t = 0; t < targets; ++t) {
     const std::size_t sample = per_sample ? t : t * N;
-    TuningOutcome o = tune_sample(c, m, sample, threads, cancel);
+    TuningOutcome o = tune_sample(c, m, sample, threads, cancel, line.get(), evaluations);
+    evaluations += static_cast<double>(o.history.size());
     log << "tuned " << (per_sample ? "sample " : "grid point ") << t << ": J " << o.default_objective << " -> "
         << o.best_objective << " with W = (" << o.best_weights[0] << ", " << o.best_weights[1] << ", "
         << o.best_weights[2] << ") in " << o.history.size() << " evaluations, " << o.core_seconds << " core-s\n"

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "campaigns/campaign.hpp"
+#include "campaigns/progress.hpp"
 #include "io/results_file.hpp"
 #include "kinds/lunar/lunar_flight.hpp"
 #include "kinds/lunar/lunar_models.hpp"
@@ -37,8 +38,10 @@ struct TuningOutcome {
 
 double tuning_objective(const LunarOutcome& r, double horizon_days);
 
+// progress (optional) counts this orbit's evaluations after progress_offset earlier ones.
 TuningOutcome tune_sample(const Campaign& c, const LunarModels& m, std::size_t sample, int threads,
-                          const std::atomic<bool>* cancel = nullptr);
+                          const std::atomic<bool>* cancel = nullptr, campaigns::ProgressLine* progress = nullptr,
+                          double progress_offset = 0.0);
 
 // Tunes every grid point (per = "orbit") or every sample (per = "sample") and stores the
 // weights as per-sample overrides of the control.weights.* keys (c.overrides).
