@@ -71,6 +71,65 @@ double best_ns_per_call(F&& f, int calls, int repeats) {
   return best;
 }
 
+// Median and range of repeated measurements of one figure: a real regression moves the
+// median beyond the range, a noisy neighbour widens the range.
+struct Spread {
+  double median = NAN, min = NAN, max = NAN;
+  int n = 0;
+};
+Spread spread_of(std::vector<double> v) {
+  Spread s;
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+  s.n = static_cast<int>(v.size());
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  const std::size_t h = v.size() / 2;
+  s.median = v.size() % 2 ? v[h] : 0.5 * (v[h - 1] + v[h]);
+  s.min = v.front();
+  s.max = v.back();
+  return s;
+}
+std::string spread_json(const Spread& s) {
+  if (s.n == 0) return "null";
+  std::ostringstream o;
+  o << std::setprecision(6) << "{\"median\": " << s.median << ", \"min\": " << s.min << ", \"max\": " << s.max
+    << ", \"repeats\": " << s.n << "}";
+  return o.str();
+}
+std::string spread_text(const Spread& s) {
+  if (s.n == 0) return "not measured";
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(2) << s.median << "x (range " << s.min << "-" << s.max << " over " << s.n << " repeats)";
+  return o.str();
+}
+
+// A core's double-precision peak: clock (cpuinfo "cpu MHz", the nominal one: turbo raises it)
+// x SIMD lanes x 2 (FMA) x `units` FMA units, for avx512 (8 lanes) and avx2 + fma (4); SSE2 has
+// no FMA: 2 lanes x `units` ports.
+double peak_gflops(const std::string& isa, double ghz, int units) {
+  if (isa == "avx512") return ghz * 8 * 2 * units;
+  if (isa == "avx2") return ghz * 4 * 2 * units;
+  return ghz * 2 * units;
+}
+std::pair<std::string, double> core_isa_and_ghz() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line, isa = "sse2";
+  double mhz = NAN;
+  while (std::getline(in, line)) {
+    if (line.rfind("cpu MHz", 0) == 0 && std::isnan(mhz)) mhz = std::strtod(line.substr(line.find(':') + 1).c_str(), nullptr);
+    if (line.rfind("flags", 0) == 0 && isa == "sse2") {
+      const bool avx512 = line.find(" avx512f") != std::string::npos;
+      const bool avx2 = line.find(" avx2") != std::string::npos && line.find(" fma") != std::string::npos;
+      isa = avx512 ? "avx512" : avx2 ? "avx2" : "sse2";
+    }
+  }
+  return {isa, mhz / 1000.0};
+}
+// The instructions the exact kernel runs here: its 4-lane vectors are 256 bits, so AVX2 + FMA
+// at best (the x86-64-v3 clone picked at load time, models/spherical_harmonic_gravity.cpp), even
+// on an AVX-512 core; SSE2 on cores without AVX2.
+std::string kernel_isa(const std::string& core_isa) { return core_isa == "sse2" ? "sse2" : "avx2"; }
+
 std::string campaign_text(double days, int degree, const std::string& law, int samples) {
   std::ostringstream o;
   o << "[campaign]\nname = \"bench\"\nmax_days = " << days << "\n[orbit]\na_km = 1788.0\ne = 0.0005\nraan_deg = 240.0\n"
@@ -126,28 +185,49 @@ int run_bench(bool quick, const std::string& json_path, const io::DataPath& data
   std::vector<Eigen::Vector3d> pts;
   for (int k = 0; k < 1000; ++k) pts.push_back(Eigen::Vector3d(G(rng), G(rng), G(rng)).normalized() * (1738.0 + H(rng)));
 
-  const int calls = quick ? 500 : 5000, repeats = quick ? 3 : 5;
+  const int calls = quick ? 500 : 5000, repeats = quick ? 5 : 9;
   std::map<int, double> ours, geolib;
+  std::map<int, Spread> ratio_spread;
   out << "machine: " << cpu_model() << ", " << campaigns::available_cpus() << " CPU(s) usable\n\n"
       << "gravity, LP165P, ns per evaluation (same 1000 points, 10-100 km):\n"
-      << "  degree    Perilune  GeographicLib   ratio\n";
+      << "  degree    Perilune  GeographicLib   ratio (median of " << repeats << " interleaved repeats, range)\n";
   for (int n : {20, 50, 100, 165}) {
     models::SphericalHarmonicGravity kernel(field, n, n);
     auto ws = kernel.make_workspace();
     volatile double sink = 0;
-    ours[n] = best_ns_per_call([&](int k) { sink = sink + kernel.acceleration(pts[static_cast<std::size_t>(k) % 1000], ws).x(); }, calls, repeats);
     std::vector<double> C, S;
     field.column_major(n, C, S);
     const GeographicLib::SphericalHarmonic sh(C, S, n, field.radius_km, GeographicLib::SphericalHarmonic::FULL);
     const int gcalls = std::max(100, calls / 4);
-    geolib[n] = best_ns_per_call([&](int k) {
-      double gx, gy, gz;
-      const auto& p = pts[static_cast<std::size_t>(k) % 1000];
-      sink = sink + sh(p.x(), p.y(), p.z(), gx, gy, gz) + gx;
-    }, gcalls, repeats);
+    // Interleaved: each repeat times both, so a neighbour's burst hits one ratio, not one side.
+    std::vector<double> ratios;
+    ours[n] = geolib[n] = 1e300;
+    for (int r = 0; r < repeats; ++r) {
+      const double o = best_ns_per_call([&](int k) { sink = sink + kernel.acceleration(pts[static_cast<std::size_t>(k) % 1000], ws).x(); }, calls, 1);
+      const double g = best_ns_per_call([&](int k) {
+        double gx, gy, gz;
+        const auto& p = pts[static_cast<std::size_t>(k) % 1000];
+        sink = sink + sh(p.x(), p.y(), p.z(), gx, gy, gz) + gx;
+      }, gcalls, 1);
+      ours[n] = std::min(ours[n], o);
+      geolib[n] = std::min(geolib[n], g);
+      ratios.push_back(g / o);
+    }
+    ratio_spread[n] = spread_of(ratios);
     out << "  " << std::setw(6) << n << std::setw(12) << std::fixed << std::setprecision(0) << ours[n] << std::setw(15)
-        << geolib[n] << std::setw(8) << std::setprecision(2) << geolib[n] / ours[n] << "x\n";
+        << geolib[n] << "   " << spread_text(ratio_spread[n]) << "\n";
   }
+
+  // Achieved rate of the exact kernel at 165 against the core's peak.
+  const double flops_165 = models::SphericalHarmonicGravity(field, 165, 165).flops_per_evaluation();
+  const double gflops_165 = flops_165 / ours[165];
+  const auto [core_isa, ghz] = core_isa_and_ghz();
+  const double core_peak = peak_gflops(core_isa, ghz, 2), kernel_peak = peak_gflops(kernel_isa(core_isa), ghz, 2);
+  out << "\nexact kernel at degree 165: " << std::setprecision(0) << flops_165 << " flops per evaluation, "
+      << std::setprecision(2) << gflops_165 << " GFLOP/s; core peak " << core_peak << " GFLOP/s (" << core_isa << ", "
+      << ghz << " GHz nominal, 2 FMA units assumed; " << std::setprecision(0) << 100.0 * gflops_165 / core_peak
+      << "%), " << std::setprecision(2) << kernel_peak << " GFLOP/s for the kernel's " << kernel_isa(core_isa) << " code ("
+      << std::setprecision(0) << 100.0 * gflops_165 / kernel_peak << "%)\n" << std::setprecision(2);
 
   std::string dirname = "perilune-bench-";
   dirname += std::to_string(getpid());
@@ -197,13 +277,31 @@ int run_bench(bool quick, const std::string& json_path, const io::DataPath& data
   out << "\nintegrator work-precision (bench/integrator_bench" << (quick ? ", quick: 0.1 day, 1 cm" : "") << "):\n";
   const auto ratio = bench_figures("integrator_bench", q, {"integrator_evals_ratio_vs_odeint_rkf78"}, dir, out)
                          .at("integrator_evals_ratio_vs_odeint_rkf78");
+  // The timed ratios of the bench/ executables: repeated, median and range reported.
+  const int exe_repeats = 3;
+  auto repeated = [&](const std::string& exe, const std::string& args, const std::vector<std::string>& keys,
+                      const std::string& timed) {
+    std::map<std::string, std::optional<double>> first;
+    std::vector<double> values;
+    for (int r = 0; r < exe_repeats; ++r) {
+      std::ostringstream quiet;
+      auto got = bench_figures(exe, args, keys, dir, r == 0 ? out : quiet);
+      if (r == 0) first = got;
+      if (got.at(timed)) values.push_back(*got.at(timed));
+    }
+    return std::pair{first, spread_of(values)};
+  };
   out << "\ngravity surrogate (bench/surrogate_bench" << (quick ? ", quick: degree 40, 40-60 km" : ", degree 165, 40-60 km")
       << "):\n";
   const std::string sargs = quick ? "--quick" : "--degree 165 --alt 40:60 --points 50000";
-  const auto sur = bench_figures("surrogate_bench", sargs, {"speedup_orbit", "max_accel_error_mps2"}, dir, out);
-  const auto speedup = sur.at("speedup_orbit"), sur_err = sur.at("max_accel_error_mps2");
+  const auto [sur, speedup_spread] = repeated("surrogate_bench", sargs, {"speedup_orbit", "max_accel_error_mps2"}, "speedup_orbit");
+  const std::optional<double> speedup = speedup_spread.n ? std::optional<double>(speedup_spread.median) : std::nullopt;
+  const auto sur_err = sur.at("max_accel_error_mps2");
+  out << "  surrogate speed-up: " << spread_text(speedup_spread) << "\n";
   out << "\npeer pipeline (bench/peer_pipeline_bench" << (quick ? ", quick: degree 30, 0.3 days" : ", 5 days") << "):\n";
-  const auto peer = bench_figures("peer_pipeline_bench", q, {"peer_pipeline_ratio"}, dir, out).at("peer_pipeline_ratio");
+  const auto [peer_first, peer_spread] = repeated("peer_pipeline_bench", q, {"peer_pipeline_ratio"}, "peer_pipeline_ratio");
+  const std::optional<double> peer = peer_spread.n ? std::optional<double>(peer_spread.median) : std::nullopt;
+  out << "  peer pipeline ratio: " << spread_text(peer_spread) << "\n";
   fs::remove_all(dir);
 
   if (!json_path.empty()) {
@@ -223,6 +321,22 @@ int run_bench(bool quick, const std::string& json_path, const io::DataPath& data
       << "  \"quick\": " << (quick ? "true" : "false") << ",\n"
       << "  \"gravity_ns_per_eval\": " << obj(ours) << ",\n"
       << "  \"geographiclib_ns_per_eval\": " << obj(geolib) << ",\n"
+      << "  \"gravity_ratio_vs_geographiclib\": {";
+    {
+      bool first = true;
+      for (const auto& [n, s] : ratio_spread) {
+        j << (first ? "" : ", ") << "\"" << n << "\": " << spread_json(s);
+        first = false;
+      }
+    }
+    j << "},\n"
+      << "  \"gravity_flops_per_eval_165\": " << std::setprecision(6) << flops_165 << ",\n"
+      << "  \"gravity_gflops_165\": " << gflops_165 << ",\n"
+      << "  \"core_peak_gflops\": " << core_peak << ",\n"
+      << "  \"kernel_code_peak_gflops\": " << kernel_peak << ",\n"
+      << "  \"core_isa\": \"" << core_isa << "\", \"kernel_isa\": \"" << kernel_isa(core_isa) << "\",\n"
+      << "  \"surrogate_speedup_165_spread\": " << spread_json(speedup_spread) << ",\n"
+      << "  \"peer_pipeline_ratio_spread\": " << spread_json(peer_spread) << ",\n"
       << "  \"integrator_evals_ratio_vs_odeint_rkf78\": " << json_number(ratio) << ",\n"
       << "  \"surrogate_speedup_165\": " << json_number(speedup) << ",\n"
       << "  \"surrogate_max_accel_error_mps2\": " << json_number(sur_err) << ",\n"

@@ -158,4 +158,13 @@ Eigen::Vector3d SphericalHarmonicGravity::acceleration(const Eigen::Vector3d& r,
   return {g * (a1 + s * a4), g * (a2 + t * a4), g * (a3 + u * a4)};
 }
 
+double SphericalHarmonicGravity::flops_per_evaluation() const {
+  double lane_steps = 0.0;
+  for (const Block& b : blocks_) lane_steps += static_cast<double>(kLanes) * (b.steps - 1);
+  const double orders = order_ + 1.0;
+  // Block starts: 4 lanes x (2 products for vc, 3 for wn1, 2 for f) + 6 first sums.
+  const double block_starts = static_cast<double>(blocks_.size()) * (kLanes * 7.0 + kLanes * 6.0);
+  return 25.0 * lane_steps + 6.0 * orders + 18.0 * orders + block_starts + 40.0;
+}
+
 }  // namespace perilune::models

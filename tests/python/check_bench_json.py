@@ -19,5 +19,15 @@ for key in ("integrator_evals_ratio_vs_odeint_rkf78", "surrogate_speedup_165", "
             "peer_pipeline_ratio"):
     assert isinstance(data[key], (int, float)) and data[key] > 0, (key, data[key])
 assert set(data["days_per_core_second"]) == {"50", "165"}
+# Every timed ratio with the median and range of its repeats (issue 16: noise-proof figures).
+for n, s in data["gravity_ratio_vs_geographiclib"].items():
+    assert s["min"] <= s["median"] <= s["max"] and s["repeats"] >= 3, (n, s)
+for key in ("surrogate_speedup_165_spread", "peer_pipeline_ratio_spread"):
+    s = data[key]
+    assert s["min"] <= s["median"] <= s["max"] and s["repeats"] >= 3, (key, s)
+assert data["surrogate_speedup_165"] == data["surrogate_speedup_165_spread"]["median"]
+# The exact kernel against the hardware: a flop count, an achieved rate and the core's peak.
+assert data["gravity_flops_per_eval_165"] > 3e5
+assert 0 < data["gravity_gflops_165"] and data["core_peak_gflops"] > 0 and data["kernel_code_peak_gflops"] > 0
 assert "1" in data["parallel_efficiency"]
 print("bench JSON OK")
