@@ -49,7 +49,8 @@ SobolIndices sobol_indices(const std::vector<double>& fA, const std::vector<doub
   double var = 0.0;
   for (std::size_t j = 0; j < n; ++j) var += (fA[j] - mean) * (fA[j] - mean) + (fB[j] - mean) * (fB[j] - mean);
   var /= 2.0 * static_cast<double>(n) - 1.0;
-  if (!(var > 0.0)) return out;
+  // A column that does not vary (to rounding: relative spread below 1e-12) has no indices.
+  if (!(var > 1e-24 * mean * mean) || !(var > 0.0)) return out;
   for (std::size_t i = 0; i < d; ++i) {
     double first = 0.0, total = 0.0;
     for (std::size_t j = 0; j < n; ++j) {

@@ -14,7 +14,8 @@
 //                table 2 b; f0 the mean over A and B, subtracted so the estimator's variance does
 //                not grow with the column's mean)
 //   total order  ST_i = (1/2N) sum_j (f(A)_j - f(A_B^(i))_j)^2 / V       (Jansen 1999, table 2 f)
-// Rows j with any of their d + 2 samples failed, pending or non-finite are left out (rows_used).
+// Rows j with any of their d + 2 samples failed, pending or non-finite are left out (rows_used);
+// a column that does not vary (relative spread below 1e-12) has NaN indices.
 // 95% intervals: percentile bootstrap over the rows (Efron & Tibshirani 1993), resamples drawn
 // from the Philox stream "sensitivity.bootstrap" at counter (grid point, resample, draw), so
 // they are the same for every thread count, shard split and resume.

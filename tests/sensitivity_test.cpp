@@ -201,3 +201,15 @@ TEST(Sensitivity, EstimatorsOfAnAdditiveFunction) {
   EXPECT_NEAR(s.total[0], 0.2, 1e-2);
   EXPECT_NEAR(s.total[1], 0.8, 1e-2);
 }
+
+// A column that does not vary has no indices (NaN), not rounding noise divided by rounding noise.
+TEST(Sensitivity, ConstantColumnHasNoIndices) {
+  std::vector<double> fA(64, 10.0), fB(64, 10.0);
+  std::vector<std::vector<double>> fAB(2, std::vector<double>(64, 10.0));
+  fB[3] = std::nextafter(10.0, 11.0);  // one ulp
+  const campaigns::SobolIndices s = campaigns::sobol_indices(fA, fB, fAB);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_TRUE(std::isnan(s.first[i]));
+    EXPECT_TRUE(std::isnan(s.total[i]));
+  }
+}
