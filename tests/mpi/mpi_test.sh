@@ -3,7 +3,7 @@
 # worker ranks fly): the file equals a 1-thread run bit for bit (tests/python/results_digest.py,
 # timing columns excluded) for a maintained preset and for a campaign with failing samples; a
 # SIGINT to mpirun closes the file with the rest pending and --resume under MPI completes it
-# identically; after kill -9 of the whole job a threaded --resume completes it identically; a
+# identically (a refined grid too, level by level); after kill -9 of the whole job a threaded --resume completes it identically; a
 # worker killed mid-run takes the job down with a non-zero status, no hang, the file resumable;
 # a run rank 0 refuses ends every rank with one error.
 # Usage: mpi_test.sh PERILUNE_BINARY PYTHON
@@ -40,6 +40,11 @@ preset="$root/campaigns/presets/liu2022-fig13-14-lifetime-maps-quick.toml"
 "${mpi[@]}" "$bin" run "$preset" --out "$dir/m1.h5" --threads 1 --progress none > "$dir/m1.log" 2>&1 || { cat "$dir/m1.log"; fail "mpirun run"; }
 grep -q "^mpi: 2 worker rank(s)" "$dir/m1.log" || fail "no coordinator line: the run did not go through MPI"
 same "$dir/m1.h5" "$dir/t1.h5"
+
+# 1b. A refined grid: the dispatcher serves one run per refinement level; same file as threads.
+"$bin" run "$root/campaigns/presets/refine-quick.toml" --out "$dir/t1r.h5" --threads 1 --progress none > /dev/null 2>&1 || fail "threaded refined run"
+"${mpi[@]}" "$bin" run "$root/campaigns/presets/refine-quick.toml" --out "$dir/m1r.h5" --threads 1 --progress none > "$dir/m1r.log" 2>&1 || { cat "$dir/m1r.log"; fail "mpirun refined run"; }
+same "$dir/m1r.h5" "$dir/t1r.h5"
 
 # 2. A failing sample is recorded as failed, with its reason, and the campaign goes on (exit 3).
 "$bin" run "$here/failing-sample.toml" --out "$dir/t2.h5" --threads 1 --progress none > /dev/null 2>&1; [ $? -eq 3 ] || fail "threaded failing run should exit 3"
