@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "campaigns/mission_kind.hpp"
+#include "campaigns/statistics.hpp"
 #include "engine/random_streams.hpp"
 
 namespace perilune::campaigns {
@@ -14,25 +15,11 @@ const double kNaN = std::numeric_limits<double>::quiet_NaN();
 const char* const kPerInput[] = {"first_order",          "first_order_ci_low", "first_order_ci_high",
                                  "total_order",          "total_order_ci_low", "total_order_ci_high"};
 
-std::vector<std::string> stat_grid_dims(const Campaign& c) {
-  std::vector<std::string> dims;
-  for (const GridAxis& ax : c.grid) {
-    std::string nm = ax.key;
-    std::replace(nm.begin(), nm.end(), '.', '_');
-    dims.push_back(nm);
-  }
-  return dims;
-}
-
-// Percentile of sorted values (linear interpolation, type 7).
+// Percentile of the finite values (type 7).
 double percentile(std::vector<double>& v, double q) {
   v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
-  if (v.empty()) return kNaN;
   std::sort(v.begin(), v.end());
-  const double h = (static_cast<double>(v.size()) - 1.0) * q;
-  const std::size_t lo = static_cast<std::size_t>(std::floor(h));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (h - static_cast<double>(lo)) * (v[hi] - v[lo]);
+  return quantile_sorted(v, q);
 }
 
 }  // namespace
@@ -106,7 +93,7 @@ void plan_sensitivity(const Campaign& c, io::ResultsLayout& L) {
   for (const std::string& col : S.columns) S.column_units.push_back(L.schema.column(col).units);
   S.datasets.assign(std::begin(kPerInput), std::end(kPerInput));
   S.grid_datasets = {{"rows_used", false}, {"std", true}};
-  S.grid_dims = stat_grid_dims(c);
+  S.grid_dims = grid_scale_names(c);
   const std::size_t n = c.sample_count();
   S.matrix.resize(n);
   S.row.resize(n);

@@ -18,13 +18,6 @@ bool usable(const io::SampleRow& r) {
   return r.status == io::SampleStatus::kImpact || r.status == io::SampleStatus::kMaxDuration;
 }
 
-double quantile_sorted(const std::vector<double>& x, double q) {
-  if (x.empty()) return kNaN;
-  const double h = (static_cast<double>(x.size()) - 1.0) * q;
-  const std::size_t lo = static_cast<std::size_t>(std::floor(h));
-  const std::size_t hi = std::min(lo + 1, x.size() - 1);
-  return x[lo] + (h - static_cast<double>(lo)) * (x[hi] - x[lo]);
-}
 
 std::vector<double> survival_grid(const Campaign& c) {
   const int n = 366;
@@ -43,17 +36,30 @@ std::vector<double> group_levels(const Campaign& c, const StatisticsSpec& spec) 
 }
 
 std::vector<std::string> grid_dims(const Campaign& c) {
+  std::vector<std::string> dims = grid_scale_names(c);
+  if (dims.empty()) dims.push_back("grid_point");
+  return dims;
+}
+
+}  // namespace
+
+double quantile_sorted(const std::vector<double>& x, double q) {
+  if (x.empty()) return kNaN;
+  const double h = (static_cast<double>(x.size()) - 1.0) * q;
+  const std::size_t lo = static_cast<std::size_t>(std::floor(h));
+  const std::size_t hi = std::min(lo + 1, x.size() - 1);
+  return x[lo] + (h - static_cast<double>(lo)) * (x[hi] - x[lo]);
+}
+
+std::vector<std::string> grid_scale_names(const Campaign& c) {
   std::vector<std::string> dims;
   for (const GridAxis& ax : c.grid) {
     std::string nm = ax.key;
     std::replace(nm.begin(), nm.end(), '.', '_');
     dims.push_back(nm);
   }
-  if (dims.empty()) dims.push_back("grid_point");
   return dims;
 }
-
-}  // namespace
 
 Interval mean_interval(const std::vector<double>& x) {
   if (x.empty()) return {kNaN, kNaN, kNaN};

@@ -22,6 +22,10 @@ struct Interval {
 };
 
 Interval mean_interval(const std::vector<double>& x);
+// Type-7 quantile (linear interpolation) of sorted values; NaN when empty.
+double quantile_sorted(const std::vector<double>& sorted, double q);
+// The /statistics scale name of each grid axis (dots as underscores), outermost first.
+std::vector<std::string> grid_scale_names(const Campaign& c);
 double standard_deviation(const std::vector<double>& x);
 Interval quantile_interval(std::vector<double> x, double q);
 Interval wilson_interval(std::size_t successes, std::size_t n);
