@@ -130,6 +130,26 @@ def plot_map(args):
         if "orbit_i_deg" in names and names.index("orbit_i_deg") == 1:
             data, fuel_left, names, scales = data.T, fuel_left.T, names[::-1], scales[::-1]
         z = np.minimum(data, 365.0)
+        if 1 in z.shape:  # one value on an axis (one RAAN, say): a profile along the other
+            a = 0 if z.shape[1] == 1 else 1
+            xs, ys, left = scales[a], np.ravel(z), np.ravel(fuel_left) > 0.5
+            fig, ax = plt.subplots(figsize=(10, 4.5))
+            ax.step(xs, ys, where="mid", color="tab:blue", linewidth=1)
+            if refined_xy is not None:
+                rx = refined_xy[a]
+                ax.plot(rx, np.interp(rx, xs, ys), ".", color="tab:red", ms=4, label="refined samples")
+                ax.legend(fontsize=8)
+            if left.any():
+                ax.plot(xs[left], ys[left], "x", color="k", ms=5, label="impacted with fuel left")
+            other = names[1 - a]
+            ax.set_yscale("log")
+            ax.set_xlabel(f"{names[a]} [{st[names[a]].attrs.get('units', '')}]")
+            ax.set_ylabel(f"{args.value} [days, capped at 365]")
+            extra = ", ".join(title_extra + [f"{other} = {scales[1 - a][0]:g}"])
+            ax.set_title(title_of(f, f": {args.value} ({extra})"))
+            fig.tight_layout()
+            fig.savefig(args.out, dpi=110)
+            return
         fig, ax = plt.subplots(figsize=(10, 6))
         x, y = scales[1], scales[0]
         finite = z[np.isfinite(z)]
