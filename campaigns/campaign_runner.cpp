@@ -94,6 +94,7 @@ io::ResultsLayout make_layout(const Campaign& c, const KindModels* models) {
     for (std::size_t s = 0; s < n; ++s) col.values[s] = samples[s][k];
     L.inputs.push_back(std::move(col));
   }
+  L.status_skipped = c.refine.enabled();
   if (c.refine.enabled()) {
     // Which level each sample belongs to (0: the base grid), and the rule that chose them.
     io::InputColumn level{"refine_level", "1", std::vector<double>(n, 0.0)};

@@ -116,10 +116,12 @@ void write_row(hid_t ds, hid_t memtype, std::size_t row, const void* data) {
   check(H5Dwrite(ds, memtype, ms, fs, H5P_DEFAULT, data), "write row");
 }
 
-H5Handle status_enum_type() {
+// The contract's four values; "skipped" (4) only in files of refined grids, so every other
+// file keeps exactly the enum of ../shared/spec/interface.md.
+H5Handle status_enum_type(bool with_skipped) {
   H5Handle t = checked_handle(H5Tenum_create(H5T_NATIVE_INT8), H5Tclose, "enum type");
   const char* names[] = {"pending", "impact", "max_duration", "failed", "skipped"};
-  for (std::int8_t v = 0; v < 5; ++v) H5Tenum_insert(t, names[v], &v);
+  for (std::int8_t v = 0; v < (with_skipped ? 5 : 4); ++v) H5Tenum_insert(t, names[v], &v);
   return t;
 }
 
@@ -390,7 +392,7 @@ ResultsWriter::ResultsWriter(const std::filesystem::path& path, const ResultsLay
   {
     H5Handle gres = checked_handle(H5Gcreate2(I.file, "results", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group results");
     const hsize_t rchunk = std::min<std::size_t>(std::max<std::size_t>(n, 1), 1024);
-    I.status_t = status_enum_type();
+    I.status_t = status_enum_type(L.status_skipped);
     I.msg_t = fixed_string_type(kMessageLength);
     I.event_t = fixed_string_type(kStopEventLength);
     const std::int8_t pending = 0;

@@ -82,6 +82,7 @@ struct ResultsLayout {
   std::vector<StatScale> stat_scales;
   std::vector<StatSpec> stat_specs;
   std::vector<FixedDataset> fixed;
+  bool status_skipped = false;  // the status enum has "skipped" (grid refinement)
   bool has_sensitivity = false;
   SensitivityLayout sensitivity;
 };
