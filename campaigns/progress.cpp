@@ -50,6 +50,7 @@ void ProgressLine::update(double done, const std::string& extra) {
   std::lock_guard<std::mutex> lock(mu_);
   if (finished_ || mode_ == ProgressMode::kNone) return;
   done_ = done;
+  extra_ = extra;
   const auto now = std::chrono::steady_clock::now();
   const auto gap = mode_ == ProgressMode::kBar ? std::chrono::milliseconds(200) : std::chrono::milliseconds(30000);
   if (now - last_ < gap) return;
@@ -62,7 +63,7 @@ void ProgressLine::finish(const std::string& extra) {
   if (finished_) return;
   finished_ = true;
   if (mode_ == ProgressMode::kNone) return;
-  write(done_ > 0 ? done_ : total_, extra, true);
+  write(done_ > 0 ? done_ : total_, extra.empty() ? extra_ : extra, true);
 }
 
 void ProgressLine::write(double done, const std::string& extra, bool last) {

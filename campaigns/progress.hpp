@@ -28,7 +28,8 @@ class ProgressLine {
   ProgressLine& operator=(const ProgressLine&) = delete;
   // Thread-safe; redraws at most 5 times a second (bar) or every 30 s (log).
   void update(double done, const std::string& extra = "");
-  // The last line, always written (unless mode none); called by the destructor if not before.
+  // The last line, always written (unless mode none), with the last update's extra unless
+  // given one; called by the destructor if not before.
   void finish(const std::string& extra = "");
 
  private:
@@ -40,6 +41,7 @@ class ProgressLine {
   std::chrono::steady_clock::time_point t0_, last_;
   std::mutex mu_;
   double done_ = 0.0;
+  std::string extra_;  // the last update's, shown by finish() when it is given none
   bool finished_ = false;
 };
 

@@ -1,7 +1,10 @@
 // Campaign files: presets parse; bad input gets one error naming file, line and key.
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include "campaigns/campaign.hpp"
+#include "campaigns/progress.hpp"
 #include "kinds/lunar/lunar_models.hpp"
 #include "test_support.hpp"
 
@@ -69,4 +72,25 @@ TEST(Campaign, GridIsFullFactorialLastAxisFastest) {
   EXPECT_DOUBLE_EQ(c.value(c.sample(2), "orbit.i_deg"), 30.0);
   EXPECT_DOUBLE_EQ(c.value(c.sample(7), "orbit.i_deg"), 90.0);
   EXPECT_EQ(c.grid_index(7), (std::vector<int>{3, 1}));
+}
+
+// Progress lines: the samples' style for set-up steps; log mode writes the final line with the
+// last update's extra, mode none writes nothing.
+TEST(Progress, LogLinesAndSilence) {
+  std::ostringstream log;
+  {
+    ProgressLine line(log, ProgressMode::kLog, "weight tuning", 60, "evaluations");
+    line.update(12, "best objective 0.5");
+  }
+  EXPECT_NE(log.str().find("weight tuning: 12/60 evaluations"), std::string::npos) << log.str();
+  EXPECT_NE(log.str().find("best objective 0.5"), std::string::npos) << log.str();
+  std::ostringstream quiet;
+  {
+    ProgressLine line(quiet, ProgressMode::kNone, "merge: writing", 10, "rows");
+    line.update(5);
+  }
+  EXPECT_TRUE(quiet.str().empty());
+  EXPECT_EQ(format_duration(42), "42s");
+  EXPECT_EQ(format_duration(185), "3m05s");
+  EXPECT_EQ(format_duration(4020), "1h07m");
 }

@@ -150,3 +150,23 @@ TEST(GravitySurrogate, ValidateDescribesTheBuildWithoutBuilding) {
   EXPECT_TRUE(std::filesystem::is_empty(dir));
   std::filesystem::remove_all(dir);
 }
+
+// A build reports every latitude row once and stops when its cancel flag is set (perilune run
+// maps SIGINT/SIGTERM to it): the constructor throws instead of returning a partial table.
+TEST(GravitySurrogate, BuildReportsProgressAndCanBeCancelled) {
+  const models::SurrogateSpec spec = models::uniform_surrogate_spec(1738.0, 40.0, 50.0, 5.0, 60);
+  std::atomic<std::size_t> calls{0}, last_total{0};
+  models::SurrogateBuildMonitor monitor;
+  monitor.progress = [&](std::size_t, std::size_t total) {
+    ++calls;
+    last_total = total;
+  };
+  const models::GravitySurrogate s(exact(), spec, monitor);
+  std::size_t rows = 0, floats = 0;
+  for (const auto& l : models::GravitySurrogate::layout(spec, floats)) rows += static_cast<std::size_t>(l.nlat);
+  EXPECT_EQ(calls.load(), rows);
+  EXPECT_EQ(last_total.load(), rows);
+  std::atomic<bool> stop{true};
+  monitor.cancel = &stop;
+  EXPECT_THROW(models::GravitySurrogate(exact(), spec, monitor), models::SurrogateBuildCancelled);
+}
