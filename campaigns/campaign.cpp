@@ -215,6 +215,14 @@ std::unique_ptr<MissionKind> kind_of(const toml::table& root, const std::string&
   return make_kind(name);
 }
 
+// The kind's one-value result columns: what sensitivity and refinement may analyse.
+std::set<std::string> scalar_columns(const Campaign& c) {
+  std::set<std::string> names;
+  for (const io::ResultColumn& col : c.kind->schema(c).columns)
+    if (col.width == 1) names.insert(col.name);
+  return names;
+}
+
 // [statistics]: sensitivity = "none" | "sobol", sensitivity_columns, bootstrap_resamples.
 void read_statistics_section(CampaignParser& p, const toml::table& t, Campaign& c) {
   p.check_keys(t, "statistics", {"sensitivity", "sensitivity_columns", "bootstrap_resamples"});
@@ -222,10 +230,7 @@ void read_statistics_section(CampaignParser& p, const toml::table& t, Campaign& 
   if (auto* n = t.get("sensitivity")) s.method = p.string(*n, "statistics.sensitivity", {"none", "sobol"});
   if (auto* n = t.get("bootstrap_resamples"))
     s.bootstrap = static_cast<std::size_t>(p.integer(*n, "statistics.bootstrap_resamples", 0, 100000));
-  const io::ResultSchema schema = c.kind->schema(c);
-  std::set<std::string> valid;
-  for (const io::ResultColumn& col : schema.columns)
-    if (col.width == 1) valid.insert(col.name);
+  const std::set<std::string> valid = scalar_columns(c);
   if (auto* n = t.get("sensitivity_columns")) {
     const toml::array* arr = n->as_array();
     if (!arr || arr->empty()) p.fail(n->source(), "statistics.sensitivity_columns", "expected a non-empty list of result column names");
@@ -255,10 +260,7 @@ void read_refinement(CampaignParser& p, const toml::node& n, Campaign& c) {
   const toml::table& t = p.table(n, where);
   p.check_keys(t, where, {"value", "levels", "threshold", "axes"});
   GridRefinement& r = c.refine;
-  const io::ResultSchema schema = c.kind->schema(c);
-  std::set<std::string> columns;
-  for (const io::ResultColumn& col : schema.columns)
-    if (col.width == 1) columns.insert(col.name);
+  const std::set<std::string> columns = scalar_columns(c);
   if (!t.get("value") || !t.get("levels")) p.fail(n.source(), where, "needs value (a result column) and levels (1-8)");
   r.value = p.string(*t.get("value"), where + ".value", columns);
   r.levels = static_cast<int>(p.integer(*t.get("levels"), where + ".levels", 1, 8));

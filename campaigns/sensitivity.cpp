@@ -147,15 +147,9 @@ std::map<std::string, std::vector<double>> compute_sensitivity(const Campaign& c
       const std::size_t n = fA.size();
       out[prefix + "rows_used"][g] = static_cast<double>(n);
       if (n < 2) continue;
-      {
-        std::vector<double> both = fA;
-        both.insert(both.end(), fB.begin(), fB.end());
-        double m = 0, v = 0;
-        for (double x : both) m += x;
-        m /= static_cast<double>(both.size());
-        for (double x : both) v += (x - m) * (x - m);
-        out[prefix + "std"][g] = std::sqrt(v / static_cast<double>(both.size() - 1));
-      }
+      std::vector<double> both = fA;
+      both.insert(both.end(), fB.begin(), fB.end());
+      out[prefix + "std"][g] = standard_deviation(both);
       const SobolIndices est = sobol_indices(fA, fB, fAB);
       std::vector<std::vector<double>> boot_first(d), boot_total(d);
       std::vector<double> bA(n), bB(n);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 
 #include "io/chebyshev_file.hpp"
 #include "io/gravity_readers.hpp"
@@ -75,22 +76,19 @@ LunarModels::LunarModels(const Campaign& c, const io::DataPath& data, bool build
       }
       // A build takes minutes at degree 165: its progress on the set-up channel (perilune run
       // --progress), and SIGINT/SIGTERM stop it.
+      // Only a build reports (a cache read does not), with the row total: the line starts then.
       std::unique_ptr<campaigns::ProgressLine> line;
+      std::once_flag line_started;
       models::SurrogateBuildMonitor monitor;
       monitor.cancel = campaigns::setup_cancel();
       monitor.progress = [&](std::size_t done, std::size_t total) {
-        if (!line) return;
-        line->update(static_cast<double>(done));
-        (void)total;
+        std::call_once(line_started, [&] {
+          std::ostringstream label;
+          label << "gravity surrogate " << key.first << "x" << key.second << " build";
+          line = campaigns::setup_progress(label.str(), static_cast<double>(total), "latitude rows");
+        });
+        if (line) line->update(static_cast<double>(done));
       };
-      {
-        std::size_t floats = 0, rows = 0;
-        for (const auto& l : models::GravitySurrogate::layout(spec, floats)) rows += static_cast<std::size_t>(l.nlat);
-        std::ostringstream label;
-        label << "gravity surrogate " << key.first << "x" << key.second << " build";
-        if (!std::filesystem::exists(io::surrogate_cache_file(dir, field_, *kernel, spec)))
-          line = campaigns::setup_progress(label.str(), static_cast<double>(rows), "latitude rows");
-      }
       io::SurrogateLoad got = io::load_or_build_surrogate(dir, field_, *kernel, spec, monitor);
       if (line) line->finish();
       std::ostringstream o;
