@@ -52,7 +52,7 @@ void print_estimate(const campaigns::Campaign& c, std::ostream& out) {
   for (std::size_t k = 0; k < c.sample_count(); ++k) core_seconds += c.kind->core_seconds(c, c.sample(k));
   const int cpus = campaigns::available_cpus();
   out << "samples: " << c.sample_count() << "\n"
-      << "estimated cost (upper bound, every sample flown to max_days): " << std::fixed << std::setprecision(0)
+      << "estimated cost (upper bound, every sample flown to max_days, weight tuning included): " << std::fixed << std::setprecision(0)
       << core_seconds << " core-seconds, about " << std::setprecision(1) << core_seconds / cpus / 60.0
       << " minutes on " << cpus << " CPU(s)\n";
 }
@@ -226,7 +226,8 @@ int main(int argc, char** argv) {
       if (line) line->finish();
       std::cout << std::setprecision(10) << "best weights: a = " << o.best_weights[0] << ", e = " << o.best_weights[1]
                 << ", i = " << o.best_weights[2] << "\nobjective: " << o.default_objective << " (default weights) -> "
-                << o.best_objective << " in " << o.history.size() << " evaluations, " << std::setprecision(4)
+                << o.best_objective << " in " << o.history.size() << " evaluations of " << o.horizon_days << " days, "
+                << std::setprecision(4)
                 << o.core_seconds << " core-seconds\n";
       std::string text = c.text;
       const std::size_t w = text.find("weights = \"optimize\"");

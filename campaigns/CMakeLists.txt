@@ -9,6 +9,7 @@ set(PERILUNE_KIND_SOURCES
   ${PROJECT_SOURCE_DIR}/kinds/lunar/lunar_models.cpp
   ${PROJECT_SOURCE_DIR}/kinds/lunar/lunar_flight.cpp
   ${PROJECT_SOURCE_DIR}/kinds/lunar/tuning.cpp
+  ${PROJECT_SOURCE_DIR}/kinds/lunar/tuning_horizon.cpp
   ${PROJECT_SOURCE_DIR}/kinds/lunar/frozen_averaging.cpp
   ${PROJECT_SOURCE_DIR}/kinds/common/frozen_seeding.cpp
   ${PROJECT_SOURCE_DIR}/kinds/hill/hill_kind.cpp

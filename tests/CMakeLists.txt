@@ -18,7 +18,7 @@ perilune_test(gravity_test gravity_vs_geographiclib_test.cpp gravity_readers_tes
 perilune_test(models_test time_frames_ephemeris_test.cpp third_body_shadow_test.cpp integrator_elements_test.cpp stormer_cowell_test.cpp impulse_event_test.cpp)
 perilune_test(campaign_test campaign_test.cpp results_file_test.cpp control_test.cpp sample_row_codec_test.cpp)
 perilune_test(campaign_engine_test campaign_engine_test.cpp)
-perilune_test(tuning_test tuning_test.cpp)
+perilune_test(tuning_test tuning_test.cpp tuning_horizon_test.cpp)
 perilune_test(mission_kind_test mission_kind_test.cpp)
 perilune_test(cr3bp_test cr3bp_test.cpp)
 perilune_test(frozen_orbits_test frozen_orbits_test.cpp)

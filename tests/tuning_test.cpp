@@ -59,6 +59,10 @@ TEST(Tuning, RunWithOptimizeRecordsTunedWeightsAndHistory) {
   ASSERT_EQ(perilune::testing::run_perilune({"run", dir / "c.toml", "--out", dir / "t.h5"}).exit_status, 0);
   const auto rows = perilune::testing::read_file(dir / "t.h5");
   ASSERT_EQ(rows.finals().size(), 1u);
+  bool horizon_recorded = false;  // /tuning/horizon_days: the campaign's fixed 1.5 days
+  for (const auto& d : rows.contents.fixed)
+    if (d.group == "tuning" && d.name == "horizon_days") horizon_recorded = d.values == std::vector<double>{1.5};
+  EXPECT_TRUE(horizon_recorded);
   ASSERT_EQ(perilune::testing::run_perilune({"tune", dir / "c.toml", "--out", dir / "tuned.toml"}).exit_status, 0);
   const campaigns::Campaign tuned = campaigns::load_campaign(dir / "tuned.toml");
   ASSERT_TRUE(lunar::lunar_settings(tuned).weights_given);

@@ -55,7 +55,10 @@ std::size_t lunar_key_index(const std::string& dotted);
 // [tuning]: used when [control] weights = "optimize" (kinds/lunar/tuning.hpp).
 struct TuningSpec {
   bool enabled = false;
-  double horizon_days = 30.0;  // objective: fuel used per day over this horizon
+  // Objective: fuel used per day over this horizon; horizon_auto (the default, horizon_days =
+  // "auto") takes it per orbit from its nodal cycle (kinds/lunar/tuning_horizon.hpp).
+  bool horizon_auto = true;
+  double horizon_days = 30.0;
   int budget = 60;             // candidate evaluations per tuned orbit
   std::string optimizer = "pso";  // "pso" (generations evaluated in parallel) or "cmaes"
   std::string per = "orbit";      // once per grid point ("orbit") or per "sample"

@@ -157,8 +157,15 @@ void LunarKind::parse(const toml::table& root, CampaignParser& p, Scenario& s) {
     const auto& tb = p.table(*t, "tuning");
     p.check_keys(tb, "tuning", {"horizon_days", "budget", "optimizer", "per", "log10_range"});
     if (auto* n = tb.get("horizon_days")) {
-      c.tuning.horizon_days = p.number(*n, "tuning.horizon_days");
-      if (!(c.tuning.horizon_days > 0 && c.tuning.horizon_days <= 36500)) p.fail(n->source(), "tuning.horizon_days", "must be in (0, 36500] days");
+      if (n->is_string()) {
+        if (p.string(*n, "tuning.horizon_days") != "auto")
+          p.fail(n->source(), "tuning.horizon_days", "must be \"auto\" or a number of days in (0, 36500]");
+      } else {
+        c.tuning.horizon_auto = false;
+        c.tuning.horizon_days = p.number(*n, "tuning.horizon_days");
+        if (!(c.tuning.horizon_days > 0 && c.tuning.horizon_days <= 36500))
+          p.fail(n->source(), "tuning.horizon_days", "must be \"auto\" or a number of days in (0, 36500]");
+      }
     }
     if (auto* n = tb.get("budget")) {
       if (!n->is_integer() || *n->value<int64_t>() < 4 || *n->value<int64_t>() > 100000)
@@ -280,7 +287,7 @@ double LunarKind::relative_cost(const Campaign&, const Scenario& sc) const {
   return s.max_days * (s.degree + 2.0) * (s.degree + 2.0) * std::pow(1e-10 / s.tolerance, 0.125);
 }
 
-double LunarKind::core_seconds(const Campaign&, const Scenario& sc) const {
+double LunarKind::core_seconds(const Campaign& c, const Scenario& sc) const {
   // Force evaluations per simulated day at 50 km: ~15,000 at tolerance 1e-10 (measured on the
   // maintained 20 mN preset: 1.75e6 evaluations in 114 days), scaled with the tolerance like an
   // 8th-order method. Cost per evaluation: ~0.7 ns per coefficient pair (degree 165: 9.9 us,
@@ -293,7 +300,17 @@ double LunarKind::core_seconds(const Campaign&, const Scenario& sc) const {
   if (settings_.method == "stormer") evals_per_day = std::min(evals_per_day, 86400.0 / s.step_s);
   const double exact = 0.7e-9 * (s.degree + 2.0) * (s.degree + 3.0) / 2.0;
   const double field = settings_.surrogate == "grid" ? std::min(0.45e-6, exact) : exact;
-  return s.max_days * evals_per_day * (field + 3.0e-6);
+  const double per_day = evals_per_day * (field + 3.0e-6);
+  // Weight tuning: `budget` propagations of the horizon per tuned orbit, shared out over the
+  // orbit's samples. The "auto" horizon (tuning_horizon.hpp) is at most 33 days for prograde
+  // and polar orbits below ~130 km; retrograde ones are bounded by its 365-day cap.
+  double tuning = 0.0;
+  if (settings_.tuning.enabled) {
+    const double horizon = !settings_.tuning.horizon_auto ? settings_.tuning.horizon_days : s.i_deg <= 90.0 ? 33.0 : 365.0;
+    const double share = settings_.tuning.per == "sample" ? 1.0 : 1.0 / static_cast<double>(c.dispersion.samples_per_point);
+    tuning = settings_.tuning.budget * horizon * per_day * share;
+  }
+  return s.max_days * per_day + tuning;
 }
 
 std::unique_ptr<campaigns::KindModels> LunarKind::build_models(const Campaign& c, const io::DataPath& data, bool build) const {

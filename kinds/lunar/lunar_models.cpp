@@ -39,7 +39,10 @@ LunarModels::LunarModels(const Campaign& c, const io::DataPath& data, bool build
       kernels_[{n, m}] = std::make_unique<models::SphericalHarmonicGravity>(field_, n, m);
   };
   const LunarInputs base = lunar_inputs(c.base);
-  const double max_days = c.horizon_days;
+  // The tables cover the tuner's propagations too (up to 365 days with horizon "auto").
+  const TuningSpec& tuning = L.tuning;
+  const double max_days = !tuning.enabled ? c.horizon_days
+                                          : std::max(c.horizon_days, tuning.horizon_auto ? 365.0 : tuning.horizon_days);
   double max_apoapsis_km = base.a_km * (1.0 + base.e);
   add_kernel(base);
   for (std::size_t k = 0; k < c.sample_count() && (!c.grid.empty() || !c.dispersion.keys.empty()); ++k) {

@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "campaigns/progress.hpp"
+#include "kinds/lunar/tuning_horizon.hpp"
 
 #include <pagmo/algorithms/cmaes.hpp>
 #include <pagmo/algorithms/pso_gen.hpp>
@@ -39,6 +40,7 @@ struct Shared {
   const LunarModels* m;
   LunarInputs base;
   std::size_t index;
+  double horizon_days;  // this orbit's (tuning_horizon.hpp)
   std::array<double, 3> auto_w;
   int threads;
   const std::atomic<bool>* cancel;
@@ -60,13 +62,13 @@ struct Shared {
 
 double evaluate(Shared& sh, const double* x, double& seconds) {
   LunarInputs s = sh.base;
-  s.max_days = lunar_settings(*sh.c).tuning.horizon_days;
+  s.max_days = sh.horizon_days;
   s.weight_a = sh.auto_w[0] * std::pow(10.0, x[0]);
   s.weight_e = sh.auto_w[1] * std::pow(10.0, x[1]);
   s.weight_i = sh.auto_w[2] * std::pow(10.0, x[2]);
   const LunarOutcome r = fly_scenario(*sh.c, *sh.m, s, sh.index, sh.cancel, false);
   seconds = r.wall_seconds;
-  return tuning_objective(r, lunar_settings(*sh.c).tuning.horizon_days);
+  return tuning_objective(r, sh.horizon_days);
 }
 
 // The pagmo problem: 3 log-weights, one objective; batch_fitness runs a generation on TBB.
@@ -123,6 +125,7 @@ TuningOutcome tune_sample(const Campaign& c, const LunarModels& m, std::size_t s
   sh->base = lunar_inputs(c.sample(sample));
   const TuningSpec& tuning = lunar_settings(c).tuning;
   sh->index = sample;
+  sh->horizon_days = tuning_horizon_days(c, m, sh->base);
   const double deg = models::constants::kDeg;
   sh->auto_w = {1.0 / (sh->base.start_a_km * sh->base.start_a_km), 1.0 / (sh->base.start_e * sh->base.start_e),
                 1.0 / std::pow(sh->base.start_i_deg * deg, 2)};
@@ -157,6 +160,7 @@ TuningOutcome tune_sample(const Campaign& c, const LunarModels& m, std::size_t s
   TuningOutcome out;
   out.sample = sample;
   out.auto_weights = sh->auto_w;
+  out.horizon_days = sh->horizon_days;
   out.history = sh->history;
   out.core_seconds = sh->core_seconds;
   out.default_objective = J0[0];
@@ -189,7 +193,8 @@ std::vector<TuningOutcome> tune_campaign(Campaign& c, const LunarModels& m, int 
     evaluations += static_cast<double>(o.history.size());
     log << "tuned " << (per_sample ? "sample " : "grid point ") << t << ": J " << o.default_objective << " -> "
         << o.best_objective << " with W = (" << o.best_weights[0] << ", " << o.best_weights[1] << ", "
-        << o.best_weights[2] << ") in " << o.history.size() << " evaluations, " << o.core_seconds << " core-s\n"
+        << o.best_weights[2] << ") in " << o.history.size() << " evaluations of " << o.horizon_days << " days, " << o.core_seconds
+        << " core-s\n"
         << std::flush;
     if (per_sample) {
       weights[t] = o.best_weights;
@@ -218,6 +223,7 @@ std::vector<io::FixedDataset> tuning_datasets(const std::vector<TuningOutcome>& 
   io::FixedDataset j0{"tuning", "default_objective", "kg/day or penalty", "objective J at the default weights", {n}, {}};
   io::FixedDataset j1{"tuning", "best_objective", "kg/day or penalty", "objective J at the tuned weights", {n}, {}};
   io::FixedDataset cost{"tuning", "core_seconds", "s", "CPU time of the candidate propagations", {n}, {}};
+  io::FixedDataset horizon{"tuning", "horizon_days", "day", "objective horizon of the candidate propagations", {n}, {}};
   io::FixedDataset hist{"tuning", "history", "1", "per evaluation: log10(W_a/W_a,auto), log10(W_e/...), log10(W_i/...), J", {n, longest, 4}, {}};
   for (const auto& o : outs) {
     sample.values.push_back(static_cast<double>(o.sample));
@@ -226,11 +232,12 @@ std::vector<io::FixedDataset> tuning_datasets(const std::vector<TuningOutcome>& 
     j0.values.push_back(o.default_objective);
     j1.values.push_back(o.best_objective);
     cost.values.push_back(o.core_seconds);
+    horizon.values.push_back(o.horizon_days);
     for (std::size_t k = 0; k < longest; ++k)
       for (int d = 0; d < 4; ++d)
         hist.values.push_back(k < o.history.size() ? o.history[k][static_cast<std::size_t>(d)] : std::nan(""));
   }
-  return {sample, autow, best, j0, j1, cost, hist};
+  return {sample, autow, best, j0, j1, cost, horizon, hist};
 }
 
 }  // namespace perilune::lunar

@@ -4,7 +4,8 @@
 // Search space: x = log10(W_k / W_k,auto) for k = a, e, i, in [-log10_range, +log10_range]^3,
 // so x = 0 is the default 1/delta_start^2 and always part of the first population: the result
 // is never worse than the start on its own objective.
-// Objective (minimized), from one propagation of `horizon_days` with candidate weights:
+// Objective (minimized), from one propagation of the horizon (`horizon_days`, by default per
+// orbit from its nodal cycle: kinds/lunar/tuning_horizon.hpp) with candidate weights:
 //   J = fuel used per day [kg/day] x (1 + 100 f_out)   if the orbit survives the horizon,
 //   J = 1000 + (horizon - lifetime) [days]             if it impacts within the horizon,
 // with f_out the time fraction of maintenance spent with some |Delta_k| above its start
@@ -32,6 +33,7 @@ struct TuningOutcome {
   std::size_t sample = 0;  // the sample whose inputs were tuned
   std::array<double, 3> auto_weights{}, best_weights{};
   double default_objective = 0.0, best_objective = 0.0;
+  double horizon_days = 0.0;  // of every candidate propagation (tuning_horizon.hpp)
   std::vector<std::array<double, 4>> history;  // per evaluation: x_a, x_e, x_i, J
   double core_seconds = 0.0;
 };
