@@ -51,3 +51,11 @@ target_compile_options(cr3bp_bench PRIVATE ${PERILUNE_WARNINGS})
 if(PERILUNE_BUILD_TESTS)
   add_test(NAME bench_cr3bp_quick COMMAND cr3bp_bench --quick)
 endif()
+
+# The time-only part of the force model: the Chebyshev table against its ERFA sources.
+add_executable(environment_bench environment_bench.cpp)
+target_link_libraries(environment_bench PRIVATE perilune_campaigns benchmark::benchmark)
+target_compile_options(environment_bench PRIVATE ${PERILUNE_WARNINGS})
+if(PERILUNE_BUILD_TESTS)
+  add_test(NAME bench_environment_quick COMMAND environment_bench --benchmark_min_time=0.01)
+endif()

@@ -48,12 +48,14 @@ class SegmentedChebyshev {
     for (int s = 0; s < n_seg_; ++s) {
       const double a = t0 + s * segment;
       for (int j = 0; j < n_coef; ++j) samples[j] = f(a + 0.5 * segment * (nodes[j] + 1.0));
+      // Layout [segment][k][component]: the evaluation runs the components' recurrences
+      // side by side (independent chains, vector registers) instead of one after another.
+      double* c = &coef_[static_cast<std::size_t>(s) * Dim * n_coef];
       for (int d = 0; d < Dim; ++d) {
-        double* c = &coef_[(static_cast<std::size_t>(s) * Dim + d) * n_coef];
         for (int k = 0; k < n_coef; ++k) {
           double sum = 0.0;
           for (int j = 0; j < n_coef; ++j) sum += samples[j][d] * std::cos(M_PI * k * (j + 0.5) / n_coef);
-          c[k] = (k == 0 ? 1.0 : 2.0) * sum / n_coef;
+          c[k * Dim + d] = (k == 0 ? 1.0 : 2.0) * sum / n_coef;
         }
       }
     }
@@ -62,18 +64,37 @@ class SegmentedChebyshev {
   double t_begin() const { return t0_; }
   double t_end() const { return t0_ + n_seg_ * seg_; }
 
-  // Values outside [t_begin, t_end] are extrapolated from the first/last segment; callers
-  // build the table over the whole span they integrate (with margin).
-  Value operator()(double t) const {
+  int coefficients() const { return n_coef_; }
+
+  // The coefficients [k][component] of the segment holding t and t's position x in [-1, 1]
+  // there. Values outside [t_begin, t_end] are extrapolated from the first/last segment;
+  // callers build the table over the whole span they integrate (with margin).
+  const double* segment_coefficients(double t, double& x) const {
     int s = static_cast<int>(std::floor((t - t0_) / seg_));
     if (s < 0) s = 0;
     if (s >= n_seg_) s = n_seg_ - 1;
     const double a = t0_ + s * seg_;
-    const double x = 2.0 * (t - a) / seg_ - 1.0;
-    Value v;
-    for (int d = 0; d < Dim; ++d) {
-      v[d] = chebyshev_eval(&coef_[(static_cast<std::size_t>(s) * Dim + d) * n_coef_], n_coef_, x);
+    x = 2.0 * (t - a) / seg_ - 1.0;
+    return &coef_[static_cast<std::size_t>(s) * Dim * n_coef_];
+  }
+
+  // Every component by Clenshaw's recurrence, all Dim of them advanced together: per
+  // component the same operations in the same order as chebyshev_eval, so the same bits.
+  Value operator()(double t) const {
+    double x = 0.0;
+    const double* c = segment_coefficients(t, x);
+    const double x2 = 2.0 * x;
+    double b1[Dim] = {}, b2[Dim] = {};
+    for (int k = n_coef_ - 1; k >= 1; --k) {
+      const double* ck = c + static_cast<std::ptrdiff_t>(k) * Dim;
+      for (int d = 0; d < Dim; ++d) {
+        const double b0 = x2 * b1[d] - b2[d] + ck[d];
+        b2[d] = b1[d];
+        b1[d] = b0;
+      }
     }
+    Value v;
+    for (int d = 0; d < Dim; ++d) v[d] = x * b1[d] - b2[d] + c[d];
     return v;
   }
 

@@ -35,6 +35,8 @@ class LunarEnvironment {
   double t_begin() const { return table_.t_begin(); }
   double t_end() const { return table_.t_end(); }
   OrientationModel orientation() const { return orientation_; }
+  // Components: Earth [0, 3), Sun [3, 6) in km, Earth's pole [6, 9), orientation angles [9, 12).
+  const engine::SegmentedChebyshev<12>& chebyshev_table() const { return table_; }
   const std::string& ephemeris_name() const { return ephemeris_name_; }
 
   static constexpr double kSegmentSeconds = 43200.0;
