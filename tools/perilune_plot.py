@@ -9,8 +9,11 @@
                                                               with --select), logarithmic colour,
                                                               365-day cap, hatching where the sample
                                                               impacted with fuel left
-    perilune-plot inclination-scan FILE.h5 --out PNG          maintained days against inclination,
-                                                              one line per burnt fuel fraction
+    perilune-plot inclination-scan FILE.h5 [--compare FILE2.h5] --out PNG
+                                                              maintained days against inclination,
+                                                              one line per burnt fuel fraction (and
+                                                              FILE2's maintained days, e.g. default
+                                                              against tuned weights)
     perilune-plot poincare FILE.h5 [--crossing K] [--select AXIS=VALUE ...] --out PNG
                                                               cr3bp map: x' at the K-th x-axis crossing
                                                               against x0, one line per thrust angle
@@ -230,6 +233,12 @@ def plot_inclination_scan(args):
             ax.plot(i[order], days[order, k], "-", color=cmap(k / max(1, days.shape[1] - 1)), lw=1.2,
                     label=f"{k + 1}% of mass burnt")
         ax.plot(i[order], maint[order], "k--", lw=1.5, label="maintained (fuel depleted or end)")
+        if args.compare:
+            with h5py.File(args.compare, "r", swmr=True) as g:
+                ic = g["inputs/orbit_i_deg"][...]
+                oc = np.argsort(ic)
+                ax.plot(ic[oc], g["results/maintenance_days"][...][oc], "r:", lw=1.5,
+                        label="maintained, " + str(g.attrs.get("campaign_name", args.compare)))
         ax.set_xlabel("inclination [deg]")
         ax.set_ylabel("time since start [days]")
         ax.set_yscale("log")
@@ -476,6 +485,7 @@ def main():
         s.add_argument("--value", default="lifetime_days")
         s.add_argument("--select", action="append", default=[], help="AXIS=VALUE fixing an extra grid axis")
         s.add_argument("--crossing", type=int, default=1, help="poincare: the crossing index k (1-based)")
+        s.add_argument("--compare", default="", help="inclination-scan: a second scan whose maintained days are drawn too")
     z = sub.add_parser("zvc")
     z.add_argument("--c", type=float, required=True, help="Jacobi value of the curve")
     z.add_argument("--a-lt", type=float, default=0.07)

@@ -1,0 +1,141 @@
+"""Tuned against default weights, from results files (docs/validation.md, "Tuned Fig. 11 scan").
+
+    tuning_report.py scan TUNED.h5 DEFAULT.h5
+        per-inclination table of the maintained days with tuned and default weights and the
+        tuner's 30-day objective J (default -> tuned), and the tuning-quality statistics: how
+        often a better objective gave a longer maintained orbit, the rank correlation between
+        the objective's gain and the maintained-time gain, the tuning cost.
+    tuning_report.py maxima LOCALMAX.h5 [SCAN.h5]
+        the local maximum of the maintained days around each frozen inclination (1, 27, 48, 58,
+        90 deg) per RAAN: the best inclination of the windows the campaign flew, whether it is
+        interior (a local maximum) or on the window's edge; SCAN.h5 (a one-RAAN 1-deg scan)
+        adds its RAAN from the same windows.
+
+Markdown to stdout. Reads only the results-file contract (/inputs, /results, /tuning).
+"""
+import sys
+
+import h5py
+import numpy as np
+
+WINDOWS = [(0, 3, 1), (25, 29, 27), (46, 50, 48), (56, 60, 58), (88, 90, 90)]
+
+
+def load(path):
+    with h5py.File(path, "r") as f:
+        d = {"name": f.attrs.get("campaign_name", path)}
+        d["i"] = f["inputs/orbit_i_deg"][...]
+        d["raan"] = f["inputs/orbit_raan_deg"][...] if "orbit_raan_deg" in f["inputs"] else np.full(d["i"].size, np.nan)
+        for k in ("maintenance_days", "lifetime_days", "status", "burn_count", "out_of_band_fraction"):
+            d[k] = f["results/" + k][...]
+        if "tuning" in f:
+            t = f["tuning"]
+            d["tuned_sample"] = t["sample"][...].astype(int)
+            d["J0"] = t["default_objective"][...]
+            d["J1"] = t["best_objective"][...]
+            d["tune_core_s"] = t["core_seconds"][...]
+            d["horizon"] = t["horizon_days"][...] if "horizon_days" in t else np.full(d["J0"].size, 30.0)
+    if isinstance(d["name"], bytes):
+        d["name"] = d["name"].decode()
+    return d
+
+
+def ranks(x):
+    r = np.empty(x.size)
+    r[np.argsort(x, kind="stable")] = np.arange(x.size)
+    return r
+
+
+def spearman(x, y):
+    return float(np.corrcoef(ranks(x), ranks(y))[0, 1])
+
+
+def scan(tuned_path, default_path):
+    t, d = load(tuned_path), load(default_path)
+    by_i = {float(i): k for k, i in enumerate(d["i"])}
+    rows = []
+    for o, s in enumerate(t["tuned_sample"]):
+        i = float(t["i"][s])
+        if i not in by_i:
+            continue
+        k = by_i[i]
+        rows.append((i, d["maintenance_days"][k], t["maintenance_days"][s], t["J0"][o], t["J1"][o], t["tune_core_s"][o]))
+    rows.sort()
+    a = np.array(rows)
+    inc, m0, m1, J0, J1, cost = a.T
+    print(f"Tuned `{t['name']}` against default `{d['name']}`: {len(rows)} inclinations\n")
+    print("| i [deg] | maintained, default [d] | maintained, tuned [d] | change | J default -> tuned |")
+    print("|---|---|---|---|---|")
+    for r in rows:
+        print(f"| {r[0]:g} | {r[1]:.2f} | {r[2]:.2f} | {100 * (r[2] / r[1] - 1):+.1f} % | {r[3]:.3g} -> {r[4]:.3g} |")
+    better_J = J1 < J0
+    longer = m1 > m0 + 1e-9
+    shorter = m1 < m0 - 1e-9
+    print()
+    print(f"- Objective improved at {better_J.sum()} of {len(rows)} inclinations; of those, the maintained time grew at "
+          f"{(better_J & longer).sum()}, fell at {(better_J & shorter).sum()}, stayed at {(better_J & ~longer & ~shorter).sum()}.")
+    gain_J = np.where(better_J, 1.0 - J1 / J0, 0.0)
+    gain_m = m1 / m0 - 1.0
+    print(f"- Maintained time with tuned weights: median change {100 * np.median(gain_m):+.1f} %, "
+          f"range {100 * gain_m.min():+.1f} % (i = {inc[np.argmin(gain_m)]:g}) to {100 * gain_m.max():+.1f} % (i = {inc[np.argmax(gain_m)]:g}); "
+          f"mean of the scan {m0.mean():.1f} -> {m1.mean():.1f} days.")
+    print(f"- Rank correlation (Spearman) between the objective's relative gain and the maintained-time change: "
+          f"{spearman(gain_J, gain_m):+.2f}; between the tuned objective and the tuned maintained time across "
+          f"inclinations: {spearman(J1, m1):+.2f}.")
+    fell = np.argsort(gain_m)[:5]
+    print("- Largest losses: " + ", ".join(f"i = {inc[k]:g} ({100 * gain_m[k]:+.1f} %, J {J0[k]:.3g} -> {J1[k]:.3g})" for k in fell))
+    print(f"- Tuning cost: {cost.sum():.0f} core-s in all, {np.median(cost):.0f} core-s per orbit (median), "
+          f"horizon {np.unique(t['horizon'])} days.")
+    for lo, hi, centre in WINDOWS:
+        sel = (inc >= lo) & (inc <= hi)
+        if sel.any():
+            kd, kt = np.argmax(np.where(sel, m0, -1)), np.argmax(np.where(sel, m1, -1))
+            print(f"- Window {lo}-{hi} deg (frozen ~{centre}): default best i = {inc[kd]:g} ({m0[kd]:.1f} d), tuned best i = {inc[kt]:g} ({m1[kt]:.1f} d)")
+
+
+def window_maxima(d, raan_value):
+    sel_r = np.isclose(d["raan"], raan_value) if not np.isnan(raan_value) else np.ones(d["i"].size, bool)
+    out = []
+    for lo, hi, centre in WINDOWS:
+        sel = sel_r & (d["i"] >= lo) & (d["i"] <= hi)
+        if not sel.any():
+            out.append(None)
+            continue
+        idx = np.flatnonzero(sel)
+        idx = idx[np.argsort(d["i"][idx])]
+        m = d["maintenance_days"][idx]
+        k = int(np.argmax(m))
+        # Interior: both neighbours in the window flew and are lower; at the window's end the
+        # maximum may lie outside (0 and 90 deg are ends of the inclination range itself).
+        interior = 0 < k < len(idx) - 1 or (d["i"][idx[k]] in (0.0, 90.0))
+        out.append((d["i"][idx[k]], m[k], interior))
+    return out
+
+
+def maxima(path, scan_path=None):
+    d = load(path)
+    tables = [(r, window_maxima(d, r)) for r in np.unique(d["raan"])]
+    if scan_path:
+        s = load(scan_path)
+        r = float(np.unique(s["raan"])[0]) if not np.all(np.isnan(s["raan"])) else 240.0
+        tables.append((r, window_maxima(s, np.nan)))
+    tables.sort(key=lambda x: x[0])
+    print("| Omega [deg] | " + " | ".join(f"near {c} deg: i, maintained" for _, _, c in WINDOWS) + " |")
+    print("|---|" + "---|" * len(WINDOWS))
+    for r, mx in tables:
+        cells = []
+        for m in mx:
+            cells.append("-" if m is None else f"{m[0]:g} deg, **{m[1]:.1f} d**" + ("" if m[2] else " (edge)"))
+        print(f"| {r:g} | " + " | ".join(cells) + " |")
+    if "tune_core_s" in d:
+        print(f"\nTuning cost of {path}: {d['tune_core_s'].sum():.0f} core-s for {d['tune_core_s'].size} orbits.")
+
+
+if __name__ == "__main__":
+    if len(sys.argv) >= 4 and sys.argv[1] == "scan":
+        scan(sys.argv[2], sys.argv[3])
+    elif len(sys.argv) >= 3 and sys.argv[1] == "maxima":
+        maxima(sys.argv[2], sys.argv[3] if len(sys.argv) > 3 else None)
+    else:
+        print(__doc__)
+        sys.exit(2)
