@@ -228,6 +228,7 @@ GravitySurrogate::GravitySurrogate(const SphericalHarmonicGravity& exact,
   auto cancelled = [&] { return monitor.cancel && monitor.cancel->load(); };
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, row_of.size()), [&](const tbb::blocked_range<std::size_t>& rg) {
     auto ws = exact.make_workspace();
+    SphericalHarmonicGravity::OrderSums sums;
     for (std::size_t q = rg.begin(); q != rg.end(); ++q) {
       if (cancelled()) return;  // the rest of the rows are abandoned; the constructor throws
       if (monitor.progress) monitor.progress(rows_done.fetch_add(1) + 1, row_of.size());
@@ -236,11 +237,18 @@ GravitySurrogate::GravitySurrogate(const SphericalHarmonicGravity& exact,
       const double r = spec_.r0_km() + i * spec_.dr_km;
       const double lat = -0.5 * std::numbers::pi + (j - kHalf + 0.5) * l.h;
       float* out = values_.get() + l.offset + static_cast<std::size_t>(j) * static_cast<std::size_t>(l.nlon) * 3;
+      // The degree recursion depends on rho = R/r and u = z/r only, which a latitude row's
+      // points share (ghost rows beyond a pole too, cos(lat) < 0 there): one recursion per
+      // row, then O(order) per point, ~1/100 of a point-by-point exact evaluation at degree
+      // 165. The stored floats are the point-by-point ones except a few in 100,000 one float
+      // ulp off (the rounding of |p| and of multiply-adds; tests/surrogate_test.cpp).
+      const double u = std::sin(lat), cl = std::cos(lat), inv_r = 1.0 / r;
+      exact.order_sums(exact.radius() * inv_r, u, sums);
       for (int k = 0; k < l.nlon; ++k) {
         const double lon = (k - kHalf) * l.h;
-        const Eigen::Vector3d p = r * Eigen::Vector3d(std::cos(lat) * std::cos(lon),
-                                                      std::cos(lat) * std::sin(lon), std::sin(lat));
-        const Eigen::Vector3d d = exact.acceleration(p, ws) - central(p, exact.mu());
+        const double s = cl * std::cos(lon), t = cl * std::sin(lon);
+        const Eigen::Vector3d p = r * Eigen::Vector3d(s, t, u);
+        const Eigen::Vector3d d = exact.acceleration_from_sums(sums, s, t, inv_r, ws) - central(p, exact.mu());
         for (int c = 0; c < 3; ++c) out[3 * k + c] = static_cast<float>(d[c]);
       }
     }

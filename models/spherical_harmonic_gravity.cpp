@@ -72,33 +72,15 @@ SphericalHarmonicGravity::Workspace SphericalHarmonicGravity::make_workspace() c
   return ws;
 }
 
-// Compiled for x86-64-v3 (AVX2 + FMA) and the baseline; the loader picks the best the CPU
-// runs, so the portable build still uses FMA where it exists (GCC function multiversioning).
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(PERILUNE_NO_CLONES)
-__attribute__((target_clones("arch=x86-64-v3", "default")))
-#endif
-Eigen::Vector3d SphericalHarmonicGravity::acceleration(const Eigen::Vector3d& r, Workspace& ws,
-                                                       double* potential) const {
+// The degree recursion, block by block: for one rho = R/r and u it calls
+// per_block(m0, s1c, s1s, s3c, s3s, s4c, s4s) with the sums over n of each of the block's
+// orders (lanes past the order M are zero). Inlined into its callers, so each is compiled
+// for the instruction set of its clone.
+template <class PerBlock>
+inline void SphericalHarmonicGravity::sum_orders(double rho, double u, PerBlock&& per_block) const {
   constexpr int L = kLanes;
-  const double r2 = r.squaredNorm();
-  const double rn = std::sqrt(r2);
-  const double inv_r = 1.0 / rn;
-  const double s = r.x() * inv_r, t = r.y() * inv_r, u = r.z() * inv_r;
-  const double rho = radius_ * inv_r;
-  const double urho = u * rho, rho2 = rho * rho;
-
-  // (s + i t)^m for m = 0..M+1
   const int M = order_;
-  double* rm = ws.rm.data();
-  double* im = ws.im.data();
-  rm[0] = 1.0;
-  im[0] = 0.0;
-  for (int m = 1; m <= M + 1; ++m) {
-    rm[m] = s * rm[m - 1] - t * im[m - 1];
-    im[m] = s * im[m - 1] + t * rm[m - 1];
-  }
-
-  double pot = 0.0, a1 = 0.0, a2 = 0.0, a3 = 0.0, a4 = 0.0;
+  const double urho = u * rho, rho2 = rho * rho;
   const Lanes U = {urho, urho, urho, urho}, R2 = {rho2, rho2, rho2, rho2};
   double rho_m0 = 1.0;  // rho^m0 for the current block's first order
   for (const Block& blk : blocks_) {
@@ -137,25 +119,118 @@ Eigen::Vector3d SphericalHarmonicGravity::acceleration(const Eigen::Vector3d& r,
       s4c += q.c * fv;
       s4s += q.s * fv;
     }
-    for (int j = 0; j < L; ++j) {
-      const int m = m0 + j;
-      if (m > M) break;
-      const double rmm = rm[m], imm = im[m];
-      pot += s1c[j] * rmm + s1s[j] * imm;
-      if (m > 0) {
-        const double rm1 = rm[m - 1], im1 = im[m - 1];
-        a1 += m * (s1c[j] * rm1 + s1s[j] * im1);
-        a2 += m * (s1s[j] * rm1 - s1c[j] * im1);
-      }
-      a3 += s3c[j] * rmm + s3s[j] * imm;
-      a4 -= s4c[j] * rmm + s4s[j] * imm;
-    }
+    per_block(m0, s1c, s1s, s3c, s3s, s4c, s4s);
     rho_m0 = rp;
   }
-  a4 -= u * a3;
+}
+
+namespace {
+
+// (s + i t)^m for m = 0..M+1 into rm, im.
+void powers_of_s_it(double s, double t, int M, double* rm, double* im) {
+  rm[0] = 1.0;
+  im[0] = 0.0;
+  for (int m = 1; m <= M + 1; ++m) {
+    rm[m] = s * rm[m - 1] - t * im[m - 1];
+    im[m] = s * im[m - 1] + t * rm[m - 1];
+  }
+}
+
+// One order's contribution to the potential and Pines' a1..a4 (the header's formulas).
+struct PinesSums {
+  double pot = 0.0, a1 = 0.0, a2 = 0.0, a3 = 0.0, a4 = 0.0;
+  inline void add(int m, double s1c, double s1s, double s3c, double s3s, double s4c, double s4s, const double* rm,
+                  const double* im) {
+    const double rmm = rm[m], imm = im[m];
+    pot += s1c * rmm + s1s * imm;
+    if (m > 0) {
+      const double rm1 = rm[m - 1], im1 = im[m - 1];
+      a1 += m * (s1c * rm1 + s1s * im1);
+      a2 += m * (s1s * rm1 - s1c * im1);
+    }
+    a3 += s3c * rmm + s3s * imm;
+    a4 -= s4c * rmm + s4s * imm;
+  }
+};
+
+}  // namespace
+
+// One block's orders added to the sums, from the block's lane vectors: acceleration() and
+// acceleration_from_sums() both go through this one piece of code.
+template <class Lanes>
+inline void combine_block(PinesSums& p, int m0, const Lanes& s1c, const Lanes& s1s, const Lanes& s3c,
+                          const Lanes& s3s, const Lanes& s4c, const Lanes& s4s, const double* rm, const double* im,
+                          int M, int lanes) {
+  for (int j = 0; j < lanes && m0 + j <= M; ++j)
+    p.add(m0 + j, s1c[j], s1s[j], s3c[j], s3s[j], s4c[j], s4s[j], rm, im);
+}
+
+// Compiled for x86-64-v3 (AVX2 + FMA) and the baseline; the loader picks the best the CPU
+// runs, so the portable build still uses FMA where it exists (GCC function multiversioning).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(PERILUNE_NO_CLONES)
+#define PERILUNE_KERNEL_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define PERILUNE_KERNEL_CLONES
+#endif
+
+PERILUNE_KERNEL_CLONES
+Eigen::Vector3d SphericalHarmonicGravity::acceleration(const Eigen::Vector3d& r, Workspace& ws,
+                                                       double* potential) const {
+  const double r2 = r.squaredNorm();
+  const double rn = std::sqrt(r2);
+  const double inv_r = 1.0 / rn;
+  const double s = r.x() * inv_r, t = r.y() * inv_r, u = r.z() * inv_r;
+  const double rho = radius_ * inv_r;
+  const int M = order_;
+  double* rm = ws.rm.data();
+  double* im = ws.im.data();
+  powers_of_s_it(s, t, M, rm, im);
+  PinesSums p;
+  sum_orders(rho, u, [&](int m0, const Lanes& s1c, const Lanes& s1s, const Lanes& s3c, const Lanes& s3s,
+                         const Lanes& s4c, const Lanes& s4s) { combine_block(p, m0, s1c, s1s, s3c, s3s, s4c, s4s, rm, im, M, kLanes); });
+  p.a4 -= u * p.a3;
   const double g = mu_ * inv_r * inv_r;
-  if (potential) *potential = mu_ * inv_r * pot;
-  return {g * (a1 + s * a4), g * (a2 + t * a4), g * (a3 + u * a4)};
+  if (potential) *potential = mu_ * inv_r * p.pot;
+  return {g * (p.a1 + s * p.a4), g * (p.a2 + t * p.a4), g * (p.a3 + u * p.a4)};
+}
+
+PERILUNE_KERNEL_CLONES
+void SphericalHarmonicGravity::order_sums(double rho, double u, OrderSums& out) const {
+  const int M = order_;
+  out.rho = rho;
+  out.u = u;
+  (void)M;
+  out.v.resize(6 * kLanes * blocks_.size());
+  double* v = out.v.data();
+  sum_orders(rho, u, [&](int m0, const Lanes& s1c, const Lanes& s1s, const Lanes& s3c, const Lanes& s3s,
+                         const Lanes& s4c, const Lanes& s4s) {
+    double* o = v + 6 * m0;  // block m0 / kLanes: its six lane vectors
+    for (const Lanes* x : {&s1c, &s1s, &s3c, &s3s, &s4c, &s4s}) {
+      for (int j = 0; j < kLanes; ++j) o[j] = (*x)[j];
+      o += kLanes;
+    }
+  });
+}
+
+PERILUNE_KERNEL_CLONES
+Eigen::Vector3d SphericalHarmonicGravity::acceleration_from_sums(const OrderSums& sums, double s, double t,
+                                                                 double inv_r, Workspace& ws) const {
+  const int M = order_;
+  double* rm = ws.rm.data();
+  double* im = ws.im.data();
+  powers_of_s_it(s, t, M, rm, im);
+  PinesSums p;
+  const double* v = sums.v.data();
+  for (const Block& blk : blocks_) {
+    Lanes x[6];
+    for (int k = 0; k < 6; ++k)
+      for (int j = 0; j < kLanes; ++j) x[k][j] = v[6 * blk.m0 + kLanes * k + j];
+    combine_block(p, blk.m0, x[0], x[1], x[2], x[3], x[4], x[5], rm, im, M, kLanes);
+  }
+  const double u = sums.u;
+  p.a4 -= u * p.a3;
+  const double g = mu_ * inv_r * inv_r;
+  return {g * (p.a1 + s * p.a4), g * (p.a2 + t * p.a4), g * (p.a3 + u * p.a4)};
 }
 
 double SphericalHarmonicGravity::flops_per_evaluation() const {

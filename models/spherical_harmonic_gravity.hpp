@@ -57,6 +57,22 @@ class SphericalHarmonicGravity {
   Eigen::Vector3d acceleration(const Eigen::Vector3d& r, Workspace& ws,
                                double* potential = nullptr) const;
 
+  // The longitude-free part of acceleration(): for one rho = R/r and u = z/r, six sums over
+  // the degree per order (the recursion, ~all of the cost). Points that share rho and u (a
+  // latitude row of the surrogate's grid) share them: a row of K points costs one recursion
+  // plus K O(order) combinations.
+  struct OrderSums {
+    double rho = 0.0, u = 0.0;
+    std::vector<double> v;  // [m][6]: s1c, s1s, s3c, s3s, s4c, s4s
+  };
+  void order_sums(double rho, double u, OrderSums& out) const;
+  // acceleration() at the point with s, t = x/r, y/r and 1/r = inv_r, from the sums of its rho
+  // and u: when those are formed from the point as acceleration() forms them, the result is
+  // acceleration()'s up to the last bit (multiply-adds may be contracted differently: < 1e-18
+  // relative, tests/surrogate_test.cpp).
+  Eigen::Vector3d acceleration_from_sums(const OrderSums& sums, double s, double t, double inv_r,
+                                         Workspace& ws) const;
+
   // Floating-point operations one acceleration() executes (an FMA counts 2, padded lanes of
   // the last block included: what the hardware does): 25 per lane and recursion step (the two
   // three-term recursions 5 + 5, the degree counter 1, the six sums 6 x 2, the products k3 wn
@@ -65,6 +81,8 @@ class SphericalHarmonicGravity {
   double flops_per_evaluation() const;
 
  private:
+  template <class PerBlock>
+  void sum_orders(double rho, double u, PerBlock&& per_block) const;
   typedef double Lanes __attribute__((vector_size(kLanes * sizeof(double))));
   struct alignas(32) Row {  // one recursion step k of one block, for all lanes
     Lanes c, s;

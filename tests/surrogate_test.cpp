@@ -6,6 +6,7 @@
 // spacing are measured by bench/surrogate_bench (docs/performance.md).
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <fstream>
 
 #include "campaigns/campaign.hpp"
@@ -42,6 +43,64 @@ TEST(GravitySurrogate, WorstErrorInTheShellIsBelowTheGoal) {
   EXPECT_LT(surrogate().max_error(20000, 3), kBound);
   // And it is an approximation, not a copy of the exact kernel (the test can fail).
   EXPECT_GT(surrogate().max_error(2000, 4), 1e-18);
+}
+
+// The build runs the degree recursion once per latitude row (SphericalHarmonicGravity::
+// order_sums) instead of at every point. The stored floats must be the floats of the
+// point-by-point exact evaluation except where the two paths' last-bit differences (the
+// rounding of |p|, multiply-adds contracted differently) move a float across a rounding
+// boundary: then by one float ulp, or by at most 1e-17 km/s^2 for components that are small
+// differences of ~1e-3 km/s^2 terms (a double ulp of those is 2e-19 km/s^2); in at most 1 of
+// 10,000 floats (measured: 1 of 126,480 here, 1,978 of 50.6 million at degree 165).
+TEST(GravitySurrogate, RowBuildEqualsThePointByPointExactKernel) {
+  const models::GravitySurrogate& sg = surrogate();
+  auto ws = exact().make_workspace();
+  std::size_t values = 0, differ = 0;
+  double worst = 0.0;
+  const auto& levels = sg.levels();
+  for (std::size_t i = 0; i < levels.size(); i += 3) {
+    const auto& l = levels[i];
+    const double r = sg.spec().r0_km() + static_cast<double>(i) * sg.spec().dr_km;
+    for (int j = 0; j < l.nlat; j += 7) {  // ghost rows beyond both poles included
+      const double lat = -0.5 * M_PI + (j - models::GravitySurrogate::kHalf + 0.5) * l.h;
+      for (int k = 0; k < l.nlon; k += 5) {
+        const double lon = (k - models::GravitySurrogate::kHalf) * l.h;
+        const Eigen::Vector3d p = r * Eigen::Vector3d(std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat));
+        const double rr = p.squaredNorm();  // the central term as the surrogate subtracts it
+        const Eigen::Vector3d d = exact().acceleration(p, ws) - (-exact().mu() / (rr * std::sqrt(rr))) * p;
+        const float* stored = sg.values() + l.offset + (static_cast<std::size_t>(j) * l.nlon + k) * 3;
+        for (int c = 0; c < 3; ++c, ++values) {
+          const float want = static_cast<float>(d[c]);
+          if (stored[c] == want) continue;
+          ++differ;
+          const bool one_ulp = stored[c] == std::nextafter(want, 1.0f) || stored[c] == std::nextafter(want, -1.0f);
+          worst = std::max(worst, one_ulp ? 0.0 : std::abs(static_cast<double>(stored[c]) - d[c]));
+        }
+      }
+    }
+  }
+  EXPECT_GT(values, 10000u);
+  EXPECT_LE(differ, values / 10000) << differ << " of " << values << " stored floats differ";
+  EXPECT_LT(worst, 1e-17) << "km/s^2 off, more than one float ulp";
+}
+
+// order_sums + acceleration_from_sums is acceleration() split in two: given rho, u, s, t and
+// 1/r formed as acceleration() forms them, the same value up to the last bit of a component
+// (measured: at most 5e-19 relative to the acceleration's size).
+TEST(GravitySurrogate, OrderSumsReproduceTheExactKernel) {
+  auto ws = exact().make_workspace();
+  models::SphericalHarmonicGravity::OrderSums sums;
+  for (double lat_deg : {-90.0, -63.0, -1.0, 0.0, 27.0, 89.9, 90.0}) {
+    for (double lon_deg : {0.0, 33.0, 180.0, 271.5}) {
+      const double la = lat_deg * M_PI / 180, lo = lon_deg * M_PI / 180;
+      const Eigen::Vector3d p = 1788.0 * Eigen::Vector3d(std::cos(la) * std::cos(lo), std::cos(la) * std::sin(lo), std::sin(la));
+      const double inv_r = 1.0 / std::sqrt(p.squaredNorm());
+      exact().order_sums(exact().radius() * inv_r, p.z() * inv_r, sums);
+      const Eigen::Vector3d a = exact().acceleration_from_sums(sums, p.x() * inv_r, p.y() * inv_r, inv_r, ws);
+      const Eigen::Vector3d b = exact().acceleration(p, ws);
+      EXPECT_LT((a - b).norm(), 1e-17 * b.norm()) << lat_deg << " " << lon_deg;
+    }
+  }
 }
 
 TEST(GravitySurrogate, PolesAndLongitudeSeam) {
