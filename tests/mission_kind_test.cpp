@@ -208,7 +208,7 @@ TEST(MissionKind, ReadersReleaseEveryHandleOnErrors) {
 
 // Before: --threads -3 printed CLI11's NonNegativeNumber range, a 300-digit upper limit.
 TEST(MissionKind, NegativeThreadCountNamesTheValidRange) {
-  const fs::path dir = perilune::testing::temp_dir("threads");
+  const fs::path dir = perilune::testing::temp_dir("kind-threads");
   const fs::path c = write(dir, "c.toml", "[campaign]\nmax_days = 0.1\n[gravity]\ndegree = 4\n");
   const auto [status, err] = run_capturing("run " + c.string() + " --out " + (dir / "x.h5").string() + " --threads -3");
   EXPECT_EQ(status, 2);

@@ -110,7 +110,7 @@ budget = 4
 // are in; i = 27 and 89 deg survive the whole span, 3 deg 76 days: three order-1 cycles).
 // Measured peaks: 24.83 d (rule 25.07) at 3 deg; 12.64 (12.64) at 27 deg; 13.64 (13.64) at 89.
 TEST(TuningHorizon, RuleMatchesTheInclinationCycleOfTheModel) {
-  const auto dir = perilune::testing::temp_dir("horizon");
+  const auto dir = perilune::testing::temp_dir("tuning-horizon-cycle");
   std::ofstream(dir / "c.toml") << R"([campaign]
 name = "nodal-cycle"
 seed = 1
