@@ -7,9 +7,9 @@
         the objective's gain and the maintained-time gain, the tuning cost.
     tuning_report.py maxima LOCALMAX.h5 [SCAN.h5]
         the local maximum of the maintained days around each frozen inclination (1, 27, 48, 58,
-        90 deg) per RAAN: the best inclination of the windows the campaign flew, whether it is
-        interior (a local maximum) or on the window's edge; SCAN.h5 (a one-RAAN 1-deg scan)
-        adds its RAAN from the same windows.
+        90 deg) per RAAN: the best inclination of the windows the campaign flew, flagged when a
+        flown neighbour is higher or missing (the maximum may then lie outside the window);
+        SCAN.h5 (a one-RAAN 1-deg scan) adds its RAAN from the same windows.
 
 Markdown to stdout. Reads only the results-file contract (/inputs, /results, /tuning).
 """
@@ -94,21 +94,27 @@ def scan(tuned_path, default_path):
 
 
 def window_maxima(d, raan_value):
+    """Per window: (i, maintained days, local) of the best inclination flown in the window.
+    local: every flown neighbour (the nearest inclination below and above in the file, at this
+    RAAN) is lower, and both exist unless the best is an end of the range (0 or 90 deg)."""
     sel_r = np.isclose(d["raan"], raan_value) if not np.isnan(raan_value) else np.ones(d["i"].size, bool)
+    i_all = d["i"][sel_r]
+    m_all = d["maintenance_days"][sel_r]
+    order = np.argsort(i_all)
+    i_all, m_all = i_all[order], m_all[order]
     out = []
     for lo, hi, centre in WINDOWS:
-        sel = sel_r & (d["i"] >= lo) & (d["i"] <= hi)
+        sel = (i_all >= lo) & (i_all <= hi)
         if not sel.any():
             out.append(None)
             continue
         idx = np.flatnonzero(sel)
-        idx = idx[np.argsort(d["i"][idx])]
-        m = d["maintenance_days"][idx]
-        k = int(np.argmax(m))
-        # Interior: both neighbours in the window flew and are lower; at the window's end the
-        # maximum may lie outside (0 and 90 deg are ends of the inclination range itself).
-        interior = 0 < k < len(idx) - 1 or (d["i"][idx[k]] in (0.0, 90.0))
-        out.append((d["i"][idx[k]], m[k], interior))
+        k = int(idx[np.argmax(m_all[idx])])
+        below = m_all[k - 1] if k > 0 else None
+        above = m_all[k + 1] if k + 1 < i_all.size else None
+        local = ((below is not None and below < m_all[k]) or i_all[k] == 0.0) and \
+                ((above is not None and above < m_all[k]) or i_all[k] == 90.0)
+        out.append((i_all[k], m_all[k], local))
     return out
 
 
@@ -125,7 +131,7 @@ def maxima(path, scan_path=None):
     for r, mx in tables:
         cells = []
         for m in mx:
-            cells.append("-" if m is None else f"{m[0]:g} deg, **{m[1]:.1f} d**" + ("" if m[2] else " (edge)"))
+            cells.append("-" if m is None else f"{m[0]:g} deg, **{m[1]:.1f} d**" + ("" if m[2] else " (not a local maximum of the flown points)"))
         print(f"| {r:g} | " + " | ".join(cells) + " |")
     if "tune_core_s" in d:
         print(f"\nTuning cost of {path}: {d['tune_core_s'].sum():.0f} core-s for {d['tune_core_s'].size} orbits.")
