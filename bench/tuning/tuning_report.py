@@ -5,15 +5,16 @@
         tuner's 30-day objective J (default -> tuned), and the tuning-quality statistics: how
         often a better objective gave a longer maintained orbit, the rank correlation between
         the objective's gain and the maintained-time gain, the tuning cost.
-    tuning_report.py maxima LOCALMAX.h5 [SCAN.h5]
+    tuning_report.py maxima FILE.h5 [FILE.h5 ...]
         the local maximum of the maintained days around each frozen inclination (1, 27, 48, 58,
-        90 deg) per RAAN: the best inclination of the windows the campaign flew, flagged when a
-        flown neighbour is higher or missing (the maximum may then lie outside the window);
-        SCAN.h5 (a one-RAAN 1-deg scan) adds its RAAN from the same windows.
+        90 deg) per RAAN, over the points of every file pooled (the local-maxima campaigns, the
+        one-RAAN tuned Fig. 11 scan at its RAAN): the best inclination of each window, flagged
+        when a neighbour one step away is higher or was not flown (the maximum may lie outside).
 
 Markdown to stdout. Reads only the results-file contract (/inputs, /results, /tuning).
 """
 import sys
+import tomllib
 
 import h5py
 import numpy as np
@@ -95,8 +96,8 @@ def scan(tuned_path, default_path):
 
 def window_maxima(d, raan_value):
     """Per window: (i, maintained days, local) of the best inclination flown in the window.
-    local: every flown neighbour (the nearest inclination below and above in the file, at this
-    RAAN) is lower, and both exist unless the best is an end of the range (0 or 90 deg)."""
+    local: both neighbours one inclination step away (flown, at this RAAN) are lower; at an end
+    of the range (0 or 90 deg) the one neighbour."""
     sel_r = np.isclose(d["raan"], raan_value) if not np.isnan(raan_value) else np.ones(d["i"].size, bool)
     i_all = d["i"][sel_r]
     m_all = d["maintenance_days"][sel_r]
@@ -110,22 +111,37 @@ def window_maxima(d, raan_value):
             continue
         idx = np.flatnonzero(sel)
         k = int(idx[np.argmax(m_all[idx])])
-        below = m_all[k - 1] if k > 0 else None
-        above = m_all[k + 1] if k + 1 < i_all.size else None
+        # Neighbours only at the file's inclination step (a gap to the next window is no neighbour).
+        step = np.min(np.diff(np.unique(i_all))) if np.unique(i_all).size > 1 else 0.0
+        below = m_all[k - 1] if k > 0 and i_all[k] - i_all[k - 1] <= step + 1e-9 else None
+        above = m_all[k + 1] if k + 1 < i_all.size and i_all[k + 1] - i_all[k] <= step + 1e-9 else None
         local = ((below is not None and below < m_all[k]) or i_all[k] == 0.0) and \
                 ((above is not None and above < m_all[k]) or i_all[k] == 90.0)
         out.append((i_all[k], m_all[k], local))
     return out
 
 
-def maxima(path, scan_path=None):
-    d = load(path)
+def maxima(paths):
+    """Pools every file's flown points per RAAN (a file without an orbit.raan_deg axis, such as
+    the one-RAAN Fig. 11 scan, contributes at its campaign's orbit.raan_deg)."""
+    pool = {"i": [], "raan": [], "maintenance_days": []}
+    cost, orbits = 0.0, 0
+    for path in paths:
+        d = load(path)
+        raan = d["raan"]
+        if np.all(np.isnan(raan)):
+            with h5py.File(path, "r") as f:
+                text = f.attrs["campaign_toml"]
+            text = text.decode() if isinstance(text, bytes) else text
+            raan = np.full(d["i"].size, float(tomllib.loads(text)["orbit"]["raan_deg"]))
+        pool["i"].append(d["i"])
+        pool["raan"].append(raan)
+        pool["maintenance_days"].append(d["maintenance_days"])
+        if "tune_core_s" in d:
+            cost += d["tune_core_s"].sum()
+            orbits += d["tune_core_s"].size
+    d = {k: np.concatenate(v) for k, v in pool.items()}
     tables = [(r, window_maxima(d, r)) for r in np.unique(d["raan"])]
-    if scan_path:
-        s = load(scan_path)
-        r = float(np.unique(s["raan"])[0]) if not np.all(np.isnan(s["raan"])) else 240.0
-        tables.append((r, window_maxima(s, np.nan)))
-    tables.sort(key=lambda x: x[0])
     print("| Omega [deg] | " + " | ".join(f"near {c} deg: i, maintained" for _, _, c in WINDOWS) + " |")
     print("|---|" + "---|" * len(WINDOWS))
     for r, mx in tables:
@@ -133,15 +149,14 @@ def maxima(path, scan_path=None):
         for m in mx:
             cells.append("-" if m is None else f"{m[0]:g} deg, **{m[1]:.1f} d**" + ("" if m[2] else " (not a local maximum of the flown points)"))
         print(f"| {r:g} | " + " | ".join(cells) + " |")
-    if "tune_core_s" in d:
-        print(f"\nTuning cost of {path}: {d['tune_core_s'].sum():.0f} core-s for {d['tune_core_s'].size} orbits.")
+    print(f"\nTuning cost of the files: {cost:.0f} core-s for {orbits} orbits.")
 
 
 if __name__ == "__main__":
     if len(sys.argv) >= 4 and sys.argv[1] == "scan":
         scan(sys.argv[2], sys.argv[3])
     elif len(sys.argv) >= 3 and sys.argv[1] == "maxima":
-        maxima(sys.argv[2], sys.argv[3] if len(sys.argv) > 3 else None)
+        maxima(sys.argv[2:])
     else:
         print(__doc__)
         sys.exit(2)
