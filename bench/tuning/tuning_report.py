@@ -19,7 +19,7 @@ import tomllib
 import h5py
 import numpy as np
 
-WINDOWS = [(0, 2, 1), (26, 28, 27), (47, 49, 48), (57, 59, 58), (89, 90, 90)]
+WINDOWS = [(0, 2, 1), (25, 29, 27), (46, 50, 48), (56, 60, 58), (88, 90, 90)]
 
 
 def load(path):
