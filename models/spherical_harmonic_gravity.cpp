@@ -196,10 +196,8 @@ Eigen::Vector3d SphericalHarmonicGravity::acceleration(const Eigen::Vector3d& r,
 
 PERILUNE_KERNEL_CLONES
 void SphericalHarmonicGravity::order_sums(double rho, double u, OrderSums& out) const {
-  const int M = order_;
   out.rho = rho;
   out.u = u;
-  (void)M;
   out.v.resize(6 * kLanes * blocks_.size());
   double* v = out.v.data();
   sum_orders(rho, u, [&](int m0, const Lanes& s1c, const Lanes& s1s, const Lanes& s3c, const Lanes& s3s,

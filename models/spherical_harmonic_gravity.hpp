@@ -63,7 +63,7 @@ class SphericalHarmonicGravity {
   // plus K O(order) combinations.
   struct OrderSums {
     double rho = 0.0, u = 0.0;
-    std::vector<double> v;  // [m][6]: s1c, s1s, s3c, s3s, s4c, s4s
+    std::vector<double> v;  // per block of kLanes orders: s1c, s1s, s3c, s3s, s4c, s4s, kLanes each
   };
   void order_sums(double rho, double u, OrderSums& out) const;
   // acceleration() at the point with s, t = x/r, y/r and 1/r = inv_r, from the sums of its rho
