@@ -41,7 +41,7 @@ Vec3 iau2009_moon_angles(double tdb_seconds) {
   const double delta0 = 66.5392 + 0.0130 * T + 1.5419 * cos(E1) + 0.0239 * cos(E2) -
                         0.0278 * cos(E3) + 0.0068 * cos(E4) - 0.0029 * cos(E6) +
                         0.0009 * cos(E7) + 0.0008 * cos(E10) - 0.0009 * cos(E13);
-  const double W = 38.3213 + 13.17635815 * d - 1.4e-12 * d * d + 3.5610 * sin(E1) +
+  const double W = 38.3213 + kIau2009MoonRotationDegPerDay * d - 1.4e-12 * d * d + 3.5610 * sin(E1) +
                    0.1208 * sin(E2) - 0.0642 * sin(E3) + 0.0158 * sin(E4) + 0.0252 * sin(E5) -
                    0.0066 * sin(E6) - 0.0047 * sin(E7) - 0.0046 * sin(E8) + 0.0028 * sin(E9) +
                    0.0052 * sin(E10) + 0.0040 * sin(E11) + 0.0019 * sin(E12) -

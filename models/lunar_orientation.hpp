@@ -23,6 +23,8 @@ Mat3 rot1(double a);
 Mat3 rot3(double a);
 
 // IAU 2009 angles (radians) at TDB seconds since J2000: alpha0, delta0, W.
+// The Moon's mean sidereal rotation rate in the IAU 2009 model: W's linear term, deg/day.
+inline constexpr double kIau2009MoonRotationDegPerDay = 13.17635815;
 Vec3 iau2009_moon_angles(double tdb_seconds);
 Mat3 icrf_to_body_iau2009_from_angles(const Vec3& alpha_delta_w);
 Mat3 icrf_to_body_iau2009(double tdb_seconds);

@@ -4,12 +4,12 @@
 #include <cmath>
 
 #include "models/constants.hpp"
+#include "models/lunar_orientation.hpp"
 #include "models/orbital_elements.hpp"
 
 namespace perilune::lunar {
 
 namespace {
-constexpr double kMoonRotationDegPerDay = 13.17635815;  // IAU 2009 W rate (Archinal et al. 2011)
 constexpr double kHorizonPerCycle = 1.2;                 // one cycle plus 20 % for its phase
 constexpr double kLongestHorizonDays = 365.0;
 }  // namespace
@@ -19,7 +19,7 @@ double nodal_cycle_days(const models::GravityField& field, double a_km, double e
   const double n = std::sqrt(field.mu_km3s2 / (a_km * a_km * a_km)) * 86400.0;  // rad/day
   const double p = a_km * (1.0 - e * e);
   const double node_rate = -1.5 * n * j2 * std::pow(field.radius_km / p, 2) * std::cos(i_rad);
-  const double relative = kMoonRotationDegPerDay * models::constants::kDeg - node_rate;
+  const double relative = models::kIau2009MoonRotationDegPerDay * models::constants::kDeg - node_rate;
   return 2.0 * M_PI / std::abs(relative);
 }
 
