@@ -49,8 +49,11 @@ class SampleRecorder final : public engine::StepHandler<LunarDynamics::kDim, Lun
   void on_step(const Segment& seg) override {
     const models::DynamicsMode& mode = d_.mode();
     const bool maintaining = strategy_.maintains() && mode.fuel_left;
-    const double lit = light_fraction(seg.t0, seg.y0);
-    const bool producing = d_.thrust_attached() && mode.engine_commanded && mode.fuel_left && lit > 0.0;
+    // The Sun's position only when the engine could fire: an uncontrolled flight with the
+    // fixed-step Stormer method evaluates forces once per step, so an environment lookup here
+    // would double the environment's cost (measured: 9 % of a Fig. 2 sample).
+    const bool producing = d_.thrust_attached() && mode.engine_commanded && mode.fuel_left &&
+                           light_fraction(seg.t0, seg.y0) > 0.0;
     if (producing && !was_producing_) ++burns_;
     was_producing_ = producing;
     const double dt = seg.t1 - seg.t0;
