@@ -47,3 +47,13 @@ if "$cmp" "$dir/fig11-inclination-scan.h5" "$dir/t30.h5" | grep -q "fuel_used_kg
   echo "perilune-compare found no difference between 20 and 30 mN"; exit 1
 fi
 echo "perilune-compare OK"
+# bench/maps/map_table.py: one row per semi-major axis of the quick Figs. 15-18 grid (2 x 3 x 2)
+# with its 6 samples, and an "all" row with 12; --every keeps the multiples of 45 deg (all 3).
+. "$root/tools/python_env.sh"
+py=$(perilune_python "h5py numpy")
+table=$("$py" "$root/bench/maps/map_table.py" "$dir/fig15-18-lower-orbits.h5" --every orbit_i_deg=45)
+echo "$table" | grep -q '^| 1778 | 6 |' && echo "$table" | grep -q '^| 1748 | 6 |' && echo "$table" | grep -q '^| all | 12 |' ||
+  { echo "map_table.py: unexpected table"; echo "$table"; exit 1; }
+sub=$("$py" "$root/bench/maps/map_table.py" "$dir/fig15-18-lower-orbits.h5" --every orbit_i_deg=90)
+echo "$sub" | grep -q '^| all | 8 |' || { echo "map_table.py --every: expected 8 samples at 0 and 90 deg"; echo "$sub"; exit 1; }
+echo "map_table.py OK"
