@@ -28,12 +28,13 @@ def wilson(k, n, z=1.96):
     return (c - h, c + h)
 
 
-def ranges(values):
-    """[5, 6, 7, 10, 15] -> '5-7, 10, 15' for sorted grid values of one step."""
+def ranges(values, grid):
+    """[5, 6, 7, 10, 15] on a 1-step grid -> '5-7, 10, 15': runs of consecutive grid values
+    (the grid's own step, so that two values alone, 5 and 25, never read as a range)."""
     v = sorted(set(float(x) for x in values))
     if not v:
         return "-"
-    steps = np.diff(v)
+    steps = np.diff(sorted(set(float(x) for x in grid)))
     step = float(np.min(steps)) if len(steps) else 0.0
     out, start, prev = [], v[0], v[0]
     for x in v[1:]:
@@ -93,7 +94,7 @@ def main():
                 print(f"| {label} | 0 | - | - | - | - | - | - |")
                 return
             med = float(np.median(life[m]))
-            print(f"| {label} | {n} | {k} ({100 * lo:.1f}-{100 * hi:.1f} %) | {ranges(where[left])} | {at_cap} | "
+            print(f"| {label} | {n} | {k} ({100 * lo:.1f}-{100 * hi:.1f} %) | {ranges(where[left], where[keep])} | {at_cap} | "
                   f"{med:.1f} | {wall[m].sum():.0f} | {np.nanmean(evals[m]):.3g} |")
 
         for value in sorted(set(by), reverse=True):
