@@ -19,8 +19,7 @@ import numpy as np
 
 
 def wilson(k, n, z=1.96):
-    if n == 0:
-        return (float("nan"), float("nan"))
+    """95 % Wilson score interval of k successes in n > 0 trials."""
     p = k / n
     d = 1 + z * z / n
     c = (p + z * z / (2 * n)) / d
@@ -86,13 +85,13 @@ def main():
         def row(label, m):
             m = m & keep & done
             n = int(m.sum())
+            if n == 0:
+                print(f"| {label} | 0 | - | - | - | - | - | - |")
+                return
             left = m & (status == "impact") & fuel_left
             k = int(left.sum())
             lo, hi = wilson(k, n)
             at_cap = int((m & (status == "max_duration")).sum())
-            if n == 0:
-                print(f"| {label} | 0 | - | - | - | - | - | - |")
-                return
             med = float(np.median(life[m]))
             print(f"| {label} | {n} | {k} ({100 * lo:.1f}-{100 * hi:.1f} %) | {ranges(where[left], where[keep])} | {at_cap} | "
                   f"{med:.1f} | {wall[m].sum():.0f} | {np.nanmean(evals[m]):.3g} |")

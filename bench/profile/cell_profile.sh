@@ -20,6 +20,8 @@ for kv in "$@"; do
   grep -q "^$key = " "$dir/cell.toml" || { echo "error: $preset has no line '$key = ...' to override" >&2; exit 2; }
   sed -i "0,/^$key = .*/s//$key = $value/" "$dir/cell.toml"
 done
+# The run's own output kept whole, so that a failing run shows its error instead of a profile.
 perf record -D "${PERF_DELAY_MS:-4000}" -F 499 -o "$dir/perf.data" "$bin" run "$dir/cell.toml" --out "$dir/cell.h5" \
-  --threads 1 --progress none 2>&1 | grep -A1 "^sample " || true
+  --threads 1 --progress none > "$dir/run.log" 2>&1 || { cat "$dir/run.log" >&2; exit 1; }
+grep -A1 "^sample " "$dir/run.log"
 perf report -i "$dir/perf.data" --sort symbol --stdio 2> /dev/null | grep -v '^#' | grep -v '^$' | head -20 | cut -c1-110
