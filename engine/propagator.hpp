@@ -148,6 +148,8 @@ class Propagator {
         return fail(out, t, y, "step limit reached (" + std::to_string(settings_.max_steps) +
                                    " steps) at t = " + std::to_string(t));
       }
+      // A multistep stepper may keep its steps on its grid (engine/split_stormer.hpp).
+      if constexpr (requires { stepper_.preferred_step(t, h); }) h = stepper_.preferred_step(t, h);
       bool last = false;
       if (dir * (t + h - t_end) >= 0.0) {
         h = t_end - t;
@@ -169,7 +171,6 @@ class Propagator {
       const double t1 = last ? t_end : t + h;
       eval(t1, y1, f1);
       ++st.n_steps;
-      stepper_.on_accept(t1, t1 - t, f0, f1);
       seg.t0 = t;
       seg.t1 = t1;
       seg.y0 = y;
@@ -215,6 +216,8 @@ class Propagator {
       }
 
       if (hit < 0) {
+        // Accepted only now: a step cut short by an event is re-taken to the event first.
+        stepper_.on_accept(t1, t1 - t, f0, f1);
         for (Handler* hd : handlers) hd->on_step(seg);
         for (std::size_t k = 0; k < detectors.size(); ++k) {
           if (!end_known_[k]) {
@@ -254,7 +257,8 @@ class Propagator {
       if (!detectors[hit]->is_guard()) signs_[hit] = -signs_[hit];  // a guard's sign is re-read below
       t = t_hit;
       y = action == EventAction::kResetState ? detectors[hit]->reset_state(t_hit, y_event) : y_event;
-      if (action == EventAction::kResetState) ++st.n_resets;
+      bool state_reset = action == EventAction::kResetState;
+      if (state_reset) ++st.n_resets;
       if (action == EventAction::kStop) {
         out.status = PropagationStatus::kStoppedByEvent;
         out.stopped_by = hit;
@@ -283,6 +287,7 @@ class Propagator {
             if (a == EventAction::kResetState) {
               y = detectors[k]->reset_state(t, y);
               ++st.n_resets;
+              state_reset = true;
             }
             fired = true;
           }
@@ -290,7 +295,13 @@ class Propagator {
         if (!fired) break;
       }
       eval(t, y, f0);
-      stepper_.reset();
+      // A stepper whose history survives a mode change (engine/split_stormer.hpp) continues;
+      // the others start afresh.
+      if constexpr (requires { stepper_.after_event(t, y, f0, state_reset); }) {
+        stepper_.after_event(t, y, f0, state_reset);
+      } else {
+        stepper_.reset();
+      }
       std::fill(start_known_.begin(), start_known_.end(), 0);
       for (std::size_t k = 0; k < detectors.size(); ++k) {
         if (static_cast<int>(k) == hit && !detectors[k]->is_guard()) continue;

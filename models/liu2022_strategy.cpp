@@ -34,8 +34,7 @@ Vec3 Liu2022Strategy::direction(const Vec3& r, const Vec3& v) const {
   const Mat3& eq = d_->equator_to_icrf();
   const Vec3 r_eq = eq.transpose() * r;
   const Vec3 v_eq = eq.transpose() * v;
-  const OsculatingDetail osc = cartesian_to_osculating(r_eq, v_eq, d_->mu());
-  return eq * law_.direction(osc, r_eq, v_eq);
+  return eq * law_.direction(d_->osculating_equatorial_km(r, v), r_eq, v_eq);
 }
 
 }  // namespace perilune::models

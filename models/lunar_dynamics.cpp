@@ -35,9 +35,31 @@ LunarDynamics::State LunarDynamics::initial_state(const Vec3& r_km, const Vec3& 
 }
 
 OsculatingDetail LunarDynamics::osculating_equatorial(const State& y) const {
-  const Vec3 r = eq_to_icrf_.transpose() * position_km(y);
-  const Vec3 v = eq_to_icrf_.transpose() * velocity_kms(y);
-  return cartesian_to_osculating(r, v, gravity_.mu());
+  return osculating_equatorial_km(position_km(y), velocity_kms(y));
+}
+
+OsculatingDetail LunarDynamics::osculating_shape_equatorial(const State& y) const {
+  const Vec3 r = position_km(y), v = velocity_kms(y);
+  if (r == osc_memo_.r && v == osc_memo_.v) return osc_memo_.osc;
+  return cartesian_to_shape(eq_to_icrf_.transpose() * r, eq_to_icrf_.transpose() * v, gravity_.mu());
+}
+
+const OsculatingDetail& LunarDynamics::osculating_equatorial_km(const Vec3& r_icrf, const Vec3& v_icrf) const {
+  if (r_icrf != osc_memo_.r || v_icrf != osc_memo_.v) {
+    osc_memo_.r = r_icrf;
+    osc_memo_.v = v_icrf;
+    osc_memo_.osc = cartesian_to_osculating(eq_to_icrf_.transpose() * r_icrf, eq_to_icrf_.transpose() * v_icrf,
+                                            gravity_.mu());
+  }
+  return osc_memo_.osc;
+}
+
+const EnvironmentState& LunarDynamics::environment_at(double t_sec) const {
+  if (t_sec != env_memo_.t) {
+    env_memo_.t = t_sec;
+    env_memo_.state = env_.at(t_sec);
+  }
+  return env_memo_.state;
 }
 
 double LunarDynamics::lit_fraction(const Vec3& r_km, const Vec3& sun_km) const {
@@ -55,7 +77,7 @@ double LunarDynamics::lit_fraction(const Vec3& r_km, const Vec3& sun_km) const {
 
 void LunarDynamics::derivative(double t, const State& y, State& dy) {
   const double t_sec = tdb_seconds(t);
-  const EnvironmentState env = env_.at(t_sec);
+  const EnvironmentState& env = environment_at(t_sec);
   const Vec3 r = position_km(y);
   const Vec3 r_body = env.icrf_to_body * r;
   Vec3 acc = env.icrf_to_body.transpose() *
@@ -76,17 +98,48 @@ void LunarDynamics::derivative(double t, const State& y, State& dy) {
   }
 
   double mdot = 0.0;
-  const double lit = thrust_ && mode_.engine_commanded && mode_.fuel_left ? lit_fraction(r, env.sun_km) : 0.0;
-  if (lit > 0.0) {
-    const Vec3 dir = thrust_->direction(r, velocity_kms(y));
-    const double m = mass_kg(y);
-    const double thrust_n = craft_.thrust_N() * lit;
-    acc += (thrust_n / m * 1e-3) * dir;  // N/kg = m/s^2 -> km/s^2
-    mdot = -thrust_n / (craft_.isp_s * constants::kG0);
-  }
+  Vec3 thrust_acc = Vec3::Zero();
+  thrust_term(r, velocity_kms(y), mass_kg(y), env.sun_km, thrust_acc, mdot);
+  acc += thrust_acc;
   dy.segment<3>(0) = y.segment<3>(3);
   dy.segment<3>(3) = acc / units_.accel_kms2();
   dy[6] = mdot * units_.time_s / units_.mass_kg;
+  memo_.t = t;
+  memo_.y = y;
+  memo_.mode = mode_;
+  memo_.acc = thrust_acc / units_.accel_kms2();
+  memo_.mdot = dy[6];
+}
+
+void LunarDynamics::thrust_term(const Vec3& r, const Vec3& v, double m, const Vec3& sun_km, Vec3& acc,
+                                double& mdot) const {
+  const double lit = thrust_ && mode_.engine_commanded && mode_.fuel_left ? lit_fraction(r, sun_km) : 0.0;
+  if (lit > 0.0) {
+    const Vec3 dir = thrust_->direction(r, v);
+    const double thrust_n = craft_.thrust_N() * lit;
+    acc = (thrust_n / m * 1e-3) * dir;  // N/kg = m/s^2 -> km/s^2
+    mdot = -thrust_n / (craft_.isp_s * constants::kG0);
+  }
+}
+
+void LunarDynamics::switched_derivative(double t, const State& y, State& fs) {
+  fs.setZero();
+  const DynamicsMode& mm = memo_.mode;
+  if (t == memo_.t && y == memo_.y && mm.engine_commanded == mode_.engine_commanded &&
+      mm.fuel_left == mode_.fuel_left && mm.light == mode_.light) {
+    fs.segment<3>(3) = memo_.acc;
+    fs[6] = memo_.mdot;
+    return;
+  }
+  if (!switched_active()) return;
+  const Vec3 r = position_km(y);
+  // The Sun only in penumbra: lit and umbra need no position.
+  const Vec3 sun = mode_.light == LightMode::kPenumbra ? environment_at(tdb_seconds(t)).sun_km : Vec3::Zero();
+  Vec3 acc = Vec3::Zero();
+  double mdot = 0.0;
+  thrust_term(r, velocity_kms(y), mass_kg(y), sun, acc, mdot);
+  fs.segment<3>(3) = acc / units_.accel_kms2();
+  fs[6] = mdot * units_.time_s / units_.mass_kg;
 }
 
 }  // namespace perilune::models

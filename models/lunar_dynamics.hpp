@@ -14,6 +14,7 @@
 // dynamics does not know which strategy it flies). The discrete mode (engine commanded on,
 // fuel left, light) changes only at events, so within a step the right-hand side is smooth.
 #include <functional>
+#include <limits>
 
 #include "engine/ode_types.hpp"
 #include "models/constants.hpp"
@@ -82,6 +83,13 @@ class LunarDynamics {
     return !(thrust_ && mode_.engine_commanded && mode_.fuel_left && mode_.light != LightMode::kUmbra);
   }
 
+  // The thrust term of derivative() alone (acceleration and mass rate, zero elsewhere and
+  // while the engine does not fire): the switched part that engine/split_stormer.hpp
+  // integrates by quadrature. Right after derivative() at the same (t, y) and mode it
+  // returns that call's term without recomputing it.
+  void switched_derivative(double t, const State& y, State& fs);
+  bool switched_active() const { return !rhs_smooth(); }
+
   // The engine's direction while it thrusts (nullptr: no continuous thrust). Not owned.
   void use_thrust(const ThrustDirection* t) { thrust_ = t; }
   bool thrust_attached() const { return thrust_ != nullptr; }
@@ -108,14 +116,23 @@ class LunarDynamics {
   // Lit fraction of the Sun's disc in the current light mode: 1 lit, 0 umbra, the conical
   // overlap formula in penumbra (the thrust is scaled by it).
   double lit_fraction(const Vec3& r_km, const Vec3& sun_km) const;
-  // Osculating elements in the lunar-equator-of-epoch frame (km, km/s units).
+  // Osculating elements in the lunar-equator-of-epoch frame (km, km/s units). The last
+  // conversion is kept: the law's direction, its switching function and the recorder ask
+  // for the same step-end state in turn.
   OsculatingDetail osculating_equatorial(const State& y) const;
+  // a, e, i (and radius, mean motion) alone, equal to the bit to osculating_equatorial's.
+  OsculatingDetail osculating_shape_equatorial(const State& y) const;
+  // The same from an ICRF position (km) and velocity (km/s).
+  const OsculatingDetail& osculating_equatorial_km(const Vec3& r_icrf_km, const Vec3& v_icrf_kms) const;
   // Physical position (km) and velocity (km/s), ICRF.
   Vec3 position_km(const State& y) const { return y.segment<3>(0) * units_.length_km; }
   Vec3 velocity_kms(const State& y) const { return y.segment<3>(3) * units_.velocity_kms(); }
   double mass_kg(const State& y) const { return y[6] * units_.mass_kg; }
   double dry_mass_normalized() const { return craft_.dry_mass_kg() / units_.mass_kg; }
-  Vec3 sun_km(double t) const { return env_.at(tdb_seconds(t)).sun_km; }
+  Vec3 sun_km(double t) const { return environment_at(tdb_seconds(t)).sun_km; }
+  // The environment at TDB seconds; the last lookup is kept (a step's end is asked for by
+  // the force evaluation and then the shadow detectors).
+  const EnvironmentState& environment_at(double t_tdb_seconds) const;
 
   State initial_state(const Vec3& r_km, const Vec3& v_kms) const;
 
@@ -133,6 +150,25 @@ class LunarDynamics {
   Mat3 eq_to_icrf_;
   NormalizedUnits units_;
   DynamicsMode mode_;
+  // The last derivative() call's thrust term, normalized (acceleration, mass rate), and where.
+  struct ThrustMemo {
+    double t = 0.0;
+    State y = State::Constant(std::numeric_limits<double>::quiet_NaN());
+    DynamicsMode mode;
+    Vec3 acc = Vec3::Zero();
+    double mdot = 0.0;
+  } memo_;
+  mutable struct {
+    Vec3 r = Vec3::Constant(std::numeric_limits<double>::quiet_NaN()), v;
+    OsculatingDetail osc;
+  } osc_memo_;
+  mutable struct {
+    double t = std::numeric_limits<double>::quiet_NaN();
+    EnvironmentState state;
+  } env_memo_;
+  // The thrust term at (r, m) with the Sun at sun_km in the current mode, km/s^2 and kg/s.
+  void thrust_term(const Vec3& r_km, const Vec3& v_kms, double mass_kg, const Vec3& sun_km, Vec3& acc,
+                   double& mdot) const;
 };
 
 }  // namespace perilune::models

@@ -48,7 +48,7 @@ class SwitchingDetector final : public LunarDetector {
   SwitchingDetector(LunarDynamics& d, const Liu2022Law& law, EventLog& log) : d_(d), law_(law), log_(log) {}
   double g(double, const LunarState& y) override {
     const Liu2022Law& law = law_;
-    const OsculatingDetail osc = d_.osculating_equatorial(y);
+    const OsculatingDetail osc = d_.osculating_shape_equatorial(y);  // a, e, i suffice
     return d_.mode().engine_commanded ? law.deviation_ratio(osc, law.stop_tol) - 1.0
                                       : 1.0 - law.deviation_ratio(osc, law.start_tol);
   }

@@ -24,7 +24,8 @@ class MaintenanceStrategy {
                       std::vector<std::unique_ptr<LunarDetector>>& detectors) = 0;
   // True when the sample is maintained at all (false: uncontrolled).
   virtual bool maintains() const = 0;
-  // Outside the band the strategy keeps (its time fraction is out_of_band_fraction).
+  // Outside the band the strategy keeps (its time fraction is out_of_band_fraction). Reads
+  // a, e, i, radius and mean motion only: callers may pass cartesian_to_shape's result.
   virtual bool out_of_band(const OsculatingDetail& /*osc*/) const { return false; }
 };
 

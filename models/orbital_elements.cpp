@@ -39,17 +39,46 @@ double eccentric_from_true(double f, double e) {
                           std::sqrt(1.0 + e) * std::cos(0.5 * f));
 }
 
+namespace {
+
+// The quantities both conversions share, computed in one place so that they agree to the bit.
+struct Shape {
+  double rn, v2, hn, e, a, i;
+  Vec3 h, hhat, evec;
+};
+
+Shape shape_of(const Vec3& r, const Vec3& v, double mu) {
+  Shape s;
+  s.rn = r.norm();
+  s.v2 = v.squaredNorm();
+  s.h = r.cross(v);
+  s.hn = s.h.norm();
+  s.hhat = s.h / s.hn;
+  s.evec = ((s.v2 - mu / s.rn) * r - r.dot(v) * v) / mu;
+  s.e = s.evec.norm();
+  s.a = 1.0 / (2.0 / s.rn - s.v2 / mu);
+  s.i = std::atan2(std::hypot(s.hhat.x(), s.hhat.y()), s.hhat.z());
+  return s;
+}
+
+}  // namespace
+
+OsculatingDetail cartesian_to_shape(const Vec3& r, const Vec3& v, double mu) {
+  const Shape s = shape_of(r, v, mu);
+  OsculatingDetail d;
+  d.el.a = s.a;
+  d.el.e = s.e;
+  d.el.i = s.i;
+  d.mean_motion = s.a > 0 ? std::sqrt(mu / (s.a * s.a * s.a)) : 0.0;
+  d.radius = s.rn;
+  return d;
+}
+
 OsculatingDetail cartesian_to_osculating(const Vec3& r, const Vec3& v, double mu) {
   OsculatingDetail d;
-  const double rn = r.norm();
-  const double v2 = v.squaredNorm();
-  const Vec3 h = r.cross(v);
-  const double hn = h.norm();
-  const Vec3 hhat = h / hn;
-  const Vec3 evec = ((v2 - mu / rn) * r - r.dot(v) * v) / mu;
-  const double e = evec.norm();
-  const double a = 1.0 / (2.0 / rn - v2 / mu);
-  const double i = std::atan2(std::hypot(hhat.x(), hhat.y()), hhat.z());
+  const Shape s = shape_of(r, v, mu);
+  const double rn = s.rn, hn = s.hn, e = s.e, a = s.a, i = s.i;
+  const Vec3 &h = s.h, &hhat = s.hhat, &evec = s.evec;
 
   Vec3 node(-h.y(), h.x(), 0.0);  // z x h
   double raan = 0.0;

@@ -33,6 +33,11 @@ struct OsculatingDetail {
 };
 
 OsculatingDetail cartesian_to_osculating(const Vec3& r, const Vec3& v, double mu);
+// The orbit's shape alone: a, e, i, the radius and the mean motion, by the same operations
+// as cartesian_to_osculating (equal to the bit); the node, periapsis and anomalies are left
+// zero. One atan2 instead of five, for the callers that need no angle in the plane (a
+// switching function on a, e, i, time fractions of the recorder).
+OsculatingDetail cartesian_to_shape(const Vec3& r, const Vec3& v, double mu);
 inline KeplerElements cartesian_to_kepler(const Vec3& r, const Vec3& v, double mu) {
   return cartesian_to_osculating(r, v, mu).el;
 }

@@ -30,7 +30,10 @@ using Var = TrajectoryVar;
 // Step handler: trajectory sampling and time-weighted statistics from the dense output.
 class SampleRecorder final : public engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim> {
  public:
-  static constexpr int kSubSamples = 8;  // per step, midpoint rule for the time fractions
+  // Midpoint-rule samples per step for the time fractions: 8 per adaptive RKF7(8) step
+  // (50-70 s on the maintained orbits, one sample every 6-9 s); the fixed-step methods set
+  // their own count for the same spacing (set_sub_samples).
+  static constexpr int kSubSamples = 8;
 
   SampleRecorder(const Campaign& c, LunarDynamics& d, const models::MaintenanceStrategy& strategy, double t_end,
                  std::size_t n_out)
@@ -45,6 +48,7 @@ class SampleRecorder final : public engine::StepHandler<LunarDynamics::kDim, Lun
   }
 
   void set_e_bound(double b) { e_bound_ = b; }
+  void set_sub_samples(int n) { sub_samples_ = n; }
 
   void on_step(const Segment& seg) override {
     const models::DynamicsMode& mode = d_.mode();
@@ -52,8 +56,10 @@ class SampleRecorder final : public engine::StepHandler<LunarDynamics::kDim, Lun
     // The Sun's position only when the engine could fire: an uncontrolled flight with the
     // fixed-step Stormer method evaluates forces once per step, so an environment lookup here
     // would double the environment's cost (measured: 9 % of a Fig. 2 sample).
+    // Only a penumbra needs the Sun's position to tell (lit_fraction).
     const bool producing = d_.thrust_attached() && mode.engine_commanded && mode.fuel_left &&
-                           light_fraction(seg.t0, seg.y0) > 0.0;
+                           mode.light != models::LightMode::kUmbra &&
+                           (mode.light == models::LightMode::kLit || light_fraction(seg.t0, seg.y0) > 0.0);
     if (producing && !was_producing_) ++burns_;
     was_producing_ = producing;
     const double dt = seg.t1 - seg.t0;
@@ -67,14 +73,15 @@ class SampleRecorder final : public engine::StepHandler<LunarDynamics::kDim, Lun
       const double w = burnt1 > burnt0 ? std::clamp((target - burnt0) / (burnt1 - burnt0), 0.0, 1.0) : 1.0;
       fuel_t_[next_fuel_++] = seg.t0 + w * dt;
     }
-    const double h = dt / kSubSamples;
-    for (int k = 0; k < kSubSamples; ++k) {
+    const double h = dt / sub_samples_;
+    for (int k = 0; k < sub_samples_; ++k) {
       const State y = seg(seg.t0 + (k + 0.5) * h);
       const double alt = note_altitude(y);
       if (maintaining) {
         maint_time_ += h;
         hist_[bin_of(alt)] += h;
-        const models::OsculatingDetail osc = d_.osculating_equatorial(y);
+        // out_of_band reads a, e, i only (MaintenanceStrategy): the shape suffices.
+        const models::OsculatingDetail osc = d_.osculating_shape_equatorial(y);
         if (osc.el.e < e_bound_) e_below_ += h;
         if (strategy_.out_of_band(osc)) out_of_band_ += h;
       }
@@ -154,6 +161,7 @@ class SampleRecorder final : public engine::StepHandler<LunarDynamics::kDim, Lun
   std::vector<double> hist_;
   std::vector<std::vector<float>> traj_;
   double e_bound_;
+  int sub_samples_ = kSubSamples;
   double out_step_ = 0.0, t_end_ = 0.0;
   std::size_t n_out_ = 0, next_out_ = 0;
   double min_alt_ = std::numeric_limits<double>::quiet_NaN();
@@ -236,6 +244,11 @@ engine::PropagationOutcome<LunarDynamics::kDim> propagate(
   if (method == "stormer") {
     ps.initial_step = fixed_step;
     engine::Propagator<engine::Rkf78Tableau, LunarDynamics, StormerStepper> prop(ps);
+    return prop.run(dyn, 0.0, y0, t_end, detectors, handlers);
+  }
+  if (method == "stormer_thrust") {
+    ps.initial_step = fixed_step;
+    engine::Propagator<engine::Rkf78Tableau, LunarDynamics, SplitStormerStepper> prop(ps);
     return prop.run(dyn, 0.0, y0, t_end, detectors, handlers);
   }
   engine::Propagator<engine::Rkf78Tableau, LunarDynamics> prop(ps);
@@ -350,6 +363,8 @@ LunarOutcome fly_scenario(const Campaign& c, const LunarModels& m, const LunarIn
 
   SampleRecorder recorder(c, dyn, *setup.strategy, t_end, trajectories ? c.trajectory_length() : 0);
   recorder.set_e_bound(s.e_fraction_bound);
+  // "stormer_thrust" steps are ~5x shorter than RKF7(8)'s: fewer samples each, ~6 s apart.
+  if (lunar_settings(c).method == "stormer_thrust") recorder.set_sub_samples(std::max(1, static_cast<int>(std::lround(s.step_s / 6.0))));
   engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>* handlers[] = {&recorder};
 
   engine::PropagatorSettings ps = setup.settings;

@@ -12,6 +12,7 @@
 
 #include "campaigns/campaign.hpp"
 #include "engine/propagator.hpp"
+#include "engine/split_stormer.hpp"
 #include "engine/stormer_cowell.hpp"
 #include "io/sample_row.hpp"
 #include "kinds/lunar/lunar_inputs.hpp"
@@ -90,7 +91,7 @@ struct ScenarioSetup {
   models::LunarDynamics::State y0;
   double t_end = 0.0;  // normalized time of max_days
   engine::PropagatorSettings settings;  // tolerance, 1 ms event time, 10 s first step, max_steps
-  double fixed_step = 0.0;              // [integrator] step_s, normalized (method "stormer")
+  double fixed_step = 0.0;              // [integrator] step_s, normalized (the multistep methods)
   models::EventLog log;
   std::unique_ptr<models::MaintenanceStrategy> strategy;
   std::vector<std::unique_ptr<models::LunarDetector>> owned;
@@ -106,8 +107,14 @@ struct ScenarioSetup {
 // mode had the fewest evaluations for 1 m after a day in bench/integrator_bench.
 using StormerStepper = engine::StormerCowell<models::LunarDynamics, 10, false>;
 
-// Flies y0 from t = 0 to t_end with the named method ("rkf78" or "stormer"; fixed_step in
-// normalized time for the latter). Events are located and re-stepped exactly by either.
+// [integrator] method = "stormer_thrust": the same explicit order-10 formulas on gravity and
+// third bodies, the thrust by quadrature along each step, so thrust arcs are flown at the
+// fixed step too and thrust switches and shadow crossings keep the history
+// (engine/split_stormer.hpp); only impulsive burns restart it.
+using SplitStormerStepper = engine::SplitStormer<models::LunarDynamics, 10>;
+
+// Flies y0 from t = 0 to t_end with the named method ("rkf78", "stormer" or "stormer_thrust";
+// fixed_step in normalized time for the multistep ones). Events are located and re-stepped exactly by either.
 engine::PropagationOutcome<models::LunarDynamics::kDim> propagate(
     const std::string& method, engine::PropagatorSettings ps, double fixed_step, models::LunarDynamics& dyn,
     const models::LunarDynamics::State& y0, double t_end, std::span<models::LunarDetector* const> detectors,

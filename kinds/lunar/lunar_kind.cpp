@@ -105,7 +105,7 @@ void LunarKind::parse(const toml::table& root, CampaignParser& p, Scenario& s) {
     const auto& tb = p.table(*t, "integrator");
     p.check_keys(tb, "integrator", {"method", "tolerance", "max_steps", "step_s", "error_control", "absolute_tolerance",
                                     "initial_step_s", "max_step_s"});
-    if (auto* n = tb.get("method")) c.method = p.string(*n, "integrator.method", {"rkf78", "stormer"});
+    if (auto* n = tb.get("method")) c.method = p.string(*n, "integrator.method", {"rkf78", "stormer", "stormer_thrust"});
     if (auto* n = tb.get("error_control")) c.error_control = p.string(*n, "integrator.error_control", {"mixed", "relative_state"});
     p.read_numerics(tb, "integrator", {"tolerance", "max_steps", "step_s", "absolute_tolerance", "initial_step_s", "max_step_s"}, s);
   }
@@ -298,6 +298,8 @@ double LunarKind::core_seconds(const Campaign& c, const Scenario& sc) const {
   const LunarInputs s = lunar_inputs(sc);
   double evals_per_day = 15000.0 * std::pow(1e-10 / s.tolerance, 0.125);
   if (settings_.method == "stormer") evals_per_day = std::min(evals_per_day, 86400.0 / s.step_s);
+  // "stormer_thrust" flies thrust arcs at the fixed step too: one evaluation per step.
+  if (settings_.method == "stormer_thrust") evals_per_day = 86400.0 / s.step_s;
   const double exact = 0.7e-9 * (s.degree + 2.0) * (s.degree + 3.0) / 2.0;
   const double field = settings_.surrogate == "grid" ? std::min(0.45e-6, exact) : exact;
   const double per_day = evals_per_day * (field + 3.0e-6);
