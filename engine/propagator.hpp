@@ -9,7 +9,9 @@
 // start to exactly that time so the state at the discontinuity carries the stepper's full
 // accuracy, never the interpolant's. The detector acts (stop, change the system's mode, or
 // reset the state: an impulsive burn) and the integration restarts there with a fresh
-// derivative and no multistep history: nothing is carried across a discontinuity. Output and statistics read the dense segments; they never shorten steps.
+// derivative and no multistep history: nothing is carried across a discontinuity (a stepper
+// whose history is smooth through mode changes says so with after_event:
+// engine/split_stormer.hpp). Output and statistics read the dense segments; they never shorten steps.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
