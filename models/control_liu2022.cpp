@@ -16,16 +16,41 @@ Eigen::Matrix3d unw_basis(const Eigen::Vector3d& r, const Eigen::Vector3d& v) {
 }
 
 Eigen::Vector3d Liu2022Law::gradient_unw(const OsculatingDetail& osc) const {
+  return gradient_unw(osc, std::cos(osc.true_anomaly), std::sin(osc.eccentric_anomaly), std::cos(osc.arg_latitude));
+}
+
+Eigen::Vector3d Liu2022Law::gradient_unw(const OsculatingDetail& osc, double cos_f, double sin_E, double cos_u) const {
   const double a = osc.el.a, e = osc.el.e, n = osc.mean_motion;
-  const double f = osc.true_anomaly, E = osc.eccentric_anomaly, u = osc.arg_latitude;
-  const double p = 1.0 + 2.0 * e * std::cos(f) + e * e;
+  const double p = 1.0 + 2.0 * e * cos_f + e * e;
   const double sp = std::sqrt(p), s1e2 = std::sqrt(1.0 - e * e);
   const double da = target.a_km - a, de = target.e - e, di = target.i_rad - osc.el.i;
   const double cu = weights.a_km * da * 2.0 * sp / (n * s1e2) +
-                    weights.e * de * 2.0 * s1e2 * (std::cos(f) + e) / (n * a * sp);
-  const double cn = -weights.e * de * (1.0 - e * e) * std::sin(E) / (n * a * sp);
-  const double cw = weights.i_rad * di * osc.radius * std::cos(u) / (n * a * a * s1e2);
+                    weights.e * de * 2.0 * s1e2 * (cos_f + e) / (n * a * sp);
+  const double cn = -weights.e * de * (1.0 - e * e) * sin_E / (n * a * sp);
+  const double cw = weights.i_rad * di * osc.radius * cos_u / (n * a * a * s1e2);
   return {cu, cn, cw};
+}
+
+Eigen::Vector3d Liu2022Law::direction_from_state(const Eigen::Vector3d& r, const Eigen::Vector3d& v, double mu) const {
+  const OsculatingDetail shape = cartesian_to_shape(r, v, mu);
+  const double rn = shape.radius, e = shape.el.e;
+  const Eigen::Vector3d h = r.cross(v);
+  const double hn = h.norm();
+  Eigen::Vector3d node(-h.y(), h.x(), 0.0);
+  const double nn = node.norm();
+  node = nn < 1e-14 * hn ? Eigen::Vector3d::UnitX() : (node / nn).eval();
+  const double cos_u = node.dot(r) / rn;
+  double cos_f = cos_u, sin_f = h.dot(node.cross(r)) / (hn * rn);  // e = 0: periapsis at the node
+  if (e > 1e-14) {
+    const Eigen::Vector3d evec = ((v.squaredNorm() - mu / rn) * r - r.dot(v) * v) / mu;
+    cos_f = evec.dot(r) / (e * rn);
+    sin_f = h.dot(evec.cross(r)) / (hn * e * rn);
+  }
+  const double sin_E = std::sqrt(1.0 - e * e) * sin_f / (1.0 + e * cos_f);
+  const Eigen::Vector3d c = gradient_unw(shape, cos_f, sin_E, cos_u);
+  const double norm = c.norm();
+  if (!(norm > 0.0)) return Eigen::Vector3d::Zero();
+  return unw_basis(r, v) * (c / norm);
 }
 
 Eigen::Vector3d Liu2022Law::direction(const OsculatingDetail& osc, const Eigen::Vector3d& r,

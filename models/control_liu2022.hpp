@@ -40,9 +40,21 @@ struct Liu2022Law {
   // Coefficients (c_U, c_N, c_W) of F; zero vector when all deviations vanish.
   Eigen::Vector3d gradient_unw(const OsculatingDetail& osc) const;
 
+  // The same from the shape (a, e, i, n, radius of osc) and the three trigonometric values
+  // the formulas use: cos f, sin E, cos u.
+  Eigen::Vector3d gradient_unw(const OsculatingDetail& shape, double cos_f, double sin_E, double cos_u) const;
+
   // Unit thrust direction in the frame of (r, v); zero if F has no gradient.
   Eigen::Vector3d direction(const OsculatingDetail& osc, const Eigen::Vector3d& r,
                             const Eigen::Vector3d& v) const;
+
+  // The direction straight from r, v (lunar equator of epoch, km, km/s) and mu, without the
+  // angles: e cos f = e.r / r, e sin f = h.(e x r) / (h r), sin E = sqrt(1 - e^2) sin f /
+  // (1 + e cos f), cos u = n.r / r with n the node vector (the conventions of
+  // cartesian_to_osculating at e -> 0 and i -> 0). Equal to direction() to ~1e-15 but not to
+  // the bit: the quadrature nodes of engine/split_stormer.hpp use it, the force evaluations
+  // (and so RKF7(8)'s reference trajectories) keep direction().
+  Eigen::Vector3d direction_from_state(const Eigen::Vector3d& r, const Eigen::Vector3d& v, double mu) const;
 
   // The study's angle form: yaw alpha and pitch beta with
   // T = |T| (cos a cos b e_U + sin a cos b e_N + sin b e_W).

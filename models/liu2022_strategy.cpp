@@ -37,4 +37,9 @@ Vec3 Liu2022Strategy::direction(const Vec3& r, const Vec3& v) const {
   return eq * law_.direction(d_->osculating_equatorial_km(r, v), r_eq, v_eq);
 }
 
+Vec3 Liu2022Strategy::direction_estimate(const Vec3& r, const Vec3& v) const {
+  const Mat3& eq = d_->equator_to_icrf();
+  return eq * law_.direction_from_state(eq.transpose() * r, eq.transpose() * v, d_->mu());
+}
+
 }  // namespace perilune::models

@@ -20,6 +20,7 @@ class Liu2022Strategy final : public MaintenanceStrategy, public ThrustDirection
   bool out_of_band(const OsculatingDetail& osc) const override { return law_.deviation_ratio(osc, law_.start_tol) > 1.0; }
 
   Vec3 direction(const Vec3& r_icrf_km, const Vec3& v_icrf_kms) const override;
+  Vec3 direction_estimate(const Vec3& r_icrf_km, const Vec3& v_icrf_kms) const override;
 
   const Liu2022Law& law() const { return law_; }
 

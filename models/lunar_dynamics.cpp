@@ -112,10 +112,10 @@ void LunarDynamics::derivative(double t, const State& y, State& dy) {
 }
 
 void LunarDynamics::thrust_term(const Vec3& r, const Vec3& v, double m, const Vec3& sun_km, Vec3& acc,
-                                double& mdot) const {
+                                double& mdot, bool estimate) const {
   const double lit = thrust_ && mode_.engine_commanded && mode_.fuel_left ? lit_fraction(r, sun_km) : 0.0;
   if (lit > 0.0) {
-    const Vec3 dir = thrust_->direction(r, v);
+    const Vec3 dir = estimate ? thrust_->direction_estimate(r, v) : thrust_->direction(r, v);
     const double thrust_n = craft_.thrust_N() * lit;
     acc = (thrust_n / m * 1e-3) * dir;  // N/kg = m/s^2 -> km/s^2
     mdot = -thrust_n / (craft_.isp_s * constants::kG0);
@@ -137,7 +137,7 @@ void LunarDynamics::switched_derivative(double t, const State& y, State& fs) {
   const Vec3 sun = mode_.light == LightMode::kPenumbra ? environment_at(tdb_seconds(t)).sun_km : Vec3::Zero();
   Vec3 acc = Vec3::Zero();
   double mdot = 0.0;
-  thrust_term(r, velocity_kms(y), mass_kg(y), sun, acc, mdot);
+  thrust_term(r, velocity_kms(y), mass_kg(y), sun, acc, mdot, /*estimate=*/true);
   fs.segment<3>(3) = acc / units_.accel_kms2();
   fs[6] = mdot * units_.time_s / units_.mass_kg;
 }

@@ -62,6 +62,11 @@ class ThrustDirection {
  public:
   virtual ~ThrustDirection() = default;
   virtual Vec3 direction(const Vec3& r_icrf_km, const Vec3& v_icrf_kms) const = 0;
+  // The same direction by a cheaper route that may differ in the last bits; used where a
+  // value at a predicted state suffices (the switched-part quadrature). Default: direction().
+  virtual Vec3 direction_estimate(const Vec3& r_icrf_km, const Vec3& v_icrf_kms) const {
+    return direction(r_icrf_km, v_icrf_kms);
+  }
 };
 
 class LunarDynamics {
@@ -86,7 +91,8 @@ class LunarDynamics {
   // The thrust term of derivative() alone (acceleration and mass rate, zero elsewhere and
   // while the engine does not fire): the switched part that engine/split_stormer.hpp
   // integrates by quadrature. Right after derivative() at the same (t, y) and mode it
-  // returns that call's term without recomputing it.
+  // returns that call's term without recomputing it; otherwise the direction comes from
+  // ThrustDirection::direction_estimate (the quadrature's states are predictions anyway).
   void switched_derivative(double t, const State& y, State& fs);
   bool switched_active() const { return !rhs_smooth(); }
 
@@ -167,8 +173,9 @@ class LunarDynamics {
     EnvironmentState state;
   } env_memo_;
   // The thrust term at (r, m) with the Sun at sun_km in the current mode, km/s^2 and kg/s.
+  // estimate: the direction by ThrustDirection::direction_estimate.
   void thrust_term(const Vec3& r_km, const Vec3& v_kms, double mass_kg, const Vec3& sun_km, Vec3& acc,
-                   double& mdot) const;
+                   double& mdot, bool estimate = false) const;
 };
 
 }  // namespace perilune::models

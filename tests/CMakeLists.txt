@@ -47,6 +47,12 @@ add_test(NAME plots_from_quick_presets
 add_test(NAME bench_quick_json
   COMMAND ${PERILUNE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/check_bench_json.py $<TARGET_FILE:perilune>)
 set_tests_properties(bench_quick_json PROPERTIES ENVIRONMENT "PERILUNE_CACHE=${CMAKE_BINARY_DIR}/surrogate-cache")
+# The whole-study script on the quick companions, the maintained maps through the method
+# override: the table and its total line (timings are printed, never checked).
+add_test(NAME bench_whole_study_quick
+  COMMAND bash ${PERILUNE_SOURCE_ROOT}/bench/study/whole_study.sh --bin $<TARGET_FILE:perilune> --quick
+          --method stormer_thrust --step 15.0 --threads 2)
+set_tests_properties(bench_whole_study_quick PROPERTIES PASS_REGULAR_EXPRESSION "total .*method stormer_thrust 15.0 s")
 
 # MPI campaigns (built when MPI is found): equality with the threaded run, failing samples,
 # SIGINT and kill -9 with resume, a dead worker; mpirun --oversubscribe -n 3 on any machine.

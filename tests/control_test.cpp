@@ -54,6 +54,29 @@ struct PointMassWorld {
 
 }  // namespace
 
+// The direction straight from the state (no angles: engine/split_stormer.hpp's quadrature
+// nodes) equals the one through the osculating angles to rounding, also on a circular and an
+// equatorial orbit (the conventions at e = 0 and i = 0) and on a polar and retrograde one.
+TEST(Liu2022Law, DirectionFromStateEqualsDirectionThroughTheAngles) {
+  std::mt19937_64 rng(12);
+  for (int k = 0; k < 500; ++k) {
+    const models::Liu2022Law law = random_law(rng);
+    Vec3 r, v;
+    const auto osc = random_state(rng, r, v);
+    EXPECT_LT((law.direction_from_state(r, v, kMu) - law.direction(osc, r, v)).norm(), 1e-12);
+  }
+  const models::Liu2022Law law = random_law(rng);
+  for (const models::KeplerElements& el : {models::KeplerElements{1788.0, 0.0, 0.05, 1.0, 0.0, 2.0},
+                                           models::KeplerElements{1788.0, 0.002, 0.0, 0.0, 1.0, 2.0},
+                                           models::KeplerElements{1788.0, 0.002, 1.5707963, 3.0, 1.0, 5.0},
+                                           models::KeplerElements{1788.0, 0.001, 2.8, 4.0, 2.0, 0.5}}) {
+    Vec3 r, v;
+    models::kepler_to_cartesian(el, kMu, r, v);
+    const auto osc = models::cartesian_to_osculating(r, v, kMu);
+    EXPECT_LT((law.direction_from_state(r, v, kMu) - law.direction(osc, r, v)).norm(), 1e-12) << el.e << " " << el.i;
+  }
+}
+
 // The vector form (unit vector along (c_U, c_N, c_W)) equals the study's angle form, and no
 // other direction gives a larger F.
 TEST(Liu2022Law, VectorFormEqualsAngleFormAndMaximizesF) {

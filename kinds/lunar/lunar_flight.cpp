@@ -363,8 +363,9 @@ LunarOutcome fly_scenario(const Campaign& c, const LunarModels& m, const LunarIn
 
   SampleRecorder recorder(c, dyn, *setup.strategy, t_end, trajectories ? c.trajectory_length() : 0);
   recorder.set_e_bound(s.e_fraction_bound);
-  // "stormer_thrust" steps are ~5x shorter than RKF7(8)'s: fewer samples each, ~6 s apart.
-  if (lunar_settings(c).method == "stormer_thrust") recorder.set_sub_samples(std::max(1, static_cast<int>(std::lround(s.step_s / 6.0))));
+  // "stormer_thrust" steps are ~5x shorter than RKF7(8)'s: fewer samples each, at most
+  // 7.5 s apart (RKF7(8): 6-9 s).
+  if (lunar_settings(c).method == "stormer_thrust") recorder.set_sub_samples(std::max(1, static_cast<int>(std::ceil(s.step_s / 7.5))));
   engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>* handlers[] = {&recorder};
 
   engine::PropagatorSettings ps = setup.settings;
