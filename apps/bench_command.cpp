@@ -1,4 +1,5 @@
 #include "apps/bench_command.hpp"
+#include "apps/fma_peak.hpp"
 
 #include <GeographicLib/SphericalHarmonic.hpp>
 #include <sys/resource.h>
@@ -222,12 +223,20 @@ int run_bench(bool quick, const std::string& json_path, const io::DataPath& data
   const double flops_165 = models::SphericalHarmonicGravity(field, 165, 165).flops_per_evaluation();
   const double gflops_165 = flops_165 / ours[165];
   const auto [core_isa, ghz] = core_isa_and_ghz();
-  const double core_peak = peak_gflops(core_isa, ghz, 2), kernel_peak = peak_gflops(kernel_isa(core_isa), ghz, 2);
+  // Peaks measured by an FMA-bound loop at the core's widest vectors and at the kernel's (4
+  // lanes); the nominal-clock figures only where no such loop can run (SSE2 cores).
+  const double nominal_core = peak_gflops(core_isa, ghz, 2), nominal_kernel = peak_gflops(kernel_isa(core_isa), ghz, 2);
+  const std::optional<double> fma8 = core_isa == "avx512" ? measured_fma_gflops(8) : std::nullopt;
+  const std::optional<double> fma4 = measured_fma_gflops(4);
+  const double kernel_peak = fma4.value_or(nominal_kernel);
+  const double core_peak = fma8 ? *fma8 : fma4 ? *fma4 : nominal_core;
   out << "\nexact kernel at degree 165: " << std::setprecision(0) << flops_165 << " flops per evaluation, "
       << std::setprecision(2) << gflops_165 << " GFLOP/s; core peak " << core_peak << " GFLOP/s (" << core_isa << ", "
-      << ghz << " GHz nominal, 2 FMA units assumed; " << std::setprecision(0) << 100.0 * gflops_165 / core_peak
-      << "%), " << std::setprecision(2) << kernel_peak << " GFLOP/s for the kernel's " << kernel_isa(core_isa) << " code ("
-      << std::setprecision(0) << 100.0 * gflops_165 / kernel_peak << "%)\n" << std::setprecision(2);
+      << (fma4 ? "measured by an FMA-bound loop" : "nominal clock, 2 FMA units assumed") << "; "
+      << std::setprecision(0) << 100.0 * gflops_165 / core_peak << "%), " << std::setprecision(2) << kernel_peak
+      << " GFLOP/s for the kernel's " << kernel_isa(core_isa) << " code (" << std::setprecision(0)
+      << 100.0 * gflops_165 / kernel_peak << "%); the nominal " << std::setprecision(2) << ghz << " GHz would give "
+      << nominal_core << " and " << nominal_kernel << "\n" << std::setprecision(2);
 
   std::string dirname = "perilune-bench-";
   dirname += std::to_string(getpid());
@@ -247,6 +256,33 @@ int run_bench(bool quick, const std::string& json_path, const io::DataPath& data
     out << "  degree " << std::setw(3) << n << ": " << std::setprecision(2) << days_per_cs[n] << " simulated days per core-second ("
         << r.n_force_evals << " force evaluations)\n";
   }
+  // Core-seconds per maintained simulated day, one cell (20 mN, a = 1788 km, i = 0) flown with
+  // RKF7(8) at 1e-10 and with stormer_thrust at 15 s, interleaved (each repeat times both, so
+  // a neighbour's burst hits one ratio, not one side); exact kernel at the bench's degree.
+  const int mdeg = quick ? 20 : 165, mrep = quick ? 3 : 5;
+  const double mdays = quick ? 0.5 : 2.0;
+  std::vector<double> per_day_st, per_day_rk, speedups;
+  for (int r = 0; r < mrep; ++r) {
+    double per_day[2] = {0.0, 0.0};
+    for (int k = 0; k < 2; ++k) {
+      const std::string integ = k == 0 ? "[integrator]\nmethod = \"rkf78\"\ntolerance = 1e-10\n"
+                                       : "[integrator]\nmethod = \"stormer_thrust\"\nstep_s = 15.0\n";
+      const campaigns::Campaign c = campaigns::parse_campaign(campaign_text(mdays, mdeg, "liu2022", 1) + integ, "bench.toml");
+      const lunar::LunarModels m(c, data);
+      const double c0 = cpu_seconds();
+      const auto res = lunar::fly_sample(c, m, 0);
+      per_day[k] = (cpu_seconds() - c0) / res.lifetime_days;
+    }
+    per_day_rk.push_back(per_day[0]);
+    per_day_st.push_back(per_day[1]);
+    speedups.push_back(per_day[0] / per_day[1]);
+  }
+  const Spread maint_st = spread_of(per_day_st), maint_rk = spread_of(per_day_rk), maint_speedup = spread_of(speedups);
+  out << "\nmaintained propagation, 20 mN, degree " << mdeg << ", " << mdays << " day(s), core-seconds per simulated day:\n"
+      << std::setprecision(4) << "  stormer_thrust (15 s): " << maint_st.median << " (" << maint_st.min << "-" << maint_st.max
+      << ")\n  rkf78 (1e-10): " << maint_rk.median << " (" << maint_rk.min << "-" << maint_rk.max
+      << ")\n  speed-up: " << spread_text(maint_speedup) << "\n" << std::setprecision(2);
+
   // Parallel efficiency and samples per minute on a small maintained campaign.
   const int cpus = campaigns::available_cpus();
   const int samples = std::max(8, 8 * cpus);
@@ -344,6 +380,9 @@ int run_bench(bool quick, const std::string& json_path, const io::DataPath& data
       << "  \"samples_per_minute\": " << std::setprecision(6) << 60.0 * samples / wall[cpus] << ",\n"
       << "  \"parallel_efficiency\": " << obj(eff) << ",\n"
       << "  \"peer_pipeline_ratio\": " << json_number(peer) << ",\n"
+      << "  \"maintained_core_s_per_day\": " << spread_json(maint_st) << ",\n"
+      << "  \"maintained_core_s_per_day_rkf78\": " << spread_json(maint_rk) << ",\n"
+      << "  \"maintained_speedup_vs_rkf78\": " << spread_json(maint_speedup) << ",\n"
       << "  \"peak_rss_mb\": " << rss << "\n}\n";
     out << "wrote " << json_path << "\n";
   }

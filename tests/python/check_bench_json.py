@@ -30,4 +30,8 @@ assert data["surrogate_speedup_165"] == data["surrogate_speedup_165_spread"]["me
 assert data["gravity_flops_per_eval_165"] > 3e5
 assert 0 < data["gravity_gflops_165"] and data["core_peak_gflops"] > 0 and data["kernel_code_peak_gflops"] > 0
 assert "1" in data["parallel_efficiency"]
+# Maintained propagation, the same cell through both integrators in one run (issue 25).
+for key in ("maintained_core_s_per_day", "maintained_core_s_per_day_rkf78", "maintained_speedup_vs_rkf78"):
+    s = data[key]
+    assert 0 < s["min"] <= s["median"] <= s["max"] and s["repeats"] >= 3, (key, s)
 print("bench JSON OK")
