@@ -46,6 +46,7 @@
 
 #include "engine/dense_output.hpp"
 #include "engine/embedded_rk.hpp"
+#include "engine/gauss_legendre.hpp"
 #include "engine/ode_types.hpp"
 #include "engine/rk_tableaus.hpp"
 
@@ -98,23 +99,9 @@ struct GeneralizedStormerWeights {
     std::array<double, kHistory> past{};  // int_{-1}^0 (1 + s) B_j(s) ds
     std::array<std::array<double, kHistory>, kHistory> binom{};
     Basis() {
-      for (int i = 0; i < kQ; ++i) {
-        double z = std::cos(M_PI * (i + 0.75) / (kQ + 0.5)), dp = 0.0;
-        for (int it = 0; it < 100; ++it) {
-          double p0 = 1.0, p1 = z;
-          for (int n = 2; n <= kQ; ++n) {
-            const double p2 = ((2.0 * n - 1.0) * z * p1 - (n - 1.0) * p0) / n;
-            p0 = p1;
-            p1 = p2;
-          }
-          dp = kQ * (z * p1 - p0) / (z * z - 1.0);
-          const double dz = p1 / dp;
-          z -= dz;
-          if (std::abs(dz) < 1e-16) break;
-        }
-        x[i] = z;
-        w[i] = 2.0 / ((1.0 - z * z) * dp * dp);
-      }
+      const GaussLegendre<kQ> rule;
+      x = rule.x;
+      w = rule.w;
       for (int q = 0; q < kQ; ++q) {
         const double s = 0.5 * (x[q] - 1.0);  // [-1, 0]
         double p = 1.0;
@@ -237,28 +224,19 @@ class SplitStormer {
       p1_ = State::Zero();
       if (switched_active(*sys_)) {  // int_0^1 s F ds over the start-up step, on its dense output
         State fs;
-        for (int q = 0; q < 3; ++q) {
+        for (int q = 1; q < 3; ++q) {  // the node at s = 0 carries no weight here
           const double s = kNode[q];
           sys_->switched_derivative(t_try_ + s * h, seg(t_try_ + s * h), fs);
           p1_ += (kNodeWeight[q] * s) * fs;
         }
-        switched_evals_ += 3;
+        switched_evals_ += 2;
       }
       push(t1, f1);
       y_prev_ = y_try0_;
       have_previous_ = true;
       return;
     }
-    if (theta_try_ == 1.0) {
-      p1_ = a1_try_;
-      y_prev_ = y_n_;
-      push(t1, f1);
-      return;
-    }
-    theta_ = theta_try_;  // a partial step (the last one before t_end)
-    a0_ = a0_try_;
-    a1_ = a1_try_;
-    fs_known_ = false;
+    commit_try(t1, f1);
   }
 
   // After an event at (t, y) with derivative f (the new mode's): a mode change continues the
@@ -275,15 +253,7 @@ class SplitStormer {
       count_ = 0;
       return;
     }
-    if (theta_try_ == 1.0) {
-      p1_ = a1_try_;
-      y_prev_ = y_n_;
-      push(t, f);
-      return;
-    }
-    theta_ = theta_try_;
-    a0_ = a0_try_;
-    a1_ = a1_try_;
+    commit_try(t, f);
   }
 
  private:
@@ -302,6 +272,21 @@ class SplitStormer {
     } else {
       return true;
     }
+  }
+
+  // Commits the multistep attempt in flight, which ended at t with derivative f: a whole step
+  // moves the grid on; a partial one (to an event, to t_end) advances theta within the step.
+  void commit_try(double t, const State& f) {
+    if (theta_try_ == 1.0) {
+      p1_ = a1_try_;
+      y_prev_ = y_n_;
+      push(t, f);
+      return;
+    }
+    theta_ = theta_try_;
+    a0_ = a0_try_;
+    a1_ = a1_try_;
+    fs_known_ = false;
   }
 
   // A new grid point t1 with full derivative f1 (the state is y_try1_): S_{n+1} = f1 - F.

@@ -30,6 +30,7 @@
 #include <limits>
 
 #include "engine/embedded_rk.hpp"
+#include "engine/gauss_legendre.hpp"
 #include "engine/ode_types.hpp"
 #include "engine/rk_tableaus.hpp"
 
@@ -46,26 +47,10 @@ struct StormerCowellWeights {
 };
 
 inline StormerCowellWeights::StormerCowellWeights(int order) {
-  // 12-point Gauss-Legendre on [-1, 1] (exact to degree 23), nodes by Newton on P_12.
+  // 12-point Gauss-Legendre on [-1, 1] (exact to degree 23).
   constexpr int kQ = 12;
-  std::array<double, kQ> x{}, w{};
-  for (int i = 0; i < kQ; ++i) {
-    double z = std::cos(M_PI * (i + 0.75) / (kQ + 0.5)), dp = 0.0;
-    for (int it = 0; it < 100; ++it) {
-      double p0 = 1.0, p1 = z;
-      for (int n = 2; n <= kQ; ++n) {
-        const double p2 = ((2.0 * n - 1.0) * z * p1 - (n - 1.0) * p0) / n;
-        p0 = p1;
-        p1 = p2;
-      }
-      dp = kQ * (z * p1 - p0) / (z * z - 1.0);
-      const double dz = p1 / dp;
-      z -= dz;
-      if (std::abs(dz) < 1e-16) break;
-    }
-    x[i] = z;
-    w[i] = 2.0 / ((1.0 - z * z) * dp * dp);
-  }
+  const GaussLegendre<kQ> rule;
+  const std::array<double, kQ>&x = rule.x, &w = rule.w;
   auto newton_basis = [](int j, double s) {  // s (s + 1) ... (s + j - 1) / j!
     double p = 1.0;
     for (int m = 1; m <= j; ++m) p *= (s + m - 1.0) / m;
