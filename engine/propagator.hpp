@@ -173,12 +173,7 @@ class Propagator {
       const double t1 = last ? t_end : t + h;
       eval(t1, y1, f1);
       ++st.n_steps;
-      seg.t0 = t;
-      seg.t1 = t1;
-      seg.y0 = y;
-      seg.f0 = f0;
-      seg.y1 = y1;
-      seg.f1 = f1;
+      seg = {t, t1, y, y1, f0, f1};
 
       // Earliest sign change among the detectors.
       int hit = -1;

@@ -137,11 +137,6 @@ class SplitStormer {
   using Weights = GeneralizedStormerWeights<Order>;
 
   int last_evals() const { return last_evals_; }
-  // Evaluations of F alone (the quadrature's), pieces split for a fast turn of F and steps
-  // taken by the multistep formulas, since construction.
-  long switched_evals() const { return switched_evals_; }
-  long split_pieces() const { return split_pieces_; }
-  long multistep_steps() const { return multistep_steps_; }
 
   // Start, or a state reset: the history is rebuilt by start-up steps.
   void reset() { count_ = 0; }
@@ -160,7 +155,6 @@ class SplitStormer {
       if (count_ == 0) {
         head_ = 0;
         sys.switched_derivative(t, y, fs_);
-        ++switched_evals_;
         hist_[0] = f0 - fs_;
         count_ = 1;
         have_previous_ = false;
@@ -174,7 +168,6 @@ class SplitStormer {
       return err;
     }
     mode_ = Mode::kMultistep;
-    ++multistep_steps_;
     last_evals_ = 0;
     theta_try_ = std::abs(theta_b - 1.0) <= 1e-9 ? 1.0 : theta_b;
     a0_try_ = a0_;
@@ -182,14 +175,12 @@ class SplitStormer {
     if (switched_active(sys)) {
       if (!fs_known_) {
         sys.switched_derivative(t, y, fs_);
-        ++switched_evals_;
         fs_known_ = true;
       }
       // F at the end, from the prediction: a swing after the last node must be seen too.
       State yq, a0, a1, f_end;
       predict(theta_try_, theta_a, fs_, theta_try_ == 1.0 ? unit_weights() : Weights(theta_try_), yq, a0, a1);
       sys.switched_derivative(t_n_ + theta_try_ * h_fixed_, yq, f_end);
-      ++switched_evals_;
       integrate_switched(sys, theta_a, theta_try_, fs_, f_end, 0);
     }
     const Weights& w = theta_try_ == 1.0 ? unit_weights() : (partial_ = Weights(theta_try_));
@@ -214,13 +205,7 @@ class SplitStormer {
         count_ = 0;
         return;
       }
-      HermiteSegment<N, K> seg;
-      seg.t0 = t_try_;
-      seg.t1 = t1;
-      seg.y0 = y_try0_;
-      seg.f0 = f0;
-      seg.y1 = y_try1_;
-      seg.f1 = f1;
+      const HermiteSegment<N, K> seg{t_try_, t1, y_try0_, y_try1_, f0, f1};
       p1_ = State::Zero();
       if (switched_active(*sys_)) {  // int_0^1 s F ds over the start-up step, on its dense output
         State fs;
@@ -229,7 +214,6 @@ class SplitStormer {
           sys_->switched_derivative(t_try_ + s * h, seg(t_try_ + s * h), fs);
           p1_ += (kNodeWeight[q] * s) * fs;
         }
-        switched_evals_ += 2;
       }
       push(t1, f1);
       y_prev_ = y_try0_;
@@ -292,7 +276,6 @@ class SplitStormer {
   // A new grid point t1 with full derivative f1 (the state is y_try1_): S_{n+1} = f1 - F.
   void push(double t1, const State& f1) {
     sys_->switched_derivative(t1, y_try1_, fs_);
-    ++switched_evals_;
     fs_known_ = true;
     head_ = (head_ + kHistory - 1) % kHistory;
     hist_[head_] = f1 - fs_;
@@ -336,20 +319,16 @@ class SplitStormer {
       predict(sq[q], lo, f_lo, whole ? node_weights()[q] : Weights(sq[q]), yq, a0, a1);
       sys.switched_derivative(t_n_ + sq[q] * h_fixed_, yq, fq[q]);
     }
-    switched_evals_ += 2;
     if (depth < kMaxSplitDepth &&
         (turns(fq[0], fq[1]) || turns(fq[1], fq[2]) || turns(fq[2], f_hi))) {
-      ++split_pieces_;
       const double mid = lo + 0.5 * len;
       State f_mid;
       predict(mid, lo, f_lo, Weights(mid), yq, a0, a1);
       sys.switched_derivative(t_n_ + mid * h_fixed_, yq, f_mid);
-      ++switched_evals_;
       integrate_switched(sys, lo, mid, f_lo, f_mid, depth + 1);
       // F at mid again, from the better prediction the left half now allows.
       predict(mid, mid, f_mid, Weights(mid), yq, a0, a1);
       sys.switched_derivative(t_n_ + mid * h_fixed_, yq, f_mid);
-      ++switched_evals_;
       integrate_switched(sys, mid, hi, f_mid, f_hi, depth + 1);
       return;
     }
@@ -402,7 +381,6 @@ class SplitStormer {
   State y_try0_, y_try1_, a0_try_, a1_try_;
   Weights partial_;
   int last_evals_ = 0;
-  long switched_evals_ = 0, split_pieces_ = 0, multistep_steps_ = 0;
 };
 
 }  // namespace perilune::engine

@@ -32,9 +32,10 @@ Eigen::Vector3d Liu2022Law::gradient_unw(const OsculatingDetail& osc, double cos
 }
 
 Eigen::Vector3d Liu2022Law::direction_from_state(const Eigen::Vector3d& r, const Eigen::Vector3d& v, double mu) const {
-  const OsculatingDetail shape = cartesian_to_shape(r, v, mu);
+  const ShapeWithVectors sv = cartesian_to_shape_with_vectors(r, v, mu);
+  const OsculatingDetail& shape = sv.shape;
   const double rn = shape.radius, e = shape.el.e;
-  const Eigen::Vector3d h = r.cross(v);
+  const Eigen::Vector3d& h = sv.h;
   const double hn = h.norm();
   Eigen::Vector3d node(-h.y(), h.x(), 0.0);
   const double nn = node.norm();
@@ -42,7 +43,7 @@ Eigen::Vector3d Liu2022Law::direction_from_state(const Eigen::Vector3d& r, const
   const double cos_u = node.dot(r) / rn;
   double cos_f = cos_u, sin_f = h.dot(node.cross(r)) / (hn * rn);  // e = 0: periapsis at the node
   if (e > 1e-14) {
-    const Eigen::Vector3d evec = ((v.squaredNorm() - mu / rn) * r - r.dot(v) * v) / mu;
+    const Eigen::Vector3d& evec = sv.evec;
     cos_f = evec.dot(r) / (e * rn);
     sin_f = h.dot(evec.cross(r)) / (hn * e * rn);
   }

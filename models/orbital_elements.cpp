@@ -63,15 +63,22 @@ Shape shape_of(const Vec3& r, const Vec3& v, double mu) {
 
 }  // namespace
 
-OsculatingDetail cartesian_to_shape(const Vec3& r, const Vec3& v, double mu) {
+ShapeWithVectors cartesian_to_shape_with_vectors(const Vec3& r, const Vec3& v, double mu) {
   const Shape s = shape_of(r, v, mu);
-  OsculatingDetail d;
+  ShapeWithVectors out;
+  OsculatingDetail& d = out.shape;
   d.el.a = s.a;
   d.el.e = s.e;
   d.el.i = s.i;
   d.mean_motion = s.a > 0 ? std::sqrt(mu / (s.a * s.a * s.a)) : 0.0;
   d.radius = s.rn;
-  return d;
+  out.h = s.h;
+  out.evec = s.evec;
+  return out;
+}
+
+OsculatingDetail cartesian_to_shape(const Vec3& r, const Vec3& v, double mu) {
+  return cartesian_to_shape_with_vectors(r, v, mu).shape;
 }
 
 OsculatingDetail cartesian_to_osculating(const Vec3& r, const Vec3& v, double mu) {

@@ -38,6 +38,13 @@ OsculatingDetail cartesian_to_osculating(const Vec3& r, const Vec3& v, double mu
 // zero. One atan2 instead of five, for the callers that need no angle in the plane (a
 // switching function on a, e, i, time fractions of the recorder).
 OsculatingDetail cartesian_to_shape(const Vec3& r, const Vec3& v, double mu);
+// The same with the two vectors it is built from, for callers that go on to angles in the
+// plane without arctangents (models/control_liu2022.cpp).
+struct ShapeWithVectors {
+  OsculatingDetail shape;
+  Vec3 h, evec;  // angular momentum r x v, eccentricity vector
+};
+ShapeWithVectors cartesian_to_shape_with_vectors(const Vec3& r, const Vec3& v, double mu);
 inline KeplerElements cartesian_to_kepler(const Vec3& r, const Vec3& v, double mu) {
   return cartesian_to_osculating(r, v, mu).el;
 }

@@ -14,6 +14,7 @@
 #include "engine/stormer_cowell.hpp"
 #include "kinds/lunar/lunar_flight.hpp"
 #include "kinds/lunar/lunar_models.hpp"
+#include "test_support.hpp"
 
 using namespace perilune;
 using engine::Vec;
@@ -219,17 +220,8 @@ TEST(SplitStormer, ImpulseRestartsTheHistory) {
 // step) lands where RKF7(8) at a tight tolerance does: fuel within 0.1 %, burns within one
 // (a switching time at the threshold's edge), with under half the force evaluations.
 TEST(SplitStormer, MaintainedCampaignAgreesWithRkf78) {
-  const std::string base =
-      "[campaign]\nmax_days = 6.0\n[orbit]\na_km = 1788.0\ne = 0.0005\ni_deg = 3.0\nraan_deg = 240.0\n"
-      "[gravity]\ndegree = 30\n[spacecraft]\nthrust_mN = 20.0\n[control]\nlaw = \"liu2022\"\n"
-      "[output]\ntrajectory_step_min = 0\n[integrator]\n";
-  const auto run = [&](const std::string& integrator) {
-    const campaigns::Campaign c = campaigns::parse_campaign(base + integrator, "split-stormer-test.toml");
-    const lunar::LunarModels m(c, io::DataPath());
-    return lunar::fly_sample(c, m, 0);
-  };
-  const auto rk = run("method = \"rkf78\"\ntolerance = 1e-12\n");
-  const auto st = run("method = \"stormer_thrust\"\nstep_s = 12.0\n");
+  const auto rk = perilune::testing::fly_maintained_6_days("method = \"rkf78\"\ntolerance = 1e-12\n");
+  const auto st = perilune::testing::fly_maintained_6_days("method = \"stormer_thrust\"\nstep_s = 12.0\n");
   ASSERT_GT(rk.burn_count, 5);
   EXPECT_NEAR(st.burn_count, rk.burn_count, 1);
   EXPECT_NEAR(st.fuel_used_kg / rk.fuel_used_kg, 1.0, 1e-3);

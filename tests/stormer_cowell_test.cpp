@@ -139,17 +139,8 @@ TEST(StormerCowell, NonSmoothSystemFallsBackToAdaptiveSteps) {
 // method "stormer" lands where RKF7(8) at a tight tolerance does: fuel within 0.1%, burns
 // within one. RKF7(8) at 1e-10 vs 1e-12 differ by 0.02% here.
 TEST(StormerCowell, MaintainedCampaignAgreesWithRkf78) {
-  const std::string base =
-      "[campaign]\nmax_days = 6.0\n[orbit]\na_km = 1788.0\ne = 0.0005\ni_deg = 3.0\nraan_deg = 240.0\n"
-      "[gravity]\ndegree = 30\n[spacecraft]\nthrust_mN = 20.0\n[control]\nlaw = \"liu2022\"\n"
-      "[output]\ntrajectory_step_min = 0\n[integrator]\n";
-  const auto run = [&](const std::string& integrator) {
-    const campaigns::Campaign c = campaigns::parse_campaign(base + integrator, "stormer-test.toml");
-    const lunar::LunarModels m(c, io::DataPath());
-    return lunar::fly_sample(c, m, 0);
-  };
-  const auto rk = run("method = \"rkf78\"\ntolerance = 1e-12\n");
-  const auto sc = run("method = \"stormer\"\ntolerance = 1e-12\nstep_s = 10.0\n");
+  const auto rk = perilune::testing::fly_maintained_6_days("method = \"rkf78\"\ntolerance = 1e-12\n");
+  const auto sc = perilune::testing::fly_maintained_6_days("method = \"stormer\"\ntolerance = 1e-12\nstep_s = 10.0\n");
   ASSERT_GT(rk.burn_count, 5);
   EXPECT_NEAR(sc.burn_count, rk.burn_count, 1);  // a switching time at the threshold's edge
   EXPECT_NEAR(sc.fuel_used_kg / rk.fuel_used_kg, 1.0, 1e-3);

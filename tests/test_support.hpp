@@ -7,7 +7,10 @@
 #include <cmath>
 #include <vector>
 
+#include "campaigns/campaign.hpp"
 #include "campaigns/campaign_runner.hpp"
+#include "kinds/lunar/lunar_flight.hpp"
+#include "kinds/lunar/lunar_models.hpp"
 #include "io/data_path.hpp"
 #include "io/gravity_readers.hpp"
 #include "io/results_file.hpp"
@@ -21,6 +24,18 @@ inline const models::GravityField& lp165p() {
 }
 
 inline std::filesystem::path source_root() { return PERILUNE_SOURCE_ROOT; }
+
+// The 6-day maintained case the integrator tests compare methods on (20 mN, a = 1788 km,
+// i = 3 deg, LP165P 30x30, liu2022 law), flown with the given [integrator] lines.
+inline lunar::LunarOutcome fly_maintained_6_days(const std::string& integrator_lines) {
+  const std::string text =
+      "[campaign]\nmax_days = 6.0\n[orbit]\na_km = 1788.0\ne = 0.0005\ni_deg = 3.0\nraan_deg = 240.0\n"
+      "[gravity]\ndegree = 30\n[spacecraft]\nthrust_mN = 20.0\n[control]\nlaw = \"liu2022\"\n"
+      "[output]\ntrajectory_step_min = 0\n[integrator]\n" + integrator_lines;
+  const campaigns::Campaign c = campaigns::parse_campaign(text, "maintained-6-days.toml");
+  const lunar::LunarModels m(c, io::DataPath());
+  return lunar::fly_sample(c, m, 0);
+}
 
 // Cartesian state (r, v) of Keplerian elements for mu = 1 (normalized test orbits).
 inline Eigen::Matrix<double, 6, 1> state_of(const models::KeplerElements& el) {
