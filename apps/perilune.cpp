@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
@@ -25,6 +26,7 @@
 #include "campaigns/mission_kind.hpp"
 #include "io/data_path.hpp"
 #include "io/gravity_readers.hpp"
+#include "io/row_journal.hpp"
 #include "kinds/lunar/lunar_kind.hpp"
 #include "kinds/lunar/tuning.hpp"
 
@@ -40,6 +42,46 @@ extern "C" void on_signal(int) { g_stop.store(true); }
 int input_error(const std::exception& e) {
   std::cerr << "error: " << e.what() << "\n";
   return 2;
+}
+
+// Exit status of a failed write (disk full, quota, file-size limit, I/O error): what was
+// computed is kept, and the message says how to go on.
+constexpr int kWriteFailed = 4;
+
+// The command line again, without --overwrite and with --resume (a run), for the message.
+std::string command_again(int argc, char** argv, bool resume) {
+  std::string cmd;
+  bool has_resume = false;
+  for (int k = 0; k < argc; ++k) {
+    const std::string a = argv[k];
+    if (resume && a == "--overwrite") continue;
+    has_resume |= a == "--resume";
+    const bool quote = a.find_first_of(" \t'\"$") != std::string::npos;
+    cmd += (cmd.empty() ? "" : " ") + (quote ? "'" + a + "'" : a);
+  }
+  if (resume && !has_resume) cmd += " --resume";
+  return cmd;
+}
+
+int write_failure(const campaigns::RunWriteFailure& f, int argc, char** argv) {
+  using Stage = campaigns::RunWriteFailure::Stage;
+  std::cerr << "error: " << f.error.what() << "\n";
+  const int err = f.error.os_error();
+  const std::string remedy = err == EFBIG    ? "Raise the file-size limit (ulimit -f) or write to another file system"
+                             : err == EDQUOT ? "Free space within your quota"
+                             : err == EIO    ? "Check the device (an I/O error), or write elsewhere"
+                                             : "Free space";
+  if (f.stage == Stage::kMerge) {
+    std::cerr << "the half-written " << f.results.string() << " was removed; the shard files are untouched.\n"
+              << remedy << ", then run the merge again: " << command_again(argc, argv, false) << "\n";
+  } else {
+    std::cerr << f.safe_rows << " of " << f.n_samples << " samples are safely stored in " << f.results.string()
+              << " and its journal " << io::journal_path(f.results).string()
+              << (f.safe_rows < f.n_samples ? "; the others are pending (nothing else was lost).\n"
+                                            : "; none needs to be flown again.\n")
+              << remedy << ", then continue with: " << command_again(argc, argv, true) << "\n";
+  }
+  return kWriteFailed;
 }
 
 io::DataPath data_path(const std::string& dir) {
@@ -64,6 +106,7 @@ const CLI::Range kThreadRange(0, 4096);
 }  // namespace
 
 int main(int argc, char** argv) {
+  io::skip_hdf5_exit_handler();  // first: before any HDF5 call
   CLI::App app{"Perilune: Monte Carlo campaigns for low lunar orbits"};
   app.set_version_flag("--version", PERILUNE_VERSION);
   app.require_subcommand(1);
@@ -160,6 +203,9 @@ int main(int argc, char** argv) {
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  // A file-size limit (ulimit -f) then fails the write with EFBIG, which is reported and
+  // resumable like a full disk, instead of killing the process in the middle of a flush.
+  std::signal(SIGXFSZ, SIG_IGN);
 #ifdef PERILUNE_MPI
   // Under mpirun/srun, `run` is one rank of an MPI campaign: rank 0 writes, the others fly.
   std::unique_ptr<campaigns::MpiSession> mpi;
@@ -314,6 +360,8 @@ int main(int argc, char** argv) {
   } catch (const models::SurrogateBuildCancelled& e) {
     std::cerr << "interrupted: " << e.what() << " (nothing cached; the next run builds it again)\n";
     return 130;
+  } catch (const campaigns::RunWriteFailure& e) {
+    return write_failure(e, argc, argv);
   } catch (const campaigns::RunRefused& e) {
     return input_error(e);
   } catch (const campaigns::CampaignError& e) {

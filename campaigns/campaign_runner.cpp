@@ -17,6 +17,7 @@
 #include <iomanip>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <ostream>
 #include <queue>
 #include <sstream>
@@ -24,6 +25,7 @@
 
 #include "campaigns/grid_refinement.hpp"
 #include "campaigns/statistics.hpp"
+#include "io/row_journal.hpp"
 
 namespace perilune::campaigns {
 
@@ -172,12 +174,30 @@ class FileLock {
   int fd_ = -1;
 };
 
-// Final rows of a previous run of the same campaign (the file and a resume source left by
-// an interrupted resume).
+// Final rows of a previous run of the same campaign: the file, its row journal and a resume
+// source left by an interrupted resume. A file the journal covers may be unreadable (torn by a
+// failed write): it is rebuilt from the journal, with a note.
 std::vector<io::SampleRow> rows_to_resume(const Campaign& c, const io::ResultSchema& schema, const fs::path& out,
-                                          const fs::path& source) {
+                                          const fs::path& source, std::ostream& log) {
   std::map<std::size_t, io::SampleRow> rows;
   bool any = false;
+  const fs::path journal = io::journal_path(out);
+  const bool have_journal = fs::exists(journal);
+  if (have_journal) {
+    io::JournalContents j;
+    try {
+      j = io::read_journal(journal);
+    } catch (const std::exception& e) {
+      throw RunRefused(std::string("cannot resume: ") + e.what() + "; move it away to resume from " + out.string() + " alone");
+    }
+    if (j.campaign_sha256 != c.sha256)
+      throw RunRefused("cannot resume: " + journal.string() + " belongs to a campaign with sha256 " + j.campaign_sha256.substr(0, 12) +
+                       ", but " + c.path.string() + " has sha256 " + c.sha256.substr(0, 12) + "; use --overwrite to start again");
+    any = true;
+    for (io::SampleRow& r : j.rows)
+      if (r.status != io::SampleStatus::kPending) rows.emplace(r.index, std::move(r));
+  }
+  const std::size_t from_journal = rows.size();
   for (const fs::path& p : {source, out}) {
     if (!fs::exists(p)) continue;
     io::ResultsContents prev;
@@ -185,6 +205,11 @@ std::vector<io::SampleRow> rows_to_resume(const Campaign& c, const io::ResultSch
       prev = io::read_results(p, schema, true);
     } catch (const std::exception& e) {
       if (p == out && fs::exists(source)) continue;  // a half-created file from an interrupted resume
+      if (have_journal) {
+        log << "note: " << p.string() << " is unreadable (" << e.what() << "); rebuilding it from its journal "
+            << journal.string() << " (" << from_journal << " final rows)\n";
+        continue;
+      }
       throw RunRefused("cannot resume from " + p.string() + ": " + e.what());
     }
     if (prev.attrs.get("campaign_sha256") != c.sha256) {
@@ -237,26 +262,14 @@ void ThreadExecutor::run(const Campaign& c, const KindModels& m, const std::vect
   });
 }
 
-RunSummary run_campaign(const Campaign& c, const KindModels& m, const RunOptions& o, std::ostream& log) {
-  const auto t0 = std::chrono::steady_clock::now();
-  RunSummary sum;
-  sum.n_samples = c.sample_count();
-  sum.threads = o.threads > 0 ? o.threads : available_cpus();
+namespace {
 
-  FileLock lock(o.out);
-  const fs::path source = o.out.string() + ".resume-source";
-  io::ResultsLayout layout = make_layout(c, &m);
-  layout.fixed = o.extra;
-  const io::ResultSchema& schema = layout.schema;
-  std::vector<io::SampleRow> reused;
-  if (o.resume) {
-    reused = rows_to_resume(c, schema, o.out, source);
-    if (!fs::exists(source)) fs::rename(o.out, source);
-  } else if (fs::exists(o.out) && !o.overwrite) {
-    throw RunRefused(o.out.string() + " exists; pass --resume to continue it or --overwrite to replace it");
-  }
-
-  io::ResultsWriter writer(o.out, layout, o.resume || o.overwrite);
+// Writes the reused rows, flies the rest (refinement levels after the base grid), writes the
+// statistics. Every final row goes to the journal and the file; a checkpoint syncs the journal
+// first. A WriteError stops the samples in flight (`stop`) before it leaves.
+void run_samples(const Campaign& c, const KindModels& m, const RunOptions& o, std::ostream& log, std::atomic<bool>& stop,
+                 std::chrono::steady_clock::time_point t0, const io::ResultSchema& schema, std::vector<io::SampleRow> reused,
+                 io::RowJournal& journal, io::ResultsWriter& writer, RunSummary& sum) {
   std::vector<io::SampleRow> finals;  // scalar copies of every final row, for /statistics
   std::vector<char> done(sum.n_samples, 0);
   auto keep = [&](io::SampleRow r) {
@@ -265,14 +278,23 @@ RunSummary run_campaign(const Campaign& c, const KindModels& m, const RunOptions
     r.trajectory.clear();
     finals.push_back(std::move(r));
   };
-  for (io::SampleRow& r : reused) {
+  auto store = [&](io::SampleRow&& r) {
+    journal.append(r);
     writer.write(r);
+    keep(std::move(r));
+  };
+  auto checkpoint = [&] {
+    journal.sync();
+    writer.checkpoint();
+  };
+  for (io::SampleRow& r : reused) {
+    writer.write(r);  // already in the journal
     keep(std::move(r));
   }
   sum.n_reused = reused.size();
   reused.clear();
   writer.checkpoint();
-  if (o.resume) fs::remove(source);
+  if (o.resume) fs::remove(o.out.string() + ".resume-source");
 
   std::vector<std::size_t> todo = o.shard_count > 1 ? shard_samples(c, o.shard_index, o.shard_count)
                                                     : std::vector<std::size_t>();
@@ -294,27 +316,47 @@ RunSummary run_campaign(const Campaign& c, const KindModels& m, const RunOptions
   auto last_log = std::chrono::steady_clock::now();
   auto last_checkpoint = last_log;
   std::size_t since_checkpoint = 0, finished = 0;
-  // Flies `list` through the executor while this thread writes the rows as they come.
+  // Flies `list` through the executor while this thread writes the rows as they come. A write
+  // failure stops the samples in flight, drains what they still deliver and leaves once every
+  // thread has joined; so does a failure of the executor itself (the queue is aborted).
   auto fly_all = [&](const std::vector<std::size_t>& list) {
     tbb::concurrent_bounded_queue<io::SampleRow> queue;
     queue.set_capacity(4 * sum.threads + 4);
+    std::exception_ptr worker_error, write_error;
     std::thread workers([&] {
-      executor.run(c, m, list, sum.threads, o.cancel, [&](io::SampleRow&& r) { queue.push(std::move(r)); });
+      try {
+        executor.run(c, m, list, sum.threads, &stop, [&](io::SampleRow&& r) { queue.push(std::move(r)); });
+      } catch (...) {
+        worker_error = std::current_exception();
+        stop.store(true);
+        queue.abort();
+      }
     });
     for (std::size_t received = 0; received < list.size(); ++received) {
       io::SampleRow r;
-      queue.pop(r);
-      const auto now = std::chrono::steady_clock::now();
-      if (r.status != io::SampleStatus::kPending) {
-        writer.write(r);
-        keep(std::move(r));
-        ++finished;
-        ++since_checkpoint;
+      try {
+        queue.pop(r);
+      } catch (const tbb::user_abort&) {
+        break;
       }
-      if (since_checkpoint >= 256 || now - last_checkpoint > std::chrono::seconds(2)) {
-        writer.checkpoint();
-        last_checkpoint = now;
-        since_checkpoint = 0;
+      if (write_error) continue;  // draining: the workers see `stop`
+      const auto now = std::chrono::steady_clock::now();
+      try {
+        if (r.status != io::SampleStatus::kPending) {
+          store(std::move(r));
+          ++finished;
+          ++since_checkpoint;
+        }
+        if (since_checkpoint >= 256 || now - last_checkpoint > std::chrono::seconds(2)) {
+          checkpoint();
+          last_checkpoint = now;
+          since_checkpoint = 0;
+        }
+      } catch (const io::WriteError&) {
+        write_error = std::current_exception();
+        stop.store(true);
+        if (mode == ProgressMode::kBar) log << "\n";
+        continue;
       }
       sum.writer_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - now).count();
       const double elapsed = std::chrono::duration<double>(now - t0).count();
@@ -334,12 +376,14 @@ RunSummary run_campaign(const Campaign& c, const KindModels& m, const RunOptions
       }
     }
     workers.join();
+    if (write_error) std::rethrow_exception(write_error);
+    if (worker_error) std::rethrow_exception(worker_error);
   };
   fly_all(todo);
   // Grid refinement: level L's candidates once level L - 1 is final (not in a shard, which
   // lacks the other shards' rows; a --resume of the merged file flies them).
   for (int level = 1; level <= c.refine.levels && o.shard_count <= 1; ++level) {
-    if (o.cancel && o.cancel->load()) break;
+    if (stop.load()) break;
     std::vector<const io::SampleRow*> by_index(sum.n_samples, nullptr);
     for (const io::SampleRow& r : finals) by_index[r.index] = &r;
     const LevelPlan plan = plan_refinement_level(c, level, by_index, schema);
@@ -353,22 +397,66 @@ RunSummary run_campaign(const Campaign& c, const KindModels& m, const RunOptions
       r.status = io::SampleStatus::kSkipped;
       r.stop_event = "skipped";
       r.values = schema.blank_values();
-      writer.write(r);
-      keep(std::move(r));
+      store(std::move(r));
       ++sum.n_skipped;
     }
-    writer.checkpoint();
+    checkpoint();
     if (mode != ProgressMode::kNone)
       log << "refinement level " << level << ": " << plan.fly.size() << " candidate(s) to fly, " << plan.skip.size()
           << " skipped (neighbours agree)\n" << std::flush;
     fly_all(fly_now);
   }
   sum.n_run = finished;
-  sum.interrupted = o.cancel && o.cancel->load();
+  sum.interrupted = stop.load();
   sum.n_pending = sum.n_samples - finals.size();
   writer.write_statistics(compute_statistics(c, schema, finals));
-  writer.close();
-  c.kind->finish(c, o.out);
+}
+
+}  // namespace
+
+RunSummary run_campaign(const Campaign& c, const KindModels& m, const RunOptions& o, std::ostream& log) {
+  const auto t0 = std::chrono::steady_clock::now();
+  RunSummary sum;
+  sum.n_samples = c.sample_count();
+  sum.threads = o.threads > 0 ? o.threads : available_cpus();
+
+  FileLock lock(o.out);
+  const fs::path source = o.out.string() + ".resume-source";
+  io::ResultsLayout layout = make_layout(c, &m);
+  layout.fixed = o.extra;
+  const io::ResultSchema& schema = layout.schema;
+  std::vector<io::SampleRow> reused;
+  if (o.resume) {
+    reused = rows_to_resume(c, schema, o.out, source, log);
+    log << "resume: " << reused.size() << " of " << sum.n_samples << " samples already final in " << o.out.string()
+        << " and its journal; they are not flown again\n";
+  } else if (fs::exists(o.out) && !o.overwrite) {
+    throw RunRefused(o.out.string() + " exists; pass --resume to continue it or --overwrite to replace it");
+  }
+  const std::size_t n_reused = reused.size();  // safe in the sources until the journal holds them
+  std::atomic<bool> local_stop{false};
+  std::atomic<bool>& stop = o.cancel ? *o.cancel : local_stop;
+
+  std::optional<io::RowJournal> journal;
+  std::optional<io::ResultsWriter> writer;
+  try {
+    // The journal first, complete with the rows being reused, so that the file (and a resume
+    // source) can be replaced below without anything computed existing in one place only.
+    journal.emplace(io::journal_path(o.out), c.sha256, reused);
+    if (o.resume && !fs::exists(source) && fs::exists(o.out)) fs::rename(o.out, source);
+    writer.emplace(o.out, layout, o.resume || o.overwrite);
+    run_samples(c, m, o, log, stop, t0, schema, std::move(reused), *journal, *writer, sum);
+    journal->sync();
+    writer->close();
+    c.kind->finish(c, o.out);
+    journal->remove();  // the file is complete
+  } catch (const io::WriteError& e) {
+    stop.store(true);
+    if (writer) writer->abandon();
+    writer.reset();
+    const std::size_t safe = journal ? journal->synced_rows() : n_reused;
+    throw RunWriteFailure(e, RunWriteFailure::Stage::kRun, o.out, safe, sum.n_samples);
+  }
   sum.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sum;
 }
@@ -411,20 +499,29 @@ std::size_t merge_results(const fs::path& out, const std::vector<fs::path>& shar
   }
   if (reading) reading->finish(std::to_string(rows.size()) + " final rows");
   FileLock lock(out);
-  io::ResultsWriter writer(out, layout, overwrite);
   std::vector<io::SampleRow> finals;
-  std::unique_ptr<ProgressLine> writing = setup_progress("merge: writing", static_cast<double>(rows.size()), "rows");
-  double written = 0.0;
-  for (auto& [k, r] : rows) {
-    if (writing) writing->update(++written);
-    writer.write(r);
-    r.trajectory.clear();
-    finals.push_back(std::move(r));
+  std::optional<io::ResultsWriter> writer;
+  try {
+    writer.emplace(out, layout, overwrite);
+    std::unique_ptr<ProgressLine> writing = setup_progress("merge: writing", static_cast<double>(rows.size()), "rows");
+    double written = 0.0;
+    for (auto& [k, r] : rows) {
+      if (writing) writing->update(++written);
+      writer->write(r);
+      r.trajectory.clear();
+      finals.push_back(std::move(r));
+    }
+    if (writing) writing->finish();
+    writer->write_statistics(compute_statistics(c, schema, finals));
+    writer->close();
+    c.kind->finish(c, out);
+  } catch (const io::WriteError& e) {
+    // The shards are untouched: a half-written merge is removed, and the merge can run again.
+    writer.reset();
+    std::error_code ec;
+    fs::remove(out, ec);
+    throw RunWriteFailure(e, RunWriteFailure::Stage::kMerge, out, 0, c.sample_count());
   }
-  if (writing) writing->finish();
-  writer.write_statistics(compute_statistics(c, schema, finals));
-  writer.close();
-  c.kind->finish(c, out);
   return c.sample_count() - finals.size();
 }
 

@@ -7,10 +7,14 @@
 // least every 2 s and every 256 rows. Samples start longest expected cost first. Results
 // depend only on each sample's inputs, never on thread count or order.
 //
-// Crash safety: the file is in SWMR mode from the start; --resume reads the final rows of a
-// file left by a killed or interrupted run (the campaign hash must match), writes them into
-// a fresh file and runs only the rest. SIGINT/SIGTERM (RunOptions::cancel) stop new samples,
-// abandon those in flight (they stay pending) and close the file consistently.
+// Crash safety: the file is in SWMR mode from the start, and every final row also goes to the
+// row journal FILE.journal (synced before each checkpoint, removed when the file is complete);
+// --resume reads the final rows of a file left by a killed or interrupted run, of its journal
+// and of a resume source (the campaign hash must match), writes them into a fresh file and runs
+// only the rest, so a file torn by a failed write is rebuilt from its journal. SIGINT/SIGTERM
+// (RunOptions::cancel) stop new samples, abandon those in flight (they stay pending) and close
+// the file consistently. A failed write (RunWriteFailure) stops the run the same way without
+// touching the file again.
 #include <atomic>
 #include <filesystem>
 #include <functional>
@@ -23,6 +27,7 @@
 #include "campaigns/mission_kind.hpp"
 #include "campaigns/progress.hpp"
 #include "io/results_file.hpp"
+#include "io/write_error.hpp"
 
 namespace perilune::campaigns {
 
@@ -30,6 +35,21 @@ namespace perilune::campaigns {
 class RunRefused : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+// A results file (or its row journal, io/row_journal.hpp) could not be written - disk full,
+// quota, file-size limit, I/O error. The run stopped; `safe_rows` of `n_samples` rows are kept
+// in the file and its journal (a run: continue with --resume; a merge: its output is removed
+// and the shards are untouched, so run it again).
+class RunWriteFailure : public std::runtime_error {
+ public:
+  enum class Stage { kRun, kMerge };
+  RunWriteFailure(const io::WriteError& e, Stage where, std::filesystem::path file, std::size_t safe, std::size_t total)
+      : std::runtime_error(e.what()), error(e), stage(where), results(std::move(file)), safe_rows(safe), n_samples(total) {}
+  io::WriteError error;
+  Stage stage;
+  std::filesystem::path results;
+  std::size_t safe_rows, n_samples;
 };
 
 // Where the samples are flown: this process's TBB threads (the default, ThreadExecutor) or
@@ -64,7 +84,9 @@ struct RunOptions {
   bool resume = false;
   int shard_index = 0, shard_count = 1;  // --shard K/N (0-based index here)
   ProgressMode progress = ProgressMode::kAuto;
-  const std::atomic<bool>* cancel = nullptr;
+  // Set by SIGINT/SIGTERM; run_campaign sets it too when a write fails, so the samples in
+  // flight stop (threads and MPI workers alike).
+  std::atomic<bool>* cancel = nullptr;
   std::vector<io::FixedDataset> extra;  // e.g. /tuning (MissionKind::prepare), written with the layout
   SampleExecutor* executor = nullptr;   // nullptr: a ThreadExecutor with `threads`
 };

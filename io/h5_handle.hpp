@@ -8,6 +8,8 @@
 #include <string>
 #include <utility>
 
+#include "io/write_error.hpp"
+
 namespace perilune::io {
 
 class H5Handle {
@@ -43,7 +45,10 @@ class H5Handle {
 
 // The handle of an HDF5 call that must succeed, or std::runtime_error naming what failed.
 inline H5Handle checked_handle(hid_t id, H5Handle::Closer closer, const std::string& what) {
-  if (id < 0) throw std::runtime_error("HDF5: " + what + " failed");
+  if (id < 0) {
+    note_hdf5_failure();  // a writer turns this into a WriteError with the OS reason
+    throw std::runtime_error("HDF5: " + what + " failed");
+  }
   return H5Handle(id, closer);
 }
 

@@ -10,6 +10,7 @@
 #include <set>
 #include <stdexcept>
 #include <tuple>
+#include <utility>
 
 #include "io/h5_handle.hpp"
 
@@ -24,7 +25,10 @@ constexpr const char* kTableAttribute = "perilune_table";  // marks a group writ
 const std::set<std::string> kStandardGroups = {"inputs", "results", "trajectories", "statistics", "sensitivity"};
 
 void check(herr_t st, const std::string& what) {
-  if (st < 0) throw std::runtime_error("HDF5: " + what + " failed");
+  if (st < 0) {
+    note_hdf5_failure();
+    throw std::runtime_error("HDF5: " + what + " failed");
+  }
 }
 
 H5Handle variable_string_type() {
@@ -337,12 +341,40 @@ struct ResultsWriter::Impl {
   std::vector<H5Handle> traj;
   std::map<std::string, H5Handle> stats;
   std::vector<std::pair<std::size_t, std::int8_t>> unpublished;  // rows whose status waits
+  std::filesystem::path path;
   bool closed = false;
+  bool failed = false;  // a write failed: nothing more is written (close only releases)
+
+  void create(const ResultsLayout& L, bool overwrite);
+
+  // Runs one write step; an HDF5 failure becomes a WriteError naming the file and the OS
+  // reason, and the writer stops writing (a second attempt could only tear the file further).
+  template <class F>
+  void guarded(const std::string& doing, F&& step) {
+    if (failed) throw std::logic_error("results file " + path.string() + ": written after a write failure");
+    try {
+      step();
+    } catch (const std::logic_error&) {
+      throw;
+    } catch (const WriteError&) {
+      failed = true;
+      throw;
+    } catch (const std::runtime_error& e) {
+      failed = true;
+      throw WriteError(path, take_hdf5_os_error(), doing + ": " + e.what());
+    }
+  }
 };
 
 ResultsWriter::ResultsWriter(const std::filesystem::path& path, const ResultsLayout& L, bool overwrite)
     : impl_(std::make_unique<Impl>()) {
-  Impl& I = *impl_;
+  impl_->path = path;
+  impl_->guarded("create the file", [&] { impl_->create(L, overwrite); });
+}
+
+void ResultsWriter::Impl::create(const ResultsLayout& L, bool overwrite) {
+  Impl& I = *this;
+
   I.layout = L;
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   {
@@ -350,7 +382,10 @@ ResultsWriter::ResultsWriter(const std::filesystem::path& path, const ResultsLay
     H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
     I.file = H5Handle(H5Fcreate(path.c_str(), overwrite ? H5F_ACC_TRUNC : H5F_ACC_EXCL, H5P_DEFAULT, fapl), H5Fclose);
   }
-  if (!I.file.valid()) throw std::runtime_error("cannot create results file " + path.string());
+  if (!I.file.valid()) {
+    note_hdf5_failure();
+    throw std::runtime_error("cannot create results file " + path.string());
+  }
   const std::size_t n = L.n_samples;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const ResultSchema& S = L.schema;
@@ -496,6 +531,13 @@ void ResultsWriter::write(const SampleRow& r) {
   if (r.values.size() != S.row_width())
     throw std::logic_error("results row " + std::to_string(k) + " has " + std::to_string(r.values.size()) +
                            " values; the kind's table has " + std::to_string(S.row_width()));
+  I.guarded("write sample " + std::to_string(k), [&] { write_row_data(I, r); });
+  I.unpublished.emplace_back(k, static_cast<std::int8_t>(r.status));
+}
+
+void ResultsWriter::write_row_data(Impl& I, const SampleRow& r) {
+  const std::size_t k = r.index;
+  const ResultSchema& S = I.layout.schema;
   std::size_t o = 0;
   std::vector<std::int64_t> ints;
   for (std::size_t c = 0; c < S.columns.size(); ++c) {
@@ -517,40 +559,49 @@ void ResultsWriter::write(const SampleRow& r) {
   write_row(I.event_ds, I.event_t, k, ev);
   for (std::size_t v = 0; v < I.traj.size() && v < r.trajectory.size(); ++v)
     write_row(I.traj[v], H5T_NATIVE_FLOAT, k, r.trajectory[v].data());
-  I.unpublished.emplace_back(k, static_cast<std::int8_t>(r.status));
 }
 
 void ResultsWriter::checkpoint() {
   Impl& I = *impl_;
   if (!I.file.valid() || I.unpublished.empty()) return;
-  // Data first, then the statuses that make those rows final: a reader never sees a final
-  // status before the row's data.
-  check(H5Fflush(I.file, H5F_SCOPE_GLOBAL), "flush");
-  for (const auto& [row, st] : I.unpublished) write_row(I.status_ds, I.status_t, row, &st);
-  I.unpublished.clear();
-  check(H5Fflush(I.file, H5F_SCOPE_GLOBAL), "flush");
+  I.guarded("flush", [&] {
+    // Data first, then the statuses that make those rows final: a reader never sees a final
+    // status before the row's data.
+    check(H5Fflush(I.file, H5F_SCOPE_GLOBAL), "flush");
+    for (const auto& [row, st] : I.unpublished) write_row(I.status_ds, I.status_t, row, &st);
+    I.unpublished.clear();
+    check(H5Fflush(I.file, H5F_SCOPE_GLOBAL), "flush");
+  });
 }
 
 void ResultsWriter::write_statistics(const std::map<std::string, std::vector<double>>& values) {
   Impl& I = *impl_;
-  for (const auto& [name, v] : values) {
-    auto it = I.stats.find(name);
-    if (it == I.stats.end()) throw std::logic_error("statistic '" + name + "' was not planned");
-    write_all(it->second, H5T_NATIVE_DOUBLE, v.data());
-  }
+  for (const auto& [name, v] : values)
+    if (!I.stats.count(name)) throw std::logic_error("statistic '" + name + "' was not planned");
+  I.guarded("write the statistics", [&] {
+    for (const auto& [name, v] : values) write_all(I.stats.at(name), H5T_NATIVE_DOUBLE, v.data());
+  });
 }
 
 void ResultsWriter::close() {
   Impl& I = *impl_;
   if (I.closed || !I.file.valid()) return;
-  checkpoint();
+  if (!I.failed) checkpoint();
   I.closed = true;
   I.stats.clear();
   I.columns.clear();
   I.traj.clear();
   for (H5Handle* h : {&I.status_ds, &I.message_ds, &I.event_ds, &I.status_t, &I.msg_t, &I.event_t}) h->reset();
-  I.file.reset();
+  if (I.failed) {
+    I.file.reset();  // HDF5 tries its last flush here; its failure changes nothing now
+    return;
+  }
+  // Closing flushes what is left: a failure there is a failed write like any other.
+  const hid_t f = std::exchange(I.file.id, -1);
+  I.guarded("close", [&] { check(H5Fclose(f), "close"); });
 }
+
+void ResultsWriter::abandon() { impl_->failed = true; }
 
 RootAttributes read_root_attributes(const std::filesystem::path& path) {
   const H5Handle f = open_for_reading(path);
@@ -701,8 +752,25 @@ ResultsContents read_results(const std::filesystem::path& path, const ResultSche
   return c;
 }
 
-void write_table(const std::filesystem::path& path, const std::string& group, const std::vector<TableColumn>& columns,
-                 const std::vector<FixedDataset>& arrays) {
+namespace {
+
+// A failed HDF5 write of a finished file with the OS reason noted becomes a WriteError.
+template <class F>
+void as_write(const std::filesystem::path& path, const std::string& doing, F&& step) {
+  take_hdf5_os_error();
+  try {
+    step();
+  } catch (const WriteError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    const int err = take_hdf5_os_error();
+    if (err == 0) throw;
+    throw WriteError(path, err, doing + ": " + e.what());
+  }
+}
+
+void write_table_now(const std::filesystem::path& path, const std::string& group, const std::vector<TableColumn>& columns,
+                     const std::vector<FixedDataset>& arrays) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   H5Handle f(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
   if (!f.valid()) throw std::runtime_error(path.string() + ": cannot open for writing (is a run still writing it?)");
@@ -734,17 +802,34 @@ void write_table(const std::filesystem::path& path, const std::string& group, co
     if (!a.values.empty()) write_all(d, H5T_NATIVE_DOUBLE, a.values.data());
     if (!a.description.empty()) attr_string(d, "description", a.description);
   }
+  // Closing flushes: checked, so a full disk is reported rather than left in a torn file.
+  g.reset();
+  gcpl.reset();
+  const hid_t id = std::exchange(f.id, -1);
+  check(H5Fclose(id), "close");
+}
+
+}  // namespace
+
+void write_table(const std::filesystem::path& path, const std::string& group, const std::vector<TableColumn>& columns,
+                 const std::vector<FixedDataset>& arrays) {
+  as_write(path, "write the table /" + group, [&] { write_table_now(path, group, columns, arrays); });
 }
 
 void create_table_file(const std::filesystem::path& path, const std::string& group, const std::vector<TableColumn>& columns,
                        const std::map<std::string, std::string>& string_attrs, const std::map<std::string, double>& number_attrs) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  {
+  as_write(path, "create the file", [&] {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     H5Handle f(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
-    if (!f.valid()) throw std::runtime_error("cannot create " + path.string());
+    if (!f.valid()) {
+      note_hdf5_failure();
+      throw std::runtime_error("cannot create " + path.string());
+    }
     for (const auto& [k, v] : string_attrs) attr_string(f, k, v);
     for (const auto& [k, v] : number_attrs) attr_double(f, k, v);
-  }
+    const hid_t id = std::exchange(f.id, -1);
+    check(H5Fclose(id), "close");
+  });
   write_table(path, group, columns);
 }
 

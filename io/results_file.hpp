@@ -90,12 +90,15 @@ struct ResultsLayout {
 class ResultsWriter {
  public:
   // Creates `path` (which must not exist unless overwrite), writes layout and /inputs,
-  // and starts SWMR. Throws std::runtime_error naming the path on failure.
+  // and starts SWMR. Throws io::WriteError naming the path and the OS reason on failure.
   ResultsWriter(const std::filesystem::path& path, const ResultsLayout& layout, bool overwrite);
   ~ResultsWriter();
   ResultsWriter(const ResultsWriter&) = delete;
   ResultsWriter& operator=(const ResultsWriter&) = delete;
 
+  // Every method below throws io::WriteError (io/write_error.hpp) when a write fails; the
+  // writer then writes nothing more, and close() only releases the file.
+  //
   // Writes a finished row's data; its status becomes visible at the next checkpoint().
   void write(const SampleRow& row);
   // Makes every row written so far final for readers: data flushed first, then statuses.
@@ -105,9 +108,12 @@ class ResultsWriter {
   void write_statistics(const std::map<std::string, std::vector<double>>& values);
   // Checkpoints and closes.
   void close();
+  // After a failure elsewhere (the row journal): write nothing more; close() only releases.
+  void abandon();
 
  private:
   struct Impl;
+  static void write_row_data(Impl& I, const SampleRow& row);
   std::unique_ptr<Impl> impl_;
 };
 

@@ -32,7 +32,7 @@ std::vector<SampleRow> decode_rows(std::span<const char> bytes) {
     SampleRow r;
     r.index = static_cast<std::size_t>(rd.get<std::uint64_t>());
     const auto status = rd.get<std::int8_t>();
-    if (status < 0 || status > 3) throw std::runtime_error("sample row message: status " + std::to_string(status) + " out of range");
+    if (status < 0 || status > static_cast<std::int8_t>(SampleStatus::kSkipped)) throw std::runtime_error("sample row message: status " + std::to_string(status) + " out of range");
     r.status = static_cast<SampleStatus>(status);
     r.wall_seconds = rd.get<double>();
     r.stop_event = rd.get_string();

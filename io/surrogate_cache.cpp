@@ -3,19 +3,26 @@
 #include <hdf5.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cstdlib>
 #include <stdexcept>
+#include <utility>
 #include <system_error>
 #include <vector>
 
 #include "io/h5_handle.hpp"
 #include "io/sha256.hpp"
+#include "io/write_error.hpp"
 
 namespace perilune::io {
 namespace fs = std::filesystem;
 namespace {
 
-constexpr const char* kFormat = "perilune-gravity-surrogate 1";
+// Format 2: /values chunked with a Fletcher-32 checksum per chunk (format 1 had none, so a
+// flipped bit went unnoticed; its files have another key and are never read).
+constexpr const char* kFormat = "perilune-gravity-surrogate 2";
+constexpr hsize_t kChunkFloats = 1 << 20;  // 4 MB chunks: each read checks its checksum
 
 std::string cache_key(const models::GravityField& field, const models::SphericalHarmonicGravity& exact,
                       const models::SurrogateSpec& spec) {
@@ -68,6 +75,18 @@ std::vector<float> try_read(const fs::path& file, const std::string& key, std::s
     if (ds.id < 0) return {};
     H5Handle sp{H5Dget_space(ds.id), H5Sclose};
     if (H5Sget_simple_extent_npoints(sp.id) != static_cast<hssize_t>(count)) return {};
+    // Only a checksummed table is trusted: H5Dread fails on a chunk whose Fletcher-32 does not
+    // match (a flipped bit, a torn write), and a truncated file fails to open or to read.
+    H5Handle dcpl{H5Dget_create_plist(ds.id), H5Pclose};
+    bool checksummed = false;
+    for (int k = 0; k < H5Pget_nfilters(dcpl.id); ++k) {
+      unsigned flags = 0;
+      std::size_t n_values = 0;
+      unsigned filter_config = 0;
+      checksummed |= H5Pget_filter2(dcpl.id, static_cast<unsigned>(k), &flags, &n_values, nullptr, 0, nullptr, &filter_config) ==
+                     H5Z_FILTER_FLETCHER32;
+    }
+    if (!checksummed) return {};
     std::vector<float> v(count);
     if (H5Dread(ds.id, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0) return {};
     return v;
@@ -75,23 +94,57 @@ std::vector<float> try_read(const fs::path& file, const std::string& key, std::s
   H5E_END_TRY;
 }
 
-void write(const fs::path& file, const std::string& key, const models::GravitySurrogate& s, double max_error) {
-  fs::create_directories(file.parent_path());
-  const fs::path tmp = file.string() + ".tmp." + std::to_string(::getpid());
-  {
-    H5Handle f{H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
-    if (f.id < 0) throw std::runtime_error("cannot create gravity surrogate cache file " + tmp.string());
+// A temporary name no other process or thread uses: two builds of the same table at once each
+// write their own file, and the last rename wins with a complete table either way.
+fs::path temporary_name(const fs::path& file) {
+  static std::atomic<unsigned> counter{0};
+  return file.string() + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter.fetch_add(1));
+}
+
+// Writes the table to `tmp`; every HDF5 step checked, the close (which flushes) included.
+void write_file(const fs::path& tmp, const std::string& key, const models::GravitySurrogate& s, double max_error) {
+  auto fail = [&](const char* what) {
+    note_hdf5_failure();
+    throw WriteError(tmp, take_hdf5_os_error(), std::string("write the gravity surrogate cache: ") + what);
+  };
+  H5Handle f{H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
+  if (f.id < 0) fail("create");
+  try {
     write_string_attr(f.id, "format", kFormat);
     write_string_attr(f.id, "key", key);
     write_double_attr(f.id, "max_error_kms2", max_error);
     write_double_attr(f.id, "build_seconds", s.build_seconds);
-    const hsize_t n = s.value_count();
-    H5Handle sp{H5Screate_simple(1, &n, nullptr), H5Sclose};
-    H5Handle ds{H5Dcreate2(f.id, "values", H5T_IEEE_F32LE, sp.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose};
-    if (ds.id < 0 || H5Dwrite(ds.id, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, s.values()) < 0)
-      throw std::runtime_error("cannot write gravity surrogate cache file " + tmp.string());
+  } catch (const std::runtime_error&) {
+    fail("attributes");
   }
-  fs::rename(tmp, file);
+  {
+    const hsize_t n = s.value_count();
+    const hsize_t chunk = std::max<hsize_t>(1, std::min(n, kChunkFloats));
+    H5Handle sp{H5Screate_simple(1, &n, nullptr), H5Sclose};
+    H5Handle dcpl{H5Pcreate(H5P_DATASET_CREATE), H5Pclose};
+    if (H5Pset_chunk(dcpl.id, 1, &chunk) < 0 || H5Pset_fletcher32(dcpl.id) < 0) fail("checksum filter");
+    H5Handle ds{H5Dcreate2(f.id, "values", H5T_IEEE_F32LE, sp.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT), H5Dclose};
+    if (ds.id < 0 || H5Dwrite(ds.id, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, s.values()) < 0) fail("values");
+    if (H5Dclose(std::exchange(ds.id, -1)) < 0) fail("values");
+  }
+  if (H5Fclose(std::exchange(f.id, -1)) < 0) fail("close");
+}
+
+void write(const fs::path& file, const std::string& key, const models::GravitySurrogate& s, double max_error) {
+  std::error_code ec;
+  fs::create_directories(file.parent_path(), ec);
+  if (ec) throw WriteError(file.parent_path(), ec.value(), "create the gravity surrogate cache directory");
+  const fs::path tmp = temporary_name(file);
+  try {
+    write_file(tmp, key, s, max_error);
+    fs::rename(tmp, file);  // atomic: readers see the old entry, none, or the whole new one
+  } catch (const fs::filesystem_error& e) {
+    fs::remove(tmp, ec);
+    throw WriteError(file, e.code().value(), "rename the gravity surrogate cache file into place");
+  } catch (...) {
+    fs::remove(tmp, ec);
+    throw;
+  }
 }
 
 }  // namespace
@@ -128,10 +181,11 @@ SurrogateLoad load_or_build_surrogate(const fs::path& dir, const models::Gravity
   out.max_error_kms2 = out.surrogate->max_error(20000, 1);
   try {
     write(out.file, key, *out.surrogate, out.max_error_kms2);
-  } catch (const std::exception&) {
-    // An unwritable cache costs a rebuild next time, not this run.
-    std::error_code ec;
-    fs::remove(out.file.string() + ".tmp." + std::to_string(::getpid()), ec);
+  } catch (const WriteError& e) {
+    // An unwritable cache (read-only, full, over quota) costs a rebuild next time, not this run.
+    out.warning = "gravity surrogate not cached: " + std::string(e.what()) +
+                  "; this run uses it from memory and the next run builds it again (set [gravity] surrogate_cache "
+                  "or $PERILUNE_CACHE to a writable directory)";
   }
   return out;
 }

@@ -6,8 +6,11 @@
 // collision or a stale format can only cause a rebuild, never a wrong field.
 //
 // Directory: [gravity] surrogate_cache, else $PERILUNE_CACHE, else $XDG_CACHE_HOME/perilune,
-// else ~/.cache/perilune. Written to a temporary name and renamed, so a crash or a second
-// process never leaves a half-written cache entry behind.
+// else ~/.cache/perilune. Written to a temporary name of its own and renamed, so a crash or
+// a second process building the same table never leaves a half-written entry behind. The
+// values carry HDF5's Fletcher-32 checksum per 4 MB chunk: a truncated or corrupted entry
+// (a flipped bit, a wrong size, a build cut short) fails to read and is rebuilt, never used.
+// An unwritable cache directory costs a rebuild next run and one warning, not the run.
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -29,6 +32,7 @@ struct SurrogateLoad {
   std::filesystem::path file;
   bool built = false;          // false: read from the cache
   double max_error_kms2 = 0.0;  // measured when it was built (random points in the shell)
+  std::string warning;          // set when a build could not be stored (the reason and the file)
 };
 
 // Reads the surrogate from `dir` if present, else builds it (in parallel), measures its

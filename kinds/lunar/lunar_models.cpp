@@ -98,6 +98,7 @@ LunarModels::LunarModels(const Campaign& c, const io::DataPath& data, bool build
       };
       io::SurrogateLoad got = io::load_or_build_surrogate(dir, field_, *kernel, spec, monitor);
       if (line) line->finish();
+      if (!got.warning.empty()) warnings.push_back(got.warning);
       std::ostringstream o;
       o.precision(3);
       o << "gravity surrogate " << key.first << "x" << key.second << ", altitude " << band[0] << "-" << band[1]
