@@ -2,6 +2,7 @@
 
 #ifdef PERILUNE_MPI
 #include <iomanip>
+#include <sstream>
 
 #include "campaigns/campaign.hpp"
 #include "campaigns/campaign_runner.hpp"
@@ -24,11 +25,15 @@ MpiStartGuard::~MpiStartGuard() {
 
 void print_dispatcher_stats(const campaigns::MpiDispatcher& d, const campaigns::RunSummary& s, int size, std::ostream& out) {
   const double n = s.n_run > 0 ? static_cast<double>(s.n_run) : 1.0;
-  out << "mpi: " << size - 1 << " worker rank(s); coordinator received " << d.messages_received() << " messages, "
+  // Composed first and written at once: std::cerr writes each piece separately, and mpirun
+  // forwards stdout and stderr on their own, so stdout could land inside the line (seen in CI).
+  std::ostringstream line;
+  line << "mpi: " << size - 1 << " worker rank(s); coordinator received " << d.messages_received() << " messages, "
       << d.bytes_received() << " bytes (" << std::fixed << std::setprecision(0) << static_cast<double>(d.bytes_received()) / n
       << " per sample), dispatch " << std::setprecision(3) << d.busy_seconds() << " s (" << std::setprecision(1)
       << 1e6 * d.busy_seconds() / n << " us per sample), writer " << std::setprecision(3) << s.writer_seconds << " s ("
       << std::setprecision(1) << 1e6 * s.writer_seconds / n << " us per sample)\n";
+  out << line.str() << std::flush;
 }
 
 }  // namespace perilune::apps

@@ -65,22 +65,24 @@ std::string command_again(int argc, char** argv, bool resume) {
 
 int write_failure(const campaigns::RunWriteFailure& f, int argc, char** argv) {
   using Stage = campaigns::RunWriteFailure::Stage;
-  std::cerr << "error: " << f.error.what() << "\n";
+  std::ostringstream msg;  // written at once (under mpirun, stdout could land inside it otherwise)
+  msg << "error: " << f.error.what() << "\n";
   const int err = f.error.os_error();
   const std::string remedy = err == EFBIG    ? "Raise the file-size limit (ulimit -f) or write to another file system"
                              : err == EDQUOT ? "Free space within your quota"
                              : err == EIO    ? "Check the device (an I/O error), or write elsewhere"
                                              : "Free space";
   if (f.stage == Stage::kMerge) {
-    std::cerr << "the half-written " << f.results.string() << " was removed; the shard files are untouched.\n"
-              << remedy << ", then run the merge again: " << command_again(argc, argv, false) << "\n";
+    msg << "the half-written " << f.results.string() << " was removed; the shard files are untouched.\n"
+        << remedy << ", then run the merge again: " << command_again(argc, argv, false) << "\n";
   } else {
-    std::cerr << f.safe_rows << " of " << f.n_samples << " samples are safely stored in " << f.results.string()
-              << " and its journal " << io::journal_path(f.results).string()
-              << (f.safe_rows < f.n_samples ? "; the others are pending (nothing else was lost).\n"
-                                            : "; none needs to be flown again.\n")
-              << remedy << ", then continue with: " << command_again(argc, argv, true) << "\n";
+    msg << f.safe_rows << " of " << f.n_samples << " samples are safely stored in " << f.results.string()
+        << " and its journal " << io::journal_path(f.results).string()
+        << (f.safe_rows < f.n_samples ? "; the others are pending (nothing else was lost).\n"
+                                      : "; none needs to be flown again.\n")
+        << remedy << ", then continue with: " << command_again(argc, argv, true) << "\n";
   }
+  std::cerr << msg.str() << std::flush;
   return kWriteFailed;
 }
 

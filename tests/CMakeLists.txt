@@ -16,7 +16,7 @@ include(GoogleTest)
 
 perilune_test(gravity_test gravity_vs_geographiclib_test.cpp gravity_readers_test.cpp)
 perilune_test(models_test time_frames_ephemeris_test.cpp third_body_shadow_test.cpp integrator_elements_test.cpp stormer_cowell_test.cpp split_stormer_test.cpp impulse_event_test.cpp)
-perilune_test(campaign_test campaign_test.cpp results_file_test.cpp control_test.cpp sample_row_codec_test.cpp)
+perilune_test(campaign_test campaign_test.cpp results_file_test.cpp control_test.cpp sample_row_codec_test.cpp row_journal_test.cpp)
 perilune_test(campaign_engine_test campaign_engine_test.cpp)
 perilune_test(tuning_test tuning_test.cpp tuning_horizon_test.cpp)
 perilune_test(mission_kind_test mission_kind_test.cpp)
@@ -53,6 +53,12 @@ add_test(NAME bench_whole_study_quick
   COMMAND bash ${PERILUNE_SOURCE_ROOT}/bench/study/whole_study.sh --bin $<TARGET_FILE:perilune> --quick
           --method stormer_thrust --step 15.0 --threads 2)
 set_tests_properties(bench_whole_study_quick PROPERTIES PASS_REGULAR_EXPRESSION "total .*method stormer_thrust 15.0 s")
+
+# Write failures (disk full in a size-limited tmpfs, ulimit -f, a read-only cache): exit status
+# 4, one message, and --resume gives the uninterrupted file; MPI through the same mpirun.
+add_test(NAME write_failures COMMAND ${CMAKE_COMMAND} -E env MPIEXEC=${MPIEXEC_EXECUTABLE}
+  bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability/write_failures.sh $<TARGET_FILE:perilune> ${PERILUNE_PYTHON})
+set_tests_properties(write_failures PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 
 # MPI campaigns (built when MPI is found): equality with the threaded run, failing samples,
 # SIGINT and kill -9 with resume, a dead worker; mpirun --oversubscribe -n 3 on any machine.

@@ -8,6 +8,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <thread>
 
 #include "campaigns/campaign.hpp"
 #include "kinds/lunar/lunar_models.hpp"
@@ -150,6 +151,109 @@ TEST(GravitySurrogate, CacheRoundTripAndKeyCheck) {
   EXPECT_TRUE(third.built);
   for (const auto& e : std::filesystem::directory_iterator(dir))
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << "left behind: " << e.path();
+  std::filesystem::remove_all(dir);
+}
+
+namespace {
+
+// A small table (degree 12, thin shell): builds in well under a second.
+struct SmallTable {
+  models::SurrogateSpec spec = models::uniform_surrogate_spec(1738.0, 40.0, 60.0, 5.0, 120);
+  models::SphericalHarmonicGravity k12{perilune::testing::lp165p(), 12, 12};
+  io::SurrogateLoad load(const std::filesystem::path& dir) const {
+    return io::load_or_build_surrogate(dir, perilune::testing::lp165p(), k12, spec);
+  }
+};
+
+void flip_byte(const std::filesystem::path& f, std::uintmax_t at) {
+  std::fstream io(f, std::ios::in | std::ios::out | std::ios::binary);
+  io.seekg(static_cast<std::streamoff>(at));
+  char c = 0;
+  io.get(c);
+  io.seekp(static_cast<std::streamoff>(at));
+  io.put(static_cast<char>(c ^ 0x10));
+}
+
+bool same_values(const io::SurrogateLoad& a, const io::SurrogateLoad& b) {
+  return a.surrogate->value_count() == b.surrogate->value_count() &&
+         std::equal(a.surrogate->values(), a.surrogate->values() + a.surrogate->value_count(), b.surrogate->values());
+}
+
+}  // namespace
+
+// A flipped bit in the stored values, a truncated file and a file of the wrong size are caught
+// (the Fletcher-32 checksum of each chunk, the open, the element count) and rebuilt, never used.
+TEST(GravitySurrogate, CorruptedCacheEntriesAreRebuiltNeverUsed) {
+  const auto dir = perilune::testing::temp_dir("surrogate-corrupt");
+  const SmallTable t;
+  const io::SurrogateLoad first = t.load(dir);
+  ASSERT_TRUE(first.built);
+  EXPECT_TRUE(first.warning.empty()) << first.warning;
+  const auto size = std::filesystem::file_size(first.file);
+  ASSERT_GT(first.surrogate->bytes(), size / 2) << "the values are most of the file";
+
+  // One bit in the middle of the values (the file is mostly values).
+  flip_byte(first.file, size / 2);
+  const io::SurrogateLoad flipped = t.load(dir);
+  EXPECT_TRUE(flipped.built) << "a table with a flipped bit was used";
+  EXPECT_TRUE(same_values(flipped, first));
+  EXPECT_FALSE(t.load(dir).built) << "the rebuilt entry reads back";
+
+  // Truncated (a build or copy cut short).
+  std::filesystem::resize_file(first.file, size / 3);
+  EXPECT_TRUE(t.load(dir).built);
+  // A complete table of another size under this name (a wrong size) is rebuilt.
+  {
+    const SmallTable other;
+    models::SurrogateSpec bigger = other.spec;
+    bigger.lat_cells.back() += 2;
+    const io::SurrogateLoad b = io::load_or_build_surrogate(dir, perilune::testing::lp165p(), other.k12, bigger);
+    std::filesystem::copy_file(b.file, first.file, std::filesystem::copy_options::overwrite_existing);
+  }
+  EXPECT_TRUE(t.load(dir).built) << "a table with the wrong element count was used";
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << "left behind: " << e.path();
+  std::filesystem::remove_all(dir);
+}
+
+// Two builds of the same table at once (two processes on a cluster node, or here two threads)
+// each write a temporary file of their own and rename it: both end with the correct table and
+// the entry left behind is complete.
+TEST(GravitySurrogate, ConcurrentBuildsOfOneTableBothEndCorrect) {
+  const auto dir = perilune::testing::temp_dir("surrogate-race");
+  const SmallTable t;
+  io::SurrogateLoad a, b;
+  std::thread ta([&] { a = t.load(dir); });
+  std::thread tb([&] { b = t.load(dir); });
+  ta.join();
+  tb.join();
+  ASSERT_TRUE(a.surrogate && b.surrogate);
+  EXPECT_TRUE(same_values(a, b));
+  const io::SurrogateLoad c = t.load(dir);
+  EXPECT_FALSE(c.built);
+  EXPECT_TRUE(same_values(c, a));
+  std::size_t entries = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    ++entries;
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << "left behind: " << e.path();
+  }
+  EXPECT_EQ(entries, 1u);
+  std::filesystem::remove_all(dir);
+}
+
+// A cache directory that cannot be created or written: the table is built and used from
+// memory, with one warning that names the directory and the reason.
+TEST(GravitySurrogate, UnwritableCacheFallsBackWithOneWarning) {
+  const auto dir = perilune::testing::temp_dir("surrogate-unwritable");
+  const std::filesystem::path blocker = dir / "not-a-directory";
+  std::ofstream(blocker) << "a file where the cache directory should be";
+  const SmallTable t;
+  const io::SurrogateLoad got = t.load(blocker / "cache");
+  ASSERT_TRUE(got.surrogate);
+  EXPECT_TRUE(got.built);
+  EXPECT_NE(got.warning.find("not cached"), std::string::npos) << got.warning;
+  EXPECT_NE(got.warning.find((blocker / "cache").string()), std::string::npos) << got.warning;
+  EXPECT_NE(got.warning.find("Not a directory"), std::string::npos) << got.warning;
   std::filesystem::remove_all(dir);
 }
 
