@@ -26,6 +26,7 @@
 #include "campaigns/campaign_runner.hpp"
 #include "kinds/lunar/lunar_flight.hpp"
 #include "io/gravity_readers.hpp"
+#include "io/write_error.hpp"
 #include "models/spherical_harmonic_gravity.hpp"
 
 namespace perilune::apps {
@@ -341,7 +342,7 @@ int run_bench(bool quick, const std::string& json_path, const io::DataPath& data
   fs::remove_all(dir);
 
   if (!json_path.empty()) {
-    std::ofstream j(json_path);
+    std::ostringstream j;
     auto obj = [&](const std::map<int, double>& m) {
       std::ostringstream o;
       o << "{";
@@ -384,6 +385,7 @@ int run_bench(bool quick, const std::string& json_path, const io::DataPath& data
       << "  \"maintained_core_s_per_day_rkf78\": " << spread_json(maint_rk) << ",\n"
       << "  \"maintained_speedup_vs_rkf78\": " << spread_json(maint_speedup) << ",\n"
       << "  \"peak_rss_mb\": " << rss << "\n}\n";
+    io::write_text_file(json_path, j.str());
     out << "wrote " << json_path << "\n";
   }
   return 0;

@@ -9,6 +9,7 @@
 #include "campaigns/campaign_runner.hpp"
 #include "campaigns/mission_kind.hpp"
 #include "io/results_file.hpp"
+#include "io/write_error.hpp"
 #include "kinds/cr3bp/periodic_orbits.hpp"
 #include "models/cr3bp/equilibria.hpp"
 
@@ -22,14 +23,14 @@ void print_equilibria(const EquilibriaOptions& o, std::ostream& out) {
       << o.beta_deg << " deg\n\n  label           x           y           z     C_L  type\n";
   const std::vector<models::Equilibrium> all = models::equilibria(o.mu, a);
   if (!o.json.empty()) {
-    std::ofstream js(o.json);
-    if (!js) throw std::runtime_error("cannot write " + o.json);
+    std::ostringstream js;
     js << std::setprecision(17) << "{\"mu\": " << o.mu << ", \"a_lt\": " << o.a_lt << ", \"alpha_deg\": " << o.alpha_deg
        << ", \"beta_deg\": " << o.beta_deg << ", \"equilibria\": [";
     for (std::size_t k = 0; k < all.size(); ++k)
       js << (k ? ", " : "") << "{\"label\": \"" << all[k].label << "\", \"x\": " << all[k].r.x() << ", \"y\": " << all[k].r.y()
          << ", \"z\": " << all[k].r.z() << ", \"jacobi\": " << all[k].jacobi << ", \"saddle\": " << (all[k].saddle ? "true" : "false") << "}";
     js << "]}\n";
+    io::write_text_file(o.json, js.str());
   }
   for (const models::Equilibrium& e : all)
     out << "  " << std::setw(5) << e.label << std::fixed << std::setprecision(6) << std::setw(12) << e.r.x() << std::setw(12)

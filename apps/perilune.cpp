@@ -124,6 +124,10 @@ int main(int argc, char** argv) {
   run->add_option("--threads", threads, "worker threads (default: every CPU this process may use)")->check(kThreadRange);
   auto* ow = run->add_flag("--overwrite", overwrite, "replace an existing results file");
   run->add_flag("--resume", resume, "continue an interrupted run of the same campaign (hash must match)")->excludes(ow);
+  double checkpoint_seconds = 2.0;
+  run->add_option("--checkpoint-seconds", checkpoint_seconds,
+                  "at most this long between checkpoints (what a crash can lose; default 2, 0: after every sample)")
+      ->check(CLI::Range(0.0, 86400.0));
   run->add_option("--shard", shard, "run shard K of N (1-based K), a cost-balanced 1/N of the samples")
       ->check([](const std::string& v) {
         int k = 0, n = 0;
@@ -290,7 +294,7 @@ int main(int argc, char** argv) {
       }
       const fs::path out = tuned_out.empty() ? fs::path(fs::path(campaign_file).replace_extension("").string() + "-tuned.toml")
                                              : fs::path(tuned_out);
-      std::ofstream(out) << text;
+      io::write_text_file(out, text);
       std::cout << "wrote " << out.string() << "\n";
       return 0;
     }
@@ -343,6 +347,7 @@ int main(int argc, char** argv) {
     }
 #endif
     opt.progress = progress_mode;
+    opt.checkpoint_seconds = checkpoint_seconds;
     const auto s = campaigns::run_campaign(c, *models, opt, std::cerr);
 #ifdef PERILUNE_MPI
     if (dispatcher) {
@@ -353,7 +358,7 @@ int main(int argc, char** argv) {
     std::cout << "\n";
     apps::print_summary(out, std::cout, 20);
     std::cout << "\nwall time: " << std::fixed << std::setprecision(2) << s.wall_seconds + setup << " s ("
-              << setup << " s set-up) on " << s.threads << " thread(s)\nresults: " << fs::absolute(out).string() << "\n";
+              << setup << " s set-up) on " << s.threads << " thread(s), " << s.writer_seconds << " s of it writing\nresults: " << fs::absolute(out).string() << "\n";
     if (s.interrupted) {
       std::cerr << "interrupted: " << s.n_pending << " sample(s) left pending; continue with --resume\n";
       return 130;
@@ -364,6 +369,10 @@ int main(int argc, char** argv) {
     return 130;
   } catch (const campaigns::RunWriteFailure& e) {
     return write_failure(e, argc, argv);
+  } catch (const io::WriteError& e) {
+    // An analysis command's output (perilune frozen, periodic, tune, bench --json).
+    std::cerr << "error: " << e.what() << "\nFree space (or fix the reason above), then run the command again.\n";
+    return kWriteFailed;
   } catch (const campaigns::RunRefused& e) {
     return input_error(e);
   } catch (const campaigns::CampaignError& e) {

@@ -23,6 +23,7 @@ add_library(perilune_campaigns
   campaign.cpp
   dispersion.cpp
   statistics.cpp
+  row_source.cpp
   sensitivity.cpp
   grid_refinement.cpp
   progress.cpp

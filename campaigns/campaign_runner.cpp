@@ -24,6 +24,7 @@
 #include <thread>
 
 #include "campaigns/grid_refinement.hpp"
+#include "campaigns/row_source.hpp"
 #include "campaigns/statistics.hpp"
 #include "io/row_journal.hpp"
 
@@ -84,24 +85,20 @@ io::ResultsLayout make_layout(const Campaign& c, const KindModels* models) {
     for (const auto& [k, v] : models->string_attrs) L.string_attrs[k] = v;
     for (const auto& [k, v] : models->number_attrs) L.number_attrs[k] = v;
   }
-  std::vector<Scenario> samples(n);
-  for (std::size_t s = 0; s < n; ++s) samples[s] = c.sample(s);
+  // /inputs and /inputs/grid_index are generated block by block while the file is created
+  // (ResultsLayout::input_rows): no per-sample table is held in memory.
   const std::vector<NumericKey>& keys = c.keys();
   for (std::size_t k = 0; k < keys.size(); ++k) {
     io::InputColumn col;
     col.name = keys[k].name;
     std::replace(col.name.begin(), col.name.end(), '.', '_');
     col.unit = keys[k].unit;
-    col.values.resize(n);
-    for (std::size_t s = 0; s < n; ++s) col.values[s] = samples[s][k];
     L.inputs.push_back(std::move(col));
   }
   L.status_skipped = c.refine.enabled();
   if (c.refine.enabled()) {
     // Which level each sample belongs to (0: the base grid), and the rule that chose them.
-    io::InputColumn level{"refine_level", "1", std::vector<double>(n, 0.0)};
-    for (std::size_t s = 0; s < c.refine_slots.size(); ++s) level.values[c.base_sample_count() + s] = c.refine_slots[s].level;
-    L.inputs.push_back(std::move(level));
+    L.inputs.push_back(io::InputColumn{"refine_level", "1", {}});
     std::string axes;
     for (std::size_t a : c.refine.axes) axes += (axes.empty() ? "" : ",") + c.grid[a].key;
     L.string_attrs["refine_value"] = c.refine.value;
@@ -111,8 +108,21 @@ io::ResultsLayout make_layout(const Campaign& c, const KindModels* models) {
     L.number_attrs["base_samples"] = static_cast<double>(c.base_sample_count());
   }
   for (const GridAxis& ax : c.grid) L.grid_axes.push_back(ax.key);
-  L.grid_index.resize(n);
-  for (std::size_t s = 0; s < n; ++s) L.grid_index[s] = c.grid_index(s);
+  // The campaign outlives the layout (both live through one run or merge).
+  L.input_rows = [&c](std::size_t begin, std::size_t end, std::vector<std::vector<double>>& inputs,
+                      std::vector<std::int32_t>& grid_index) {
+    const std::size_t nk = c.keys().size(), na = c.grid.size(), width = std::max<std::size_t>(na, 1);
+    inputs.assign(nk + (c.refine.enabled() ? 1 : 0), std::vector<double>(end - begin));
+    grid_index.assign((end - begin) * width, 0);
+    for (std::size_t s = begin; s < end; ++s) {
+      const Scenario sc = c.sample(s);
+      for (std::size_t k = 0; k < nk; ++k) inputs[k][s - begin] = sc[k];
+      if (c.refine.enabled())
+        inputs[nk][s - begin] = s < c.base_sample_count() ? 0.0 : c.refine_slots[s - c.base_sample_count()].level;
+      const std::vector<int> gi = c.grid_index(s);
+      for (std::size_t a = 0; a < na; ++a) grid_index[(s - begin) * width + a] = gi[a];
+    }
+  };
   L.schema = c.kind->schema(c);
   const std::size_t n_out = c.trajectory_length();
   if (n_out > 0) {
@@ -264,32 +274,35 @@ void ThreadExecutor::run(const Campaign& c, const KindModels& m, const std::vect
 
 namespace {
 
+constexpr std::size_t kCheckpointRows = 16384;
+
 // Writes the reused rows, flies the rest (refinement levels after the base grid), writes the
 // statistics. Every final row goes to the journal and the file; a checkpoint syncs the journal
 // first. A WriteError stops the samples in flight (`stop`) before it leaves.
 void run_samples(const Campaign& c, const KindModels& m, const RunOptions& o, std::ostream& log, std::atomic<bool>& stop,
                  std::chrono::steady_clock::time_point t0, const io::ResultSchema& schema, std::vector<io::SampleRow> reused,
                  io::RowJournal& journal, io::ResultsWriter& writer, RunSummary& sum) {
-  std::vector<io::SampleRow> finals;  // scalar copies of every final row, for /statistics
+  // Only which samples are final is kept: statistics and refinement read the rows back from
+  // the file in blocks (campaigns/row_source.hpp), so memory does not grow with the rows.
   std::vector<char> done(sum.n_samples, 0);
-  auto keep = [&](io::SampleRow r) {
+  std::size_t n_final = 0;
+  auto keep = [&](const io::SampleRow& r) {
+    if (!done[r.index]) ++n_final;
     done[r.index] = 1;
     if (r.status == io::SampleStatus::kFailed) ++sum.n_failed;
-    r.trajectory.clear();
-    finals.push_back(std::move(r));
   };
-  auto store = [&](io::SampleRow&& r) {
+  auto store = [&](const io::SampleRow& r) {
     journal.append(r);
     writer.write(r);
-    keep(std::move(r));
+    keep(r);
   };
   auto checkpoint = [&] {
     journal.sync();
     writer.checkpoint();
   };
-  for (io::SampleRow& r : reused) {
+  for (const io::SampleRow& r : reused) {
     writer.write(r);  // already in the journal
-    keep(std::move(r));
+    keep(r);
   }
   sum.n_reused = reused.size();
   reused.clear();
@@ -343,11 +356,14 @@ void run_samples(const Campaign& c, const KindModels& m, const RunOptions& o, st
       const auto now = std::chrono::steady_clock::now();
       try {
         if (r.status != io::SampleStatus::kPending) {
-          store(std::move(r));
+          store(r);
           ++finished;
           ++since_checkpoint;
         }
-        if (since_checkpoint >= 256 || now - last_checkpoint > std::chrono::seconds(2)) {
+        // Every 2 s, or sooner once the rows waiting fill a block: each checkpoint syncs the
+        // journal to the device and flushes the file twice, which costs about a millisecond.
+        if (since_checkpoint >= kCheckpointRows ||
+            std::chrono::duration<double>(now - last_checkpoint).count() >= o.checkpoint_seconds) {
           checkpoint();
           last_checkpoint = now;
           since_checkpoint = 0;
@@ -382,10 +398,15 @@ void run_samples(const Campaign& c, const KindModels& m, const RunOptions& o, st
   fly_all(todo);
   // Grid refinement: level L's candidates once level L - 1 is final (not in a shard, which
   // lacks the other shards' rows; a --resume of the merged file flies them).
+  const StoredRowSource stored(writer, schema);
   for (int level = 1; level <= c.refine.levels && o.shard_count <= 1; ++level) {
     if (stop.load()) break;
+    // The rows so far, read back (a refined grid is a map of thousands of samples, not 10^7).
+    checkpoint();
+    const std::vector<io::SampleRow> so_far = stored.rows(0, sum.n_samples);
     std::vector<const io::SampleRow*> by_index(sum.n_samples, nullptr);
-    for (const io::SampleRow& r : finals) by_index[r.index] = &r;
+    for (const io::SampleRow& r : so_far)
+      if (done[r.index]) by_index[r.index] = &r;
     const LevelPlan plan = plan_refinement_level(c, level, by_index, schema);
     std::vector<std::size_t> fly_now;
     for (std::size_t k : plan.fly)
@@ -397,7 +418,7 @@ void run_samples(const Campaign& c, const KindModels& m, const RunOptions& o, st
       r.status = io::SampleStatus::kSkipped;
       r.stop_event = "skipped";
       r.values = schema.blank_values();
-      store(std::move(r));
+      store(r);
       ++sum.n_skipped;
     }
     checkpoint();
@@ -408,8 +429,9 @@ void run_samples(const Campaign& c, const KindModels& m, const RunOptions& o, st
   }
   sum.n_run = finished;
   sum.interrupted = stop.load();
-  sum.n_pending = sum.n_samples - finals.size();
-  writer.write_statistics(compute_statistics(c, schema, finals));
+  sum.n_pending = sum.n_samples - n_final;
+  checkpoint();
+  writer.write_statistics(compute_statistics(c, schema, stored));
 }
 
 }  // namespace
@@ -489,7 +511,7 @@ std::size_t merge_results(const fs::path& out, const std::vector<fs::path>& shar
       for (io::InputColumn& col : sc.inputs) by_name[col.name] = std::move(col);
       for (io::InputColumn& col : layout.inputs) {
         auto it = by_name.find(col.name);
-        if (it != by_name.end() && it->second.values.size() == col.values.size()) col.values = std::move(it->second.values);
+        if (it != by_name.end() && it->second.values.size() == layout.n_samples) col.values = std::move(it->second.values);
       }
       layout.fixed = std::move(sc.fixed);
     }

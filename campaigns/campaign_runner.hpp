@@ -4,7 +4,8 @@
 // Shape (heyoka's ensembles): one immutable KindModels shared by all workers; each sample
 // is flown by its mission kind (campaigns/mission_kind.hpp) with its own dynamics and workspace; workers never touch HDF5 - finished rows travel
 // through a bounded queue to the single writer (the calling thread), which checkpoints at
-// least every 2 s and every 256 rows. Samples start longest expected cost first. Results
+// least every 2 s (sooner, every 16,384 rows, for fast samples), storing the rows waiting as
+// blocks (one HDF5 call per dataset). Samples start longest expected cost first. Results
 // depend only on each sample's inputs, never on thread count or order.
 //
 // Crash safety: the file is in SWMR mode from the start, and every final row also goes to the
@@ -84,6 +85,7 @@ struct RunOptions {
   bool resume = false;
   int shard_index = 0, shard_count = 1;  // --shard K/N (0-based index here)
   ProgressMode progress = ProgressMode::kAuto;
+  double checkpoint_seconds = 2.0;  // at most this long between checkpoints (0: after every row)
   // Set by SIGINT/SIGTERM; run_campaign sets it too when a write fails, so the samples in
   // flight stop (threads and MPI workers alike).
   std::atomic<bool>* cancel = nullptr;

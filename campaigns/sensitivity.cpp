@@ -110,39 +110,36 @@ void plan_sensitivity(const Campaign& c, io::ResultsLayout& L) {
   S.number_attrs["bootstrap_resamples"] = static_cast<double>(c.sensitivity.bootstrap);
 }
 
-std::map<std::string, std::vector<double>> compute_sensitivity(const Campaign& c, const io::ResultSchema& schema,
-                                                               const std::vector<io::SampleRow>& rows) {
+std::map<std::string, std::vector<double>> compute_sensitivity(const Campaign& c, const RowSource& src) {
   std::map<std::string, std::vector<double>> out;
   if (!c.sensitivity.enabled()) return out;
   const std::size_t d = c.dispersion.keys.size(), N = c.sensitivity.base_samples, M = c.dispersion.samples_per_point;
   const std::size_t points = c.grid_point_count(), B = c.sensitivity.bootstrap;
-  std::vector<const io::SampleRow*> by_index(c.sample_count(), nullptr);
-  for (const io::SampleRow& r : rows)
-    if (r.index < by_index.size() &&
-        (r.status == io::SampleStatus::kImpact || r.status == io::SampleStatus::kMaxDuration))
-      by_index[r.index] = &r;
   const engine::RandomStream rs(c.seed, engine::stream_id("sensitivity.bootstrap"));
 
   for (const std::string& col : c.sensitivity.columns) {
-    const std::size_t off = schema.offset(col);
     const std::string prefix = "sensitivity/" + col + "/";
     for (const char* ds : kPerInput) out[prefix + ds].assign(points * d, kNaN);
     out[prefix + "rows_used"].assign(points, 0.0);
     out[prefix + "std"].assign(points, kNaN);
     for (std::size_t g = 0; g < points; ++g) {
+      // The grid point's M = (d + 2) N samples, read as one block.
+      const std::vector<io::SampleStatus> st = src.statuses(g * M, (g + 1) * M);
+      const std::vector<double> v = src.column(col, g * M, (g + 1) * M);
+      auto value = [&](std::size_t m, std::size_t r) { return v[m * N + r]; };
       // The usable design rows: all d + 2 samples of the row finished with a finite value.
       std::vector<double> fA, fB;
       std::vector<std::vector<double>> fAB(d);
       for (std::size_t r = 0; r < N; ++r) {
         bool ok = true;
         for (std::size_t m = 0; m < d + 2 && ok; ++m) {
-          const io::SampleRow* row = by_index[g * M + m * N + r];
-          ok = row && std::isfinite(row->values[off]);
+          const io::SampleStatus s = st[m * N + r];
+          ok = (s == io::SampleStatus::kImpact || s == io::SampleStatus::kMaxDuration) && std::isfinite(value(m, r));
         }
         if (!ok) continue;
-        fA.push_back(by_index[g * M + r]->values[off]);
-        fB.push_back(by_index[g * M + N + r]->values[off]);
-        for (std::size_t i = 0; i < d; ++i) fAB[i].push_back(by_index[g * M + (i + 2) * N + r]->values[off]);
+        fA.push_back(value(0, r));
+        fB.push_back(value(1, r));
+        for (std::size_t i = 0; i < d; ++i) fAB[i].push_back(value(i + 2, r));
       }
       const std::size_t n = fA.size();
       out[prefix + "rows_used"][g] = static_cast<double>(n);

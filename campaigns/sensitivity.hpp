@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "campaigns/campaign.hpp"
+#include "campaigns/row_source.hpp"
 #include "io/results_file.hpp"
 #include "io/sample_row.hpp"
 
@@ -51,7 +52,6 @@ std::pair<int, std::size_t> saltelli_role(const Campaign& c, std::size_t k);
 // The /sensitivity layout (nothing when sensitivity is off).
 void plan_sensitivity(const Campaign& c, io::ResultsLayout& layout);
 // Its values, keyed "sensitivity/<column>/<dataset>", from the final rows.
-std::map<std::string, std::vector<double>> compute_sensitivity(const Campaign& c, const io::ResultSchema& schema,
-                                                               const std::vector<io::SampleRow>& rows);
+std::map<std::string, std::vector<double>> compute_sensitivity(const Campaign& c, const RowSource& src);
 
 }  // namespace perilune::campaigns

@@ -14,10 +14,6 @@ constexpr double kZ = 1.959963984540054;  // 97.5% standard normal quantile
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 const char* const kSuffixes[] = {"_std", "_q05", "_q50", "_q95", "_mean_ci_low", "_mean_ci_high", "_q50_ci_low", "_q50_ci_high"};
 
-bool usable(const io::SampleRow& r) {
-  return r.status == io::SampleStatus::kImpact || r.status == io::SampleStatus::kMaxDuration;
-}
-
 
 std::vector<double> survival_grid(const Campaign& c) {
   const int n = 366;
@@ -80,8 +76,12 @@ double standard_deviation(const std::vector<double>& x) {
 }
 
 Interval quantile_interval(std::vector<double> x, double q) {
-  if (x.empty()) return {kNaN, kNaN, kNaN};
   std::sort(x.begin(), x.end());
+  return quantile_interval_sorted(x, q);
+}
+
+Interval quantile_interval_sorted(const std::vector<double>& x, double q) {
+  if (x.empty()) return {kNaN, kNaN, kNaN};
   const double n = static_cast<double>(x.size());
   const double half = kZ * std::sqrt(n * q * (1 - q));
   const long lo = static_cast<long>(std::floor(n * q - half));
@@ -177,91 +177,114 @@ void plan_statistics(const Campaign& c, io::ResultsLayout& L) {
 
 std::map<std::string, std::vector<double>> compute_statistics(const Campaign& c, const io::ResultSchema& schema,
                                                               const std::vector<io::SampleRow>& rows) {
+  return compute_statistics(c, schema, MemoryRowSource(rows, c.sample_count(), schema));
+}
+
+std::map<std::string, std::vector<double>> compute_statistics(const Campaign& c, const io::ResultSchema& schema,
+                                                              const RowSource& src) {
   const StatisticsSpec spec = c.kind->statistics();
-  std::map<std::string, std::vector<double>> out = compute_sensitivity(c, schema, rows);
+  std::map<std::string, std::vector<double>> out = compute_sensitivity(c, src);
   const std::size_t points = c.grid_point_count(), N = c.dispersion.samples_per_point;
   const bool dispersed = N > 1;
-  // rows indexed by sample
-  // The base grid's samples (refinement candidates are not on the grid the maps are over).
-  std::vector<const io::SampleRow*> by_index(c.base_sample_count(), nullptr);
-  for (const io::SampleRow& r : rows)
-    if (r.index < by_index.size()) by_index[r.index] = &r;
-
+  // Over the base grid's samples (refinement candidates are not on the grid the maps are
+  // over), grid point by grid point (its N samples are consecutive), read in blocks of
+  // whole grid points of at most kRowBlock samples - or one grid point when it has more.
+  const std::size_t per_block = std::max<std::size_t>(1, kRowBlock / std::max<std::size_t>(N, 1));
   for (const std::string& name : spec.metrics) {
-    const std::size_t col = schema.offset(name);
-    auto& mean = out[name];
-    mean.assign(points, kNaN);
+    out[name].assign(points, kNaN);
     if (dispersed)
       for (const char* sfx : kSuffixes) out[name + sfx].assign(points, kNaN);
-    for (std::size_t g = 0; g < points; ++g) {
-      std::vector<double> x;
-      for (std::size_t j = 0; j < N; ++j) {
-        const io::SampleRow* r = by_index[g * N + j];
-        if (r && usable(*r)) x.push_back(r->values[col]);
-      }
-      const Interval mi = mean_interval(x);
-      mean[g] = mi.estimate;
-      if (!dispersed) continue;
-      out[name + "_std"][g] = standard_deviation(x);
-      out[name + "_q05"][g] = quantile_interval(x, 0.05).estimate;
-      const Interval q50 = quantile_interval(x, 0.5);
-      out[name + "_q50"][g] = q50.estimate;
-      out[name + "_q95"][g] = quantile_interval(x, 0.95).estimate;
-      out[name + "_mean_ci_low"][g] = mi.low;
-      out[name + "_mean_ci_high"][g] = mi.high;
-      out[name + "_q50_ci_low"][g] = q50.low;
-      out[name + "_q50_ci_high"][g] = q50.high;
-    }
   }
   for (const auto& prop : spec.proportions) {
-    auto& frac = out[prop.name];
-    frac.assign(points, kNaN);
+    out[prop.name].assign(points, kNaN);
     if (dispersed) {
       out[prop.name + "_wilson_low"].assign(points, kNaN);
       out[prop.name + "_wilson_high"].assign(points, kNaN);
     }
-    for (std::size_t g = 0; g < points; ++g) {
-      std::size_t n = 0, k = 0;
-      for (std::size_t j = 0; j < N; ++j) {
-        const io::SampleRow* r = by_index[g * N + j];
-        if (!r || !usable(*r)) continue;
-        ++n;
-        if (prop.test(*r, schema)) ++k;
+  }
+  for (std::size_t g0 = 0; g0 < points; g0 += per_block) {
+    const std::size_t g1 = std::min(points, g0 + per_block), begin = g0 * N, end = g1 * N;
+    const std::vector<io::SampleStatus> st = src.statuses(begin, end);
+    auto ok = [&](std::size_t k) { return st[k - begin] == io::SampleStatus::kImpact || st[k - begin] == io::SampleStatus::kMaxDuration; };
+    for (const std::string& name : spec.metrics) {
+      const std::vector<double> col = src.column(name, begin, end);
+      for (std::size_t g = g0; g < g1; ++g) {
+        std::vector<double> x;  // in sample order: the mean's sum is the same as before
+        for (std::size_t k = g * N; k < (g + 1) * N; ++k)
+          if (ok(k)) x.push_back(col[k - begin]);
+        const Interval mi = mean_interval(x);
+        out[name][g] = mi.estimate;
+        if (!dispersed) continue;
+        out[name + "_std"][g] = standard_deviation(x);
+        std::sort(x.begin(), x.end());
+        out[name + "_q05"][g] = quantile_interval_sorted(x, 0.05).estimate;
+        const Interval q50 = quantile_interval_sorted(x, 0.5);
+        out[name + "_q50"][g] = q50.estimate;
+        out[name + "_q95"][g] = quantile_interval_sorted(x, 0.95).estimate;
+        out[name + "_mean_ci_low"][g] = mi.low;
+        out[name + "_mean_ci_high"][g] = mi.high;
+        out[name + "_q50_ci_low"][g] = q50.low;
+        out[name + "_q50_ci_high"][g] = q50.high;
       }
-      const Interval w = wilson_interval(k, n);
-      frac[g] = w.estimate;
-      if (dispersed) {
-        out[prop.name + "_wilson_low"][g] = w.low;
-        out[prop.name + "_wilson_high"][g] = w.high;
+    }
+    if (spec.proportions.empty()) continue;
+    // Proportions test whole rows: counted in sub-blocks, so one huge grid point fits too.
+    for (std::size_t g = g0; g < g1; ++g) {
+      std::vector<std::size_t> n(spec.proportions.size(), 0), k(spec.proportions.size(), 0);
+      for (std::size_t b = g * N; b < (g + 1) * N; b += kRowBlock) {
+        for (const io::SampleRow& r : src.rows(b, std::min((g + 1) * N, b + kRowBlock))) {
+          if (!ok(r.index)) continue;
+          for (std::size_t p = 0; p < spec.proportions.size(); ++p) {
+            ++n[p];
+            if (spec.proportions[p].test(r, schema)) ++k[p];
+          }
+        }
+      }
+      for (std::size_t p = 0; p < spec.proportions.size(); ++p) {
+        const auto& prop = spec.proportions[p];
+        const Interval w = wilson_interval(k[p], n[p]);
+        out[prop.name][g] = w.estimate;
+        if (dispersed) {
+          out[prop.name + "_wilson_low"][g] = w.low;
+          out[prop.name + "_wilson_high"][g] = w.high;
+        }
       }
     }
   }
   if (spec.survival_column.empty()) return out;
-  const std::size_t tcol = schema.offset(spec.survival_column);
+  // Kaplan-Meier needs every lifetime at once (it sorts them): 9 bytes per base sample.
+  const std::size_t base = c.base_sample_count();
   const std::vector<double> grid = survival_grid(c);
-  std::vector<double> times;
+  const std::vector<double> levels = group_levels(c, spec);
+  const bool grouped = levels.size() > 1;
+  const std::size_t key = grouped ? c.key_index(spec.group_key) : 0;
+  std::vector<double> times, level_of;
   std::vector<bool> events;
-  for (const io::SampleRow* r : by_index) {
-    if (!r || !usable(*r)) continue;
-    times.push_back(r->values[tcol]);
-    events.push_back(r->status == io::SampleStatus::kImpact);
+  for (std::size_t b = 0; b < base; b += kRowBlock) {
+    const std::size_t e = std::min(base, b + kRowBlock);
+    const std::vector<io::SampleStatus> st = src.statuses(b, e);
+    const std::vector<double> t = src.column(spec.survival_column, b, e);
+    for (std::size_t k = b; k < e; ++k) {
+      const io::SampleStatus s = st[k - b];
+      if (s != io::SampleStatus::kImpact && s != io::SampleStatus::kMaxDuration) continue;
+      times.push_back(t[k - b]);
+      events.push_back(s == io::SampleStatus::kImpact);
+      if (grouped) level_of.push_back(c.sample(k)[key]);
+    }
   }
   const SurvivalCurve km = kaplan_meier(times, events, grid);
   out["survival"] = km.survival;
   out["survival_ci_low"] = km.low;
   out["survival_ci_high"] = km.high;
-  const std::vector<double> levels = group_levels(c, spec);
-  if (levels.size() > 1) {
+  if (grouped) {
     auto& by = out[spec.group_dataset];
-    const std::size_t key = c.key_index(spec.group_key);
     for (double level : levels) {
       std::vector<double> t;
       std::vector<bool> e;
-      for (std::size_t k = 0; k < by_index.size(); ++k) {
-        const io::SampleRow* r = by_index[k];
-        if (!r || !usable(*r) || c.sample(k)[key] != level) continue;
-        t.push_back(r->values[tcol]);
-        e.push_back(r->status == io::SampleStatus::kImpact);
+      for (std::size_t j = 0; j < times.size(); ++j) {
+        if (level_of[j] != level) continue;
+        t.push_back(times[j]);
+        e.push_back(events[j]);
       }
       const SurvivalCurve s = kaplan_meier(t, e, grid);
       by.insert(by.end(), s.survival.begin(), s.survival.end());

@@ -13,6 +13,7 @@
 
 #include "campaigns/campaign.hpp"
 #include "campaigns/mission_kind.hpp"
+#include "campaigns/row_source.hpp"
 #include "io/results_file.hpp"
 
 namespace perilune::campaigns {
@@ -28,6 +29,7 @@ double quantile_sorted(const std::vector<double>& sorted, double q);
 std::vector<std::string> grid_scale_names(const Campaign& c);
 double standard_deviation(const std::vector<double>& x);
 Interval quantile_interval(std::vector<double> x, double q);
+Interval quantile_interval_sorted(const std::vector<double>& sorted, double q);
 Interval wilson_interval(std::size_t successes, std::size_t n);
 
 struct SurvivalCurve {
@@ -42,7 +44,14 @@ SurvivalCurve kaplan_meier(const std::vector<double>& times, const std::vector<b
 // std, quantiles and intervals), each proportion (with Wilson intervals), and the survival
 // curve of the survival column (split by the group key when it takes several values).
 void plan_statistics(const Campaign& c, io::ResultsLayout& layout);
-// Their values from the final rows (indexed by sample; pending or failed rows are skipped).
+// Their values from the final rows (indexed by sample; pending or failed rows are skipped),
+// read from `src` in blocks of grid points (campaigns/row_source.hpp). Memory: one block of
+// at most kRowBlock samples, or the samples of one grid point when it has more (its
+// quantiles are exact: the values are sorted), plus 9 bytes per base sample for the
+// Kaplan-Meier curve.
+std::map<std::string, std::vector<double>> compute_statistics(const Campaign& c, const io::ResultSchema& schema,
+                                                              const RowSource& src);
+// The same from rows in memory (merge, tests).
 std::map<std::string, std::vector<double>> compute_statistics(const Campaign& c, const io::ResultSchema& schema,
                                                               const std::vector<io::SampleRow>& rows);
 

@@ -10,6 +10,7 @@
 #include <set>
 #include <stdexcept>
 #include <tuple>
+#include <type_traits>
 #include <utility>
 
 #include "io/h5_handle.hpp"
@@ -101,23 +102,6 @@ H5Handle make_dataset(hid_t group, const std::string& name, hid_t type, std::vec
 
 void write_all(hid_t ds, hid_t memtype, const void* data) {
   check(H5Dwrite(ds, memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write");
-}
-
-// Writes one full row `row` of a [n, ...] dataset.
-void write_row(hid_t ds, hid_t memtype, std::size_t row, const void* data) {
-  H5Handle fs = checked_handle(H5Dget_space(ds), H5Sclose, "dataspace");
-  const int rank = H5Sget_simple_extent_ndims(fs);
-  std::vector<hsize_t> dims(rank), start(rank, 0), count(rank);
-  H5Sget_simple_extent_dims(fs, dims.data(), nullptr);
-  start[0] = row;
-  count = dims;
-  count[0] = 1;
-  hsize_t n = 1;
-  for (int k = 1; k < rank; ++k) n *= dims[k];
-  if (n == 0) return;
-  H5Sselect_hyperslab(fs, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
-  H5Handle ms = checked_handle(H5Screate_simple(1, &n, nullptr), H5Sclose, "dataspace");
-  check(H5Dwrite(ds, memtype, ms, fs, H5P_DEFAULT, data), "write row");
 }
 
 // The contract's four values; "skipped" (4) only in files of refined grids, so every other
@@ -330,6 +314,72 @@ std::map<std::string, H5Handle> create_sensitivity(hid_t file, const Sensitivity
   return out;
 }
 
+
+// Rows buffered between checkpoints, column by column, so that a checkpoint stores each
+// dataset with one HDF5 call (a selection of every run of consecutive indices) rather than one
+// call per dataset per row: the writer's cost per row drops from ~100 us to a few.
+struct PendingRows {
+  std::vector<std::size_t> index;
+  std::vector<std::int8_t> status;
+  std::vector<double> wall;
+  std::vector<std::vector<double>> columns;  // per schema column, [row][width]
+  std::vector<char> message, event;          // fixed-length strings, [row][length]
+  std::vector<std::vector<float>> traj;      // per trajectory variable, [row][n_out]
+  std::size_t size() const { return index.size(); }
+  void clear() {
+    index.clear();
+    status.clear();
+    wall.clear();
+    for (auto& c : columns) c.clear();
+    message.clear();
+    event.clear();
+    for (auto& t : traj) t.clear();
+  }
+};
+
+// Rows [start, start + count) of the file, ascending and disjoint.
+using RowRuns = std::vector<std::pair<hsize_t, hsize_t>>;
+
+// Writes `data` - the rows of `runs` in order, `per_row` elements each - into dataset ds.
+void write_runs(hid_t ds, hid_t memtype, const RowRuns& runs, std::size_t rows, const void* data) {
+  if (runs.empty()) return;
+  H5Handle fs = checked_handle(H5Dget_space(ds), H5Sclose, "dataspace");
+  const int rank = H5Sget_simple_extent_ndims(fs);
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank)), start(static_cast<std::size_t>(rank), 0);
+  H5Sget_simple_extent_dims(fs, dims.data(), nullptr);
+  hsize_t per_row = 1;
+  for (int k = 1; k < rank; ++k) per_row *= dims[static_cast<std::size_t>(k)];
+  if (per_row == 0) return;
+  std::vector<hsize_t> count = dims;
+  check(H5Sselect_none(fs), "select");
+  for (const auto& [first, n] : runs) {
+    start[0] = first;
+    count[0] = n;
+    check(H5Sselect_hyperslab(fs, H5S_SELECT_OR, start.data(), nullptr, count.data(), nullptr), "select rows");
+  }
+  const hsize_t m = static_cast<hsize_t>(rows) * per_row;
+  H5Handle ms = checked_handle(H5Screate_simple(1, &m, nullptr), H5Sclose, "dataspace");
+  check(H5Dwrite(ds, memtype, ms, fs, H5P_DEFAULT, data), "write rows");
+}
+
+// Reads rows [begin, end) of dataset ds (all trailing elements) as memtype into out.
+void read_rows_of(hid_t ds, hid_t memtype, std::size_t begin, std::size_t end, void* out) {
+  if (end <= begin) return;
+  H5Handle fs = checked_handle(H5Dget_space(ds), H5Sclose, "dataspace");
+  const int rank = H5Sget_simple_extent_ndims(fs);
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank)), start(static_cast<std::size_t>(rank), 0);
+  H5Sget_simple_extent_dims(fs, dims.data(), nullptr);
+  std::vector<hsize_t> count = dims;
+  start[0] = begin;
+  count[0] = end - begin;
+  hsize_t m = 1;
+  for (hsize_t c : count) m *= c;
+  if (m == 0) return;
+  check(H5Sselect_hyperslab(fs, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr), "select rows");
+  H5Handle ms = checked_handle(H5Screate_simple(1, &m, nullptr), H5Sclose, "dataspace");
+  check(H5Dread(ds, memtype, ms, fs, H5P_DEFAULT, out), "read rows");
+}
+
 }  // namespace
 
 struct ResultsWriter::Impl {
@@ -340,7 +390,7 @@ struct ResultsWriter::Impl {
   std::vector<H5Handle> columns;  // in schema order
   std::vector<H5Handle> traj;
   std::map<std::string, H5Handle> stats;
-  std::vector<std::pair<std::size_t, std::int8_t>> unpublished;  // rows whose status waits
+  PendingRows pending;  // rows written since the last checkpoint, stored there as blocks
   std::filesystem::path path;
   bool closed = false;
   bool failed = false;  // a write failed: nothing more is written (close only releases)
@@ -407,18 +457,36 @@ void ResultsWriter::Impl::create(const ResultsLayout& L, bool overwrite) {
   // /inputs
   {
     H5Handle gin = checked_handle(H5Gcreate2(I.file, "inputs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group inputs");
+    std::vector<H5Handle> cols;
     for (const InputColumn& col : L.inputs) {
       H5Handle dsx = make_dataset(gin, col.name, H5T_NATIVE_DOUBLE, {n}, {std::min<std::size_t>(n, 65536)}, &nan, n > 4096, col.unit);
-      write_all(dsx, H5T_NATIVE_DOUBLE, col.values.data());
+      if (!col.values.empty()) write_all(dsx, H5T_NATIVE_DOUBLE, col.values.data());
       H5DSattach_scale(dsx, sample, 0);
+      cols.push_back(std::move(dsx));
     }
     const std::size_t na = L.grid_axes.size(), width = std::max<std::size_t>(na, 1);
-    std::vector<std::int32_t> gi(n * width, 0);
-    for (std::size_t s = 0; s < n && na; ++s)
-      for (std::size_t a = 0; a < na; ++a) gi[s * na + a] = L.grid_index[s][a];
     const std::int32_t zero = 0;
     H5Handle g = make_dataset(gin, "grid_index", H5T_NATIVE_INT32, {n, width}, {std::min<std::size_t>(n, 65536), width}, &zero, false, "1");
-    write_all(g, H5T_NATIVE_INT32, gi.data());
+    if (L.input_rows) {
+      // Block by block, in the chunks' size: memory does not grow with the samples.
+      constexpr std::size_t kBlock = 65536;
+      std::vector<std::vector<double>> block;
+      std::vector<std::int32_t> gi;
+      for (std::size_t b = 0; b < n; b += kBlock) {
+        const std::size_t e = std::min(n, b + kBlock);
+        L.input_rows(b, e, block, gi);
+        const RowRuns run = {{b, e - b}};
+        for (std::size_t k = 0; k < L.inputs.size(); ++k)
+          if (L.inputs[k].values.empty()) write_runs(cols[k], H5T_NATIVE_DOUBLE, run, e - b, block.at(k).data());
+        if (L.grid_index.empty()) write_runs(g, H5T_NATIVE_INT32, run, e - b, gi.data());
+      }
+    }
+    if (!L.grid_index.empty()) {
+      std::vector<std::int32_t> gi(n * width, 0);
+      for (std::size_t s = 0; s < n && na; ++s)
+        for (std::size_t a = 0; a < na; ++a) gi[s * na + a] = L.grid_index[s][a];
+      write_all(g, H5T_NATIVE_INT32, gi.data());
+    }
     attr_strings(g, "axes", L.grid_axes);
     H5DSattach_scale(g, sample, 0);
   }
@@ -430,8 +498,8 @@ void ResultsWriter::Impl::create(const ResultsLayout& L, bool overwrite) {
     I.status_t = status_enum_type(L.status_skipped);
     I.msg_t = fixed_string_type(kMessageLength);
     I.event_t = fixed_string_type(kStopEventLength);
-    const std::int8_t pending = 0;
-    I.status_ds = make_dataset(gres, "status", I.status_t, {n}, {rchunk}, &pending, false, "");
+    const std::int8_t status_pending = 0;
+    I.status_ds = make_dataset(gres, "status", I.status_t, {n}, {rchunk}, &status_pending, false, "");
     attr_string(I.status_ds, "description", "pending 0, impact 1, max_duration 2, failed 3; a row is final once not pending");
     char empty[kMessageLength] = {};
     I.message_ds = make_dataset(gres, "message", I.msg_t, {n}, {rchunk}, empty, false, "");
@@ -528,50 +596,132 @@ void ResultsWriter::write(const SampleRow& r) {
   Impl& I = *impl_;
   const std::size_t k = r.index;
   const ResultSchema& S = I.layout.schema;
+  if (I.failed) throw std::logic_error("results file " + I.path.string() + ": written after a write failure");
   if (r.values.size() != S.row_width())
     throw std::logic_error("results row " + std::to_string(k) + " has " + std::to_string(r.values.size()) +
                            " values; the kind's table has " + std::to_string(S.row_width()));
-  I.guarded("write sample " + std::to_string(k), [&] { write_row_data(I, r); });
-  I.unpublished.emplace_back(k, static_cast<std::int8_t>(r.status));
+  if (k >= I.layout.n_samples) throw std::logic_error("results row " + std::to_string(k) + " is beyond the campaign's samples");
+  PendingRows& P = I.pending;
+  P.columns.resize(S.columns.size());
+  P.traj.resize(I.traj.size());
+  P.index.push_back(k);
+  P.status.push_back(static_cast<std::int8_t>(r.status));
+  P.wall.push_back(r.wall_seconds);
+  std::size_t o = 0;
+  for (std::size_t c = 0; c < S.columns.size(); ++c) {
+    const std::size_t w = S.columns[c].width;
+    P.columns[c].insert(P.columns[c].end(), r.values.begin() + static_cast<long>(o), r.values.begin() + static_cast<long>(o + w));
+    o += w;
+  }
+  auto put_string = [](std::vector<char>& out, const std::string& v, std::size_t length) {
+    const std::size_t at = out.size();
+    out.resize(at + length, '\0');
+    std::memcpy(out.data() + at, v.data(), std::min(v.size(), length - 1));
+  };
+  put_string(P.message, r.message, kMessageLength);
+  put_string(P.event, r.stop_event, kStopEventLength);
+  const std::size_t n_out = I.layout.time_days.size();
+  for (std::size_t v = 0; v < I.traj.size(); ++v) {
+    std::vector<float>& t = P.traj[v];
+    const std::size_t at = t.size();
+    t.resize(at + n_out, std::numeric_limits<float>::quiet_NaN());
+    if (v < r.trajectory.size()) std::copy_n(r.trajectory[v].begin(), std::min(n_out, r.trajectory[v].size()), t.begin() + static_cast<long>(at));
+  }
 }
 
-void ResultsWriter::write_row_data(Impl& I, const SampleRow& r) {
-  const std::size_t k = r.index;
+void ResultsWriter::store_pending(Impl& I) {
+  PendingRows& P = I.pending;
   const ResultSchema& S = I.layout.schema;
-  std::size_t o = 0;
-  std::vector<std::int64_t> ints;
-  for (std::size_t c = 0; c < S.columns.size(); ++c) {
-    const ResultColumn& col = S.columns[c];
-    if (col.type == ColumnType::kFloat64) {
-      write_row(I.columns[c], H5T_NATIVE_DOUBLE, k, r.values.data() + o);
+  // Ascending index order (the last copy of a row written twice wins), cut into runs.
+  std::vector<std::size_t> order(P.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return P.index[a] < P.index[b]; });
+  std::vector<std::size_t> keep;
+  keep.reserve(order.size());
+  for (std::size_t j = 0; j < order.size(); ++j)
+    if (j + 1 == order.size() || P.index[order[j + 1]] != P.index[order[j]]) keep.push_back(order[j]);
+  RowRuns runs;
+  for (std::size_t j : keep) {
+    const hsize_t k = P.index[j];
+    if (!runs.empty() && runs.back().first + runs.back().second == k) {
+      ++runs.back().second;
     } else {
-      ints.assign(r.values.begin() + static_cast<long>(o), r.values.begin() + static_cast<long>(o + col.width));
-      write_row(I.columns[c], H5T_NATIVE_INT64, k, ints.data());  // HDF5 converts to the stored width
+      runs.emplace_back(k, 1);
     }
-    o += col.width;
   }
-  write_row(I.columns.back(), H5T_NATIVE_DOUBLE, k, &r.wall_seconds);
-  char msg[kMessageLength] = {};
-  std::strncpy(msg, r.message.c_str(), kMessageLength - 1);
-  write_row(I.message_ds, I.msg_t, k, msg);
-  char ev[kStopEventLength] = {};
-  std::strncpy(ev, r.stop_event.c_str(), kStopEventLength - 1);
-  write_row(I.event_ds, I.event_t, k, ev);
-  for (std::size_t v = 0; v < I.traj.size() && v < r.trajectory.size(); ++v)
-    write_row(I.traj[v], H5T_NATIVE_FLOAT, k, r.trajectory[v].data());
+  const std::size_t n = keep.size();
+  auto gather = [&](const auto& src, std::size_t per_row) {
+    std::remove_cvref_t<decltype(src)> out(n * per_row);
+    for (std::size_t j = 0; j < n; ++j)
+      std::copy_n(src.begin() + static_cast<long>(keep[j] * per_row), per_row, out.begin() + static_cast<long>(j * per_row));
+    return out;
+  };
+  for (std::size_t c = 0; c < S.columns.size(); ++c) {
+    const std::vector<double> v = gather(P.columns[c], S.columns[c].width);
+    if (S.columns[c].type == ColumnType::kFloat64) {
+      write_runs(I.columns[c], H5T_NATIVE_DOUBLE, runs, n, v.data());
+    } else {
+      const std::vector<std::int64_t> ints(v.begin(), v.end());
+      write_runs(I.columns[c], H5T_NATIVE_INT64, runs, n, ints.data());  // HDF5 converts to the stored width
+    }
+  }
+  write_runs(I.columns.back(), H5T_NATIVE_DOUBLE, runs, n, gather(P.wall, 1).data());
+  write_runs(I.message_ds, I.msg_t, runs, n, gather(P.message, kMessageLength).data());
+  write_runs(I.event_ds, I.event_t, runs, n, gather(P.event, kStopEventLength).data());
+  const std::size_t n_out = I.layout.time_days.size();
+  for (std::size_t v = 0; v < I.traj.size(); ++v) write_runs(I.traj[v], H5T_NATIVE_FLOAT, runs, n, gather(P.traj[v], n_out).data());
+  // Data first, then the statuses that make those rows final: a reader never sees a final
+  // status before the row's data.
+  check(H5Fflush(I.file, H5F_SCOPE_GLOBAL), "flush");
+  write_runs(I.status_ds, I.status_t, runs, n, gather(P.status, 1).data());
+  check(H5Fflush(I.file, H5F_SCOPE_GLOBAL), "flush");
+  P.clear();
 }
 
 void ResultsWriter::checkpoint() {
   Impl& I = *impl_;
-  if (!I.file.valid() || I.unpublished.empty()) return;
-  I.guarded("flush", [&] {
-    // Data first, then the statuses that make those rows final: a reader never sees a final
-    // status before the row's data.
-    check(H5Fflush(I.file, H5F_SCOPE_GLOBAL), "flush");
-    for (const auto& [row, st] : I.unpublished) write_row(I.status_ds, I.status_t, row, &st);
-    I.unpublished.clear();
-    check(H5Fflush(I.file, H5F_SCOPE_GLOBAL), "flush");
+  if (!I.file.valid() || I.pending.size() == 0) return;
+  I.guarded("flush", [&] { store_pending(I); });
+}
+
+std::vector<std::int8_t> ResultsWriter::read_statuses(std::size_t begin, std::size_t end) {
+  Impl& I = *impl_;
+  if (I.pending.size()) throw std::logic_error("ResultsWriter::read_statuses before checkpoint()");
+  std::vector<std::int8_t> out(end - begin);
+  I.guarded("read back statuses", [&] { read_rows_of(I.status_ds, H5T_NATIVE_INT8, begin, end, out.data()); });
+  return out;
+}
+
+std::vector<double> ResultsWriter::read_column(const std::string& name, std::size_t begin, std::size_t end) {
+  Impl& I = *impl_;
+  if (I.pending.size()) throw std::logic_error("ResultsWriter::read_column before checkpoint()");
+  const ResultSchema& S = I.layout.schema;
+  for (std::size_t c = 0; c < S.columns.size(); ++c) {
+    if (S.columns[c].name != name) continue;
+    std::vector<double> out((end - begin) * S.columns[c].width);
+    I.guarded("read back " + name, [&] { read_rows_of(I.columns[c], H5T_NATIVE_DOUBLE, begin, end, out.data()); });
+    return out;
+  }
+  throw std::logic_error("no result column '" + name + "'");
+}
+
+std::vector<double> ResultsWriter::read_values(std::size_t begin, std::size_t end) {
+  Impl& I = *impl_;
+  if (I.pending.size()) throw std::logic_error("ResultsWriter::read_values before checkpoint()");
+  const ResultSchema& S = I.layout.schema;
+  const std::size_t n = end - begin, width = S.row_width();
+  std::vector<double> out(n * width), col;
+  I.guarded("read back values", [&] {
+    std::size_t o = 0;
+    for (std::size_t c = 0; c < S.columns.size(); ++c) {
+      const std::size_t w = S.columns[c].width;
+      col.resize(n * w);
+      read_rows_of(I.columns[c], H5T_NATIVE_DOUBLE, begin, end, col.data());
+      for (std::size_t k = 0; k < n; ++k) std::copy_n(col.begin() + static_cast<long>(k * w), w, out.begin() + static_cast<long>(k * width + o));
+      o += w;
+    }
   });
+  return out;
 }
 
 void ResultsWriter::write_statistics(const std::map<std::string, std::vector<double>>& values) {
@@ -588,6 +738,7 @@ void ResultsWriter::close() {
   if (I.closed || !I.file.valid()) return;
   if (!I.failed) checkpoint();
   I.closed = true;
+  I.pending.clear();
   I.stats.clear();
   I.columns.clear();
   I.traj.clear();
@@ -606,6 +757,92 @@ void ResultsWriter::abandon() { impl_->failed = true; }
 RootAttributes read_root_attributes(const std::filesystem::path& path) {
   const H5Handle f = open_for_reading(path);
   return root_attributes(f, path);
+}
+
+struct ResultsReader::Impl {
+  H5Handle file;
+  std::filesystem::path path;
+  RootAttributes attrs;
+  const ResultSchema* schema = nullptr;
+  std::size_t n = 0;
+};
+
+ResultsReader::ResultsReader(const std::filesystem::path& path, const ResultSchema& schema) : impl_(std::make_unique<Impl>()) {
+  impl_->file = open_for_reading(path);
+  impl_->path = path;
+  impl_->attrs = root_attributes(impl_->file, path);
+  impl_->schema = &schema;
+  impl_->n = static_cast<std::size_t>(std::stod(impl_->attrs.get("n_samples")));
+}
+
+ResultsReader::~ResultsReader() = default;
+const RootAttributes& ResultsReader::attrs() const { return impl_->attrs; }
+std::size_t ResultsReader::n_samples() const { return impl_->n; }
+
+std::vector<std::string> ResultsReader::input_names() const {
+  if (!exists(impl_->file, "inputs")) return {};
+  H5Handle gin = checked_handle(H5Gopen2(impl_->file, "inputs", H5P_DEFAULT), H5Gclose, "open /inputs");
+  std::vector<std::string> out;
+  for (const std::string& name : link_names(gin, H5_INDEX_NAME))
+    if (name != "grid_index") out.push_back(name);
+  return out;
+}
+
+std::vector<double> ResultsReader::input(const std::string& name, std::size_t begin, std::size_t end) const {
+  std::vector<double> out(end - begin);
+  H5Handle d = checked_handle(H5Dopen2(impl_->file, ("inputs/" + name).c_str(), H5P_DEFAULT), H5Dclose, "open input " + name);
+  read_rows_of(d, H5T_NATIVE_DOUBLE, begin, end, out.data());
+  return out;
+}
+
+std::vector<std::int8_t> ResultsReader::statuses(std::size_t begin, std::size_t end) const {
+  std::vector<std::int8_t> out(end - begin);
+  H5Handle d = checked_handle(H5Dopen2(impl_->file, "results/status", H5P_DEFAULT), H5Dclose, "open results/status");
+  read_rows_of(d, H5T_NATIVE_INT8, begin, end, out.data());
+  return out;
+}
+
+std::vector<double> ResultsReader::column(const std::string& name, std::size_t begin, std::size_t end) const {
+  const ResultColumn& col = impl_->schema->column(name);
+  const std::string path = "results/" + name;
+  if (!exists(impl_->file, path)) return std::vector<double>((end - begin) * col.width, col.blank);
+  std::vector<double> out((end - begin) * col.width);
+  H5Handle d = checked_handle(H5Dopen2(impl_->file, path.c_str(), H5P_DEFAULT), H5Dclose, "open " + path);
+  read_rows_of(d, H5T_NATIVE_DOUBLE, begin, end, out.data());
+  return out;
+}
+
+std::vector<double> ResultsReader::values(std::size_t begin, std::size_t end) const {
+  const ResultSchema& S = *impl_->schema;
+  const std::size_t n = end - begin, width = S.row_width();
+  std::vector<double> out(n * width);
+  std::size_t o = 0;
+  for (const ResultColumn& c : S.columns) {
+    const std::vector<double> v = column(c.name, begin, end);
+    for (std::size_t k = 0; k < n; ++k) std::copy_n(v.begin() + static_cast<long>(k * c.width), c.width, out.begin() + static_cast<long>(k * width + o));
+    o += c.width;
+  }
+  return out;
+}
+
+std::vector<double> ResultsReader::wall_seconds(std::size_t begin, std::size_t end) const {
+  std::vector<double> out(end - begin, std::numeric_limits<double>::quiet_NaN());
+  if (!exists(impl_->file, "results/wall_seconds")) return out;
+  H5Handle d = checked_handle(H5Dopen2(impl_->file, "results/wall_seconds", H5P_DEFAULT), H5Dclose, "open results/wall_seconds");
+  read_rows_of(d, H5T_NATIVE_DOUBLE, begin, end, out.data());
+  return out;
+}
+
+std::vector<std::string> ResultsReader::messages(std::size_t begin, std::size_t end) const {
+  std::vector<std::string> out(end - begin);
+  if (!exists(impl_->file, "results/message")) return out;
+  H5Handle t = fixed_string_type(kMessageLength);
+  std::vector<char> buf((end - begin) * kMessageLength);
+  H5Handle d = checked_handle(H5Dopen2(impl_->file, "results/message", H5P_DEFAULT), H5Dclose, "open results/message");
+  read_rows_of(d, t, begin, end, buf.data());
+  for (std::size_t k = 0; k < out.size(); ++k)
+    out[k] = std::string(buf.data() + k * kMessageLength, strnlen(buf.data() + k * kMessageLength, kMessageLength));
+  return out;
 }
 
 SensitivityContents read_sensitivity(const std::filesystem::path& path) {

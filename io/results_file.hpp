@@ -13,6 +13,7 @@
 // format 1 read as format 2 with stop_event "" and kind "lunar".
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -75,7 +76,13 @@ struct ResultsLayout {
   std::size_t n_samples = 0;
   std::vector<InputColumn> inputs;
   std::vector<std::string> grid_axes;          // key names
-  std::vector<std::vector<int>> grid_index;    // [sample][axis]
+  std::vector<std::vector<int>> grid_index;    // [sample][axis] (or from input_rows)
+  // When set: fills samples [begin, end) of every input column whose `values` are empty
+  // (inputs[column][k - begin], in `inputs` order) and of grid_index ([k - begin][axis];
+  // one zero column without axes), so the writer creates /inputs block by block.
+  std::function<void(std::size_t begin, std::size_t end, std::vector<std::vector<double>>& inputs,
+                     std::vector<std::int32_t>& grid_index)>
+      input_rows;
   ResultSchema schema;                         // the kind's columns
   std::vector<std::string> trajectory_vars;    // the campaign's choice among schema.trajectory
   std::vector<double> time_days;               // trajectory output times
@@ -101,8 +108,14 @@ class ResultsWriter {
   //
   // Writes a finished row's data; its status becomes visible at the next checkpoint().
   void write(const SampleRow& row);
-  // Makes every row written so far final for readers: data flushed first, then statuses.
+  // Makes every row written so far final for readers: data stored and flushed first, then
+  // statuses. Rows are buffered until then and stored as blocks (one HDF5 call per dataset).
   void checkpoint();
+  // The stored statuses and scalar values (row-major [row][schema row width]) of rows
+  // [begin, end), read back for statistics computed in blocks (after a checkpoint).
+  std::vector<std::int8_t> read_statuses(std::size_t begin, std::size_t end);
+  std::vector<double> read_values(std::size_t begin, std::size_t end);
+  std::vector<double> read_column(const std::string& name, std::size_t begin, std::size_t end);  // [row][width]
   // Fills /statistics datasets by name (values row-major over their dims), and /sensitivity
   // datasets by their path below it ("<column>/<dataset>").
   void write_statistics(const std::map<std::string, std::vector<double>>& values);
@@ -113,7 +126,7 @@ class ResultsWriter {
 
  private:
   struct Impl;
-  static void write_row_data(Impl& I, const SampleRow& row);
+  static void store_pending(Impl& I);
   std::unique_ptr<Impl> impl_;
 };
 
@@ -143,6 +156,30 @@ struct ResultsContents {
 };
 ResultsContents read_results(const std::filesystem::path& path, const ResultSchema& schema,
                              bool trajectories);
+
+// A results file read in blocks of samples (summaries and statistics of 10^7-sample files
+// without all rows in memory). Opened like read_results (SWMR reader when possible); a column
+// the file lacks reads as its blank value.
+class ResultsReader {
+ public:
+  ResultsReader(const std::filesystem::path& path, const ResultSchema& schema);
+  ~ResultsReader();
+  ResultsReader(const ResultsReader&) = delete;
+  ResultsReader& operator=(const ResultsReader&) = delete;
+  const RootAttributes& attrs() const;
+  std::size_t n_samples() const;
+  std::vector<std::string> input_names() const;  // /inputs/<key> in name order (grid_index excluded)
+  std::vector<double> input(const std::string& name, std::size_t begin, std::size_t end) const;
+  std::vector<std::int8_t> statuses(std::size_t begin, std::size_t end) const;
+  std::vector<double> column(const std::string& name, std::size_t begin, std::size_t end) const;  // [row][width]
+  std::vector<double> values(std::size_t begin, std::size_t end) const;  // [row][schema row width]
+  std::vector<double> wall_seconds(std::size_t begin, std::size_t end) const;
+  std::vector<std::string> messages(std::size_t begin, std::size_t end) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 // /sensitivity of a results file (empty `inputs` when the campaign had none): the input
 // names and every index dataset keyed "<column>/<dataset>", row-major [grid..., input].

@@ -20,6 +20,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr char kMagic[] = "perilune-row-journal 1\n";
+constexpr std::size_t kRowsPerRecord = 4096;  // rows of one record when the journal starts with many
 
 std::uint32_t crc_of(const char* p, std::size_t n) {
   return static_cast<std::uint32_t>(crc32(0L, reinterpret_cast<const Bytef*>(p), static_cast<uInt>(n)));
@@ -65,7 +66,10 @@ RowJournal::RowJournal(const fs::path& path, const std::string& campaign_sha256,
   fd_ = ::open(tmp.c_str(), O_CREAT | O_TRUNC | O_WRONLY | O_CLOEXEC, 0644);
   if (fd_ < 0) throw WriteError(tmp, errno, "create the row journal");
   buffer_ = header(campaign_sha256);
-  for (const SampleRow& r : initial) append(r);
+  for (const SampleRow& r : initial) {
+    append(r);
+    if (raw_.rows() == kRowsPerRecord) seal();
+  }
   try {
     sync();
   } catch (...) {
@@ -90,24 +94,31 @@ RowJournal::~RowJournal() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-void RowJournal::append(const SampleRow& row) {
-  const std::vector<char> raw = encode_rows(std::span<const SampleRow>(&row, 1));
+void RowJournal::append(const SampleRow& row) { raw_.add(row); }
+
+// The buffered rows as one record: deflated together (zlib's set-up costs more than a small
+// row, and rows of one campaign compress well against each other).
+void RowJournal::seal() {
+  if (raw_.rows() == 0) return;
+  const std::size_t rows = raw_.rows();
+  const std::vector<char> raw = raw_.take();
   uLongf stored = compressBound(static_cast<uLong>(raw.size()));
   std::vector<char> z(stored);
   if (compress2(reinterpret_cast<Bytef*>(z.data()), &stored, reinterpret_cast<const Bytef*>(raw.data()),
                 static_cast<uLong>(raw.size()), 1) != Z_OK)
-    throw std::runtime_error("row journal: zlib could not deflate a row");
+    throw std::runtime_error("row journal: zlib could not deflate a block of rows");
   ByteWriter w;
   w.put(static_cast<std::uint32_t>(stored));
   w.put(static_cast<std::uint32_t>(raw.size()));
   w.put(crc_of(z.data(), stored));
   buffer_.insert(buffer_.end(), w.data().begin(), w.data().end());
   buffer_.insert(buffer_.end(), z.begin(), z.begin() + static_cast<std::ptrdiff_t>(stored));
-  ++buffered_rows_;
+  buffered_rows_ += rows;
 }
 
 void RowJournal::sync() {
   if (fd_ < 0) throw std::logic_error("row journal " + path_.string() + " is closed");
+  seal();
   if (!write_fully(fd_, buffer_.data(), buffer_.size()) || ::fdatasync(fd_) != 0) {
     const int err = errno;
     // Cut a torn record off (best effort: the reader ignores one anyway).

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "io/sample_row.hpp"
+#include "io/sample_row_codec.hpp"
 
 namespace perilune::io {
 
@@ -51,6 +52,8 @@ class RowJournal {
  private:
   std::filesystem::path path_;
   int fd_ = -1;
+  void seal();  // the rows appended since the last record become one record in buffer_
+  RowEncoder raw_;
   std::vector<char> buffer_;
   std::size_t buffered_rows_ = 0, synced_rows_ = 0;
   long long synced_bytes_ = 0;

@@ -11,11 +11,24 @@
 #include <stdexcept>
 #include <vector>
 
+#include "io/byte_buffer.hpp"
 #include "io/sample_row.hpp"
 
 namespace perilune::io {
 
 std::vector<char> encode_rows(std::span<const SampleRow> rows);
+// The same message built one row at a time (the row journal's blocks): take() returns what
+// encode_rows would for the rows added since the last take().
+class RowEncoder {
+ public:
+  void add(const SampleRow& row);
+  std::vector<char> take();
+  std::size_t rows() const { return rows_; }
+
+ private:
+  ByteWriter w_;
+  std::size_t rows_ = 0;
+};
 // Throws std::runtime_error on a truncated or malformed buffer.
 std::vector<SampleRow> decode_rows(std::span<const char> bytes);
 

@@ -27,6 +27,10 @@ class WriteError : public std::runtime_error {
   int os_error_ = 0;
 };
 
+// Writes a small text file (a tuned campaign, a JSON report) to a temporary name and renames
+// it into place, so a failure leaves the old file or none, never half of one. Throws WriteError.
+void write_text_file(const std::filesystem::path& path, const std::string& text);
+
 // "No space left on device (ENOSPC)" for errno 28.
 std::string describe_os_error(int err);
 

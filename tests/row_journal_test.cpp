@@ -80,14 +80,21 @@ TEST(RowJournal, RowsRoundTripBitForBitWithEveryStatus) {
   fs::remove_all(dir);
 }
 
-// A record torn by a crash or a failed write, or damaged later, ends the journal there: the
-// whole records before it are read, nothing after it.
+// A record (the rows of one sync) torn by a crash or a failed write, or damaged later, ends
+// the journal there: the whole records before it are read, nothing after it.
 TEST(RowJournal, TornOrCorruptTailIsCutAtTheLastWholeRecord) {
   const fs::path dir = perilune::testing::temp_dir("journal-torn");
   const fs::path p = dir / "t.h5.journal";
   std::vector<io::SampleRow> rows;
   for (std::size_t k = 0; k < 5; ++k) rows.push_back(row(k, io::SampleStatus::kImpact, 200));
-  { io::RowJournal j(p, kSha, rows); }
+  auto write_one_record_per_row = [&] {
+    io::RowJournal j(p, kSha, {});
+    for (const io::SampleRow& r : rows) {
+      j.append(r);
+      j.sync();  // one record per sync
+    }
+  };
+  write_one_record_per_row();
   const auto full = fs::file_size(p);
   fs::resize_file(p, full - 7);  // the last record torn
   io::JournalContents got = io::read_journal(p);
@@ -95,7 +102,7 @@ TEST(RowJournal, TornOrCorruptTailIsCutAtTheLastWholeRecord) {
   for (std::size_t k = 0; k < 4; ++k) expect_equal(got.rows[k], rows[k]);
   EXPECT_GT(got.ignored_bytes, 0u);
 
-  { io::RowJournal j(p, kSha, rows); }
+  write_one_record_per_row();
   {  // one flipped bit in the middle of the file: the record holding it and the rest go
     std::fstream f(p, std::ios::in | std::ios::out | std::ios::binary);
     f.seekp(static_cast<std::streamoff>(full / 2));

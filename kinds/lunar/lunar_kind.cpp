@@ -200,6 +200,10 @@ void LunarKind::parse(const toml::table& root, CampaignParser& p, Scenario& s) {
     if (tb.get("e_fraction_bound")) p.read_numeric(tb, "output", "e_fraction_bound", s);
   }
   complete(s);
+  // Built once: every sample's row is laid out by it (building it per sample cost more than
+  // flying a short sample).
+  schema_ = std::make_shared<const io::ResultSchema>(
+      lunar_schema(settings_.histogram, settings_.law == "deadband" ? settings_.max_maneuvers : 0));
 }
 
 void LunarKind::complete(Scenario& s) const {
@@ -259,7 +263,7 @@ void LunarKind::check(const Scenario& sc, const CampaignParser& p) const {
 void LunarKind::check_campaign(const Campaign&, const CampaignParser&) const {}
 
 io::ResultSchema LunarKind::schema(const Campaign&) const {
-  return lunar_schema(settings_.histogram, settings_.law == "deadband" ? settings_.max_maneuvers : 0);
+  return schema_ ? *schema_ : lunar_schema(settings_.histogram, settings_.law == "deadband" ? settings_.max_maneuvers : 0);
 }
 
 std::vector<std::string> LunarKind::default_trajectory() const {
@@ -367,7 +371,7 @@ void LunarKind::finish(const Campaign& c, const std::filesystem::path& results) 
 io::SampleRow LunarKind::fly(const Campaign& c, const campaigns::KindModels& m, const Scenario& s, std::size_t index,
                              const std::atomic<bool>* cancel, bool trajectories) const {
   const LunarOutcome o = fly_scenario(c, dynamic_cast<const LunarModels&>(m), lunar_inputs(s), index, cancel, trajectories);
-  return to_row(o, schema(c));
+  return schema_ ? to_row(o, *schema_) : to_row(o, schema(c));
 }
 
 }  // namespace perilune::lunar

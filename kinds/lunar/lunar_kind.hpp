@@ -3,6 +3,8 @@
 // (models/lunar_dynamics.hpp), kept by a maintenance strategy ([control] law: "none",
 // "liu2022"), flown to impact or max_days. The adapter between the generic campaign engine
 // and the lunar models: keys and sections, column table, cost, models, fly.
+#include <memory>
+
 #include "campaigns/mission_kind.hpp"
 #include "kinds/lunar/lunar_inputs.hpp"
 
@@ -38,6 +40,7 @@ class LunarKind final : public campaigns::MissionKind {
 
  private:
   LunarSettings settings_;
+  std::shared_ptr<const io::ResultSchema> schema_;  // of settings_, set by parse
 };
 
 }  // namespace perilune::lunar

@@ -62,7 +62,8 @@ liu="$presets/liu2022-fig13-14-lifetime-maps-quick.toml"
 if [ $can_mount -eq 1 ]; then
   echo "1. disk full mid-run"
   disk 400k
-  "$bin" run "$moon" --out "$mnt/a.h5" --threads 1 --progress none > /dev/null 2> "$dir/1.log"; rc=$?
+  # A checkpoint after every sample, so the disk fills between two of them, mid-run.
+  "$bin" run "$moon" --out "$mnt/a.h5" --threads 1 --progress none --checkpoint-seconds 0 > /dev/null 2> "$dir/1.log"; rc=$?
   [ $rc -eq 4 ] || fail "case 1: exit $rc, expected 4"
   expect_failure "$dir/1.log" "No space left on device (ENOSPC)"
   safe=$(safe_count "$dir/1.log"); [ "${safe:-0}" -gt 0 ] || fail "case 1: no sample was safe before the disk filled; make the disk larger"
@@ -98,7 +99,7 @@ if [ $can_mount -eq 1 ]; then
   echo "5. a shard into a full disk, resumed, merged"
   "$bin" run "$moon" --out "$dir/s2.h5" --shard 2/2 --threads 1 --progress none > /dev/null 2>&1 || fail "shard 2/2"
   disk 300k
-  "$bin" run "$moon" --out "$mnt/s1.h5" --shard 1/2 --threads 1 --progress none > /dev/null 2> "$dir/5.log"; rc=$?
+  "$bin" run "$moon" --out "$mnt/s1.h5" --shard 1/2 --threads 1 --progress none --checkpoint-seconds 0 > /dev/null 2> "$dir/5.log"; rc=$?
   [ $rc -eq 4 ] || fail "case 5: exit $rc, expected 4"
   expect_failure "$dir/5.log" "No space left on device (ENOSPC)"
   grep -q -- "--shard 1/2 .*--resume" "$dir/5.log" || fail "case 5: the way on lost --shard"
@@ -125,7 +126,7 @@ if [ $can_mount -eq 1 ] && command -v "${MPIEXEC:-mpirun}" > /dev/null 2>&1; the
   echo "7. MPI: rank 0 writes into a full disk"
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl_vader_single_copy_mechanism=none
   disk 400k
-  timeout 120 "${MPIEXEC:-mpirun}" --oversubscribe -n 3 "$bin" run "$moon" --out "$mnt/e.h5" --threads 1 --progress none \
+  timeout 120 "${MPIEXEC:-mpirun}" --oversubscribe -n 3 "$bin" run "$moon" --out "$mnt/e.h5" --threads 1 --progress none --checkpoint-seconds 0 \
      > /dev/null 2> "$dir/7.log"; rc=$?
   [ $rc -eq 124 ] && fail "case 7: the MPI job hung after the write failure"
   [ $rc -eq 4 ] || fail "case 7: the MPI job exited $rc, expected 4"
