@@ -57,22 +57,44 @@ std::vector<std::string> grid_scale_names(const Campaign& c) {
   return dims;
 }
 
+namespace {
+
+// Neumaier's compensated sum: within about one rounding of the exact sum whatever the count
+// (a plain sum of 10^7 equal values drifts by ~1e-10 relative, which shows as a spurious std).
+class CompensatedSum {
+ public:
+  void add(double v) {
+    const double t = sum_ + v;
+    c_ += std::abs(sum_) >= std::abs(v) ? (sum_ - t) + v : (v - t) + sum_;
+    sum_ = t;
+  }
+  double value() const { return sum_ + c_; }
+
+ private:
+  double sum_ = 0.0, c_ = 0.0;
+};
+
+double mean_of(const std::vector<double>& x) {
+  CompensatedSum s;
+  for (double v : x) s.add(v);
+  return s.value() / static_cast<double>(x.size());
+}
+
+}  // namespace
+
 Interval mean_interval(const std::vector<double>& x) {
   if (x.empty()) return {kNaN, kNaN, kNaN};
-  double m = 0;
-  for (double v : x) m += v;
-  m /= static_cast<double>(x.size());
+  const double m = mean_of(x);
   const double half = x.size() > 1 ? kZ * standard_deviation(x) / std::sqrt(static_cast<double>(x.size())) : kNaN;
   return {m, m - half, m + half};
 }
 
 double standard_deviation(const std::vector<double>& x) {
   if (x.size() < 2) return kNaN;
-  double m = 0, s = 0;
-  for (double v : x) m += v;
-  m /= static_cast<double>(x.size());
-  for (double v : x) s += (v - m) * (v - m);
-  return std::sqrt(s / static_cast<double>(x.size() - 1));
+  const double m = mean_of(x);
+  CompensatedSum s;
+  for (double v : x) s.add((v - m) * (v - m));
+  return std::sqrt(s.value() / static_cast<double>(x.size() - 1));
 }
 
 Interval quantile_interval(std::vector<double> x, double q) {
@@ -181,15 +203,16 @@ std::map<std::string, std::vector<double>> compute_statistics(const Campaign& c,
 }
 
 std::map<std::string, std::vector<double>> compute_statistics(const Campaign& c, const io::ResultSchema& schema,
-                                                              const RowSource& src) {
+                                                              const RowSource& src, std::size_t block) {
+  block = std::max<std::size_t>(block, 1);
   const StatisticsSpec spec = c.kind->statistics();
   std::map<std::string, std::vector<double>> out = compute_sensitivity(c, src);
   const std::size_t points = c.grid_point_count(), N = c.dispersion.samples_per_point;
   const bool dispersed = N > 1;
   // Over the base grid's samples (refinement candidates are not on the grid the maps are
   // over), grid point by grid point (its N samples are consecutive), read in blocks of
-  // whole grid points of at most kRowBlock samples - or one grid point when it has more.
-  const std::size_t per_block = std::max<std::size_t>(1, kRowBlock / std::max<std::size_t>(N, 1));
+  // whole grid points of at most block samples - or one grid point when it has more.
+  const std::size_t per_block = std::max<std::size_t>(1, block / std::max<std::size_t>(N, 1));
   for (const std::string& name : spec.metrics) {
     out[name].assign(points, kNaN);
     if (dispersed)
@@ -231,8 +254,8 @@ std::map<std::string, std::vector<double>> compute_statistics(const Campaign& c,
     // Proportions test whole rows: counted in sub-blocks, so one huge grid point fits too.
     for (std::size_t g = g0; g < g1; ++g) {
       std::vector<std::size_t> n(spec.proportions.size(), 0), k(spec.proportions.size(), 0);
-      for (std::size_t b = g * N; b < (g + 1) * N; b += kRowBlock) {
-        for (const io::SampleRow& r : src.rows(b, std::min((g + 1) * N, b + kRowBlock))) {
+      for (std::size_t b = g * N; b < (g + 1) * N; b += block) {
+        for (const io::SampleRow& r : src.rows(b, std::min((g + 1) * N, b + block))) {
           if (!ok(r.index)) continue;
           for (std::size_t p = 0; p < spec.proportions.size(); ++p) {
             ++n[p];
@@ -260,8 +283,8 @@ std::map<std::string, std::vector<double>> compute_statistics(const Campaign& c,
   const std::size_t key = grouped ? c.key_index(spec.group_key) : 0;
   std::vector<double> times, level_of;
   std::vector<bool> events;
-  for (std::size_t b = 0; b < base; b += kRowBlock) {
-    const std::size_t e = std::min(base, b + kRowBlock);
+  for (std::size_t b = 0; b < base; b += block) {
+    const std::size_t e = std::min(base, b + block);
     const std::vector<io::SampleStatus> st = src.statuses(b, e);
     const std::vector<double> t = src.column(spec.survival_column, b, e);
     for (std::size_t k = b; k < e; ++k) {

@@ -46,11 +46,11 @@ SurvivalCurve kaplan_meier(const std::vector<double>& times, const std::vector<b
 void plan_statistics(const Campaign& c, io::ResultsLayout& layout);
 // Their values from the final rows (indexed by sample; pending or failed rows are skipped),
 // read from `src` in blocks of grid points (campaigns/row_source.hpp). Memory: one block of
-// at most kRowBlock samples, or the samples of one grid point when it has more (its
+// at most `block` samples, or the samples of one grid point when it has more (its
 // quantiles are exact: the values are sorted), plus 9 bytes per base sample for the
 // Kaplan-Meier curve.
 std::map<std::string, std::vector<double>> compute_statistics(const Campaign& c, const io::ResultSchema& schema,
-                                                              const RowSource& src);
+                                                              const RowSource& src, std::size_t block = kRowBlock);
 // The same from rows in memory (merge, tests).
 std::map<std::string, std::vector<double>> compute_statistics(const Campaign& c, const io::ResultSchema& schema,
                                                               const std::vector<io::SampleRow>& rows);

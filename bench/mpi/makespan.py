@@ -11,11 +11,19 @@ recorded (/results/wall_seconds), simulated for W workers of one core each.
   here, so index order), one at a time to whichever worker is free, each hand-out costing
   --overhead-us of coordinator time (measured: bench/mpi/coordinator_overhead.sh).
 
-The measured wall time of every sample is its cost in both schemes, so the comparison is the
-scheduling alone. Prints, per W: static and dynamic makespans, their ratio, and the lower bound
-max(total / W, longest sample).
+- the writer: rank 0 stores every row; each costs --writer-us (measured: the "mpi:" line of
+  bench/mpi/coordinator_overhead.sh, "writer ... us per sample"). Rows queue for the single
+  writer as they finish, so the job ends when the last row is stored. With the dispatcher and the
+  writer on rank 0 one after the other per sample, rank 0 saturates at
+  W* = mean sample wall / (overhead + writer) workers: beyond it, more cores do not help.
 
-Usage: makespan.py RESULTS.h5 [--workers 4,16,64,256] [--overhead-us 10]"""
+The measured wall time of every sample is its cost in both schemes, so the comparison is the
+scheduling alone. Prints, per W: static and dynamic makespans (dynamic including the writer),
+their ratio, the lower bound max(total / W, longest sample, n x rank-0 cost), and the
+saturation point W*.
+
+Usage: makespan.py RESULTS.h5 [--workers 4,16,64,256] [--overhead-us 10] [--writer-us 5]
+       [--repeat K]   (the campaign's samples K times over, e.g. a 10^6-sample dispersion)"""
 import argparse
 import heapq
 import sys
@@ -24,11 +32,30 @@ import h5py
 import numpy as np
 
 
+def writer_makespan(wall, w, dispatch, write):
+    """Dynamic batches with the finished rows queued for one writer."""
+    free = [(0.0, k) for k in range(w)]
+    heapq.heapify(free)
+    coordinator = 0.0
+    done = []
+    for x in wall:
+        t, k = heapq.heappop(free)
+        coordinator = max(coordinator, t) + dispatch
+        heapq.heappush(free, (coordinator + x, k))
+        done.append(coordinator + x)
+    writer = 0.0
+    for t in sorted(done):
+        writer = max(writer, t) + write
+    return writer
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("file")
     p.add_argument("--workers", default="4,16,64,256")
     p.add_argument("--overhead-us", type=float, default=10.0)
+    p.add_argument("--writer-us", type=float, default=0.0)
+    p.add_argument("--repeat", type=int, default=1)
     a = p.parse_args()
     with h5py.File(a.file, "r") as f:
         wall = f["results/wall_seconds"][...].astype(float)
@@ -39,9 +66,13 @@ def main():
                          "round-robin; this simulation covers equal expected costs only")
     if (status == 0).any():
         sys.exit(f"{a.file}: {int((status == 0).sum())} samples pending; simulate a finished campaign")
+    wall = np.tile(wall, a.repeat)
     n = wall.size
-    print(f"{a.file}: {n} samples, wall per sample median {np.median(wall):.2f} s, max {wall.max():.2f} s, "
+    rank0 = (a.overhead_us + a.writer_us) * 1e-6
+    print(f"{a.file}: {n} samples, wall per sample median {np.median(wall):.3g} s, max {wall.max():.3g} s, "
           f"total {wall.sum():.0f} core-s")
+    print(f"rank 0 per sample: dispatch {a.overhead_us:g} us + writer {a.writer_us:g} us; it saturates at "
+          f"W* = {wall.mean() / rank0:.0f} workers" if rank0 > 0 else "rank 0 cost not given")
     print("| workers | static shards [s] | dynamic batches [s] | static / dynamic | lower bound [s] |")
     print("|---|---|---|---|---|")
     for w in (int(x) for x in a.workers.split(",")):
@@ -53,8 +84,11 @@ def main():
             t, k = heapq.heappop(free)
             coordinator = max(coordinator, t) + a.overhead_us * 1e-6
             heapq.heappush(free, (coordinator + x, k))
+        # The writer stores rows in the order they finish, one at a time.
         dynamic = max(t for t, _ in free)
-        bound = max(wall.sum() / w, wall.max())
+        if a.writer_us > 0:
+            dynamic = writer_makespan(wall, w, a.overhead_us * 1e-6, a.writer_us * 1e-6)
+        bound = max(wall.sum() / w, wall.max(), n * rank0)
         print(f"| {w} | {static:.0f} | {dynamic:.0f} | {static / dynamic:.2f} | {bound:.0f} |")
 
 
