@@ -89,7 +89,7 @@ def main():
         if a.writer_us > 0:
             dynamic = writer_makespan(wall, w, a.overhead_us * 1e-6, a.writer_us * 1e-6)
         bound = max(wall.sum() / w, wall.max(), n * rank0)
-        print(f"| {w} | {static:.0f} | {dynamic:.0f} | {static / dynamic:.2f} | {bound:.0f} |")
+        print(f"| {w} | {static:.3g} | {dynamic:.3g} | {static / dynamic:.2f} | {bound:.3g} |")
 
 
 if __name__ == "__main__":
