@@ -184,57 +184,90 @@ class FileLock {
   int fd_ = -1;
 };
 
-// Final rows of a previous run of the same campaign: the file, its row journal and a resume
-// source left by an interrupted resume. A file the journal covers may be unreadable (torn by a
-// failed write): it is rebuilt from the journal, with a note.
-std::vector<io::SampleRow> rows_to_resume(const Campaign& c, const io::ResultSchema& schema, const fs::path& out,
-                                          const fs::path& source, std::ostream& log) {
-  std::map<std::size_t, io::SampleRow> rows;
-  bool any = false;
+// Where --resume takes the final rows of a previous run of the same campaign from: the row
+// journal, a resume source left by an interrupted resume, and the file. Checked (headers and
+// campaign hashes) before anything is replaced. A file the journal covers may be unreadable
+// (torn by a failed write): it is rebuilt from the journal, with a note.
+struct ResumeSources {
+  bool journal = false;
+  std::vector<fs::path> files;  // readable results files of this campaign, in reading order
+};
+
+ResumeSources resume_sources(const Campaign& c, const io::ResultSchema& schema, const fs::path& out, const fs::path& source,
+                             std::ostream& log) {
+  ResumeSources rs;
   const fs::path journal = io::journal_path(out);
-  const bool have_journal = fs::exists(journal);
-  if (have_journal) {
-    io::JournalContents j;
+  if (fs::exists(journal)) {
+    std::string sha;
     try {
-      j = io::read_journal(journal);
+      sha = io::JournalReader(journal).campaign_sha256();
     } catch (const std::exception& e) {
       throw RunRefused(std::string("cannot resume: ") + e.what() + "; move it away to resume from " + out.string() + " alone");
     }
-    if (j.campaign_sha256 != c.sha256)
-      throw RunRefused("cannot resume: " + journal.string() + " belongs to a campaign with sha256 " + j.campaign_sha256.substr(0, 12) +
-                       ", but " + c.path.string() + " has sha256 " + c.sha256.substr(0, 12) + "; use --overwrite to start again");
-    any = true;
-    for (io::SampleRow& r : j.rows)
-      if (r.status != io::SampleStatus::kPending) rows.emplace(r.index, std::move(r));
+    if (sha != c.sha256)
+      throw RunRefused("cannot resume: " + journal.string() + " belongs to a campaign with sha256 " + sha.substr(0, 12) + ", but " +
+                       c.path.string() + " has sha256 " + c.sha256.substr(0, 12) + "; use --overwrite to start again");
+    rs.journal = true;
   }
-  const std::size_t from_journal = rows.size();
   for (const fs::path& p : {source, out}) {
     if (!fs::exists(p)) continue;
-    io::ResultsContents prev;
+    std::string sha, name;
     try {
-      prev = io::read_results(p, schema, true);
+      const io::ResultsReader reader(p, schema);
+      reader.statuses(0, reader.n_samples());  // readable through to the rows
+      sha = reader.attrs().get("campaign_sha256");
+      name = reader.attrs().get("campaign_name");
     } catch (const std::exception& e) {
       if (p == out && fs::exists(source)) continue;  // a half-created file from an interrupted resume
-      if (have_journal) {
+      if (rs.journal) {
         log << "note: " << p.string() << " is unreadable (" << e.what() << "); rebuilding it from its journal "
-            << journal.string() << " (" << from_journal << " final rows)\n";
+            << journal.string() << "\n";
         continue;
       }
       throw RunRefused("cannot resume from " + p.string() + ": " + e.what());
     }
-    if (prev.attrs.get("campaign_sha256") != c.sha256) {
-      throw RunRefused("cannot resume: " + p.string() + " holds campaign '" + prev.attrs.get("campaign_name") +
-                       "' with sha256 " + prev.attrs.get("campaign_sha256").substr(0, 12) + ", but " + c.path.string() +
-                       " has sha256 " + c.sha256.substr(0, 12) + "; use --overwrite to start again");
+    if (sha != c.sha256) {
+      throw RunRefused("cannot resume: " + p.string() + " holds campaign '" + name + "' with sha256 " + sha.substr(0, 12) +
+                       ", but " + c.path.string() + " has sha256 " + c.sha256.substr(0, 12) + "; use --overwrite to start again");
     }
-    any = true;
-    for (io::SampleRow& r : prev.rows)
-      if (r.status != io::SampleStatus::kPending) rows.emplace(r.index, std::move(r));
+    rs.files.push_back(p);
   }
-  if (!any) throw RunRefused("cannot resume: " + out.string() + " does not exist");
-  std::vector<io::SampleRow> v;
-  for (auto& [k, r] : rows) v.push_back(std::move(r));
-  return v;
+  if (!rs.journal && rs.files.empty()) throw RunRefused("cannot resume: " + out.string() + " does not exist");
+  return rs;
+}
+
+// Hands every final row of the sources to `take` once (the journal first, then the files in
+// order; the first copy of a row wins), reading a journal record or a block of rows at a time.
+// Returns how many. With trajectories false, rows come without them (counting).
+std::size_t for_each_reused(const ResumeSources& rs, const fs::path& out, const io::ResultSchema& schema, std::size_t n,
+                            bool trajectories, const std::function<void(const io::SampleRow&)>& take) {
+  std::vector<char> seen(n, 0);
+  std::size_t count = 0;
+  auto offer = [&](const io::SampleRow& r) {
+    if (r.status == io::SampleStatus::kPending || r.index >= n || seen[r.index]) return;
+    seen[r.index] = 1;
+    ++count;
+    take(r);
+  };
+  if (rs.journal) {
+    io::JournalReader j(io::journal_path(out));
+    std::vector<io::SampleRow> rows;
+    while (j.next(rows))
+      for (const io::SampleRow& r : rows) offer(r);
+  }
+  for (const fs::path& p : rs.files) {
+    const io::ResultsReader reader(p, schema);
+    const std::size_t m = std::min(n, reader.n_samples());
+    for (std::size_t b = 0; b < m; b += kRowBlock) {
+      const std::size_t e = std::min(m, b + kRowBlock);
+      const std::vector<std::int8_t> st = reader.statuses(b, e);
+      bool any = false;
+      for (std::size_t k = b; k < e; ++k) any |= st[k - b] != 0 && !seen[k];
+      if (!any) continue;
+      for (const io::SampleRow& r : reader.rows(b, e, trajectories)) offer(r);
+    }
+  }
+  return count;
 }
 
 }  // namespace
@@ -280,7 +313,8 @@ constexpr std::size_t kCheckpointRows = 16384;
 // statistics. Every final row goes to the journal and the file; a checkpoint syncs the journal
 // first. A WriteError stops the samples in flight (`stop`) before it leaves.
 void run_samples(const Campaign& c, const KindModels& m, const RunOptions& o, std::ostream& log, std::atomic<bool>& stop,
-                 std::chrono::steady_clock::time_point t0, const io::ResultSchema& schema, std::vector<io::SampleRow> reused,
+                 std::chrono::steady_clock::time_point t0, const io::ResultSchema& schema,
+                 const std::function<void(const std::function<void(const io::SampleRow&)>&)>& reuse,
                  io::RowJournal& journal, io::ResultsWriter& writer, RunSummary& sum) {
   // Only which samples are final is kept: statistics and refinement read the rows back from
   // the file in blocks (campaigns/row_source.hpp), so memory does not grow with the rows.
@@ -300,12 +334,20 @@ void run_samples(const Campaign& c, const KindModels& m, const RunOptions& o, st
     journal.sync();
     writer.checkpoint();
   };
-  for (const io::SampleRow& r : reused) {
-    writer.write(r);  // already in the journal
-    keep(r);
+  if (reuse) {
+    // The previous run's rows, block by block into the new journal and the new file; then the
+    // new journal replaces the old one, and the resume source can go.
+    std::size_t since = 0;
+    reuse([&](const io::SampleRow& r) {
+      store(r);
+      if (++since == kCheckpointRows) {
+        checkpoint();
+        since = 0;
+      }
+    });
+    sum.n_reused = n_final;
+    journal.commit();
   }
-  sum.n_reused = reused.size();
-  reused.clear();
   writer.checkpoint();
   if (o.resume) fs::remove(o.out.string() + ".resume-source");
 
@@ -447,27 +489,42 @@ RunSummary run_campaign(const Campaign& c, const KindModels& m, const RunOptions
   io::ResultsLayout layout = make_layout(c, &m);
   layout.fixed = o.extra;
   const io::ResultSchema& schema = layout.schema;
-  std::vector<io::SampleRow> reused;
+  ResumeSources sources;
+  std::size_t n_reused = 0;  // safe in the sources until the new journal holds them
   if (o.resume) {
-    reused = rows_to_resume(c, schema, o.out, source, log);
-    log << "resume: " << reused.size() << " of " << sum.n_samples << " samples already final in " << o.out.string()
+    sources = resume_sources(c, schema, o.out, source, log);
+    n_reused = for_each_reused(sources, o.out, schema, sum.n_samples, false, [](const io::SampleRow&) {});
+    log << "resume: " << n_reused << " of " << sum.n_samples << " samples already final in " << o.out.string()
         << " and its journal; they are not flown again\n";
   } else if (fs::exists(o.out) && !o.overwrite) {
     throw RunRefused(o.out.string() + " exists; pass --resume to continue it or --overwrite to replace it");
   }
-  const std::size_t n_reused = reused.size();  // safe in the sources until the journal holds them
   std::atomic<bool> local_stop{false};
   std::atomic<bool>& stop = o.cancel ? *o.cancel : local_stop;
 
   std::optional<io::RowJournal> journal;
   std::optional<io::ResultsWriter> writer;
   try {
-    // The journal first, complete with the rows being reused, so that the file (and a resume
-    // source) can be replaced below without anything computed existing in one place only.
-    journal.emplace(io::journal_path(o.out), c.sha256, reused);
-    if (o.resume && !fs::exists(source) && fs::exists(o.out)) fs::rename(o.out, source);
+    // The journal first. A resume copies the reused rows into a new one (a temporary until
+    // every row is in it) while it copies them into the new file: the old journal, file and
+    // resume source stay until then, so nothing computed exists in one place only.
+    if (o.resume) {
+      journal.emplace(io::journal_path(o.out), c.sha256, io::RowJournal::Deferred{});
+      const auto at = std::find(sources.files.begin(), sources.files.end(), o.out);
+      if (at != sources.files.end() && !fs::exists(source)) {
+        fs::rename(o.out, source);
+        *at = source;
+      }
+    } else {
+      journal.emplace(io::journal_path(o.out), c.sha256, std::span<const io::SampleRow>{});
+    }
     writer.emplace(o.out, layout, o.resume || o.overwrite);
-    run_samples(c, m, o, log, stop, t0, schema, std::move(reused), *journal, *writer, sum);
+    std::function<void(const std::function<void(const io::SampleRow&)>&)> reuse;
+    if (o.resume)
+      reuse = [&](const std::function<void(const io::SampleRow&)>& take) {
+        for_each_reused(sources, o.out, schema, sum.n_samples, true, take);
+      };
+    run_samples(c, m, o, log, stop, t0, schema, reuse, *journal, *writer, sum);
     journal->sync();
     writer->close();
     c.kind->finish(c, o.out);
@@ -476,7 +533,7 @@ RunSummary run_campaign(const Campaign& c, const KindModels& m, const RunOptions
     stop.store(true);
     if (writer) writer->abandon();
     writer.reset();
-    const std::size_t safe = journal ? journal->synced_rows() : n_reused;
+    const std::size_t safe = journal && journal->committed() ? std::max(journal->synced_rows(), n_reused) : n_reused;
     throw RunWriteFailure(e, RunWriteFailure::Stage::kRun, o.out, safe, sum.n_samples);
   }
   sum.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -490,51 +547,69 @@ std::size_t merge_results(const fs::path& out, const std::vector<fs::path>& shar
   const Campaign c = campaign_of_file(first, shards.front());
   io::ResultsLayout layout = make_layout(c, nullptr);
   const io::ResultSchema& schema = layout.schema;
-  std::map<std::size_t, io::SampleRow> rows;
-  // Reading and writing large files takes minutes: progress on the set-up channel.
-  std::unique_ptr<ProgressLine> reading = setup_progress("merge: reading", static_cast<double>(shards.size()), "files");
-  double files_read = 0.0;
+  std::vector<std::unique_ptr<io::ResultsReader>> readers;
   for (const fs::path& p : shards) {
-    io::ResultsContents sc = io::read_results(p, schema, true);
-    if (sc.attrs.get("campaign_sha256") != c.sha256) {
-      throw RunRefused(p.string() + " belongs to another campaign (sha256 " + sc.attrs.get("campaign_sha256").substr(0, 12) +
-                       " vs " + c.sha256.substr(0, 12) + ")");
-    }
-    if (p == shards.front()) {
-      // What the run wrote is authoritative: its root attributes (surrogate description,
-      // gravity checksum, format), its /inputs (tuned weights applied) and /tuning.
-      layout.string_attrs = sc.attrs.strings;
-      layout.number_attrs = sc.attrs.numbers;
-      layout.number_attrs["format_version"] = io::kResultsFormatVersion;
-      layout.string_attrs["kind"] = c.kind->name();
-      std::map<std::string, io::InputColumn> by_name;
-      for (io::InputColumn& col : sc.inputs) by_name[col.name] = std::move(col);
-      for (io::InputColumn& col : layout.inputs) {
-        auto it = by_name.find(col.name);
-        if (it != by_name.end() && it->second.values.size() == layout.n_samples) col.values = std::move(it->second.values);
-      }
-      layout.fixed = std::move(sc.fixed);
-    }
-    for (io::SampleRow& r : sc.rows)
-      if (r.status != io::SampleStatus::kPending) rows.emplace(r.index, std::move(r));
-    if (reading) reading->update(++files_read, std::to_string(rows.size()) + " final rows");
+    readers.push_back(std::make_unique<io::ResultsReader>(p, schema));
+    const std::string sha = readers.back()->attrs().get("campaign_sha256");
+    if (sha != c.sha256)
+      throw RunRefused(p.string() + " belongs to another campaign (sha256 " + sha.substr(0, 12) + " vs " + c.sha256.substr(0, 12) + ")");
   }
-  if (reading) reading->finish(std::to_string(rows.size()) + " final rows");
+  // What the run wrote is authoritative: the first shard's root attributes (surrogate
+  // description, gravity checksum, format), its /inputs (tuned weights applied) and /tuning.
+  const io::ResultsReader& r0 = *readers.front();
+  layout.string_attrs = r0.attrs().strings;
+  layout.number_attrs = r0.attrs().numbers;
+  layout.number_attrs["format_version"] = io::kResultsFormatVersion;
+  layout.string_attrs["kind"] = c.kind->name();
+  layout.fixed = r0.fixed();
+  {
+    const std::vector<std::string> have = r0.input_names();
+    const auto generated = layout.input_rows;
+    std::vector<std::string> names;
+    for (const io::InputColumn& col : layout.inputs) names.push_back(col.name);
+    layout.input_rows = [&r0, have, generated, names, n = r0.n_samples()](std::size_t b, std::size_t e,
+                                                                          std::vector<std::vector<double>>& inputs,
+                                                                          std::vector<std::int32_t>& grid_index) {
+      generated(b, e, inputs, grid_index);
+      for (std::size_t k = 0; k < names.size(); ++k)
+        if (e <= n && std::find(have.begin(), have.end(), names[k]) != have.end()) inputs[k] = r0.input(names[k], b, e);
+    };
+  }
   FileLock lock(out);
-  std::vector<io::SampleRow> finals;
   std::optional<io::ResultsWriter> writer;
+  std::size_t n_final = 0;
   try {
     writer.emplace(out, layout, overwrite);
-    std::unique_ptr<ProgressLine> writing = setup_progress("merge: writing", static_cast<double>(rows.size()), "rows");
-    double written = 0.0;
-    for (auto& [k, r] : rows) {
-      if (writing) writing->update(++written);
-      writer->write(r);
-      r.trajectory.clear();
-      finals.push_back(std::move(r));
+    // Shard by shard, block by block (the first final copy of a row wins), so a merge's memory
+    // does not grow with the rows either. Progress on the set-up channel: large merges take minutes.
+    std::unique_ptr<ProgressLine> line = setup_progress("merge", static_cast<double>(shards.size()), "files");
+    std::vector<char> seen(layout.n_samples, 0);
+    std::size_t since = 0;
+    for (std::size_t s = 0; s < readers.size(); ++s) {
+      const io::ResultsReader& rd = *readers[s];
+      const std::size_t m = std::min(layout.n_samples, rd.n_samples());
+      for (std::size_t b = 0; b < m; b += kRowBlock) {
+        const std::size_t e = std::min(m, b + kRowBlock);
+        const std::vector<std::int8_t> st = rd.statuses(b, e);
+        bool any = false;
+        for (std::size_t k = b; k < e; ++k) any |= st[k - b] != 0 && !seen[k];
+        if (!any) continue;
+        for (const io::SampleRow& r : rd.rows(b, e, true)) {
+          if (r.status == io::SampleStatus::kPending || seen[r.index]) continue;
+          seen[r.index] = 1;
+          ++n_final;
+          writer->write(r);
+          if (++since == kCheckpointRows) {
+            writer->checkpoint();
+            since = 0;
+          }
+        }
+      }
+      if (line) line->update(static_cast<double>(s + 1), std::to_string(n_final) + " final rows");
     }
-    if (writing) writing->finish();
-    writer->write_statistics(compute_statistics(c, schema, finals));
+    if (line) line->finish(std::to_string(n_final) + " final rows");
+    writer->checkpoint();
+    writer->write_statistics(compute_statistics(c, schema, StoredRowSource(*writer, schema)));
     writer->close();
     c.kind->finish(c, out);
   } catch (const io::WriteError& e) {
@@ -544,7 +619,7 @@ std::size_t merge_results(const fs::path& out, const std::vector<fs::path>& shar
     fs::remove(out, ec);
     throw RunWriteFailure(e, RunWriteFailure::Stage::kMerge, out, 0, c.sample_count());
   }
-  return c.sample_count() - finals.size();
+  return c.sample_count() - n_final;
 }
 
 }  // namespace perilune::campaigns

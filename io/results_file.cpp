@@ -759,6 +759,10 @@ RootAttributes read_root_attributes(const std::filesystem::path& path) {
   return root_attributes(f, path);
 }
 
+namespace {
+std::vector<FixedDataset> fixed_datasets(hid_t f);  // below, beside read_results
+}  // namespace
+
 struct ResultsReader::Impl {
   H5Handle file;
   std::filesystem::path path;
@@ -808,6 +812,12 @@ std::vector<double> ResultsReader::column(const std::string& name, std::size_t b
   if (!exists(impl_->file, path)) return std::vector<double>((end - begin) * col.width, col.blank);
   std::vector<double> out((end - begin) * col.width);
   H5Handle d = checked_handle(H5Dopen2(impl_->file, path.c_str(), H5P_DEFAULT), H5Dclose, "open " + path);
+  const std::vector<hsize_t> dims = dims_of(d);
+  const std::size_t w = dims.size() > 1 ? dims[1] : 1;
+  if (w != col.width)
+    throw std::runtime_error(impl_->path.string() + ": " + path + " has " + std::to_string(w) +
+                             " values per sample; the campaign's layout has " + std::to_string(col.width));
+  if (dims.empty() || dims[0] < end) throw std::runtime_error(impl_->path.string() + ": " + path + " is shorter than n_samples");
   read_rows_of(d, H5T_NATIVE_DOUBLE, begin, end, out.data());
   return out;
 }
@@ -845,6 +855,56 @@ std::vector<std::string> ResultsReader::messages(std::size_t begin, std::size_t 
   return out;
 }
 
+std::vector<FixedDataset> ResultsReader::fixed() const { return fixed_datasets(impl_->file); }
+
+std::vector<SampleRow> ResultsReader::rows(std::size_t begin, std::size_t end, bool trajectories) const {
+  const std::size_t n = end - begin, width = impl_->schema->row_width();
+  const std::vector<std::int8_t> st = statuses(begin, end);
+  const std::vector<double> v = values(begin, end), wall = wall_seconds(begin, end);
+  const std::vector<std::string> msg = messages(begin, end);
+  std::vector<std::string> events(n);
+  if (exists(impl_->file, "results/stop_event")) {
+    H5Handle t = fixed_string_type(kStopEventLength);
+    std::vector<char> buf(n * kStopEventLength);
+    H5Handle d = checked_handle(H5Dopen2(impl_->file, "results/stop_event", H5P_DEFAULT), H5Dclose, "open results/stop_event");
+    read_rows_of(d, t, begin, end, buf.data());
+    for (std::size_t k = 0; k < n; ++k)
+      events[k] = std::string(buf.data() + k * kStopEventLength, strnlen(buf.data() + k * kStopEventLength, kStopEventLength));
+  }
+  std::vector<std::vector<float>> traj;  // per variable, [row][n_out]
+  std::size_t n_out = 0;
+  if (trajectories && exists(impl_->file, "trajectories")) {
+    H5Handle gtr = checked_handle(H5Gopen2(impl_->file, "trajectories", H5P_DEFAULT), H5Gclose, "open /trajectories");
+    for (const std::string& name : link_names(gtr, H5_INDEX_CRT_ORDER)) {
+      H5Handle d = checked_handle(H5Dopen2(gtr, name.c_str(), H5P_DEFAULT), H5Dclose, "open trajectory " + name);
+      if (name == "time_days") {
+        n_out = dims_of(d).at(0);
+        continue;
+      }
+      const std::vector<hsize_t> dims = dims_of(d);
+      std::vector<float> block(n * (dims.size() > 1 ? dims[1] : 0));
+      read_rows_of(d, H5T_NATIVE_FLOAT, begin, end, block.data());
+      traj.push_back(std::move(block));
+    }
+  }
+  std::vector<SampleRow> out(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    SampleRow& r = out[k];
+    r.index = begin + k;
+    r.status = static_cast<SampleStatus>(st[k]);
+    r.message = msg[k];
+    r.stop_event = events[k];
+    r.wall_seconds = wall[k];
+    r.values.assign(v.begin() + static_cast<long>(k * width), v.begin() + static_cast<long>((k + 1) * width));
+    if (r.status != SampleStatus::kPending)
+      for (const std::vector<float>& t : traj) {
+        const std::size_t w = n ? t.size() / n : 0;
+        r.trajectory.emplace_back(t.begin() + static_cast<long>(k * w), t.begin() + static_cast<long>(k * w + std::min(w, n_out)));
+      }
+  }
+  return out;
+}
+
 SensitivityContents read_sensitivity(const std::filesystem::path& path) {
   const H5Handle f = open_for_reading(path);
   SensitivityContents out;
@@ -875,6 +935,41 @@ SensitivityContents read_sensitivity(const std::filesystem::path& path) {
   }
   return out;
 }
+
+namespace {
+
+// Groups outside the standard layout: fixed datasets (e.g. /tuning), carried by a merge.
+std::vector<FixedDataset> fixed_datasets(hid_t f) {
+  std::vector<FixedDataset> out;
+  H5Handle root = checked_handle(H5Gopen2(f, "/", H5P_DEFAULT), H5Gclose, "open /");
+  for (const std::string& g : link_names(root, H5_INDEX_NAME)) {
+    if (kStandardGroups.count(g)) continue;
+    H5Handle grp(H5Gopen2(f, g.c_str(), H5P_DEFAULT), H5Gclose);
+    if (!grp.valid()) continue;  // a root dataset (a dimension scale), not a group
+    if (H5Aexists(grp, kTableAttribute) > 0) continue;  // an analysis table written after the run
+    for (const std::string& name : link_names(grp, H5_INDEX_NAME)) {
+      H5Handle d(H5Dopen2(grp, name.c_str(), H5P_DEFAULT), H5Dclose);
+      if (!d.valid()) continue;
+      H5Handle type(H5Dget_type(d), H5Tclose);
+      if (H5Tget_class(type) != H5T_FLOAT && H5Tget_class(type) != H5T_INTEGER) continue;
+      FixedDataset fx;
+      fx.group = g;
+      fx.name = name;
+      fx.unit = read_string_attr(d, "units");
+      fx.description = read_string_attr(d, "description");
+      std::size_t count = 1;
+      for (hsize_t x : dims_of(d)) {
+        fx.dims.push_back(static_cast<std::size_t>(x));
+        count *= static_cast<std::size_t>(x);
+      }
+      fx.values = read_all<double>(grp, name, H5T_NATIVE_DOUBLE, count);
+      out.push_back(std::move(fx));
+    }
+  }
+  return out;
+}
+
+}  // namespace
 
 ResultsContents read_results(const std::filesystem::path& path, const ResultSchema& schema, bool trajectories) {
   const H5Handle f = open_for_reading(path);
@@ -960,32 +1055,7 @@ ResultsContents read_results(const std::filesystem::path& path, const ResultSche
     c.rows.push_back(std::move(r));
   }
 
-  // Groups outside the standard layout: fixed datasets (e.g. /tuning), carried by a merge.
-  H5Handle root = checked_handle(H5Gopen2(f, "/", H5P_DEFAULT), H5Gclose, "open /");
-  for (const std::string& g : link_names(root, H5_INDEX_NAME)) {
-    if (kStandardGroups.count(g)) continue;
-    H5Handle grp(H5Gopen2(f, g.c_str(), H5P_DEFAULT), H5Gclose);
-    if (!grp.valid()) continue;  // a root dataset (a dimension scale), not a group
-    if (H5Aexists(grp, kTableAttribute) > 0) continue;  // an analysis table written after the run
-    for (const std::string& name : link_names(grp, H5_INDEX_NAME)) {
-      H5Handle d(H5Dopen2(grp, name.c_str(), H5P_DEFAULT), H5Dclose);
-      if (!d.valid()) continue;
-      H5Handle type(H5Dget_type(d), H5Tclose);
-      if (H5Tget_class(type) != H5T_FLOAT && H5Tget_class(type) != H5T_INTEGER) continue;
-      FixedDataset fx;
-      fx.group = g;
-      fx.name = name;
-      fx.unit = read_string_attr(d, "units");
-      fx.description = read_string_attr(d, "description");
-      std::size_t count = 1;
-      for (hsize_t x : dims_of(d)) {
-        fx.dims.push_back(static_cast<std::size_t>(x));
-        count *= static_cast<std::size_t>(x);
-      }
-      fx.values = read_all<double>(grp, name, H5T_NATIVE_DOUBLE, count);
-      c.fixed.push_back(std::move(fx));
-    }
-  }
+  c.fixed = fixed_datasets(f);
   return c;
 }
 

@@ -175,6 +175,9 @@ class ResultsReader {
   std::vector<double> values(std::size_t begin, std::size_t end) const;  // [row][schema row width]
   std::vector<double> wall_seconds(std::size_t begin, std::size_t end) const;
   std::vector<std::string> messages(std::size_t begin, std::size_t end) const;
+  // Whole rows [begin, end) as read_results gives them (trajectories in the file's order).
+  std::vector<SampleRow> rows(std::size_t begin, std::size_t end, bool trajectories) const;
+  std::vector<FixedDataset> fixed() const;  // datasets of groups outside the standard layout
 
  private:
   struct Impl;

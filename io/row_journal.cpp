@@ -60,34 +60,40 @@ std::vector<char> header(const std::string& sha) {
 
 fs::path journal_path(const fs::path& results_file) { return results_file.string() + ".journal"; }
 
-RowJournal::RowJournal(const fs::path& path, const std::string& campaign_sha256, std::span<const SampleRow> initial)
-    : path_(path) {
+RowJournal::RowJournal(const fs::path& path, const std::string& campaign_sha256, Deferred) : path_(path) {
   const fs::path tmp = path.string() + ".tmp";
   fd_ = ::open(tmp.c_str(), O_CREAT | O_TRUNC | O_WRONLY | O_CLOEXEC, 0644);
   if (fd_ < 0) throw WriteError(tmp, errno, "create the row journal");
   buffer_ = header(campaign_sha256);
+}
+
+RowJournal::RowJournal(const fs::path& path, const std::string& campaign_sha256, std::span<const SampleRow> initial)
+    : RowJournal(path, campaign_sha256, Deferred{}) {
   for (const SampleRow& r : initial) {
     append(r);
     if (raw_.rows() == kRowsPerRecord) seal();
   }
+  commit();
+}
+
+void RowJournal::commit() {
+  if (committed_) return;
+  const fs::path tmp = path_.string() + ".tmp";
+  auto give_up = [&](int err, const char* what) {
+    ::close(fd_);
+    fd_ = -1;
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw WriteError(path_, err, what);
+  };
   try {
     sync();
-  } catch (...) {
-    ::close(fd_);
-    fd_ = -1;
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw;
+  } catch (const WriteError& e) {
+    give_up(e.os_error(), "sync the row journal");
   }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::close(fd_);
-    fd_ = -1;
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw WriteError(path, err, "rename the row journal into place");
-  }
-  sync_directory(path.parent_path());
+  if (::rename(tmp.c_str(), path_.c_str()) != 0) give_up(errno, "rename the row journal into place");
+  sync_directory(path_.parent_path());
+  committed_ = true;
 }
 
 RowJournal::~RowJournal() {
@@ -135,49 +141,76 @@ void RowJournal::remove() {
   if (fd_ >= 0) ::close(fd_);
   fd_ = -1;
   std::error_code ec;
-  fs::remove(path_, ec);
+  fs::remove(committed_ ? path_ : fs::path(path_.string() + ".tmp"), ec);
 }
 
-JournalContents read_journal(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path.string() + ": cannot open the row journal");
-  const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+struct JournalReader::Impl {
+  std::ifstream in;
+  fs::path path;
+};
+
+JournalReader::JournalReader(const fs::path& path) : impl_(std::make_unique<Impl>()) {
+  impl_->path = path;
+  impl_->in.open(path, std::ios::binary);
+  if (!impl_->in) throw std::runtime_error(path.string() + ": cannot open the row journal");
   const std::size_t magic = sizeof kMagic - 1;
-  JournalContents out;
-  std::size_t pos = 0;
+  std::vector<char> head(magic + 4);
   try {
-    ByteReader h(bytes);
-    for (std::size_t k = 0; k < magic; ++k)
-      if (h.get<char>() != kMagic[k]) throw std::runtime_error("bad magic");
-    out.campaign_sha256 = h.get_string();
-    pos = magic + 4 + out.campaign_sha256.size();
-    if (h.get<std::uint32_t>() != crc_of(bytes.data(), pos)) throw std::runtime_error("header checksum");
-    pos += 4;
+    if (!impl_->in.read(head.data(), static_cast<std::streamsize>(head.size()))) throw std::runtime_error("short");
+    if (std::memcmp(head.data(), kMagic, magic) != 0) throw std::runtime_error("bad magic");
+    std::uint32_t n = 0;
+    std::memcpy(&n, head.data() + magic, 4);
+    if (n > 4096) throw std::runtime_error("bad length");
+    sha_.resize(n);
+    if (!impl_->in.read(sha_.data(), n)) throw std::runtime_error("short");
+    std::uint32_t crc = 0;
+    if (!impl_->in.read(reinterpret_cast<char*>(&crc), 4)) throw std::runtime_error("short");
+    head.insert(head.end(), sha_.begin(), sha_.end());
+    if (crc != crc_of(head.data(), head.size())) throw std::runtime_error("header checksum");
   } catch (const std::exception&) {
     throw std::runtime_error(path.string() + ": not a Perilune row journal (or its header is damaged)");
   }
-  while (pos < bytes.size()) {
-    if (bytes.size() - pos < 12) break;
-    std::uint32_t stored, raw, crc;
-    std::memcpy(&stored, bytes.data() + pos, 4);
-    std::memcpy(&raw, bytes.data() + pos + 4, 4);
-    std::memcpy(&crc, bytes.data() + pos + 8, 4);
-    if (bytes.size() - pos - 12 < stored || crc_of(bytes.data() + pos + 12, stored) != crc) break;
-    std::vector<char> decoded(raw);
-    uLongf n = raw;
-    if (uncompress(reinterpret_cast<Bytef*>(decoded.data()), &n, reinterpret_cast<const Bytef*>(bytes.data() + pos + 12),
-                   stored) != Z_OK || n != raw)
-      break;
-    std::vector<SampleRow> rows;
-    try {
-      rows = decode_rows(decoded);
-    } catch (const std::exception&) {
-      break;
-    }
-    for (SampleRow& r : rows) out.rows.push_back(std::move(r));
-    pos += 12 + stored;
+}
+
+JournalReader::~JournalReader() = default;
+
+bool JournalReader::next(std::vector<SampleRow>& rows) {
+  rows.clear();
+  std::istream& in = impl_->in;
+  const std::streampos at = in.tellg();
+  auto stop = [&] {
+    in.clear();
+    in.seekg(0, std::ios::end);
+    ignored_ = static_cast<std::size_t>(in.tellg() - at);
+    return false;
+  };
+  std::uint32_t h[3];
+  if (!in.read(reinterpret_cast<char*>(h), sizeof h)) return in.gcount() == 0 ? false : stop();
+  const std::uint32_t stored = h[0], raw = h[1], crc = h[2];
+  std::vector<char> z(stored);
+  if (!in.read(z.data(), stored) || crc_of(z.data(), stored) != crc) return stop();
+  std::vector<char> decoded(raw);
+  uLongf n = raw;
+  if (uncompress(reinterpret_cast<Bytef*>(decoded.data()), &n, reinterpret_cast<const Bytef*>(z.data()), stored) != Z_OK ||
+      n != raw)
+    return stop();
+  try {
+    rows = decode_rows(decoded);
+  } catch (const std::exception&) {
+    rows.clear();
+    return stop();
   }
-  out.ignored_bytes = bytes.size() - pos;
+  return true;
+}
+
+JournalContents read_journal(const fs::path& path) {
+  JournalReader r(path);
+  JournalContents out;
+  out.campaign_sha256 = r.campaign_sha256();
+  std::vector<SampleRow> rows;
+  while (r.next(rows))
+    for (SampleRow& x : rows) out.rows.push_back(std::move(x));
+  out.ignored_bytes = r.ignored_bytes();
   return out;
 }
 

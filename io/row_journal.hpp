@@ -19,6 +19,7 @@
 // middle of it) is ignored, with anything after it.
 #include <cstddef>
 #include <filesystem>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -35,6 +36,13 @@ class RowJournal {
   // Writes the header and the `initial` rows to PATH.tmp, syncs it and renames it over `path`,
   // so an existing journal is only ever replaced by a complete one. Throws WriteError.
   RowJournal(const std::filesystem::path& path, const std::string& campaign_sha256, std::span<const SampleRow> initial);
+  // Writes the header to PATH.tmp only: rows appended and synced stay there, and `path` (an
+  // older journal being read for --resume, say) is replaced by commit().
+  struct Deferred {};
+  RowJournal(const std::filesystem::path& path, const std::string& campaign_sha256, Deferred);
+  // Syncs and renames PATH.tmp over `path` (once). Throws WriteError.
+  void commit();
+  bool committed() const { return committed_; }
   ~RowJournal();
   RowJournal(const RowJournal&) = delete;
   RowJournal& operator=(const RowJournal&) = delete;
@@ -52,6 +60,7 @@ class RowJournal {
  private:
   std::filesystem::path path_;
   int fd_ = -1;
+  bool committed_ = false;
   void seal();  // the rows appended since the last record become one record in buffer_
   RowEncoder raw_;
   std::vector<char> buffer_;
@@ -66,5 +75,24 @@ struct JournalContents {
 };
 // Reads a journal. Throws std::runtime_error naming the file when it is not one.
 JournalContents read_journal(const std::filesystem::path& path);
+
+// The same, one record at a time (a journal can hold millions of rows).
+class JournalReader {
+ public:
+  explicit JournalReader(const std::filesystem::path& path);  // reads and checks the header
+  ~JournalReader();
+  JournalReader(const JournalReader&) = delete;
+  JournalReader& operator=(const JournalReader&) = delete;
+  const std::string& campaign_sha256() const { return sha_; }
+  // The next record's rows; false at the end or at the first torn or corrupt record.
+  bool next(std::vector<SampleRow>& rows);
+  std::size_t ignored_bytes() const { return ignored_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::string sha_;
+  std::size_t ignored_ = 0;
+};
 
 }  // namespace perilune::io

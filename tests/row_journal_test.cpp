@@ -88,7 +88,7 @@ TEST(RowJournal, TornOrCorruptTailIsCutAtTheLastWholeRecord) {
   std::vector<io::SampleRow> rows;
   for (std::size_t k = 0; k < 5; ++k) rows.push_back(row(k, io::SampleStatus::kImpact, 200));
   auto write_one_record_per_row = [&] {
-    io::RowJournal j(p, kSha, {});
+    io::RowJournal j(p, kSha, std::span<const io::SampleRow>{});
     for (const io::SampleRow& r : rows) {
       j.append(r);
       j.sync();  // one record per sync
@@ -150,7 +150,7 @@ TEST(WriteError, NamesTheFileAndTheOperatingSystemsReason) {
   // The journal's own writes: a directory that does not exist.
   const fs::path nowhere = fs::temp_directory_path() / "perilune-no-such-dir" / "r.h5.journal";
   try {
-    io::RowJournal j(nowhere, kSha, {});
+    io::RowJournal j(nowhere, kSha, std::span<const io::SampleRow>{});
     FAIL() << "a journal was created in a missing directory";
   } catch (const io::WriteError& w) {
     EXPECT_EQ(w.os_error(), ENOENT);
