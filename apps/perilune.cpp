@@ -71,6 +71,7 @@ int write_failure(const campaigns::RunWriteFailure& f, int argc, char** argv) {
   const std::string remedy = err == EFBIG    ? "Raise the file-size limit (ulimit -f) or write to another file system"
                              : err == EDQUOT ? "Free space within your quota"
                              : err == EIO    ? "Check the device (an I/O error), or write elsewhere"
+                             : err == 0      ? "Check that no other program holds the file and that its file system is writable"
                                              : "Free space";
   if (f.stage == Stage::kMerge) {
     msg << "the half-written " << f.results.string() << " was removed; the shard files are untouched.\n"

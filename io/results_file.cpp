@@ -340,9 +340,13 @@ struct PendingRows {
 // Rows [start, start + count) of the file, ascending and disjoint.
 using RowRuns = std::vector<std::pair<hsize_t, hsize_t>>;
 
-// Writes `data` - the rows of `runs` in order, `per_row` elements each - into dataset ds.
+// Writes `data` - the rows of `runs` in order, all trailing elements of each - into dataset
+// ds with one call: a union of hyperslabs for a few runs, a point selection for many (rows
+// arriving scattered, e.g. a shard's every other sample: HDF5's hyperslab union grows
+// quadratically with the blocks); [n, width] datasets with many runs write run by run.
 void write_runs(hid_t ds, hid_t memtype, const RowRuns& runs, std::size_t rows, const void* data) {
   if (runs.empty()) return;
+  constexpr std::size_t kUnionRuns = 32;
   H5Handle fs = checked_handle(H5Dget_space(ds), H5Sclose, "dataspace");
   const int rank = H5Sget_simple_extent_ndims(fs);
   std::vector<hsize_t> dims(static_cast<std::size_t>(rank)), start(static_cast<std::size_t>(rank), 0);
@@ -351,11 +355,33 @@ void write_runs(hid_t ds, hid_t memtype, const RowRuns& runs, std::size_t rows, 
   for (int k = 1; k < rank; ++k) per_row *= dims[static_cast<std::size_t>(k)];
   if (per_row == 0) return;
   std::vector<hsize_t> count = dims;
-  check(H5Sselect_none(fs), "select");
-  for (const auto& [first, n] : runs) {
-    start[0] = first;
-    count[0] = n;
-    check(H5Sselect_hyperslab(fs, H5S_SELECT_OR, start.data(), nullptr, count.data(), nullptr), "select rows");
+  if (runs.size() > kUnionRuns && rank > 1) {
+    const std::size_t size = H5Tget_size(memtype);
+    const char* p = static_cast<const char*>(data);
+    for (const auto& [first, n] : runs) {
+      start[0] = first;
+      count[0] = n;
+      check(H5Sselect_hyperslab(fs, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr), "select rows");
+      const hsize_t m = n * per_row;
+      H5Handle ms = checked_handle(H5Screate_simple(1, &m, nullptr), H5Sclose, "dataspace");
+      check(H5Dwrite(ds, memtype, ms, fs, H5P_DEFAULT, p), "write rows");
+      p += m * size;
+    }
+    return;
+  }
+  if (runs.size() > kUnionRuns) {
+    std::vector<hsize_t> points;
+    points.reserve(rows);
+    for (const auto& [first, n] : runs)
+      for (hsize_t k = 0; k < n; ++k) points.push_back(first + k);
+    check(H5Sselect_elements(fs, H5S_SELECT_SET, points.size(), points.data()), "select rows");
+  } else {
+    check(H5Sselect_none(fs), "select");
+    for (const auto& [first, n] : runs) {
+      start[0] = first;
+      count[0] = n;
+      check(H5Sselect_hyperslab(fs, H5S_SELECT_OR, start.data(), nullptr, count.data(), nullptr), "select rows");
+    }
   }
   const hsize_t m = static_cast<hsize_t>(rows) * per_row;
   H5Handle ms = checked_handle(H5Screate_simple(1, &m, nullptr), H5Sclose, "dataspace");
