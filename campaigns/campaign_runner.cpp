@@ -236,6 +236,25 @@ ResumeSources resume_sources(const Campaign& c, const io::ResultSchema& schema, 
   return rs;
 }
 
+// Hands each final row of `reader` not yet `seen` to `take` (marking it), reading blocks of
+// rows, and skipping the blocks with none.
+void for_each_new_final_row(const io::ResultsReader& reader, std::vector<char>& seen, bool trajectories,
+                            const std::function<void(const io::SampleRow&)>& take) {
+  const std::size_t m = std::min(seen.size(), reader.n_samples());
+  for (std::size_t b = 0; b < m; b += kRowBlock) {
+    const std::size_t e = std::min(m, b + kRowBlock);
+    const std::vector<std::int8_t> st = reader.statuses(b, e);
+    bool any = false;
+    for (std::size_t k = b; k < e; ++k) any |= st[k - b] != 0 && !seen[k];
+    if (!any) continue;
+    for (const io::SampleRow& r : reader.rows(b, e, trajectories)) {
+      if (r.status == io::SampleStatus::kPending || seen[r.index]) continue;
+      seen[r.index] = 1;
+      take(r);
+    }
+  }
+}
+
 // Hands every final row of the sources to `take` once (the journal first, then the files in
 // order; the first copy of a row wins), reading a journal record or a block of rows at a time.
 // Returns how many. With trajectories false, rows come without them (counting).
@@ -255,18 +274,11 @@ std::size_t for_each_reused(const ResumeSources& rs, const fs::path& out, const 
     while (j.next(rows))
       for (const io::SampleRow& r : rows) offer(r);
   }
-  for (const fs::path& p : rs.files) {
-    const io::ResultsReader reader(p, schema);
-    const std::size_t m = std::min(n, reader.n_samples());
-    for (std::size_t b = 0; b < m; b += kRowBlock) {
-      const std::size_t e = std::min(m, b + kRowBlock);
-      const std::vector<std::int8_t> st = reader.statuses(b, e);
-      bool any = false;
-      for (std::size_t k = b; k < e; ++k) any |= st[k - b] != 0 && !seen[k];
-      if (!any) continue;
-      for (const io::SampleRow& r : reader.rows(b, e, trajectories)) offer(r);
-    }
-  }
+  for (const fs::path& p : rs.files)
+    for_each_new_final_row(io::ResultsReader(p, schema), seen, trajectories, [&](const io::SampleRow& r) {
+      ++count;
+      take(r);
+    });
   return count;
 }
 
@@ -586,25 +598,14 @@ std::size_t merge_results(const fs::path& out, const std::vector<fs::path>& shar
     std::vector<char> seen(layout.n_samples, 0);
     std::size_t since = 0;
     for (std::size_t s = 0; s < readers.size(); ++s) {
-      const io::ResultsReader& rd = *readers[s];
-      const std::size_t m = std::min(layout.n_samples, rd.n_samples());
-      for (std::size_t b = 0; b < m; b += kRowBlock) {
-        const std::size_t e = std::min(m, b + kRowBlock);
-        const std::vector<std::int8_t> st = rd.statuses(b, e);
-        bool any = false;
-        for (std::size_t k = b; k < e; ++k) any |= st[k - b] != 0 && !seen[k];
-        if (!any) continue;
-        for (const io::SampleRow& r : rd.rows(b, e, true)) {
-          if (r.status == io::SampleStatus::kPending || seen[r.index]) continue;
-          seen[r.index] = 1;
-          ++n_final;
-          writer->write(r);
-          if (++since == kCheckpointRows) {
-            writer->checkpoint();
-            since = 0;
-          }
+      for_each_new_final_row(*readers[s], seen, true, [&](const io::SampleRow& r) {
+        ++n_final;
+        writer->write(r);
+        if (++since == kCheckpointRows) {
+          writer->checkpoint();
+          since = 0;
         }
-      }
+      });
       if (line) line->update(static_cast<double>(s + 1), std::to_string(n_final) + " final rows");
     }
     if (line) line->finish(std::to_string(n_final) + " final rows");
