@@ -536,8 +536,7 @@ RunSummary run_campaign(const Campaign& c, const KindModels& m, const RunOptions
       reuse = [&](const std::function<void(const io::SampleRow&)>& take) {
         for_each_reused(sources, o.out, schema, sum.n_samples, true, take);
       };
-    run_samples(c, m, o, log, stop, t0, schema, reuse, *journal, *writer, sum);
-    journal->sync();
+    run_samples(c, m, o, log, stop, t0, schema, reuse, *journal, *writer, sum);  // ends on a checkpoint
     writer->close();
     c.kind->finish(c, o.out);
     journal->remove();  // the file is complete

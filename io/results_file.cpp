@@ -241,15 +241,6 @@ std::vector<std::string> link_names(hid_t group, H5_index_t order) {
   return names;
 }
 
-std::vector<std::string> read_fixed_strings(hid_t f, const std::string& name, std::size_t length, std::size_t n) {
-  std::vector<std::string> out(n);
-  if (!exists(f, name)) return out;
-  H5Handle t = fixed_string_type(length);
-  const auto buf = read_all<char>(f, name, t, n * length);
-  for (std::size_t k = 0; k < n; ++k) out[k] = std::string(buf.data() + k * length, strnlen(buf.data() + k * length, length));
-  return out;
-}
-
 // /sensitivity: the per-sample design datasets (written now) and every index dataset (NaN
 // until write_statistics), keyed "sensitivity/<column>/<dataset>". Each column's group holds
 // its own copies of the scales (the input names and the grid axes), so
@@ -404,6 +395,22 @@ void read_rows_of(hid_t ds, hid_t memtype, std::size_t begin, std::size_t end, v
   check(H5Sselect_hyperslab(fs, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr), "select rows");
   H5Handle ms = checked_handle(H5Screate_simple(1, &m, nullptr), H5Sclose, "dataspace");
   check(H5Dread(ds, memtype, ms, fs, H5P_DEFAULT, out), "read rows");
+}
+
+// The row-major value table [row][schema row width] of n rows, from each column's
+// [row][width] values as `fetch(column index, values)` gives them.
+template <class Fetch>
+std::vector<double> interleave_columns(const ResultSchema& S, std::size_t n, Fetch&& fetch) {
+  const std::size_t width = S.row_width();
+  std::vector<double> out(n * width), col;
+  std::size_t o = 0;
+  for (std::size_t c = 0; c < S.columns.size(); ++c) {
+    const std::size_t w = S.columns[c].width;
+    fetch(c, col);
+    for (std::size_t k = 0; k < n; ++k) std::copy_n(col.begin() + static_cast<long>(k * w), w, out.begin() + static_cast<long>(k * width + o));
+    o += w;
+  }
+  return out;
 }
 
 }  // namespace
@@ -608,6 +615,8 @@ void ResultsWriter::Impl::create(const ResultsLayout& L, bool overwrite) {
     if (!fx.description.empty()) attr_string(d, "description", fx.description);
   }
 
+  I.pending.columns.resize(S.columns.size());
+  I.pending.traj.resize(I.traj.size());
   check(H5Fstart_swmr_write(I.file), "start SWMR write mode");
 }
 
@@ -628,8 +637,6 @@ void ResultsWriter::write(const SampleRow& r) {
                            " values; the kind's table has " + std::to_string(S.row_width()));
   if (k >= I.layout.n_samples) throw std::logic_error("results row " + std::to_string(k) + " is beyond the campaign's samples");
   PendingRows& P = I.pending;
-  P.columns.resize(S.columns.size());
-  P.traj.resize(I.traj.size());
   P.index.push_back(k);
   P.status.push_back(static_cast<std::int8_t>(r.status));
   P.wall.push_back(r.wall_seconds);
@@ -734,18 +741,12 @@ std::vector<double> ResultsWriter::read_column(const std::string& name, std::siz
 std::vector<double> ResultsWriter::read_values(std::size_t begin, std::size_t end) {
   Impl& I = *impl_;
   if (I.pending.size()) throw std::logic_error("ResultsWriter::read_values before checkpoint()");
-  const ResultSchema& S = I.layout.schema;
-  const std::size_t n = end - begin, width = S.row_width();
-  std::vector<double> out(n * width), col;
+  std::vector<double> out;
   I.guarded("read back values", [&] {
-    std::size_t o = 0;
-    for (std::size_t c = 0; c < S.columns.size(); ++c) {
-      const std::size_t w = S.columns[c].width;
-      col.resize(n * w);
+    out = interleave_columns(I.layout.schema, end - begin, [&](std::size_t c, std::vector<double>& col) {
+      col.resize((end - begin) * I.layout.schema.columns[c].width);
       read_rows_of(I.columns[c], H5T_NATIVE_DOUBLE, begin, end, col.data());
-      for (std::size_t k = 0; k < n; ++k) std::copy_n(col.begin() + static_cast<long>(k * w), w, out.begin() + static_cast<long>(k * width + o));
-      o += w;
-    }
+    });
   });
   return out;
 }
@@ -850,15 +851,7 @@ std::vector<double> ResultsReader::column(const std::string& name, std::size_t b
 
 std::vector<double> ResultsReader::values(std::size_t begin, std::size_t end) const {
   const ResultSchema& S = *impl_->schema;
-  const std::size_t n = end - begin, width = S.row_width();
-  std::vector<double> out(n * width);
-  std::size_t o = 0;
-  for (const ResultColumn& c : S.columns) {
-    const std::vector<double> v = column(c.name, begin, end);
-    for (std::size_t k = 0; k < n; ++k) std::copy_n(v.begin() + static_cast<long>(k * c.width), c.width, out.begin() + static_cast<long>(k * width + o));
-    o += c.width;
-  }
-  return out;
+  return interleave_columns(S, end - begin, [&](std::size_t c, std::vector<double>& col) { col = column(S.columns[c].name, begin, end); });
 }
 
 std::vector<double> ResultsReader::wall_seconds(std::size_t begin, std::size_t end) const {
@@ -869,16 +862,22 @@ std::vector<double> ResultsReader::wall_seconds(std::size_t begin, std::size_t e
   return out;
 }
 
-std::vector<std::string> ResultsReader::messages(std::size_t begin, std::size_t end) const {
+// Fixed-length strings of rows [begin, end) of dataset `name` ("" for each when it is absent:
+// files of older formats).
+std::vector<std::string> ResultsReader::strings(const std::string& name, std::size_t length, std::size_t begin,
+                                                std::size_t end) const {
   std::vector<std::string> out(end - begin);
-  if (!exists(impl_->file, "results/message")) return out;
-  H5Handle t = fixed_string_type(kMessageLength);
-  std::vector<char> buf((end - begin) * kMessageLength);
-  H5Handle d = checked_handle(H5Dopen2(impl_->file, "results/message", H5P_DEFAULT), H5Dclose, "open results/message");
+  if (!exists(impl_->file, name)) return out;
+  H5Handle t = fixed_string_type(length);
+  std::vector<char> buf((end - begin) * length);
+  H5Handle d = checked_handle(H5Dopen2(impl_->file, name.c_str(), H5P_DEFAULT), H5Dclose, "open " + name);
   read_rows_of(d, t, begin, end, buf.data());
-  for (std::size_t k = 0; k < out.size(); ++k)
-    out[k] = std::string(buf.data() + k * kMessageLength, strnlen(buf.data() + k * kMessageLength, kMessageLength));
+  for (std::size_t k = 0; k < out.size(); ++k) out[k] = std::string(buf.data() + k * length, strnlen(buf.data() + k * length, length));
   return out;
+}
+
+std::vector<std::string> ResultsReader::messages(std::size_t begin, std::size_t end) const {
+  return strings("results/message", kMessageLength, begin, end);
 }
 
 std::vector<FixedDataset> ResultsReader::fixed() const { return fixed_datasets(impl_->file); }
@@ -888,15 +887,7 @@ std::vector<SampleRow> ResultsReader::rows(std::size_t begin, std::size_t end, b
   const std::vector<std::int8_t> st = statuses(begin, end);
   const std::vector<double> v = values(begin, end), wall = wall_seconds(begin, end);
   const std::vector<std::string> msg = messages(begin, end);
-  std::vector<std::string> events(n);
-  if (exists(impl_->file, "results/stop_event")) {
-    H5Handle t = fixed_string_type(kStopEventLength);
-    std::vector<char> buf(n * kStopEventLength);
-    H5Handle d = checked_handle(H5Dopen2(impl_->file, "results/stop_event", H5P_DEFAULT), H5Dclose, "open results/stop_event");
-    read_rows_of(d, t, begin, end, buf.data());
-    for (std::size_t k = 0; k < n; ++k)
-      events[k] = std::string(buf.data() + k * kStopEventLength, strnlen(buf.data() + k * kStopEventLength, kStopEventLength));
-  }
+  const std::vector<std::string> events = strings("results/stop_event", kStopEventLength, begin, end);
   std::vector<std::vector<float>> traj;  // per variable, [row][n_out]
   std::size_t n_out = 0;
   if (trajectories && exists(impl_->file, "trajectories")) {
@@ -1017,70 +1008,7 @@ ResultsContents read_results(const std::filesystem::path& path, const ResultSche
     }
   }
 
-  const auto status = read_all<std::int8_t>(f, "results/status", H5T_NATIVE_INT8, n);
-  const auto messages = read_fixed_strings(f, "results/message", kMessageLength, n);
-  const auto events = read_fixed_strings(f, "results/stop_event", kStopEventLength, n);
-  std::vector<double> wall(n, std::numeric_limits<double>::quiet_NaN());
-  if (exists(f, "results/wall_seconds")) wall = read_all<double>(f, "results/wall_seconds", H5T_NATIVE_DOUBLE, n);
-  // Column by column into the row-major value table; a column the file lacks stays blank.
-  const std::size_t width = schema.row_width();
-  std::vector<double> table(n * width);
-  const std::vector<double> blank = schema.blank_values();
-  for (std::size_t k = 0; k < n; ++k) std::copy(blank.begin(), blank.end(), table.begin() + static_cast<long>(k * width));
-  std::size_t o = 0;
-  for (const ResultColumn& col : schema.columns) {
-    const std::string name = "results/" + col.name;
-    if (exists(f, name)) {
-      H5Handle d = checked_handle(H5Dopen2(f, name.c_str(), H5P_DEFAULT), H5Dclose, "open " + name);
-      const std::vector<hsize_t> dims = dims_of(d);
-      const std::size_t w = dims.size() > 1 ? dims[1] : 1;
-      if (w != col.width)
-        throw std::runtime_error(path.string() + ": " + name + " has " + std::to_string(w) + " values per sample; the campaign's layout has " + std::to_string(col.width));
-      const auto v = read_all<double>(f, name, H5T_NATIVE_DOUBLE, n * w);
-      for (std::size_t k = 0; k < n; ++k)
-        std::copy(v.begin() + static_cast<long>(k * w), v.begin() + static_cast<long>((k + 1) * w), table.begin() + static_cast<long>(k * width + o));
-    }
-    o += col.width;
-  }
-
-  std::vector<H5Handle> tds;
-  std::size_t n_out = 0;
-  if (trajectories && exists(f, "trajectories")) {
-    H5Handle gtr = checked_handle(H5Gopen2(f, "trajectories", H5P_DEFAULT), H5Gclose, "open /trajectories");
-    for (const std::string& name : link_names(gtr, H5_INDEX_CRT_ORDER)) {
-      if (name == "time_days") {
-        H5Handle t = checked_handle(H5Dopen2(gtr, name.c_str(), H5P_DEFAULT), H5Dclose, "open time_days");
-        n_out = dims_of(t).at(0);
-        continue;
-      }
-      tds.push_back(checked_handle(H5Dopen2(gtr, name.c_str(), H5P_DEFAULT), H5Dclose, "open trajectory " + name));
-    }
-  }
-  for (std::size_t k = 0; k < n; ++k) {
-    SampleRow r;
-    r.index = k;
-    r.status = static_cast<SampleStatus>(status[k]);
-    r.message = messages[k];
-    r.stop_event = events[k];
-    r.wall_seconds = wall[k];
-    r.values.assign(table.begin() + static_cast<long>(k * width), table.begin() + static_cast<long>((k + 1) * width));
-    if (r.status != SampleStatus::kPending) {
-      for (const H5Handle& td : tds) {
-        std::vector<float> row(n_out);
-        if (n_out) {
-          H5Handle fs = checked_handle(H5Dget_space(td), H5Sclose, "dataspace");
-          hsize_t start[2] = {k, 0}, count[2] = {1, n_out};
-          H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, nullptr, count, nullptr);
-          hsize_t m = n_out;
-          H5Handle ms = checked_handle(H5Screate_simple(1, &m, nullptr), H5Sclose, "dataspace");
-          check(H5Dread(td, H5T_NATIVE_FLOAT, ms, fs, H5P_DEFAULT, row.data()), "read trajectory row");
-        }
-        r.trajectory.push_back(std::move(row));
-      }
-    }
-    c.rows.push_back(std::move(r));
-  }
-
+  c.rows = ResultsReader(path, schema).rows(0, n, trajectories);
   c.fixed = fixed_datasets(f);
   return c;
 }

@@ -180,6 +180,7 @@ class ResultsReader {
   std::vector<FixedDataset> fixed() const;  // datasets of groups outside the standard layout
 
  private:
+  std::vector<std::string> strings(const std::string& name, std::size_t length, std::size_t begin, std::size_t end) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -27,6 +27,9 @@ class WriteError : public std::runtime_error {
   int os_error_ = 0;
 };
 
+// write(2) until all n bytes are written (retrying after signals); false with errno set.
+bool write_fully(int fd, const char* p, std::size_t n);
+
 // Writes a small text file (a tuned campaign, a JSON report) to a temporary name and renames
 // it into place, so a failure leaves the old file or none, never half of one. Throws WriteError.
 void write_text_file(const std::filesystem::path& path, const std::string& text);
