@@ -94,3 +94,37 @@ TEST(Progress, LogLinesAndSilence) {
   EXPECT_EQ(format_duration(185), "3m05s");
   EXPECT_EQ(format_duration(4020), "1h07m");
 }
+
+// [epoch] leap_seconds: an epoch beyond ERFA's leap-second table warns once ("warn", the
+// default), is silent when the campaign states the assumption ("hold"), is refused with the
+// key named ("error"); the choice and the held offset are file attributes either way. An epoch
+// inside the table never warns.
+TEST(Campaign, LeapSecondAssumptionIsStatedRecordedOrRefused) {
+  const std::string grav = "[gravity]\nmodel = \"LP165P\"\ndegree = 4\norder = 4\n";
+  auto models_of = [&](const std::string& epoch) {
+    return perilune::lunar::LunarModels(parse_campaign(epoch + grav, "leap.toml"), perilune::io::DataPath());
+  };
+  const auto warned = models_of("[epoch]\nutc = \"2030-01-01T00:00:00\"\n");
+  ASSERT_EQ(warned.warnings.size(), 1u);
+  EXPECT_NE(warned.warnings[0].find("leap_seconds = \"hold\""), std::string::npos) << warned.warnings[0];
+  EXPECT_EQ(warned.string_attrs.at("epoch_leap_seconds"), "warn");
+
+  const auto held = models_of("[epoch]\nutc = \"2030-01-01T00:00:00\"\nleap_seconds = \"hold\"\n");
+  EXPECT_TRUE(held.warnings.empty());
+  EXPECT_EQ(held.string_attrs.at("epoch_leap_seconds"), "hold");
+  EXPECT_NE(held.string_attrs.at("epoch_leap_second_table").find("beyond"), std::string::npos);
+  EXPECT_DOUBLE_EQ(held.number_attrs.at("epoch_tai_minus_utc_s"), 37.0);
+
+  const auto inside = models_of("[epoch]\nutc = \"2010-01-01T00:00:00\"\nleap_seconds = \"error\"\n");
+  EXPECT_TRUE(inside.warnings.empty());
+  EXPECT_DOUBLE_EQ(inside.number_attrs.at("epoch_tai_minus_utc_s"), 34.0);  // 2009-2012: TAI-UTC = 34 s
+  EXPECT_EQ(inside.string_attrs.at("epoch_leap_second_table"), "within ERFA's table");
+
+  try {
+    models_of("[epoch]\nutc = \"2030-01-01T00:00:00\"\nleap_seconds = \"error\"\n");
+    FAIL();
+  } catch (const CampaignError& e) {
+    EXPECT_NE(std::string(e.what()).find("epoch.leap_seconds"), std::string::npos) << e.what();
+  }
+  EXPECT_NE(error_of("[epoch]\nleap_seconds = \"ignore\"\n").find("hold"), std::string::npos);
+}

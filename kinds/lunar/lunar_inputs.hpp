@@ -73,6 +73,10 @@ struct HistogramSpec {
 
 struct LunarSettings {
   std::string epoch_utc = "2030-01-01T00:00:00";
+  // An epoch beyond ERFA's leap-second table (the 2030s): "warn" holds the last TAI-UTC and
+  // says so once per run, "hold" holds it silently (the campaign states the assumption),
+  // "error" refuses the campaign. The file records the choice and the offset either way.
+  std::string leap_seconds = "warn";
   std::string frame = "moon_equator_epoch";
   std::string gravity_model = "LP165P";
   // [gravity] surrogate = "grid": models/gravity_surrogate.hpp over the altitude band

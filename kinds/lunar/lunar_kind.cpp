@@ -34,11 +34,12 @@ void LunarKind::parse(const toml::table& root, CampaignParser& p, Scenario& s) {
   LunarSettings& c = settings_;
   if (auto* t = root.get("epoch")) {
     const auto& tb = p.table(*t, "epoch");
-    p.check_keys(tb, "epoch", {"utc"});
+    p.check_keys(tb, "epoch", {"utc", "leap_seconds"});
     if (auto* n = tb.get("utc")) {
       c.epoch_utc = p.string(*n, "epoch.utc");
       p.note("epoch.utc", n->source());
     }
+    if (auto* n = tb.get("leap_seconds")) c.leap_seconds = p.string(*n, "epoch.leap_seconds", {"warn", "hold", "error"});
   }
 
   if (auto* t = root.get("orbit")) {

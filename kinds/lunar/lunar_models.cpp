@@ -25,7 +25,14 @@ LunarModels::LunarModels(const Campaign& c, const io::DataPath& data, bool build
   } catch (const std::invalid_argument& e) {
     throw CampaignError(c.path.string() + ": key 'epoch.utc': " + e.what());
   }
-  if (!epoch_.warning.empty()) warnings.push_back(epoch_.warning);
+  const bool beyond_table = !epoch_.warning.empty();
+  if (beyond_table && L.leap_seconds == "error") {
+    throw CampaignError(c.path.string() + ": key 'epoch.utc': " + epoch_.warning +
+                        " and 'epoch.leap_seconds' is \"error\"; set it to \"hold\" to accept the held offset");
+  }
+  if (beyond_table && L.leap_seconds == "warn") {
+    warnings.push_back(epoch_.warning + " (state [epoch] leap_seconds = \"hold\" to accept it without this warning)");
+  }
 
   auto add_kernel = [&](const LunarInputs& s) {
     const int n = static_cast<int>(s.degree), m = static_cast<int>(s.order);
@@ -154,13 +161,17 @@ LunarModels::LunarModels(const Campaign& c, const io::DataPath& data, bool build
                   {"gravity_sha256", field_.sha256},
                   {"gravity_surrogate", surrogate_summary.empty() ? "none" : surrogate_summary},
                   {"epoch_utc", L.epoch_utc},
+                  {"epoch_leap_seconds", L.leap_seconds},
+                  {"epoch_leap_second_table", beyond_table ? "beyond ERFA's table: last TAI-UTC held" : "within ERFA's table"},
                   {"ephemeris", L.ephemeris},
                   {"orientation", L.orientation},
                   {"control_law", L.law},
                   {"integrator_error_control", L.error_control},
                   {"srp", L.srp ? "cannonball, conical shadow of the Moon and the Earth, geometric Sun, L = 3.839e26 W" : "off"},
                   {"solid_tide", L.solid_tide ? "degree 2, Earth and Sun, elastic, full tide (permanent part not removed)" : "off"}};
-  number_attrs = {{"gravity_degree", base.degree}, {"gravity_order", base.order}};
+  number_attrs = {{"gravity_degree", base.degree},
+                  {"gravity_order", base.order},
+                  {"epoch_tai_minus_utc_s", engine::scale_offsets_at_utc(L.epoch_utc).tai_minus_utc_s}};
 }
 
 const models::GravitySurrogate* LunarModels::surrogate(int degree, int order) const {
