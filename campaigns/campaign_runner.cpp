@@ -10,6 +10,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <iostream>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -538,7 +539,7 @@ RunSummary run_campaign(const Campaign& c, const KindModels& m, const RunOptions
       };
     run_samples(c, m, o, log, stop, t0, schema, reuse, *journal, *writer, sum);  // ends on a checkpoint
     writer->close();
-    c.kind->finish(c, o.out);
+    c.kind->finish(c, o.out, log);
     journal->remove();  // the file is complete
   } catch (const io::WriteError& e) {
     stop.store(true);
@@ -611,7 +612,7 @@ std::size_t merge_results(const fs::path& out, const std::vector<fs::path>& shar
     writer->checkpoint();
     writer->write_statistics(compute_statistics(c, schema, StoredRowSource(*writer, schema)));
     writer->close();
-    c.kind->finish(c, out);
+    c.kind->finish(c, out, std::cerr);
   } catch (const io::WriteError& e) {
     // The shards are untouched: a half-written merge is removed, and the merge can run again.
     writer.reset();

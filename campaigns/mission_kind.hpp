@@ -98,8 +98,9 @@ class MissionKind {
     return {};
   }
   // After the results file is closed (run, resume, merge): the kind may add analysis tables
-  // to it (io::write_table; the lunar kind's deadband /maneuvers log).
-  virtual void finish(const Campaign& /*c*/, const std::filesystem::path& /*results*/) const {}
+  // to it (io::write_table; the lunar kind's deadband /maneuvers log, the cr3bp kind's
+  // /periodic_orbits). `log` takes what the analysis reports.
+  virtual void finish(const Campaign& /*c*/, const std::filesystem::path& /*results*/, std::ostream& /*log*/) const {}
   // Flies one scenario to one row of the schema. Thread-safe for distinct samples. A
   // cancelled run returns status kPending (not a result).
   virtual io::SampleRow fly(const Campaign& c, const KindModels& m, const Scenario& s, std::size_t index,

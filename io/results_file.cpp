@@ -152,6 +152,59 @@ bool exists(hid_t loc, const std::string& name) {
   }
 }
 
+// Index dimension scales for groups outside the standard layout (analysis tables, /tuning):
+// netCDF readers (xarray through h5netcdf) need every axis of every dataset named. Dimension
+// k of a dataset is `names[k]` when given, else "row" for the leading axis and
+// "<dataset>_dim<k>" for the others; a scale of that name already in the group with another
+// length is not reused (the dataset's own "<dataset>_dim<k>" is made instead). The scales
+// hold 0, 1, ..., length - 1.
+void attach_index_scales(hid_t group, hid_t dataset, const std::string& dataset_name, const std::vector<hsize_t>& dims,
+                         const std::vector<std::string>& names = {}) {
+  for (std::size_t k = 0; k < dims.size(); ++k) {
+    std::string name = k < names.size() && !names[k].empty() ? names[k]
+                       : k == 0                              ? std::string("row")
+                                                             : dataset_name + "_dim" + std::to_string(k);
+    auto length_of = [&](const std::string& n) -> long long {
+      if (!exists(group, n)) return -1;
+      H5Handle d = checked_handle(H5Dopen2(group, n.c_str(), H5P_DEFAULT), H5Dclose, "open scale " + n);
+      H5Handle sp = checked_handle(H5Dget_space(d), H5Sclose, "dataspace");
+      hsize_t len = 0;
+      return H5Sget_simple_extent_ndims(sp) == 1 && H5DSis_scale(d) > 0 && H5Sget_simple_extent_dims(sp, &len, nullptr) == 1
+                 ? static_cast<long long>(len)
+                 : -2;
+    };
+    long long have = length_of(name);
+    if (have != -1 && have != static_cast<long long>(dims[k])) {
+      name = dataset_name + "_dim" + std::to_string(k);
+      have = length_of(name);
+    }
+    if (have == -1) {
+      std::vector<double> index(dims[k]);
+      for (std::size_t i = 0; i < index.size(); ++i) index[i] = static_cast<double>(i);
+      make_scale(group, name, index, "1");
+    }
+    H5Handle scale = checked_handle(H5Dopen2(group, name.c_str(), H5P_DEFAULT), H5Dclose, "open scale " + name);
+    check(H5DSattach_scale(dataset, scale, static_cast<unsigned>(k)), "attach scale " + name + " to " + dataset_name);
+  }
+}
+
+// The name of the dimension scale attached to axis `k` of `dataset` ("" if none).
+std::string attached_scale_name(hid_t dataset, unsigned k) {
+  std::string name;
+  auto visit = [](hid_t, unsigned, hid_t scale, void* out) -> herr_t {
+    const ssize_t len = H5DSget_scale_name(scale, nullptr, 0);
+    if (len > 0) {
+      std::string s(static_cast<std::size_t>(len) + 1, '\0');
+      H5DSget_scale_name(scale, s.data(), s.size());
+      s.resize(static_cast<std::size_t>(len));
+      *static_cast<std::string*>(out) = s;
+    }
+    return 1;  // the first scale is the one
+  };
+  if (H5DSget_num_scales(dataset, k) > 0) H5DSiterate_scales(dataset, k, nullptr, visit, &name);
+  return name;
+}
+
 // Every element of dataset `name` as `T` (converted by HDF5 from the stored type).
 template <class T>
 std::vector<T> read_all(hid_t f, const std::string& name, hid_t memtype, std::size_t count) {
@@ -522,6 +575,9 @@ void ResultsWriter::Impl::create(const ResultsLayout& L, bool overwrite) {
     }
     attr_strings(g, "axes", L.grid_axes);
     H5DSattach_scale(g, sample, 0);
+    // The second axis named by the grid's keys, so netCDF readers see [sample, grid_axis].
+    H5Handle axis = string_scale(I.file, "grid_axis", na ? L.grid_axes : std::vector<std::string>{"none"});
+    H5DSattach_scale(g, axis, 1);
   }
 
   // /results: status, stop_event, message, wall_seconds, then the kind's columns.
@@ -613,6 +669,7 @@ void ResultsWriter::Impl::create(const ResultsLayout& L, bool overwrite) {
     H5Handle d = make_dataset(fixed_groups.at(fx.group), fx.name, H5T_NATIVE_DOUBLE, dims, dims, &nan, false, fx.unit);
     if (!fx.values.empty()) write_all(d, H5T_NATIVE_DOUBLE, fx.values.data());
     if (!fx.description.empty()) attr_string(d, "description", fx.description);
+    attach_index_scales(fixed_groups.at(fx.group), d, fx.name, dims, fx.dim_names);
   }
 
   I.pending.columns.resize(S.columns.size());
@@ -969,6 +1026,7 @@ std::vector<FixedDataset> fixed_datasets(hid_t f) {
       if (!d.valid()) continue;
       H5Handle type(H5Dget_type(d), H5Tclose);
       if (H5Tget_class(type) != H5T_FLOAT && H5Tget_class(type) != H5T_INTEGER) continue;
+      if (H5DSis_scale(d) > 0) continue;  // an index scale, remade when the dataset is written
       FixedDataset fx;
       fx.group = g;
       fx.name = name;
@@ -976,6 +1034,7 @@ std::vector<FixedDataset> fixed_datasets(hid_t f) {
       fx.description = read_string_attr(d, "description");
       std::size_t count = 1;
       for (hsize_t x : dims_of(d)) {
+        fx.dim_names.push_back(attached_scale_name(d, static_cast<unsigned>(fx.dims.size())));
         fx.dims.push_back(static_cast<std::size_t>(x));
         count *= static_cast<std::size_t>(x);
       }
@@ -1031,7 +1090,7 @@ void as_write(const std::filesystem::path& path, const std::string& doing, F&& s
 }
 
 void write_table_now(const std::filesystem::path& path, const std::string& group, const std::vector<TableColumn>& columns,
-                     const std::vector<FixedDataset>& arrays) {
+                     const std::vector<FixedDataset>& arrays, const std::string& row_dimension) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   H5Handle f(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
   if (!f.valid()) throw std::runtime_error(path.string() + ": cannot open for writing (is a run still writing it?)");
@@ -1056,12 +1115,14 @@ void write_table_now(const std::filesystem::path& path, const std::string& group
       if (n) write_all(d, H5T_NATIVE_DOUBLE, c.values.data());
     }
     if (!c.description.empty()) attr_string(d, "description", c.description);
+    attach_index_scales(g, d, c.name, {n}, {row_dimension});
   }
   for (const FixedDataset& a : arrays) {
     std::vector<hsize_t> dims(a.dims.begin(), a.dims.end());
     H5Handle d = make_dataset(g, a.name, H5T_NATIVE_DOUBLE, dims, dims, &nan, true, a.unit);
     if (!a.values.empty()) write_all(d, H5T_NATIVE_DOUBLE, a.values.data());
     if (!a.description.empty()) attr_string(d, "description", a.description);
+    attach_index_scales(g, d, a.name, dims, a.dim_names);
   }
   // Closing flushes: checked, so a full disk is reported rather than left in a torn file.
   g.reset();
@@ -1073,8 +1134,8 @@ void write_table_now(const std::filesystem::path& path, const std::string& group
 }  // namespace
 
 void write_table(const std::filesystem::path& path, const std::string& group, const std::vector<TableColumn>& columns,
-                 const std::vector<FixedDataset>& arrays) {
-  as_write(path, "write the table /" + group, [&] { write_table_now(path, group, columns, arrays); });
+                 const std::vector<FixedDataset>& arrays, const std::string& row_dimension) {
+  as_write(path, "write the table /" + group, [&] { write_table_now(path, group, columns, arrays, row_dimension); });
 }
 
 void create_table_file(const std::filesystem::path& path, const std::string& group, const std::vector<TableColumn>& columns,
@@ -1107,6 +1168,7 @@ std::vector<std::pair<std::string, std::vector<TableColumn>>> read_tables(const 
       if (!d.valid()) continue;
       const std::vector<hsize_t> dims = dims_of(d);
       if (dims.size() != 1) continue;  // arrays (e.g. orbit paths) are for plots, not the table
+      if (H5DSis_scale(d) > 0) continue;  // the row index (a dimension scale)
       TableColumn c;
       c.name = name;
       c.unit = read_string_attr(d, "units");

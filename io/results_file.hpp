@@ -52,6 +52,9 @@ struct FixedDataset {
   std::string description;
   std::vector<std::size_t> dims;
   std::vector<double> values;  // row-major
+  // Names of the dimensions (index scales in the group, for netCDF readers); empty or ""
+  // entries take "row" for the leading axis and "<name>_dim<k>" for the others.
+  std::vector<std::string> dim_names = {};
 };
 
 // /sensitivity (variance-based sensitivity, campaigns/sensitivity.hpp): the Saltelli design's
@@ -204,8 +207,9 @@ struct TableColumn {
   std::vector<double> values;
   std::vector<std::string> strings;
 };
+// The rows are dimension `row_dimension` (an index scale in the group).
 void write_table(const std::filesystem::path& path, const std::string& group, const std::vector<TableColumn>& columns,
-                 const std::vector<FixedDataset>& arrays = {});
+                 const std::vector<FixedDataset>& arrays = {}, const std::string& row_dimension = "row");
 // A new HDF5 file (replaced if it exists) holding one such table and root attributes: the
 // output of analysis commands that are not campaigns (perilune frozen).
 void create_table_file(const std::filesystem::path& path, const std::string& group, const std::vector<TableColumn>& columns,

@@ -219,6 +219,45 @@ TEST(Cr3bp, MapCampaignFindsLunarOrbitA) {
   EXPECT_EQ(perilune::testing::run_perilune({"summary", dir / "m.h5"}).exit_status, 0);
 }
 
+// [analysis] periodic_orbits = true: `perilune run` alone leaves /periodic_orbits in the
+// file, row for row the table `perilune periodic` writes from the same map; a resume of the
+// finished file (what follows a run killed during the search) writes it again; the key is
+// refused outside a Poincare map, naming it.
+TEST(Cr3bp, RunRefinesPeriodicOrbitsWhenAsked) {
+  const fs::path dir = perilune::testing::temp_dir("cr3bp-analysis");
+  const fs::path preset = perilune::testing::source_root() / "campaigns/presets/deleo2022-lunar-a-quick.toml";
+  std::ifstream in(preset);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const fs::path asked = dir / "asked.toml";
+  std::ofstream(asked) << text << "\n[analysis]\nperiodic_orbits = true\n";
+  ASSERT_EQ(perilune::testing::run_perilune({"run", asked, "--out", dir / "a.h5"}).exit_status, 0);
+  ASSERT_EQ(perilune::testing::run_perilune({"run", preset, "--out", dir / "p.h5"}).exit_status, 0);
+  EXPECT_TRUE(io::read_tables(dir / "p.h5").empty());  // not asked: no search
+  ASSERT_EQ(perilune::testing::run_perilune({"periodic", dir / "p.h5"}).exit_status, 0);
+  auto x0_of = [](const fs::path& f) {
+    const auto tables = io::read_tables(f);
+    EXPECT_EQ(tables.size(), 1u);
+    for (const auto& c : tables.at(0).second)
+      if (c.name == "x0") return c.values;
+    return std::vector<double>{};
+  };
+  const std::vector<double> by_run = x0_of(dir / "a.h5"), by_command = x0_of(dir / "p.h5");
+  ASSERT_FALSE(by_run.empty());
+  EXPECT_EQ(by_run, by_command);
+  ASSERT_EQ(perilune::testing::run_perilune({"run", asked, "--out", dir / "a.h5", "--resume"}).exit_status, 0);
+  EXPECT_EQ(x0_of(dir / "a.h5"), by_command);
+
+  try {
+    campaigns::parse_campaign("[campaign]\nkind = \"cr3bp\"\n[initial]\nmode = \"state\"\nx = 0.9\nvy = 0.1\n"
+                              "[analysis]\nperiodic_orbits = true\n",
+                              "state.toml");
+    FAIL() << "periodic_orbits accepted without a Poincare map";
+  } catch (const campaigns::CampaignError& e) {
+    EXPECT_NE(std::string(e.what()).find("analysis.periodic_orbits"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("state.toml:8"), std::string::npos) << e.what();
+  }
+}
+
 // Capture and escape (reference section 3) on the quick preset: at 2255 km and C = 3.184 the
 // 70-deg capture thrust closes both gateways at every periselene angle; the Jacobi check
 // follows the jumps at the escape burn and the cut-off (the departure stays at the

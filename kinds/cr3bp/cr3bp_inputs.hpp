@@ -45,6 +45,11 @@ struct Cr3bpSettings {
   models::ThrustRule rule = models::ThrustRule::kFlipEveryCrossing;
   std::string rule_name = "flip_every_crossing";
   int crossings = 8;  // record (and stop after) this many x-axis crossings
+  // [analysis] periodic_orbits = true: at the end of a Poincare-map run (and of its resume or
+  // merge) the periodic orbits are refined into /periodic_orbits, as `perilune periodic` does.
+  bool periodic_orbits = false;
+  double periodic_tolerance = 1e-10;         // |x'_k| at the refined x0
+  double periodic_mission_days = 1826.25;    // the mass ratio after this much thrust (5 years)
 };
 
 const Cr3bpSettings& cr3bp_settings(const campaigns::Campaign& c);

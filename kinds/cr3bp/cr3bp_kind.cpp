@@ -1,9 +1,11 @@
 #include "kinds/cr3bp/cr3bp_kind.hpp"
 
 #include <cmath>
+#include <ostream>
 
 #include "campaigns/campaign_parser.hpp"
 #include "kinds/cr3bp/cr3bp_flight.hpp"
+#include "kinds/cr3bp/periodic_orbits.hpp"
 
 namespace perilune::cr3bp {
 
@@ -116,6 +118,36 @@ void Cr3bpKind::parse(const toml::table& root, CampaignParser& p, Scenario& s) {
     p.check_keys(tb, "poincare", {"crossings"});
     if (auto* n = tb.get("crossings")) settings_.crossings = static_cast<int>(p.integer(*n, "poincare.crossings", 1, 1000));
   }
+  if (auto* t = root.get("analysis")) {
+    const auto& tb = p.table(*t, "analysis");
+    p.check_keys(tb, "analysis", {"periodic_orbits", "periodic_tolerance", "periodic_mission_days"});
+    if (auto* n = tb.get("periodic_orbits")) {
+      settings_.periodic_orbits = p.boolean(*n, "analysis.periodic_orbits");
+      if (settings_.periodic_orbits && settings_.initial_mode != "poincare")
+        p.fail(n->source(), "analysis.periodic_orbits", "needs [initial] mode = \"poincare\" (the orbits are refined from a Poincare map)");
+    }
+    if (auto* n = tb.get("periodic_tolerance")) {
+      settings_.periodic_tolerance = p.number(*n, "analysis.periodic_tolerance");
+      if (!(settings_.periodic_tolerance > 0 && settings_.periodic_tolerance < 1e-3))
+        p.fail(n->source(), "analysis.periodic_tolerance", "must be in (0, 1e-3): |x'_k| at the refined x0 (default 1e-10)");
+    }
+    if (auto* n = tb.get("periodic_mission_days")) {
+      settings_.periodic_mission_days = p.number(*n, "analysis.periodic_mission_days");
+      if (!(settings_.periodic_mission_days > 0))
+        p.fail(n->source(), "analysis.periodic_mission_days", "must be > 0 days of thrust (default 1826.25, five years)");
+    }
+  }
+}
+
+void Cr3bpKind::finish(const Campaign& c, const std::filesystem::path& results, std::ostream& log) const {
+  if (!settings_.periodic_orbits) return;
+  PeriodicSearch search;
+  search.tolerance = settings_.periodic_tolerance;
+  search.mission_days = settings_.periodic_mission_days;
+  const io::ResultsContents map = io::read_results(results, schema(c), false);
+  const std::vector<PeriodicOrbit> orbits = find_periodic_orbits(c, map, search, log);
+  write_periodic_orbits(results, orbits);
+  log << "wrote /periodic_orbits (" << orbits.size() << " rows) into " << results.string() << "\n";
 }
 
 void Cr3bpKind::check(const Scenario& sc, const CampaignParser& p) const {

@@ -3,7 +3,7 @@
 // acceleration fixed in the rotating frame (models/cr3bp/), flown from a Poincare-map start
 // or a full state, every x-axis crossing recorded, or the capture-and-escape sequence
 // (reference ../shared/reference/cr3bp-low-thrust.md). Sections: [system], [initial],
-// [thrust], [integrator], [poincare], [capture], [escape].
+// [thrust], [integrator], [poincare], [capture], [escape], [analysis].
 #include "campaigns/mission_kind.hpp"
 #include "kinds/cr3bp/cr3bp_inputs.hpp"
 
@@ -14,7 +14,7 @@ class Cr3bpKind final : public campaigns::MissionKind {
   std::string name() const override { return "cr3bp"; }
   const std::vector<campaigns::NumericKey>& keys() const override { return cr3bp_keys(); }
   std::vector<std::string> sections() const override {
-    return {"system", "initial", "thrust", "integrator", "poincare", "capture", "escape"};
+    return {"system", "initial", "thrust", "integrator", "poincare", "capture", "escape", "analysis"};
   }
   void parse(const toml::table& root, campaigns::CampaignParser& p, campaigns::Scenario& base) override;
   void check(const campaigns::Scenario& s, const campaigns::CampaignParser& p) const override;
@@ -28,6 +28,8 @@ class Cr3bpKind final : public campaigns::MissionKind {
 
   std::unique_ptr<campaigns::KindModels> build_models(const campaigns::Campaign& c, const io::DataPath& data,
                                                       bool build) const override;
+  // [analysis] periodic_orbits = true: /periodic_orbits refined from the finished map.
+  void finish(const campaigns::Campaign& c, const std::filesystem::path& results, std::ostream& log) const override;
   io::SampleRow fly(const campaigns::Campaign& c, const campaigns::KindModels& m, const campaigns::Scenario& s,
                     std::size_t index, const std::atomic<bool>* cancel, bool trajectories) const override;
 

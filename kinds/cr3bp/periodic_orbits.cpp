@@ -187,8 +187,8 @@ void write_periodic_orbits(const std::filesystem::path& file, const std::vector<
   };
   std::vector<io::FixedDataset> paths;
   std::size_t pts = orbits.empty() ? 0 : orbits.front().path_x.size();
-  io::FixedDataset px{"periodic_orbits", "path_x", "DU", "one period of each orbit, synodic x at equal time steps", {orbits.size(), pts}, {}};
-  io::FixedDataset py{"periodic_orbits", "path_y", "DU", "synodic y at the same times", {orbits.size(), pts}, {}};
+  io::FixedDataset px{"periodic_orbits", "path_x", "DU", "one period of each orbit, synodic x at equal time steps", {orbits.size(), pts}, {}, {"orbit", "path_point"}};
+  io::FixedDataset py{"periodic_orbits", "path_y", "DU", "synodic y at the same times", {orbits.size(), pts}, {}, {"orbit", "path_point"}};
   for (const PeriodicOrbit& p : orbits) {
     for (std::size_t s = 0; s < pts; ++s) {
       px.values.push_back(s < p.path_x.size() ? p.path_x[s] : std::nan(""));
@@ -196,7 +196,7 @@ void write_periodic_orbits(const std::filesystem::path& file, const std::vector<
     }
   }
   if (!orbits.empty()) paths = {px, py};
-  io::write_table(file, "periodic_orbits", cols, paths);
+  io::write_table(file, "periodic_orbits", cols, paths, "orbit");
 }
 
 }  // namespace perilune::cr3bp

@@ -337,7 +337,7 @@ std::vector<io::FixedDataset> LunarKind::prepare(Campaign& c, const campaigns::K
   return tuning_datasets(tune_campaign(c, lm, threads, log, cancel));
 }
 
-void LunarKind::finish(const Campaign& c, const std::filesystem::path& results) const {
+void LunarKind::finish(const Campaign& c, const std::filesystem::path& results, std::ostream& /*log*/) const {
   if (settings_.law != "deadband") return;
   // The maneuver log: one row per burn of every final sample, pandas reads it in one call
   // (pd.DataFrame({k: f["maneuvers"][k][...] for k in f["maneuvers"]})).

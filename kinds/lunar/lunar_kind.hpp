@@ -32,7 +32,7 @@ class LunarKind final : public campaigns::MissionKind {
                                                       bool build) const override;
   std::vector<io::FixedDataset> prepare(campaigns::Campaign& c, const campaigns::KindModels& m, int threads,
                                         std::ostream& log, const std::atomic<bool>* cancel) const override;
-  void finish(const campaigns::Campaign& c, const std::filesystem::path& results) const override;
+  void finish(const campaigns::Campaign& c, const std::filesystem::path& results, std::ostream& /*log*/) const override;
   io::SampleRow fly(const campaigns::Campaign& c, const campaigns::KindModels& m, const campaigns::Scenario& s,
                     std::size_t index, const std::atomic<bool>* cancel, bool trajectories) const override;
 

@@ -217,14 +217,14 @@ std::vector<io::FixedDataset> tuning_datasets(const std::vector<TuningOutcome>& 
   const std::size_t n = outs.size();
   std::size_t longest = 0;
   for (const auto& o : outs) longest = std::max(longest, o.history.size());
-  io::FixedDataset sample{"tuning", "sample", "1", "sample whose inputs were tuned (its grid point's samples share the weights)", {n}, {}};
-  io::FixedDataset autow{"tuning", "auto_weights", "km^-2, 1, rad^-2", "1/delta_start^2 (the starting point)", {n, 3}, {}};
-  io::FixedDataset best{"tuning", "best_weights", "km^-2, 1, rad^-2", "tuned W_a, W_e, W_i", {n, 3}, {}};
-  io::FixedDataset j0{"tuning", "default_objective", "kg/day or penalty", "objective J at the default weights", {n}, {}};
-  io::FixedDataset j1{"tuning", "best_objective", "kg/day or penalty", "objective J at the tuned weights", {n}, {}};
-  io::FixedDataset cost{"tuning", "core_seconds", "s", "CPU time of the candidate propagations", {n}, {}};
-  io::FixedDataset horizon{"tuning", "horizon_days", "day", "objective horizon of the candidate propagations", {n}, {}};
-  io::FixedDataset hist{"tuning", "history", "1", "per evaluation: log10(W_a/W_a,auto), log10(W_e/...), log10(W_i/...), J", {n, longest, 4}, {}};
+  io::FixedDataset sample{"tuning", "sample", "1", "sample whose inputs were tuned (its grid point's samples share the weights)", {n}, {}, {"tuned_sample"}};
+  io::FixedDataset autow{"tuning", "auto_weights", "km^-2, 1, rad^-2", "1/delta_start^2 (the starting point)", {n, 3}, {}, {"tuned_sample", "weight"}};
+  io::FixedDataset best{"tuning", "best_weights", "km^-2, 1, rad^-2", "tuned W_a, W_e, W_i", {n, 3}, {}, {"tuned_sample", "weight"}};
+  io::FixedDataset j0{"tuning", "default_objective", "kg/day or penalty", "objective J at the default weights", {n}, {}, {"tuned_sample"}};
+  io::FixedDataset j1{"tuning", "best_objective", "kg/day or penalty", "objective J at the tuned weights", {n}, {}, {"tuned_sample"}};
+  io::FixedDataset cost{"tuning", "core_seconds", "s", "CPU time of the candidate propagations", {n}, {}, {"tuned_sample"}};
+  io::FixedDataset horizon{"tuning", "horizon_days", "day", "objective horizon of the candidate propagations", {n}, {}, {"tuned_sample"}};
+  io::FixedDataset hist{"tuning", "history", "1", "per evaluation: log10(W_a/W_a,auto), log10(W_e/...), log10(W_i/...), J", {n, longest, 4}, {}, {"tuned_sample", "evaluation", "history_field"}};
   for (const auto& o : outs) {
     sample.values.push_back(static_cast<double>(o.sample));
     autow.values.insert(autow.values.end(), o.auto_weights.begin(), o.auto_weights.end());
