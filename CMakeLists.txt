@@ -44,6 +44,7 @@ add_subdirectory(models)
 add_subdirectory(io)
 add_subdirectory(campaigns)
 add_subdirectory(apps)
+include(cmake/install.cmake)
 
 if(PERILUNE_BUILD_TESTS)
   enable_testing()

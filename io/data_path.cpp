@@ -9,9 +9,17 @@ namespace fs = std::filesystem;
 
 fs::path source_root() { return fs::path(PERILUNE_SOURCE_ROOT); }
 
+std::optional<fs::path> installed_data_dir() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec || exe.empty()) return std::nullopt;
+  return exe.parent_path().parent_path() / "share" / "perilune" / "data";
+}
+
 DataPath::DataPath(std::optional<fs::path> explicit_dir) : explicit_(std::move(explicit_dir)) {
   if (explicit_) dirs_.push_back(*explicit_);
   if (const char* env = std::getenv("PERILUNE_DATA"); env && *env) dirs_.emplace_back(env);
+  if (auto installed = installed_data_dir(); installed && fs::is_directory(*installed)) dirs_.push_back(*installed);
   dirs_.push_back(source_root() / "data");
   dirs_.push_back((source_root() / ".." / "shared" / "data").lexically_normal());
 }

@@ -2,8 +2,10 @@
 // Where data files (gravity models, converted ephemerides) are found, in this order:
 //   1. --data-dir DIR (the explicit directory given on the command line),
 //   2. $PERILUNE_DATA,
-//   3. <repo>/data,
-//   4. <repo>/../shared/data (a data bundle checked out beside the repository).
+//   3. <prefix>/share/perilune/data, where <prefix>/bin holds the running binary (an
+//      installed Perilune: `cmake --install`, the .deb), when that folder exists,
+//   4. <repo>/data,
+//   5. <repo>/../shared/data (a data bundle checked out beside the repository).
 // Inside each directory a name is tried as given and under the conventional sub-folders
 // (gravity/, ephemerides/). A name with a '/' that exists as a path is used directly.
 #include <filesystem>
@@ -44,5 +46,9 @@ class DataPath {
 
 // The repository root this binary was built from.
 std::filesystem::path source_root();
+
+// <prefix>/share/perilune/data for the running binary <prefix>/bin/<name> (from
+// /proc/self/exe), existing or not; nullopt when the executable's path is unknown.
+std::optional<std::filesystem::path> installed_data_dir();
 
 }  // namespace perilune::io

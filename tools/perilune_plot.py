@@ -1,502 +1,77 @@
-"""Plots from Perilune results files.
+"""perilune-plot: the command line over the plot functions of the Python package perilune
+(perilune.plots, perilune.montecarlo_plots; their docstrings describe each plot).
 
-    perilune-plot elements FILE.h5 [--sample K] --out PNG     element histories, arcs coloured
-                                                              by engine state (thrusting /
-                                                              commanded but in shadow / coasting)
-    perilune-plot histogram FILE.h5 [--sample K] --out PNG    altitude histogram during maintenance
+    perilune-plot elements FILE.h5 [--sample K] --out PNG
+    perilune-plot histogram FILE.h5 [--sample K] --out PNG
     perilune-plot lifetime-map FILE.h5 [--value lifetime_days] [--select AXIS=VALUE ...] --out PNG
-                                                              map over two grid axes (fix the others
-                                                              with --select), logarithmic colour,
-                                                              365-day cap, hatching where the sample
-                                                              impacted with fuel left
     perilune-plot inclination-scan FILE.h5 [--compare FILE2.h5] --out PNG
-                                                              maintained days against inclination,
-                                                              one line per burnt fuel fraction (and
-                                                              FILE2's maintained days, e.g. default
-                                                              against tuned weights)
     perilune-plot poincare FILE.h5 [--crossing K] [--select AXIS=VALUE ...] --out PNG
-                                                              cr3bp map: x' at the K-th x-axis crossing
-                                                              against x0, one line per thrust angle
-    perilune-plot orbits FILE.h5 --out PNG                    cr3bp: the refined /periodic_orbits in
-                                                              the synodic frame, Earth and Moon marked
-    perilune-plot frozen FILE.h5 --out PNG                    e-I diagram of `perilune frozen` (non-impact
-                                                              frozen orbits; argp 90 / 270, stable / not)
-    perilune-plot evector FILE.h5 --out PNG                   e-vector contour diagrams (its --sigma values)
-    perilune-plot deadband FILE.h5 [--sample K] --out PNG    deadband station-keeping: osculating apsis
-                                                              altitudes with the band and the burns
-    perilune-plot budget FILE.h5 --out PNG                   deadband: the month's delta-V and burn count over
-                                                              the h_ref x band grid (bars; the table is also
-                                                              printed, as Markdown, to stdout)
+    perilune-plot orbits FILE.h5 --out PNG
+    perilune-plot frozen FILE.h5 --out PNG
+    perilune-plot evector FILE.h5 --out PNG
+    perilune-plot deadband FILE.h5 [--sample K] --out PNG
+    perilune-plot budget FILE.h5 --out PNG               (prints the table as Markdown too)
     perilune-plot sensitivity FILE.h5 [--value COLUMN] [--select AXIS=VALUE ...] --out PNG
-                                                              Sobol' first and total indices of one
-                                                              analysed column per input, with their
-                                                              95% bootstrap intervals (first grid point
-                                                              unless --select picks one)
+    perilune-plot survival FILE.h5 --out PNG             Kaplan-Meier survival with its band, per group
+    perilune-plot distribution FILE.h5 --value COLUMN [--by GRIDKEY] --out PNG
+                                                         histogram and ECDF, 5/50/95 % marked
+    perilune-plot envelope FILE.h5 [--value altitude_km] [--samples N] [--by GRIDKEY] --out PNG
+                                                         median and 5-95 % band over time
     perilune-plot zvc --c C [--a-lt A] [--alpha-deg X] [--mu M] [--perilune BIN] --out PNG
-                                                              cr3bp: zero-velocity curve 2 Omega + 2 a.r = C,
-                                                              forbidden region shaded, equilibria marked
-                                                              (from `perilune equilibria --json`)
 """
-import json
-import os
-import subprocess
-import tempfile
 import argparse
 import sys
 
-import h5py
-import matplotlib
+from perilune import montecarlo_plots, plots
+from perilune._figures import PlotError
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.colors import LogNorm  # noqa: E402
-
-STATE_COLOURS = {0: ("coasting", "#7f7f7f"), 1: ("thrusting", "#d62728"), 2: ("on, in shadow", "#1f77b4")}
-
-
-def title_of(f, extra=""):
-    name = f.attrs["campaign_name"]
-    name = name.decode() if isinstance(name, bytes) else name
-    return f"{name}{extra}"
-
-
-def plot_elements(args):
-    with h5py.File(args.file, "r", swmr=True) as f:
-        t = f["trajectories/time_days"][...]
-        tr = f["trajectories"]
-        want = [("altitude_km", "altitude [km]"), ("a_km", "a [km]"), ("e", "e [-]"), ("i_deg", "i [deg]")]
-        want = [w for w in want if w[0] in tr]
-        if not want:
-            sys.exit("error: the file has no element trajectories")
-        state = tr["thrusting"][args.sample] if "thrusting" in tr else np.zeros_like(t)
-        fig, axes = plt.subplots(len(want), 1, figsize=(10, 2.4 * len(want)), sharex=True)
-        axes = np.atleast_1d(axes)
-        for ax, (var, label) in zip(axes, want):
-            y = tr[var][args.sample]
-            for code, (name, colour) in STATE_COLOURS.items():
-                yy = np.where(state == code, y, np.nan)
-                ax.plot(t, yy, ".", ms=1.5, color=colour, label=name)
-            ax.set_ylabel(label)
-            ax.grid(alpha=0.3)
-        axes[0].legend(loc="upper right", markerscale=6, fontsize=8)
-        axes[-1].set_xlabel("time since epoch [days]")
-        fig.suptitle(title_of(f, f", sample {args.sample}: osculating elements (lunar equator of epoch)"))
-        fig.tight_layout()
-        fig.savefig(args.out, dpi=110)
-
-
-def plot_histogram(args):
-    with h5py.File(args.file, "r", swmr=True) as f:
-        d = f["results/altitude_fraction"]
-        edges = d.attrs["bin_edges_km"]
-        frac = d[args.sample]
-        labels = []
-        for lo, hi in zip(edges[:-1], edges[1:]):
-            labels.append(f"<{hi:g}" if np.isinf(lo) else (f">={lo:g}" if np.isinf(hi) else f"{lo:g}-{hi:g}"))
-        fig, ax = plt.subplots(figsize=(9, 4))
-        ax.bar(range(len(frac)), 100 * frac, color="#2ca02c")
-        ax.set_xticks(range(len(frac)), labels, rotation=45)
-        ax.set_xlabel("altitude [km]")
-        ax.set_ylabel("time during maintenance [%]")
-        ax.set_title(title_of(f, f", sample {args.sample}: altitude during maintenance"))
-        ax.grid(axis="y", alpha=0.3)
-        fig.tight_layout()
-        fig.savefig(args.out, dpi=110)
-
-
-def plot_map(args):
-    with h5py.File(args.file, "r", swmr=True) as f:
-        st = f["statistics"]
-        if args.value not in st:
-            sys.exit(f"error: /statistics/{args.value} not found (is this a grid campaign?)")
-        v = st[args.value]
-        names = [h5py.h5ds.get_scale_name(v.dims[k][0].id).decode() for k in range(v.ndim)]
-        scales = [v.dims[k][0][...] for k in range(v.ndim)]
-        data = v[...]
-        fuel_left = st["impacted_with_fuel_left"][...] if "impacted_with_fuel_left" in st else np.zeros_like(data)
-        fixed = dict(sel.split("=", 1) for sel in args.select)
-        title_extra = []
-        for k in reversed(range(v.ndim)):
-            if names[k] in fixed:
-                idx = int(np.argmin(np.abs(scales[k] - float(fixed[names[k]]))))
-                data = np.take(data, idx, axis=k)
-                fuel_left = np.take(fuel_left, idx, axis=k)
-                title_extra.append(f"{names[k]} = {scales[k][idx]:g}")
-                del names[k], scales[k]
-        if data.ndim != 2:
-            sys.exit(f"error: the map has axes {names}; fix all but two with --select AXIS=VALUE")
-        refined_xy = None
-        if "refine_level" in f["inputs"] and (f["inputs/refine_level"][...] > 0).any():
-            data, fuel_left, scales, refined_xy = refined_map(f, args, names, scales, fixed)
-        # inclination on the vertical axis when present, like the study's figures
-        if "orbit_i_deg" in names and names.index("orbit_i_deg") == 1:
-            data, fuel_left, names, scales = data.T, fuel_left.T, names[::-1], scales[::-1]
-        z = np.minimum(data, 365.0)
-        if 1 in z.shape:  # one value on an axis (one RAAN, say): a profile along the other
-            a = 0 if z.shape[1] == 1 else 1
-            xs, ys, left = scales[a], np.ravel(z), np.ravel(fuel_left) > 0.5
-            fig, ax = plt.subplots(figsize=(10, 4.5))
-            ax.step(xs, ys, where="mid", color="tab:blue", linewidth=1)
-            if refined_xy is not None:
-                rx = refined_xy[a]
-                ax.plot(rx, np.interp(rx, xs, ys), ".", color="tab:red", ms=4, label="refined samples")
-                ax.legend(fontsize=8)
-            if left.any():
-                ax.plot(xs[left], ys[left], "x", color="k", ms=5, label="impacted with fuel left")
-            other = names[1 - a]
-            ax.set_yscale("log")
-            ax.set_xlabel(f"{names[a]} [{st[names[a]].attrs.get('units', '')}]")
-            ax.set_ylabel(f"{args.value} [days, capped at 365]")
-            extra = ", ".join(title_extra + [f"{other} = {scales[1 - a][0]:g}"])
-            ax.set_title(title_of(f, f": {args.value} ({extra})"))
-            fig.tight_layout()
-            fig.savefig(args.out, dpi=110)
-            return
-        fig, ax = plt.subplots(figsize=(10, 6))
-        x, y = scales[1], scales[0]
-        finite = z[np.isfinite(z)]
-        vmin = max(0.1, float(finite.min())) if finite.size else 0.1
-        mesh = ax.pcolormesh(x, y, np.maximum(z, 0.1), norm=LogNorm(vmin=vmin, vmax=max(vmin * 1.01, 365.0)),
-                             shading="nearest", cmap="viridis")
-        ys, xs = np.nonzero(fuel_left > 0.5)
-        if ys.size:
-            dx = np.diff(x).min() if x.size > 1 else 1.0
-            dy = np.diff(y).min() if y.size > 1 else 1.0
-            for yi, xi in zip(ys, xs):
-                ax.add_patch(plt.Rectangle((x[xi] - dx / 2, y[yi] - dy / 2), dx, dy, fill=False, hatch="///",
-                                           edgecolor="white", linewidth=0))
-        if refined_xy is not None and refined_xy[0].size:
-            ax.plot(refined_xy[1], refined_xy[0], ".", color="white", ms=2, label="refined samples")
-            ax.legend(fontsize=7, loc="lower right")
-        cb = fig.colorbar(mesh, ax=ax)
-        cb.set_label(f"{args.value} [days, log scale, capped at 365]")
-        units = {n: st[n].attrs.get("units", "") for n in names}
-        units = {n: (u.decode() if isinstance(u, bytes) else u) for n, u in units.items()}
-        ax.set_xlabel(f"{names[1]} [{units[names[1]]}]")
-        ax.set_ylabel(f"{names[0]} [{units[names[0]]}]")
-        extra = (" (" + ", ".join(title_extra) + ")") if title_extra else ""
-        ax.set_title(title_of(f, f": {args.value}{extra}; hatched: impacted with fuel left"))
-        fig.tight_layout()
-        fig.savefig(args.out, dpi=110)
-
-
-def refined_map(f, args, names, scales, fixed):
-    """A map on the finest grid of a refined campaign ([grid] refine): every flown sample in its
-    cell, cells between flown samples along a refined axis take the nearest flown value (the
-    neighbours agreed there, so refinement stopped)."""
-    inputs, res = f["inputs"], f["results"]
-    status = res["status"][...]
-    flown = np.isin(status, (1, 2))
-    value = np.minimum(res[args.value][...], 365.0)
-    if "fuel_depleted_days" in res and "maintenance_days" in res:
-        left = (status == 1) & (res["maintenance_days"][...] > 0) & np.isnan(res["fuel_depleted_days"][...])
-    else:
-        left = np.zeros(status.shape, bool)
-    keep = flown.copy()
-    for name, v in fixed.items():  # the --select axes
-        col = inputs[name][...]
-        levels = np.unique(col)
-        keep &= col == levels[np.argmin(np.abs(levels - float(v)))]
-    coords = [inputs[n][...] for n in names]
-    fine = [np.unique(np.round(c, 9)) for c in coords]
-    grid = np.full((fine[0].size, fine[1].size), np.nan)
-    grid_left = np.zeros_like(grid)
-    idx = [np.searchsorted(fine[a], np.round(coords[a], 9)) for a in range(2)]
-    grid[idx[0][keep], idx[1][keep]] = value[keep]
-    grid_left[idx[0][keep], idx[1][keep]] = left[keep]
-    axes = str(f.attrs.get("refine_axes", "")).split(",")
-    for a in range(2):
-        if names[a].replace("_", ".", 1) not in axes and names[a] not in [x.replace(".", "_") for x in axes]:
-            continue
-        g, gl = np.moveaxis(grid, a, 0), np.moveaxis(grid_left, a, 0)
-        for j in range(g.shape[1]):
-            known = np.nonzero(np.isfinite(g[:, j]))[0]
-            if known.size == 0:
-                continue
-            near = known[np.abs(np.arange(g.shape[0])[:, None] - known[None, :]).argmin(axis=1)]
-            g[:, j], gl[:, j] = g[near, j], gl[near, j]
-    level = inputs["refine_level"][...]
-    sel = keep & (level > 0)
-    return grid, grid_left, fine, (coords[0][sel], coords[1][sel])
-
-
-def plot_inclination_scan(args):
-    with h5py.File(args.file, "r", swmr=True) as f:
-        i = f["inputs/orbit_i_deg"][...]
-        order = np.argsort(i)
-        days = f["results/days_at_fuel_fraction"][...]
-        maint = f["results/maintenance_days"][...]
-        fig, ax = plt.subplots(figsize=(10, 5.5))
-        cmap = plt.get_cmap("viridis")
-        for k in range(days.shape[1]):
-            ax.plot(i[order], days[order, k], "-", color=cmap(k / max(1, days.shape[1] - 1)), lw=1.2,
-                    label=f"{k + 1}% of mass burnt")
-        ax.plot(i[order], maint[order], "k--", lw=1.5, label="maintained (fuel depleted or end)")
-        if args.compare:
-            with h5py.File(args.compare, "r", swmr=True) as g:
-                ic = g["inputs/orbit_i_deg"][...]
-                oc = np.argsort(ic)
-                ax.plot(ic[oc], g["results/maintenance_days"][...][oc], "r:", lw=1.5,
-                        label="maintained, " + str(g.attrs.get("campaign_name", args.compare)))
-        ax.set_xlabel("inclination [deg]")
-        ax.set_ylabel("time since start [days]")
-        ax.set_yscale("log")
-        ax.grid(alpha=0.3, which="both")
-        ax.legend(fontsize=7, ncol=2)
-        ax.set_title(title_of(f, ": maintained time and fuel use against inclination"))
-        fig.tight_layout()
-        fig.savefig(args.out, dpi=110)
-
-
-def plot_poincare(args):
-    with h5py.File(args.file, "r", swmr=True) as f:
-        x0 = f["inputs/initial_x0"][...]
-        alpha = f["inputs/thrust_alpha_deg"][...]
-        keep = np.ones(x0.size, bool)
-        for sel in args.select:
-            axis, value = sel.split("=")
-            keep &= np.isclose(f["inputs/" + axis][...], float(value))
-        k = args.crossing
-        xd = f["results/crossing_xdot"][:, k - 1]
-        fig, ax = plt.subplots(figsize=(8, 5))
-        for a in np.unique(alpha[keep]):
-            m = keep & (alpha == a)
-            order = np.argsort(x0[m])
-            ax.plot(x0[m][order], xd[m][order], ".", ms=2, label=f"alpha {a:g} deg")
-        ax.axhline(0.0, color="k", lw=0.5)
-        ax.set_xlabel("x0 [DU]")
-        ax.set_ylabel(f"x' at crossing {k} [DU/TU]")
-        ax.legend(fontsize=7, ncol=3, markerscale=4)
-        ax.set_title(title_of(f, f": Poincare map, crossing {k}"))
-        fig.tight_layout()
-        fig.savefig(args.out, dpi=110)
-
-
-def plot_orbits(args):
-    with h5py.File(args.file, "r") as f:
-        g = f["periodic_orbits"]
-        px, py = g["path_x"][...], g["path_y"][...]
-        mu = float(f.attrs["mu"])
-        fig, ax = plt.subplots(figsize=(7, 7))
-        for r in range(px.shape[0]):
-            cls = g["class"][r]
-            cls = cls.decode() if isinstance(cls, bytes) else cls
-            ax.plot(px[r], py[r], lw=0.8,
-                    label=f"C0 {g['C0'][r]:g}, alpha {g['alpha_deg'][r]:g}, x0 {g['x0'][r]:.6f} ({cls}, {g['period_days'][r]:.1f} d)")
-        ax.plot([-mu], [0], "o", color="tab:blue", ms=6)
-        ax.plot([1 - mu], [0], "o", color="grey", ms=4)
-        ax.set_aspect("equal")
-        ax.set_xlabel("x [DU]")
-        ax.set_ylabel("y [DU]")
-        ax.legend(fontsize=6)
-        ax.set_title(title_of(f, ": periodic orbits (synodic frame)"))
-        fig.tight_layout()
-        fig.savefig(args.out, dpi=110)
-
-
-def plot_frozen(args):
-    with h5py.File(args.file, "r") as f:
-        g = f["frozen"]
-        i, e, w, st, imp = (g[k][...] for k in ("i_deg", "e", "argp_deg", "stable", "impact"))
-        fig, ax = plt.subplots(figsize=(8, 5))
-        for argp, colour in ((90.0, "tab:blue"), (270.0, "tab:red")):
-            for stable, marker in ((1.0, "o"), (0.0, "x")):
-                m = (imp == 0) & (w == argp) & (st == stable)
-                ax.plot(i[m], e[m], marker, ms=2.5, color=colour, ls="none",
-                        label=f"w = {argp:g} deg, {'stable' if stable else 'unstable'}")
-        ax.set_xlabel("I [deg]")
-        ax.set_ylabel("frozen e")
-        ax.legend(fontsize=7)
-        ax.set_title(f"frozen orbits, a = {float(f.attrs['a_km']):g} km, {f.attrs['gravity_model']} "
-                     f"{int(f.attrs['degree'])}x0{' + Hill' if float(f.attrs['earth']) else ''}", fontsize=9)
-        fig.tight_layout()
-        fig.savefig(args.out, dpi=110)
-
-
-def plot_evector(args):
-    with h5py.File(args.file, "r") as f:
-        g = f["evector"]
-        q, p, sigma = g["q"][...], g["p"][...], g["sigma"][...]
-        n = len(sigma)
-        cols = min(3, n)
-        rows = (n + cols - 1) // cols
-        fig, axes = plt.subplots(rows, cols, figsize=(4 * cols, 4 * rows), squeeze=False)
-        for k in range(n):
-            ax = axes[k // cols][k % cols]
-            ax.contour(q, p, g[f"pt_{k}"][...], levels=30, linewidths=0.6)
-            ax.set_aspect("equal")
-            ax.set_title(f"sigma = {sigma[k]:g}", fontsize=9)
-            ax.set_xlabel("e cos w")
-            ax.set_ylabel("e sin w")
-        for k in range(n, rows * cols):
-            axes[k // cols][k % cols].axis("off")
-        fig.tight_layout()
-        fig.savefig(args.out, dpi=110)
-
-
-def plot_deadband(args):
-    with h5py.File(args.file, "r", swmr=True) as f:
-        k = args.sample
-        t = f["trajectories/time_days"][...]
-        tr = f["trajectories"]
-        h_ref = float(f["inputs/control_h_ref_km"][k])
-        band = float(f["inputs/control_band_km"][k])
-        shift = 1738.0 - float(f["inputs/control_altitude_radius_km"][k])  # trajectories are above 1738 km
-        fig, ax = plt.subplots(figsize=(9, 4.5))
-        for name, colour in (("periapsis_altitude_km", "tab:blue"), ("apoapsis_altitude_km", "tab:red")):
-            if name in tr:
-                ax.plot(t, tr[name][k] + shift, lw=0.7, color=colour, label=name.replace("_altitude_km", ""))
-        if "periapsis_altitude_km" not in tr and "altitude_km" in tr:
-            ax.plot(t, tr["altitude_km"][k] + shift, lw=0.5, color="grey", label="altitude")
-        ax.axhspan(h_ref - band, h_ref + band, color="green", alpha=0.1, label="band")
-        ax.axhline(h_ref, color="green", lw=0.6)
-        r = f["results"]
-        if "maneuver_t_days" in r:
-            tm = r["maneuver_t_days"][k]
-            tm = tm[np.isfinite(tm)]
-            for x in tm:
-                ax.axvline(x, color="k", lw=0.4, alpha=0.5)
-        ax.set_xlabel("days")
-        ax.set_ylabel(f"altitude above {1738.0 - shift:g} km [km]")
-        ax.legend(fontsize=7)
-        ax.set_title(title_of(f, f": sample {k}, {int(r['maneuver_count'][k])} burns, {float(r['total_delta_v_mps'][k]):.2f} m/s"), fontsize=9)
-        fig.tight_layout()
-        fig.savefig(args.out, dpi=110)
-
-
-def plot_budget(args):
-    with h5py.File(args.file, "r", swmr=True) as f:
-        h = f["inputs/control_h_ref_km"][...]
-        b = f["inputs/control_band_km"][...]
-        r = f["results"]
-        done = np.isin(r["status"][...], (1, 2))
-        dv, n = r["total_delta_v_mps"][...], r["maneuver_count"][...]
-        hs, bs = np.unique(h[done]), np.unique(b[done])
-        if hs.size == 0:
-            sys.exit(f"{args.file}: no finished deadband samples")
-        mean = np.full((hs.size, bs.size), np.nan)
-        count = np.full((hs.size, bs.size), np.nan)
-        samples = np.zeros((hs.size, bs.size), dtype=int)
-        print(f"| h_ref [km] | band [km] | samples | burns (mean) | total delta-V [m/s] (mean) | per burn [m/s] |")
-        print("|---|---|---|---|---|---|")
-        for i, hv in enumerate(hs):
-            for j, bv in enumerate(bs):
-                sel = done & (h == hv) & (b == bv)
-                samples[i, j] = sel.sum()
-                if sel.any():
-                    mean[i, j], count[i, j] = dv[sel].mean(), n[sel].mean()
-                    print(f"| {hv:g} | +-{bv:g} | {sel.sum()} | {count[i, j]:.1f} | {mean[i, j]:.2f} | {mean[i, j] / count[i, j]:.2f} |")
-        fig, ax = plt.subplots(figsize=(8, 4.5))
-        width = 0.8 / bs.size
-        for j, bv in enumerate(bs):
-            x = np.arange(hs.size) + (j - (bs.size - 1) / 2) * width
-            bars = ax.bar(x, mean[:, j], width, label=f"band +-{bv:g} km")
-            for xi, yi, ci in zip(x, mean[:, j], count[:, j]):
-                if np.isfinite(yi):
-                    ax.annotate(f"{ci:.0f}", (xi, yi), ha="center", va="bottom", fontsize=7)
-        ax.set_xticks(np.arange(hs.size), [f"{v:g}" for v in hs])
-        ax.set_xlabel("reference altitude h_ref [km]")
-        ax.set_ylabel("total delta-V [m/s] (mean over samples)")
-        ax.legend(fontsize=8)
-        ax.set_title(title_of(f, ": delta-V budget (numbers: burns)"), fontsize=9)
-        fig.tight_layout()
-        fig.savefig(args.out, dpi=110)
-
-
-def plot_sensitivity(args):
-    """First and total Sobol' indices of one column with their 95% bootstrap intervals, per input."""
-    with h5py.File(args.file, "r", swmr=True) as f:
-        if "sensitivity" not in f:
-            sys.exit(f"error: {args.file} has no /sensitivity (run the campaign with [statistics] sensitivity = \"sobol\")")
-        g = f["sensitivity"]
-        columns = [k for k in g if isinstance(g[k], h5py.Group)]
-        column = args.value if args.value in columns else None
-        if column is None:
-            if args.value != "lifetime_days" or not columns:
-                sys.exit(f"error: /sensitivity/{args.value} not found; analysed columns: {', '.join(columns)}")
-            column = columns[0]
-        c = g[column]
-        inputs = [x.decode() if isinstance(x, bytes) else str(x) for x in c["input"][...]]
-        sel = [slice(None)] * c["first_order"].ndim
-        title_extra = []
-        fixed = dict(s.split("=", 1) for s in args.select)
-        for k in range(c["first_order"].ndim - 1):  # grid axes: the --select value or the first point
-            scale = c["first_order"].dims[k][0]
-            name = h5py.h5ds.get_scale_name(scale.id).decode()
-            values = scale[...]
-            idx = int(np.argmin(np.abs(values - float(fixed[name])))) if name in fixed else 0
-            sel[k] = idx
-            title_extra.append(f"{name} = {values[idx]:g}")
-        sel = tuple(sel)
-        fig, ax = plt.subplots(figsize=(max(6, 1.2 * len(inputs) + 2), 4.5))
-        x = np.arange(len(inputs))
-        for off, which, label in ((-0.2, "first_order", "first order S_i"), (0.2, "total_order", "total order ST_i")):
-            est = c[which][sel]
-            lo, hi = c[which + "_ci_low"][sel], c[which + "_ci_high"][sel]
-            ax.bar(x + off, est, 0.4, label=label, yerr=[est - lo, hi - est], capsize=3)
-        ax.axhline(0, color="k", linewidth=0.5)
-        ax.set_xticks(x, inputs, rotation=20, ha="right", fontsize=8)
-        ax.set_ylabel("Sobol' index (95% bootstrap interval)")
-        ax.legend(fontsize=8)
-        extra = (" (" + ", ".join(title_extra) + ")") if title_extra else ""
-        rows = int(np.ravel(c["rows_used"][...])[0])
-        ax.set_title(title_of(f, f": sensitivity of {column}{extra}, {rows} design rows"), fontsize=9)
-        fig.tight_layout()
-        fig.savefig(args.out, dpi=110)
-
-
-def plot_zvc(args):
-    mu, a_lt, alpha = args.mu, args.a_lt, np.radians(args.alpha_deg)
-    binary = args.perilune or os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "build", "bin", "perilune")
-    with tempfile.NamedTemporaryFile(suffix=".json") as tmp:
-        subprocess.run([binary, "equilibria", "--mu", str(mu), "--a-lt", str(a_lt), "--alpha-deg", str(args.alpha_deg),
-                        "--json", tmp.name], check=True, stdout=subprocess.DEVNULL)
-        eq = json.load(open(tmp.name))["equilibria"]
-    x, y = np.meshgrid(np.linspace(-1.5, 1.5, 1201), np.linspace(-1.5, 1.5, 1201))
-    r1 = np.hypot(x + mu, y)
-    r2 = np.hypot(x - 1 + mu, y)
-    level = (x ** 2 + y ** 2) + 2 * (1 - mu) / r1 + 2 * mu / r2 + 2 * a_lt * (np.cos(alpha) * x + np.sin(alpha) * y)
-    fig, ax = plt.subplots(figsize=(7, 7))
-    ax.contourf(x, y, level < args.c, levels=[0.5, 1.5], colors=["#bbbbbb"])
-    ax.contour(x, y, level, levels=[args.c], colors="k", linewidths=0.8)
-    for e in eq:
-        ax.plot(e["x"], e["y"], "x" if e["saddle"] else "+", color="tab:red", ms=8)
-        if e["label"]:
-            ax.annotate(f"{e['label']} ({e['jacobi']:.5f})", (e["x"], e["y"]), fontsize=7, xytext=(4, 4), textcoords="offset points")
-    ax.plot([-mu], [0], "o", color="tab:blue", ms=6)
-    ax.plot([1 - mu], [0], "o", color="grey", ms=4)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x [DU]")
-    ax.set_ylabel("y [DU]")
-    ax.set_title(f"zero-velocity curve C = {args.c:g}, a_lt = {a_lt:g}, alpha = {args.alpha_deg:g} deg (forbidden shaded)", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(args.out, dpi=110)
+FILE_PLOTS = {
+    "elements": lambda a: plots.elements(a.file, a.out, sample=a.sample),
+    "histogram": lambda a: plots.histogram(a.file, a.out, sample=a.sample),
+    "lifetime-map": lambda a: plots.lifetime_map(a.file, a.out, value=a.value or "lifetime_days", select=a.select),
+    "inclination-scan": lambda a: plots.inclination_scan(a.file, a.out, compare=a.compare or None),
+    "poincare": lambda a: plots.poincare(a.file, a.out, crossing=a.crossing, select=a.select),
+    "orbits": lambda a: plots.orbits(a.file, a.out),
+    "frozen": lambda a: plots.frozen(a.file, a.out),
+    "evector": lambda a: plots.evector(a.file, a.out),
+    "deadband": lambda a: plots.deadband(a.file, a.out, sample=a.sample),
+    "budget": lambda a: plots.budget(a.file, a.out),
+    "sensitivity": lambda a: plots.sensitivity(a.file, a.out, value=a.value or "lifetime_days", select=a.select),
+    "survival": lambda a: montecarlo_plots.survival(a.file, a.out),
+    "distribution": lambda a: montecarlo_plots.distribution(a.file, a.value or "lifetime_days", a.out, by=a.by),
+    "envelope": lambda a: montecarlo_plots.envelope(a.file, a.value or "altitude_km", a.out, samples=a.samples, by=a.by),
+}
 
 
 def main():
     p = argparse.ArgumentParser(prog="perilune-plot", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = p.add_subparsers(dest="kind", required=True)
-    for name in ("elements", "histogram", "lifetime-map", "inclination-scan", "poincare", "orbits", "frozen", "evector", "deadband", "budget", "sensitivity"):
+    for name in FILE_PLOTS:
         s = sub.add_parser(name)
         s.add_argument("file")
         s.add_argument("--out", required=True)
         s.add_argument("--sample", type=int, default=0)
-        s.add_argument("--value", default="lifetime_days")
+        s.add_argument("--value", default="", help="the column (or trajectory variable) plotted")
         s.add_argument("--select", action="append", default=[], help="AXIS=VALUE fixing an extra grid axis")
         s.add_argument("--crossing", type=int, default=1, help="poincare: the crossing index k (1-based)")
         s.add_argument("--compare", default="", help="inclination-scan: a second scan whose maintained days are drawn too")
+        s.add_argument("--by", default=None, help="distribution, envelope: one curve per value of this grid key")
+        s.add_argument("--samples", type=int, default=3, help="envelope: individual samples drawn")
     z = sub.add_parser("zvc")
     z.add_argument("--c", type=float, required=True, help="Jacobi value of the curve")
     z.add_argument("--a-lt", type=float, default=0.07)
     z.add_argument("--alpha-deg", type=float, default=0.0)
     z.add_argument("--mu", type=float, default=0.0121550991)
-    z.add_argument("--perilune", default="", help="the perilune binary (default: build/bin/perilune)")
+    z.add_argument("--perilune", default="", help="the perilune binary (default: the build's, an install's, or PATH)")
     z.add_argument("--out", required=True)
     args = p.parse_args()
-    {"elements": plot_elements, "histogram": plot_histogram, "lifetime-map": plot_map,
-     "inclination-scan": plot_inclination_scan, "poincare": plot_poincare, "orbits": plot_orbits, "zvc": plot_zvc, "frozen": plot_frozen,
-     "evector": plot_evector, "deadband": plot_deadband, "budget": plot_budget, "sensitivity": plot_sensitivity}[args.kind](args)
+    try:
+        if args.kind == "zvc":
+            plots.zvc(args.c, a_lt=args.a_lt, alpha_deg=args.alpha_deg, mu=args.mu, perilune=args.perilune, out=args.out)
+        else:
+            FILE_PLOTS[args.kind](args)
+    except (PlotError, KeyError, OSError) as e:
+        sys.exit(f"error: {e}")
     print(f"wrote {args.out}")
 
 

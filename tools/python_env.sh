@@ -1,6 +1,15 @@
-# Sourced by scripts: picks a Python interpreter that has the Debian packages the tools
-# need (h5py, numpy, matplotlib, ...). The first python3 on PATH may be another install
-# without them, so /usr/bin/python3 (Debian's) is preferred.
+# Sourced by the tool wrappers (with $here set to the folder holding this file): picks a
+# Python interpreter that has the Debian packages the tools need (h5py, numpy, matplotlib,
+# ...) and puts the perilune Python package on PYTHONPATH. The first python3 on PATH may be
+# another install without them, so /usr/bin/python3 (Debian's) is preferred. The package is
+# <repo>/python in a checkout, <prefix>/lib/python3/dist-packages in an install.
+for perilune_pkg in "${here:-.}/../python" "${here:-.}/../../../lib/python3/dist-packages"; do
+  if [ -f "$perilune_pkg/perilune/__init__.py" ]; then
+    PYTHONPATH="$(cd "$perilune_pkg" && pwd)${PYTHONPATH:+:$PYTHONPATH}"
+    export PYTHONPATH
+    break
+  fi
+done
 perilune_python() {
   local modules="${1:-h5py numpy}"
   local check="import importlib,sys

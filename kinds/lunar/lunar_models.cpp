@@ -159,6 +159,7 @@ LunarModels::LunarModels(const Campaign& c, const io::DataPath& data, bool build
   }
   string_attrs = {{"gravity_model", field_.name},
                   {"gravity_sha256", field_.sha256},
+                  {"gravity_file", field_.source},
                   {"gravity_surrogate", surrogate_summary.empty() ? "none" : surrogate_summary},
                   {"epoch_utc", L.epoch_utc},
                   {"epoch_leap_seconds", L.leap_seconds},

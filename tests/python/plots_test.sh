@@ -4,7 +4,7 @@
 set -euo pipefail
 bin="$1"; root=$(cd "$(dirname "$0")/../.." && pwd)
 dir=$(mktemp -d)
-trap 'rm -rf "$dir"' EXIT
+trap '[ -n "${PLOTS_KEEP:-}" ] && cp "$dir"/*.png "$PLOTS_KEEP"/; rm -rf "$dir"' EXIT
 for p in fig2-uncontrolled-map fig11-inclination-scan fig13-14-lifetime-maps fig15-18-lower-orbits; do
   "$bin" run "$root/campaigns/presets/liu2022-$p-quick.toml" --out "$dir/$p.h5" --progress none > /dev/null 2>&1
 done
@@ -30,13 +30,28 @@ plot="$root/tools/perilune-plot"
 "$plot" sensitivity "$dir/sobol.h5" --value min_altitude_km --select orbit_i_deg=45 --out "$dir/sensitivity.png"
 "$bin" run "$root/campaigns/presets/refine-quick.toml" --out "$dir/refine.h5" --progress none > /dev/null 2>&1
 "$plot" lifetime-map "$dir/refine.h5" --out "$dir/refined.png"
+# The Monte Carlo plots on the dispersed quick presets: survival of 48 drawn uncontrolled orbits
+# (47 impact), the distribution of the deadband delta-V split by band, the envelope of the
+# periapsis altitude under burn errors, and of a over a grid split by thrust.
+"$bin" run "$root/campaigns/presets/song2019-monte-carlo-quick.toml" --out "$dir/mc.h5" --progress none > /dev/null 2>&1
+"$bin" run "$root/campaigns/presets/lifetime-monte-carlo-quick.toml" --out "$dir/lmc.h5" --progress none > /dev/null 2>&1
+"$plot" survival "$dir/lmc.h5" --out "$dir/survival.png"
+"$plot" survival "$dir/fig13-14-lifetime-maps.h5" --out "$dir/survival-groups.png"
+"$plot" envelope "$dir/lmc.h5" --value altitude_km --samples 5 --out "$dir/envelope-impacts.png"
+"$plot" distribution "$dir/mc.h5" --value total_delta_v_mps --by control.band_km --out "$dir/distribution.png"
+"$plot" envelope "$dir/mc.h5" --value periapsis_altitude_km --by control_band_km --out "$dir/envelope.png"
+"$plot" envelope "$dir/fig13-14-lifetime-maps.h5" --value a_km --by spacecraft.thrust_mN --out "$dir/envelope-map.png"
+if "$plot" distribution "$dir/mc.h5" --value no_such_column --out "$dir/bad.png" 2> "$dir/bad.log"; then
+  echo "distribution of a missing column succeeded"; exit 1
+fi
+grep -q "total_delta_v_mps" "$dir/bad.log" || { echo "the error does not list the columns"; cat "$dir/bad.log"; exit 1; }
 rows=$("$plot" budget "$dir/song.h5" --out "$dir/budget.png" | grep -c '^| [0-9]')
 [ "$rows" -eq 4 ] || { echo "budget table has $rows rows, expected 4"; exit 1; }
-for png in map map20 lower scan elements hist poincare orbits zvc frozen evector deadband budget sensitivity refined; do
+for png in map map20 lower scan elements hist poincare orbits zvc frozen evector deadband budget sensitivity refined survival survival-groups distribution envelope envelope-map envelope-impacts; do
   size=$(stat -c %s "$dir/$png.png")
   [ "$size" -gt 15000 ] || { echo "$png.png too small ($size bytes)"; exit 1; }
 done
-echo "15 plots rendered"
+echo "21 plots rendered"
 # perilune-compare: a file against itself is identical; against a different thrust level of the
 # same map it is not (the comparison can fail), and samples are matched by their grid inputs.
 cmp="$root/tools/perilune-compare"

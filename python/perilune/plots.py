@@ -1,0 +1,445 @@
+"""Plots of Perilune results files, as functions for notebooks and scripts.
+
+Each function reads one results file (h5py; live files with SWMR), draws one figure and
+returns it (matplotlib.figure.Figure); with `out` it also saves it as PNG. `perilune-plot
+KIND FILE --out PNG` is the command line over these functions. `select` fixes grid axes:
+a dict {"spacecraft_thrust_mN": 20} or strings "AXIS=VALUE".
+
+    elements(path, sample=0)          element histories, arcs coloured by engine state
+    histogram(path, sample=0)         altitude histogram during maintenance
+    lifetime_map(path, value, select) map over two grid axes (log colour, 365-day cap, hatching
+                                      where the sample impacted with fuel left), refined grids too
+    inclination_scan(path, compare)   maintained days and fuel use against inclination
+    poincare(path, crossing, select)  cr3bp: x' at the k-th x-axis crossing against x0
+    orbits(path)                      cr3bp: the refined /periodic_orbits, synodic frame
+    frozen(path), evector(path)       `perilune frozen` e-I and e-vector diagrams
+    deadband(path, sample), budget(path)   deadband station-keeping: apsis altitudes; budget table
+                                      (budget also prints the table as Markdown)
+    sensitivity(path, value, select)  Sobol' first and total indices with 95% bootstrap intervals
+    zvc(c, a_lt, alpha_deg, mu)       cr3bp zero-velocity curve with the equilibria
+The Monte Carlo plots (survival, distribution, envelope) are in perilune.montecarlo_plots.
+"""
+import json
+import subprocess
+import tempfile
+
+import h5py
+import numpy as np
+from matplotlib.colors import LogNorm
+
+from perilune._figures import PlotError, finish, perilune_binary, plt, selections, title_of
+
+STATE_COLOURS = {0: ("coasting", "#7f7f7f"), 1: ("thrusting", "#d62728"), 2: ("on, in shadow", "#1f77b4")}
+
+
+def elements(path, out=None, sample=0):
+    with h5py.File(path, "r", swmr=True) as f:
+        t = f["trajectories/time_days"][...]
+        tr = f["trajectories"]
+        want = [("altitude_km", "altitude [km]"), ("a_km", "a [km]"), ("e", "e [-]"), ("i_deg", "i [deg]")]
+        want = [w for w in want if w[0] in tr]
+        if not want:
+            raise PlotError("the file has no element trajectories")
+        state = tr["thrusting"][sample] if "thrusting" in tr else np.zeros_like(t)
+        fig, axes = plt.subplots(len(want), 1, figsize=(10, 2.4 * len(want)), sharex=True)
+        axes = np.atleast_1d(axes)
+        for ax, (var, label) in zip(axes, want):
+            y = tr[var][sample]
+            for code, (name, colour) in STATE_COLOURS.items():
+                yy = np.where(state == code, y, np.nan)
+                ax.plot(t, yy, ".", ms=1.5, color=colour, label=name)
+            ax.set_ylabel(label)
+            ax.grid(alpha=0.3)
+        axes[0].legend(loc="upper right", markerscale=6, fontsize=8)
+        axes[-1].set_xlabel("time since epoch [days]")
+        fig.suptitle(title_of(f, f", sample {sample}: osculating elements (lunar equator of epoch)"))
+        fig.tight_layout()
+        return finish(fig, out)
+
+
+def histogram(path, out=None, sample=0):
+    with h5py.File(path, "r", swmr=True) as f:
+        d = f["results/altitude_fraction"]
+        edges = d.attrs["bin_edges_km"]
+        frac = d[sample]
+        labels = []
+        for lo, hi in zip(edges[:-1], edges[1:]):
+            labels.append(f"<{hi:g}" if np.isinf(lo) else (f">={lo:g}" if np.isinf(hi) else f"{lo:g}-{hi:g}"))
+        fig, ax = plt.subplots(figsize=(9, 4))
+        ax.bar(range(len(frac)), 100 * frac, color="#2ca02c")
+        ax.set_xticks(range(len(frac)), labels, rotation=45)
+        ax.set_xlabel("altitude [km]")
+        ax.set_ylabel("time during maintenance [%]")
+        ax.set_title(title_of(f, f", sample {sample}: altitude during maintenance"))
+        ax.grid(axis="y", alpha=0.3)
+        fig.tight_layout()
+        return finish(fig, out)
+
+
+def lifetime_map(path, out=None, value="lifetime_days", select=()):
+    with h5py.File(path, "r", swmr=True) as f:
+        st = f["statistics"]
+        if value not in st:
+            raise PlotError(f"/statistics/{value} not found (is this a grid campaign?)")
+        v = st[value]
+        names = [h5py.h5ds.get_scale_name(v.dims[k][0].id).decode() for k in range(v.ndim)]
+        scales = [v.dims[k][0][...] for k in range(v.ndim)]
+        data = v[...]
+        fuel_left = st["impacted_with_fuel_left"][...] if "impacted_with_fuel_left" in st else np.zeros_like(data)
+        fixed = selections(select)
+        title_extra = []
+        for k in reversed(range(v.ndim)):
+            if names[k] in fixed:
+                idx = int(np.argmin(np.abs(scales[k] - float(fixed[names[k]]))))
+                data = np.take(data, idx, axis=k)
+                fuel_left = np.take(fuel_left, idx, axis=k)
+                title_extra.append(f"{names[k]} = {scales[k][idx]:g}")
+                del names[k], scales[k]
+        if data.ndim != 2:
+            raise PlotError(f"the map has axes {names}; fix all but two with --select AXIS=VALUE")
+        refined_xy = None
+        if "refine_level" in f["inputs"] and (f["inputs/refine_level"][...] > 0).any():
+            data, fuel_left, scales, refined_xy = _refined_map(f, value, names, scales, fixed)
+        # inclination on the vertical axis when present, like the study's figures
+        if "orbit_i_deg" in names and names.index("orbit_i_deg") == 1:
+            data, fuel_left, names, scales = data.T, fuel_left.T, names[::-1], scales[::-1]
+        z = np.minimum(data, 365.0)
+        if 1 in z.shape:  # one value on an axis (one RAAN, say): a profile along the other
+            a = 0 if z.shape[1] == 1 else 1
+            xs, ys, left = scales[a], np.ravel(z), np.ravel(fuel_left) > 0.5
+            fig, ax = plt.subplots(figsize=(10, 4.5))
+            ax.step(xs, ys, where="mid", color="tab:blue", linewidth=1)
+            if refined_xy is not None:
+                rx = refined_xy[a]
+                ax.plot(rx, np.interp(rx, xs, ys), ".", color="tab:red", ms=4, label="refined samples")
+                ax.legend(fontsize=8)
+            if left.any():
+                ax.plot(xs[left], ys[left], "x", color="k", ms=5, label="impacted with fuel left")
+            other = names[1 - a]
+            ax.set_yscale("log")
+            ax.set_xlabel(f"{names[a]} [{st[names[a]].attrs.get('units', '')}]")
+            ax.set_ylabel(f"{value} [days, capped at 365]")
+            extra = ", ".join(title_extra + [f"{other} = {scales[1 - a][0]:g}"])
+            ax.set_title(title_of(f, f": {value} ({extra})"))
+            fig.tight_layout()
+            return finish(fig, out)
+        fig, ax = plt.subplots(figsize=(10, 6))
+        x, y = scales[1], scales[0]
+        finite = z[np.isfinite(z)]
+        vmin = max(0.1, float(finite.min())) if finite.size else 0.1
+        mesh = ax.pcolormesh(x, y, np.maximum(z, 0.1), norm=LogNorm(vmin=vmin, vmax=max(vmin * 1.01, 365.0)),
+                             shading="nearest", cmap="viridis")
+        ys, xs = np.nonzero(fuel_left > 0.5)
+        if ys.size:
+            dx = np.diff(x).min() if x.size > 1 else 1.0
+            dy = np.diff(y).min() if y.size > 1 else 1.0
+            for yi, xi in zip(ys, xs):
+                ax.add_patch(plt.Rectangle((x[xi] - dx / 2, y[yi] - dy / 2), dx, dy, fill=False, hatch="///",
+                                           edgecolor="white", linewidth=0))
+        if refined_xy is not None and refined_xy[0].size:
+            ax.plot(refined_xy[1], refined_xy[0], ".", color="white", ms=2, label="refined samples")
+            ax.legend(fontsize=7, loc="lower right")
+        cb = fig.colorbar(mesh, ax=ax)
+        cb.set_label(f"{value} [days, log scale, capped at 365]")
+        units = {n: st[n].attrs.get("units", "") for n in names}
+        units = {n: (u.decode() if isinstance(u, bytes) else u) for n, u in units.items()}
+        ax.set_xlabel(f"{names[1]} [{units[names[1]]}]")
+        ax.set_ylabel(f"{names[0]} [{units[names[0]]}]")
+        extra = (" (" + ", ".join(title_extra) + ")") if title_extra else ""
+        ax.set_title(title_of(f, f": {value}{extra}; hatched: impacted with fuel left"))
+        fig.tight_layout()
+        return finish(fig, out)
+
+
+def _refined_map(f, column, names, scales, fixed):
+    """A map on the finest grid of a refined campaign ([grid] refine): every flown sample in its
+    cell, cells between flown samples along a refined axis take the nearest flown value (the
+    neighbours agreed there, so refinement stopped)."""
+    inputs, res = f["inputs"], f["results"]
+    status = res["status"][...]
+    flown = np.isin(status, (1, 2))
+    value = np.minimum(res[column][...], 365.0)
+    if "fuel_depleted_days" in res and "maintenance_days" in res:
+        left = (status == 1) & (res["maintenance_days"][...] > 0) & np.isnan(res["fuel_depleted_days"][...])
+    else:
+        left = np.zeros(status.shape, bool)
+    keep = flown.copy()
+    for name, v in fixed.items():  # the --select axes
+        col = inputs[name][...]
+        levels = np.unique(col)
+        keep &= col == levels[np.argmin(np.abs(levels - float(v)))]
+    coords = [inputs[n][...] for n in names]
+    fine = [np.unique(np.round(c, 9)) for c in coords]
+    grid = np.full((fine[0].size, fine[1].size), np.nan)
+    grid_left = np.zeros_like(grid)
+    idx = [np.searchsorted(fine[a], np.round(coords[a], 9)) for a in range(2)]
+    grid[idx[0][keep], idx[1][keep]] = value[keep]
+    grid_left[idx[0][keep], idx[1][keep]] = left[keep]
+    axes = str(f.attrs.get("refine_axes", "")).split(",")
+    for a in range(2):
+        if names[a].replace("_", ".", 1) not in axes and names[a] not in [x.replace(".", "_") for x in axes]:
+            continue
+        g, gl = np.moveaxis(grid, a, 0), np.moveaxis(grid_left, a, 0)
+        for j in range(g.shape[1]):
+            known = np.nonzero(np.isfinite(g[:, j]))[0]
+            if known.size == 0:
+                continue
+            near = known[np.abs(np.arange(g.shape[0])[:, None] - known[None, :]).argmin(axis=1)]
+            g[:, j], gl[:, j] = g[near, j], gl[near, j]
+    level = inputs["refine_level"][...]
+    sel = keep & (level > 0)
+    return grid, grid_left, fine, (coords[0][sel], coords[1][sel])
+
+
+def inclination_scan(path, out=None, compare=None):
+    with h5py.File(path, "r", swmr=True) as f:
+        i = f["inputs/orbit_i_deg"][...]
+        order = np.argsort(i)
+        days = f["results/days_at_fuel_fraction"][...]
+        maint = f["results/maintenance_days"][...]
+        fig, ax = plt.subplots(figsize=(10, 5.5))
+        cmap = plt.get_cmap("viridis")
+        for k in range(days.shape[1]):
+            ax.plot(i[order], days[order, k], "-", color=cmap(k / max(1, days.shape[1] - 1)), lw=1.2,
+                    label=f"{k + 1}% of mass burnt")
+        ax.plot(i[order], maint[order], "k--", lw=1.5, label="maintained (fuel depleted or end)")
+        if compare:
+            with h5py.File(compare, "r", swmr=True) as g:
+                ic = g["inputs/orbit_i_deg"][...]
+                oc = np.argsort(ic)
+                ax.plot(ic[oc], g["results/maintenance_days"][...][oc], "r:", lw=1.5,
+                        label="maintained, " + str(g.attrs.get("campaign_name", compare)))
+        ax.set_xlabel("inclination [deg]")
+        ax.set_ylabel("time since start [days]")
+        ax.set_yscale("log")
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=7, ncol=2)
+        ax.set_title(title_of(f, ": maintained time and fuel use against inclination"))
+        fig.tight_layout()
+        return finish(fig, out)
+
+
+def poincare(path, out=None, crossing=1, select=()):
+    with h5py.File(path, "r", swmr=True) as f:
+        x0 = f["inputs/initial_x0"][...]
+        alpha = f["inputs/thrust_alpha_deg"][...]
+        keep = np.ones(x0.size, bool)
+        for axis, v in selections(select).items():
+            keep &= np.isclose(f["inputs/" + axis][...], float(v))
+        k = crossing
+        xd = f["results/crossing_xdot"][:, k - 1]
+        fig, ax = plt.subplots(figsize=(8, 5))
+        for a in np.unique(alpha[keep]):
+            m = keep & (alpha == a)
+            order = np.argsort(x0[m])
+            ax.plot(x0[m][order], xd[m][order], ".", ms=2, label=f"alpha {a:g} deg")
+        ax.axhline(0.0, color="k", lw=0.5)
+        ax.set_xlabel("x0 [DU]")
+        ax.set_ylabel(f"x' at crossing {k} [DU/TU]")
+        ax.legend(fontsize=7, ncol=3, markerscale=4)
+        ax.set_title(title_of(f, f": Poincare map, crossing {k}"))
+        fig.tight_layout()
+        return finish(fig, out)
+
+
+def orbits(path, out=None):
+    with h5py.File(path, "r") as f:
+        g = f["periodic_orbits"]
+        px, py = g["path_x"][...], g["path_y"][...]
+        mu = float(f.attrs["mu"])
+        fig, ax = plt.subplots(figsize=(7, 7))
+        for r in range(px.shape[0]):
+            cls = g["class"][r]
+            cls = cls.decode() if isinstance(cls, bytes) else cls
+            ax.plot(px[r], py[r], lw=0.8,
+                    label=f"C0 {g['C0'][r]:g}, alpha {g['alpha_deg'][r]:g}, x0 {g['x0'][r]:.6f} ({cls}, {g['period_days'][r]:.1f} d)")
+        ax.plot([-mu], [0], "o", color="tab:blue", ms=6)
+        ax.plot([1 - mu], [0], "o", color="grey", ms=4)
+        ax.set_aspect("equal")
+        ax.set_xlabel("x [DU]")
+        ax.set_ylabel("y [DU]")
+        ax.legend(fontsize=6)
+        ax.set_title(title_of(f, ": periodic orbits (synodic frame)"))
+        fig.tight_layout()
+        return finish(fig, out)
+
+
+def frozen(path, out=None):
+    with h5py.File(path, "r") as f:
+        g = f["frozen"]
+        i, e, w, st, imp = (g[k][...] for k in ("i_deg", "e", "argp_deg", "stable", "impact"))
+        fig, ax = plt.subplots(figsize=(8, 5))
+        for argp, colour in ((90.0, "tab:blue"), (270.0, "tab:red")):
+            for stable, marker in ((1.0, "o"), (0.0, "x")):
+                m = (imp == 0) & (w == argp) & (st == stable)
+                ax.plot(i[m], e[m], marker, ms=2.5, color=colour, ls="none",
+                        label=f"w = {argp:g} deg, {'stable' if stable else 'unstable'}")
+        ax.set_xlabel("I [deg]")
+        ax.set_ylabel("frozen e")
+        ax.legend(fontsize=7)
+        ax.set_title(f"frozen orbits, a = {float(f.attrs['a_km']):g} km, {f.attrs['gravity_model']} "
+                     f"{int(f.attrs['degree'])}x0{' + Hill' if float(f.attrs['earth']) else ''}", fontsize=9)
+        fig.tight_layout()
+        return finish(fig, out)
+
+
+def evector(path, out=None):
+    with h5py.File(path, "r") as f:
+        g = f["evector"]
+        q, p, sigma = g["q"][...], g["p"][...], g["sigma"][...]
+        n = len(sigma)
+        cols = min(3, n)
+        rows = (n + cols - 1) // cols
+        fig, axes = plt.subplots(rows, cols, figsize=(4 * cols, 4 * rows), squeeze=False)
+        for k in range(n):
+            ax = axes[k // cols][k % cols]
+            ax.contour(q, p, g[f"pt_{k}"][...], levels=30, linewidths=0.6)
+            ax.set_aspect("equal")
+            ax.set_title(f"sigma = {sigma[k]:g}", fontsize=9)
+            ax.set_xlabel("e cos w")
+            ax.set_ylabel("e sin w")
+        for k in range(n, rows * cols):
+            axes[k // cols][k % cols].axis("off")
+        fig.tight_layout()
+        return finish(fig, out)
+
+
+def deadband(path, out=None, sample=0):
+    with h5py.File(path, "r", swmr=True) as f:
+        k = sample
+        t = f["trajectories/time_days"][...]
+        tr = f["trajectories"]
+        h_ref = float(f["inputs/control_h_ref_km"][k])
+        band = float(f["inputs/control_band_km"][k])
+        shift = 1738.0 - float(f["inputs/control_altitude_radius_km"][k])  # trajectories are above 1738 km
+        fig, ax = plt.subplots(figsize=(9, 4.5))
+        for name, colour in (("periapsis_altitude_km", "tab:blue"), ("apoapsis_altitude_km", "tab:red")):
+            if name in tr:
+                ax.plot(t, tr[name][k] + shift, lw=0.7, color=colour, label=name.replace("_altitude_km", ""))
+        if "periapsis_altitude_km" not in tr and "altitude_km" in tr:
+            ax.plot(t, tr["altitude_km"][k] + shift, lw=0.5, color="grey", label="altitude")
+        ax.axhspan(h_ref - band, h_ref + band, color="green", alpha=0.1, label="band")
+        ax.axhline(h_ref, color="green", lw=0.6)
+        r = f["results"]
+        if "maneuver_t_days" in r:
+            tm = r["maneuver_t_days"][k]
+            tm = tm[np.isfinite(tm)]
+            for x in tm:
+                ax.axvline(x, color="k", lw=0.4, alpha=0.5)
+        ax.set_xlabel("days")
+        ax.set_ylabel(f"altitude above {1738.0 - shift:g} km [km]")
+        ax.legend(fontsize=7)
+        ax.set_title(title_of(f, f": sample {k}, {int(r['maneuver_count'][k])} burns, {float(r['total_delta_v_mps'][k]):.2f} m/s"), fontsize=9)
+        fig.tight_layout()
+        return finish(fig, out)
+
+
+def budget(path, out=None):
+    with h5py.File(path, "r", swmr=True) as f:
+        h = f["inputs/control_h_ref_km"][...]
+        b = f["inputs/control_band_km"][...]
+        r = f["results"]
+        done = np.isin(r["status"][...], (1, 2))
+        dv, n = r["total_delta_v_mps"][...], r["maneuver_count"][...]
+        hs, bs = np.unique(h[done]), np.unique(b[done])
+        if hs.size == 0:
+            raise PlotError(f"{path}: no finished deadband samples")
+        mean = np.full((hs.size, bs.size), np.nan)
+        count = np.full((hs.size, bs.size), np.nan)
+        samples = np.zeros((hs.size, bs.size), dtype=int)
+        print(f"| h_ref [km] | band [km] | samples | burns (mean) | total delta-V [m/s] (mean) | per burn [m/s] |")
+        print("|---|---|---|---|---|---|")
+        for i, hv in enumerate(hs):
+            for j, bv in enumerate(bs):
+                sel = done & (h == hv) & (b == bv)
+                samples[i, j] = sel.sum()
+                if sel.any():
+                    mean[i, j], count[i, j] = dv[sel].mean(), n[sel].mean()
+                    print(f"| {hv:g} | +-{bv:g} | {sel.sum()} | {count[i, j]:.1f} | {mean[i, j]:.2f} | {mean[i, j] / count[i, j]:.2f} |")
+        fig, ax = plt.subplots(figsize=(8, 4.5))
+        width = 0.8 / bs.size
+        for j, bv in enumerate(bs):
+            x = np.arange(hs.size) + (j - (bs.size - 1) / 2) * width
+            bars = ax.bar(x, mean[:, j], width, label=f"band +-{bv:g} km")
+            for xi, yi, ci in zip(x, mean[:, j], count[:, j]):
+                if np.isfinite(yi):
+                    ax.annotate(f"{ci:.0f}", (xi, yi), ha="center", va="bottom", fontsize=7)
+        ax.set_xticks(np.arange(hs.size), [f"{v:g}" for v in hs])
+        ax.set_xlabel("reference altitude h_ref [km]")
+        ax.set_ylabel("total delta-V [m/s] (mean over samples)")
+        ax.legend(fontsize=8)
+        ax.set_title(title_of(f, ": delta-V budget (numbers: burns)"), fontsize=9)
+        fig.tight_layout()
+        return finish(fig, out)
+
+
+def sensitivity(path, out=None, value="lifetime_days", select=()):
+    """First and total Sobol' indices of one column with their 95% bootstrap intervals, per input."""
+    with h5py.File(path, "r", swmr=True) as f:
+        if "sensitivity" not in f:
+            raise PlotError(f"{path} has no /sensitivity (run the campaign with [statistics] sensitivity = \"sobol\")")
+        g = f["sensitivity"]
+        columns = [k for k in g if isinstance(g[k], h5py.Group)]
+        column = value if value in columns else None
+        if column is None:
+            if value != "lifetime_days" or not columns:
+                raise PlotError(f"/sensitivity/{value} not found; analysed columns: {', '.join(columns)}")
+            column = columns[0]
+        c = g[column]
+        inputs = [x.decode() if isinstance(x, bytes) else str(x) for x in c["input"][...]]
+        sel = [slice(None)] * c["first_order"].ndim
+        title_extra = []
+        fixed = selections(select)
+        for k in range(c["first_order"].ndim - 1):  # grid axes: the --select value or the first point
+            scale = c["first_order"].dims[k][0]
+            name = h5py.h5ds.get_scale_name(scale.id).decode()
+            values = scale[...]
+            idx = int(np.argmin(np.abs(values - float(fixed[name])))) if name in fixed else 0
+            sel[k] = idx
+            title_extra.append(f"{name} = {values[idx]:g}")
+        sel = tuple(sel)
+        fig, ax = plt.subplots(figsize=(max(6, 1.2 * len(inputs) + 2), 4.5))
+        x = np.arange(len(inputs))
+        for off, which, label in ((-0.2, "first_order", "first order S_i"), (0.2, "total_order", "total order ST_i")):
+            est = c[which][sel]
+            lo, hi = c[which + "_ci_low"][sel], c[which + "_ci_high"][sel]
+            ax.bar(x + off, est, 0.4, label=label, yerr=[est - lo, hi - est], capsize=3)
+        ax.axhline(0, color="k", linewidth=0.5)
+        ax.set_xticks(x, inputs, rotation=20, ha="right", fontsize=8)
+        ax.set_ylabel("Sobol' index (95% bootstrap interval)")
+        ax.legend(fontsize=8)
+        extra = (" (" + ", ".join(title_extra) + ")") if title_extra else ""
+        rows = int(np.ravel(c["rows_used"][...])[0])
+        ax.set_title(title_of(f, f": sensitivity of {column}{extra}, {rows} design rows"), fontsize=9)
+        fig.tight_layout()
+        return finish(fig, out)
+
+
+def zvc(c, a_lt=0.07, alpha_deg=0.0, mu=0.0121550991, perilune="", out=None):
+    mu, a_lt, alpha = mu, a_lt, np.radians(alpha_deg)
+    binary = perilune or perilune_binary()
+    with tempfile.NamedTemporaryFile(suffix=".json") as tmp:
+        subprocess.run([binary, "equilibria", "--mu", str(mu), "--a-lt", str(a_lt), "--alpha-deg", str(alpha_deg),
+                        "--json", tmp.name], check=True, stdout=subprocess.DEVNULL)
+        eq = json.load(open(tmp.name))["equilibria"]
+    x, y = np.meshgrid(np.linspace(-1.5, 1.5, 1201), np.linspace(-1.5, 1.5, 1201))
+    r1 = np.hypot(x + mu, y)
+    r2 = np.hypot(x - 1 + mu, y)
+    level = (x ** 2 + y ** 2) + 2 * (1 - mu) / r1 + 2 * mu / r2 + 2 * a_lt * (np.cos(alpha) * x + np.sin(alpha) * y)
+    fig, ax = plt.subplots(figsize=(7, 7))
+    ax.contourf(x, y, level < c, levels=[0.5, 1.5], colors=["#bbbbbb"])
+    ax.contour(x, y, level, levels=[c], colors="k", linewidths=0.8)
+    for e in eq:
+        ax.plot(e["x"], e["y"], "x" if e["saddle"] else "+", color="tab:red", ms=8)
+        if e["label"]:
+            ax.annotate(f"{e['label']} ({e['jacobi']:.5f})", (e["x"], e["y"]), fontsize=7, xytext=(4, 4), textcoords="offset points")
+    ax.plot([-mu], [0], "o", color="tab:blue", ms=6)
+    ax.plot([1 - mu], [0], "o", color="grey", ms=4)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [DU]")
+    ax.set_ylabel("y [DU]")
+    ax.set_title(f"zero-velocity curve C = {c:g}, a_lt = {a_lt:g}, alpha = {alpha_deg:g} deg (forbidden shaded)", fontsize=9)
+    fig.tight_layout()
+    return finish(fig, out)
+
+

@@ -1,0 +1,180 @@
+"""A Perilune results file as one xarray.Dataset.
+
+The file stores one row per sample (/inputs, /results, /trajectories) beside maps over the
+grid (/statistics, /sensitivity) and kind tables (/maneuvers, /periodic_orbits, /tuning).
+open_results() lays the per-sample variables out the way the campaign was built:
+  - a grid campaign (full factorial, docs/campaigns.md) gets one dimension per grid key, named
+    like its input column ("orbit_i_deg") with the grid values as coordinate (units attribute);
+    with dispersions too, a last dimension "replicate" (the samples of one grid point);
+  - a dispersed campaign without a grid, or a refined grid (not a full factorial), keeps the
+    "sample" dimension, with the grid keys as coordinates along it.
+Extra axes of a column (crossing, altitude_bin, time_days, ...) keep their scale's name.
+/results/status becomes its names ("impact", "max_duration", "failed", ...), the fixed-length
+strings (message, stop_event) Python strings. Statistics come as "statistics_<name>" over the
+same grid dimensions (they are reductions of the per-sample variables of the same name),
+sensitivity as "sensitivity_<column>_<name>", kind tables as "<group>_<name>" over their own
+row dimension ("maneuvers_row", "periodic_orbits_orbit"). Root attributes (the campaign TOML
+and its SHA-256 among them) are the Dataset's attributes. A file still being written is read
+as an SWMR reader: what is flushed so far.
+"""
+import numpy as np
+
+STANDARD = ("inputs", "results", "trajectories", "statistics", "sensitivity")
+
+
+def _text(v):
+    return v.decode() if isinstance(v, bytes) else v
+
+
+def _attrs(obj):
+    out = {}
+    for k, v in obj.attrs.items():
+        if k in ("DIMENSION_LIST", "REFERENCE_LIST", "CLASS", "NAME", "_Netcdf4Dimid"):
+            continue
+        if isinstance(v, np.ndarray) and v.dtype.kind in "OS":
+            v = [_text(x) for x in v.tolist()]
+        out[k] = _text(v)
+    return out
+
+
+def _scale_names(h5py, d, default):
+    names = []
+    for k in range(d.ndim):
+        scales = d.dims[k]
+        names.append(_text(h5py.h5ds.get_scale_name(scales[0].id)) if len(scales) else f"{default}_dim{k}")
+    return names
+
+
+def _values(d):
+    data = d[...]
+    dt = d.dtype
+    enum = h5py_enum(dt)
+    if enum:
+        names = {v: k for k, v in enum.items()}
+        return np.array([names.get(int(x), str(x)) for x in np.ravel(data)], dtype=object).reshape(data.shape)
+    if dt.kind == "S":
+        return np.char.rstrip(np.char.decode(data, "utf-8", errors="replace"), "\x00").astype(object)
+    if dt.kind == "O":
+        return np.array([_text(x) for x in np.ravel(data)], dtype=object).reshape(data.shape)
+    return data
+
+
+def h5py_enum(dt):
+    import h5py
+    return h5py.check_enum_dtype(dt)
+
+
+class _Layout:
+    """How a [sample, ...] array becomes [grid axes..., (replicate), ...]."""
+
+    def __init__(self, f, n):
+        self.n = n
+        self.axes, self.coords = [], {}
+        gi = f["inputs/grid_index"] if "inputs/grid_index" in f else None
+        raw = gi.attrs.get("axes") if gi is not None else None
+        names = [_text(a) for a in raw] if isinstance(raw, (np.ndarray, list, tuple)) else []
+        per_point = int(f.attrs.get("samples_per_point", 1))
+        refined = "inputs/refine_level" in f and bool((f["inputs/refine_level"][...] > 0).any())
+        if not names or refined or n == 0:
+            self.shape = None
+            if names and gi is not None:  # grid keys as coordinates along "sample"
+                for name in names:
+                    column = name.replace(".", "_")
+                    if f"inputs/{column}" in f:
+                        self.coords[column] = ("sample", f[f"inputs/{column}"][...], _attrs(f[f"inputs/{column}"]))
+            return
+        index = gi[...]
+        sizes = [int(index[:, a].max()) + 1 for a in range(len(names))]
+        if int(np.prod(sizes)) * per_point != n:
+            self.shape = None
+            return
+        for a, name in enumerate(names):
+            column = name.replace(".", "_")
+            first = np.array([np.argmax(index[:, a] == j) for j in range(sizes[a])])
+            col = f[f"inputs/{column}"]
+            self.axes.append(column)
+            self.coords[column] = (column, col[...][first], _attrs(col))
+        self.shape = sizes + ([per_point] if per_point > 1 else [])
+        if per_point > 1:
+            self.axes.append("replicate")
+            self.coords["replicate"] = ("replicate", np.arange(per_point), {"long_name": "sample within its grid point"})
+
+    def dims(self, rest):
+        return (self.axes if self.shape else ["sample"]) + list(rest)
+
+    def arrange(self, data):
+        return data.reshape(self.shape + list(data.shape[1:])) if self.shape else data
+
+
+def open_results(path, trajectories=True):
+    """The results file `path` as an xarray.Dataset (see the module's description).
+    trajectories=False leaves /trajectories out (they can be most of a file's size)."""
+    import h5py
+    import xarray as xr
+
+    try:
+        f = h5py.File(path, "r", swmr=True, locking=False)
+    except (OSError, ValueError):
+        f = h5py.File(path, "r", locking=False)
+    with f:
+        n = int(f.attrs.get("n_samples", 0))
+        layout = _Layout(f, n)
+        variables, coords = {}, {}
+        for name, (dim, values, attrs) in layout.coords.items():
+            coords[name] = xr.Variable(dim, values, attrs)
+        if not layout.shape:
+            coords["sample"] = xr.Variable("sample", np.arange(n))
+
+        def per_sample(group, prefix="", skip=()):
+            if group not in f:
+                return
+            for name, d in f[group].items():
+                if not isinstance(d, h5py.Dataset) or name in skip or d.ndim == 0 or d.shape[0] != n:
+                    continue
+                if h5py.h5ds.is_scale(d.id):
+                    continue
+                rest = _scale_names(h5py, d, name)[1:]
+                for k, r in enumerate(rest):
+                    if r not in coords and r in f and isinstance(f[r], h5py.Dataset):
+                        coords[r] = xr.Variable(r, _values(f[r]), _attrs(f[r]))
+                key = prefix + name
+                if key in coords:
+                    key = prefix + "input_" + name
+                variables[key] = xr.Variable(layout.dims(rest), layout.arrange(_values(d)), _attrs(d))
+
+        per_sample("inputs", skip=("grid_index",))
+        per_sample("results")
+        if trajectories and "trajectories/time_days" in f:
+            t = f["trajectories/time_days"]
+            coords["time_days"] = xr.Variable("time_days", t[...], _attrs(t))
+            per_sample("trajectories")
+
+        def grid_group(group, prefix):
+            for name, d in f[group].items():
+                if isinstance(d, h5py.Group):
+                    grid_group(f"{group}/{name}", f"{prefix}{name}_")
+                    continue
+                dims = _scale_names(h5py, d, prefix + name)
+                if h5py.h5ds.is_scale(d.id):
+                    if name not in coords:
+                        coords[name] = xr.Variable(name, _values(d), _attrs(d))
+                    continue
+                variables[prefix + name] = xr.Variable(dims, _values(d), _attrs(d))
+
+        for group in ("statistics", "sensitivity"):
+            if group in f:
+                grid_group(group, group + "_")
+        for group, g in f.items():
+            if group in STANDARD or not isinstance(g, h5py.Group):
+                continue
+            for name, d in g.items():
+                if not isinstance(d, h5py.Dataset):
+                    continue
+                dims = [f"{group}_{x}" for x in _scale_names(h5py, d, name)]
+                key = f"{group}_{name}"
+                if h5py.h5ds.is_scale(d.id):
+                    coords[key] = xr.Variable(key, _values(d), _attrs(d))
+                else:
+                    variables[key] = xr.Variable(dims, _values(d), _attrs(d))
+        attrs = _attrs(f)
+    return xr.Dataset(variables, coords=coords, attrs=attrs)
