@@ -9,6 +9,9 @@ import time
 import h5py
 import numpy as np
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "python"))
+import perilune  # noqa: E402
+
 binary = sys.argv[1]
 with tempfile.TemporaryDirectory() as d:
     # Long enough (30 days x 38 samples, several seconds) that the reader sees the file mid-run:
@@ -40,7 +43,14 @@ with tempfile.TemporaryDirectory() as d:
             pass
         time.sleep(0.1)
     running = proc.poll() is None
+    # The package reads the live file too (SWMR, once h5py's handle above is closed): the grid
+    # laid out, pending cells named so, the final ones with their values.
+    ds = perilune.open_results(out)
+    assert ds.lifetime_days.dims == ("orbit_i_deg", "spacecraft_thrust_mN"), ds.lifetime_days.dims
+    done = ds.status.values != "pending"
+    assert 0 < done.sum() and np.isfinite(ds.lifetime_days.values[done]).all()
+    live_done, live_total = int(done.sum()), done.size
     proc.wait()
     assert proc.returncode == 0, proc.returncode
     assert running and 0 < seen < total, f"saw {seen}/{total} final rows while running={running}"
-    print(f"live reader saw {seen}/{total} final rows while the campaign ran")
+    print(f"live reader saw {seen}/{total} final rows while the campaign ran (perilune.open_results: {live_done}/{live_total})")
