@@ -44,6 +44,7 @@ add_test(NAME docs_column_list
   COMMAND ${PERILUNE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/docs_columns.py $<TARGET_FILE:perilune>)
 add_test(NAME presets_bit_identical
   COMMAND ${PERILUNE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/presets_bit_identical.py $<TARGET_FILE:perilune>)
+add_test(NAME presets_without_warnings COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/presets_quiet.sh $<TARGET_FILE:perilune>)
 add_test(NAME results_package
   COMMAND ${PERILUNE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/results_package.py $<TARGET_FILE:perilune>)
 # cmake --install into a temporary prefix and the .deb (cpack), each run from outside the checkout.

@@ -26,6 +26,10 @@ def digest(path):
             if top in ("sample", "altitude_bin", "weight_component", "fuel_fraction_pct"):
                 return
             data = obj[...]
+            if data.dtype.kind == "O":  # variable-length strings: their text, not the pointers
+                text = [x.decode() if isinstance(x, bytes) else str(x) for x in np.ravel(data)]
+                out[name] = hashlib.sha256("\0".join(text).encode()).hexdigest()
+                return
             if data.dtype.kind == "f":
                 data = np.ascontiguousarray(data.astype(data.dtype.newbyteorder("<")))
             out[name] = hashlib.sha256(np.ascontiguousarray(data).tobytes()).hexdigest()
