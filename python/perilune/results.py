@@ -6,8 +6,11 @@ open_results() lays the per-sample variables out the way the campaign was built:
   - a grid campaign (full factorial, docs/campaigns.md) gets one dimension per grid key, named
     like its input column ("orbit_i_deg") with the grid values as coordinate (units attribute);
     with dispersions too, a last dimension "replicate" (the samples of one grid point);
-  - a dispersed campaign without a grid, or a refined grid (not a full factorial), keeps the
-    "sample" dimension, with the grid keys as coordinates along it.
+  - a refined grid ([grid] refine) gets one dimension per grid key over the finest values
+    flown, NaN in the cells between flown samples (skipped candidates are left out), so a
+    refined axis reads as a profile; its /statistics (on the base grid points) are aligned
+    onto the same coordinates;
+  - a dispersed campaign without a grid keeps the "sample" dimension.
 Extra axes of a column (crossing, altitude_bin, time_days, ...) keep their scale's name.
 /results/status becomes its names ("impact", "max_duration", "failed", ...), the fixed-length
 strings (message, stop_event) Python strings. Statistics come as "statistics_<name>" over the
@@ -69,7 +72,7 @@ class _Layout:
 
     def __init__(self, f, n):
         self.n = n
-        self.axes, self.coords = [], {}
+        self.axes, self.coords, self.refined_keys = [], {}, []
         gi = f["inputs/grid_index"] if "inputs/grid_index" in f else None
         raw = gi.attrs.get("axes") if gi is not None else None
         names = [_text(a) for a in raw] if isinstance(raw, (np.ndarray, list, tuple)) else []
@@ -82,6 +85,8 @@ class _Layout:
                     column = name.replace(".", "_")
                     if f"inputs/{column}" in f:
                         self.coords[column] = ("sample", f[f"inputs/{column}"][...], _attrs(f[f"inputs/{column}"]))
+                        if refined:
+                            self.refined_keys.append(column)
             return
         index = gi[...]
         sizes = [int(index[:, a].max()) + 1 for a in range(len(names))]
@@ -149,6 +154,14 @@ def open_results(path, trajectories=True):
             coords["time_days"] = xr.Variable("time_days", t[...], _attrs(t))
             per_sample("trajectories")
 
+        samples = xr.Dataset(variables, coords=coords)
+        if layout.refined_keys and per_point_of(f) == 1:
+            # A refined grid: the flown samples on the finest grid of the keys (NaN where no
+            # sample was flown), so a refined axis reads as a profile or a map.
+            flown = np.nonzero(samples.status.values != "skipped")[0]
+            samples = samples.isel(sample=flown).set_index(sample=layout.refined_keys).unstack("sample")
+        variables, coords = {}, {}
+
         def grid_group(group, prefix):
             for name, d in f[group].items():
                 if isinstance(d, h5py.Group):
@@ -177,4 +190,11 @@ def open_results(path, trajectories=True):
                 else:
                     variables[key] = xr.Variable(dims, _values(d), _attrs(d))
         attrs = _attrs(f)
-    return xr.Dataset(variables, coords=coords, attrs=attrs)
+    # Statistics of a refined grid sit on its base grid points: aligned onto the finer grid.
+    out = xr.merge([samples, xr.Dataset(variables, coords=coords)], join="outer", combine_attrs="override")
+    out.attrs = attrs
+    return out
+
+
+def per_point_of(f):
+    return int(f.attrs.get("samples_per_point", 1))

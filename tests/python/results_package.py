@@ -104,6 +104,20 @@ with tempfile.TemporaryDirectory() as d:
     check(np.allclose(ds.statistics_total_delta_v_mps.values, ds.total_delta_v_mps.mean("replicate").values, rtol=1e-12),
           "statistics mean over the replicates")
     check("maneuvers_delta_v_mps" in ds and ds.maneuvers_delta_v_mps.dims == ("maneuvers_row",), "the /maneuvers table")
+    # a refined grid: the finest values of each key, the flown samples in their cells (a profile
+    # along the refined i at each RAAN), the base grid's statistics aligned onto it
+    path = files["refine-quick"]
+    ds = perilune.open_results(path)
+    check(ds.lifetime_days.dims == ("orbit_i_deg", "orbit_raan_deg"), f"refined dims {ds.lifetime_days.dims}")
+    with h5py.File(path, "r") as f:
+        st = f["results/status"][...]
+        life = f["results/lifetime_days"][...]
+        i_in, raan_in = f["inputs/orbit_i_deg"][...], f["inputs/orbit_raan_deg"][...]
+    flown = st != 4
+    check(ds.sizes["orbit_i_deg"] == np.unique(i_in[flown]).size, f"refined i values {ds.orbit_i_deg.values}")
+    check(all(ds.lifetime_days.sel(orbit_i_deg=i_in[k], orbit_raan_deg=raan_in[k]).item() == life[k]
+              for k in np.nonzero(flown)[0]), "refined cells hold their samples")
+    check(int(np.isfinite(ds.lifetime_days.values).sum()) == int(flown.sum()), "one cell per flown sample")
     # dispersion only: "sample"
     ds = perilune.open_results(files["lifetime-monte-carlo-quick"])
     check(ds.lifetime_days.dims == ("sample",), f"dispersed dims {ds.lifetime_days.dims}")
