@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <ostream>
+#include <sstream>
 
 #include "campaigns/campaign_parser.hpp"
 #include "kinds/cr3bp/cr3bp_flight.hpp"
@@ -144,10 +145,14 @@ void Cr3bpKind::finish(const Campaign& c, const std::filesystem::path& results, 
   PeriodicSearch search;
   search.tolerance = settings_.periodic_tolerance;
   search.mission_days = settings_.periodic_mission_days;
+  log << "[analysis] periodic_orbits: refining the map's periodic orbits\n" << std::flush;
   const io::ResultsContents map = io::read_results(results, schema(c), false);
-  const std::vector<PeriodicOrbit> orbits = find_periodic_orbits(c, map, search, log);
+  // One line per candidate is `perilune periodic`'s report; after a run the table says it
+  // all (perilune summary prints it), so only the count is logged.
+  std::ostringstream per_candidate;
+  const std::vector<PeriodicOrbit> orbits = find_periodic_orbits(c, map, search, per_candidate);
   write_periodic_orbits(results, orbits);
-  log << "wrote /periodic_orbits (" << orbits.size() << " rows) into " << results.string() << "\n";
+  log << "wrote /periodic_orbits (" << orbits.size() << " closed orbits) into " << results.string() << "\n";
 }
 
 void Cr3bpKind::check(const Scenario& sc, const CampaignParser& p) const {
