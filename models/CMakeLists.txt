@@ -14,6 +14,9 @@ add_library(perilune_models
   deadband_strategy.cpp
   cr3bp/equilibria.cpp
   frozen/averaged_zonal_hill.cpp
+  coverage/elevation.cpp
+  coverage/visibility.cpp
+  coverage/swath.cpp
   lunar_dynamics.cpp
 )
 target_include_directories(perilune_models PUBLIC ${PROJECT_SOURCE_DIR})
