@@ -1,5 +1,6 @@
 #include "io/result_schema.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace perilune::io {
@@ -54,6 +55,13 @@ const TrajectoryVariable* ResultSchema::trajectory_variable(const std::string& n
   for (const TrajectoryVariable& t : trajectory)
     if (t.name == name) return &t;
   return nullptr;
+}
+
+std::vector<std::string> ResultSchema::column_groups() const {
+  std::vector<std::string> out = {"results"};
+  for (const ResultColumn& c : columns)
+    if (std::find(out.begin(), out.end(), c.group) == out.end()) out.push_back(c.group);
+  return out;
 }
 
 }  // namespace perilune::io

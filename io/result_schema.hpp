@@ -17,22 +17,29 @@ namespace perilune::io {
 
 enum class ColumnType { kFloat64, kInt32, kInt64 };
 
-// A second dimension shared by [n, width] columns: a root dimension scale of the file.
+// A second dimension shared by [n, width] columns: a dimension scale of the file, at the root
+// or in a column group (/coverage/lat_deg).
 struct ColumnScale {
   std::string name;            // e.g. "weight_component"
   std::vector<double> values;  // its width values
   std::string unit;            // "" for none
   std::vector<std::string> names;  // optional attribute "names"
   std::vector<std::pair<std::string, std::vector<double>>> double_attrs;  // e.g. bin_edges_km
+  std::string group = "";      // "" for the root, else the group holding it
 };
 
 struct ResultColumn {
-  std::string name;  // dataset /results/<name>
+  std::string name;  // dataset /<group>/<name>
+  std::string group = "results";  // another group (e.g. "coverage") for analysis arrays
   ColumnType type = ColumnType::kFloat64;
   std::string units;  // "units" attribute
   std::string description;
   std::size_t width = 1;  // values per sample; > 1 makes a [n, width] dataset
   std::string scale;      // ColumnScale of the second dimension when width > 1
+  // More than one trailing dimension ([n, lat, lon]): their lengths (width is the product)
+  // and ColumnScale names, outermost first; empty for [n] and [n, width] columns.
+  std::vector<std::size_t> shape = {};
+  std::vector<std::string> scales = {};
   double blank = std::numeric_limits<double>::quiet_NaN();  // value of an unwritten row
   bool summary = false;   // one of the columns `perilune summary` prints
   std::vector<std::pair<std::string, std::vector<double>>> double_attrs;
@@ -64,6 +71,8 @@ struct ResultSchema {
   // A row with every column at its blank value.
   std::vector<double> blank_values() const;
   const TrajectoryVariable* trajectory_variable(const std::string& name) const;
+  // The groups holding columns ("results" and any other, e.g. "coverage").
+  std::vector<std::string> column_groups() const;
 };
 
 }  // namespace perilune::io

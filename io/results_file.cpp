@@ -532,9 +532,18 @@ void ResultsWriter::Impl::create(const ResultsLayout& L, bool overwrite) {
   std::vector<double> idx(n);
   for (std::size_t k = 0; k < n; ++k) idx[k] = static_cast<double>(k);
   H5Handle sample = make_scale(I.file, "sample", idx, "");
+  // Groups of columns outside /results (e.g. /coverage) and of their scales.
+  std::map<std::string, H5Handle> column_groups;
+  auto group_of = [&](const std::string& g) -> hid_t {
+    if (g.empty()) return I.file;
+    auto it = column_groups.find(g);
+    if (it == column_groups.end())
+      it = column_groups.emplace(g, checked_handle(H5Gcreate2(I.file, g.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group " + g)).first;
+    return it->second;
+  };
   std::map<std::string, H5Handle> col_scales;
   for (const ColumnScale& sc : S.scales) {
-    H5Handle s = make_scale(I.file, sc.name, sc.values, sc.unit);
+    H5Handle s = make_scale(group_of(sc.group), sc.name, sc.values, sc.unit);
     if (!sc.names.empty()) attr_strings(s, "names", sc.names);
     for (const auto& [an, av] : sc.double_attrs) attr_doubles(s, an, av);
     col_scales.emplace(sc.name, std::move(s));
@@ -582,7 +591,7 @@ void ResultsWriter::Impl::create(const ResultsLayout& L, bool overwrite) {
 
   // /results: status, stop_event, message, wall_seconds, then the kind's columns.
   {
-    H5Handle gres = checked_handle(H5Gcreate2(I.file, "results", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group results");
+    const hid_t gres = group_of("results");
     const hsize_t rchunk = std::min<std::size_t>(std::max<std::size_t>(n, 1), 1024);
     I.status_t = status_enum_type(L.status_skipped);
     I.msg_t = fixed_string_type(kMessageLength);
@@ -608,15 +617,25 @@ void ResultsWriter::Impl::create(const ResultsLayout& L, bool overwrite) {
                          : c.type == ColumnType::kInt32 ? static_cast<const void*>(&blank_i32)
                                                         : static_cast<const void*>(&blank_i);
       std::vector<hsize_t> dims = {n}, chunk = {rchunk};
-      if (c.width > 1) {
+      if (!c.shape.empty()) {
+        // [n, a, b, ...]: chunks of whole rows, fewer rows when a row is large.
+        hsize_t per_row = 1;
+        for (std::size_t x : c.shape) per_row *= std::max<hsize_t>(x, 1);
+        chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(rchunk, (1u << 17) / per_row));
+        for (std::size_t x : c.shape) {
+          dims.push_back(x);
+          chunk.push_back(std::max<hsize_t>(x, 1));
+        }
+      } else if (c.width > 1) {
         dims.push_back(c.width);
         chunk.push_back(c.width);
       }
-      H5Handle d = make_dataset(gres, c.name, type, dims, chunk, fill, false, c.units);
+      H5Handle d = make_dataset(group_of(c.group), c.name, type, dims, chunk, fill, !c.shape.empty(), c.units);
       if (!c.description.empty()) attr_string(d, "description", c.description);
       for (const auto& [an, av] : c.double_attrs) attr_doubles(d, an, av);
       H5DSattach_scale(d, sample, 0);
-      if (c.width > 1 && !c.scale.empty()) H5DSattach_scale(d, col_scales.at(c.scale), 1);
+      if (c.shape.empty() && c.width > 1 && !c.scale.empty()) H5DSattach_scale(d, col_scales.at(c.scale), 1);
+      for (std::size_t a = 0; a < c.scales.size(); ++a) H5DSattach_scale(d, col_scales.at(c.scales[a]), static_cast<unsigned>(a + 1));
       I.columns.push_back(std::move(d));
     }
     for (hid_t d : {I.status_ds.id, I.message_ds.id, I.event_ds.id, wall.id}) H5DSattach_scale(d, sample, 0);
@@ -844,7 +863,7 @@ RootAttributes read_root_attributes(const std::filesystem::path& path) {
 }
 
 namespace {
-std::vector<FixedDataset> fixed_datasets(hid_t f);  // below, beside read_results
+std::vector<FixedDataset> fixed_datasets(hid_t f, const ResultSchema& schema);  // below, beside read_results
 }  // namespace
 
 struct ResultsReader::Impl {
@@ -892,12 +911,13 @@ std::vector<std::int8_t> ResultsReader::statuses(std::size_t begin, std::size_t 
 
 std::vector<double> ResultsReader::column(const std::string& name, std::size_t begin, std::size_t end) const {
   const ResultColumn& col = impl_->schema->column(name);
-  const std::string path = "results/" + name;
+  const std::string path = col.group + "/" + name;
   if (!exists(impl_->file, path)) return std::vector<double>((end - begin) * col.width, col.blank);
   std::vector<double> out((end - begin) * col.width);
   H5Handle d = checked_handle(H5Dopen2(impl_->file, path.c_str(), H5P_DEFAULT), H5Dclose, "open " + path);
   const std::vector<hsize_t> dims = dims_of(d);
-  const std::size_t w = dims.size() > 1 ? dims[1] : 1;
+  std::size_t w = 1;
+  for (std::size_t k = 1; k < dims.size(); ++k) w *= static_cast<std::size_t>(dims[k]);
   if (w != col.width)
     throw std::runtime_error(impl_->path.string() + ": " + path + " has " + std::to_string(w) +
                              " values per sample; the campaign's layout has " + std::to_string(col.width));
@@ -937,7 +957,7 @@ std::vector<std::string> ResultsReader::messages(std::size_t begin, std::size_t 
   return strings("results/message", kMessageLength, begin, end);
 }
 
-std::vector<FixedDataset> ResultsReader::fixed() const { return fixed_datasets(impl_->file); }
+std::vector<FixedDataset> ResultsReader::fixed() const { return fixed_datasets(impl_->file, *impl_->schema); }
 
 std::vector<SampleRow> ResultsReader::rows(std::size_t begin, std::size_t end, bool trajectories) const {
   const std::size_t n = end - begin, width = impl_->schema->row_width();
@@ -1013,11 +1033,13 @@ SensitivityContents read_sensitivity(const std::filesystem::path& path) {
 namespace {
 
 // Groups outside the standard layout: fixed datasets (e.g. /tuning), carried by a merge.
-std::vector<FixedDataset> fixed_datasets(hid_t f) {
+std::vector<FixedDataset> fixed_datasets(hid_t f, const ResultSchema& schema) {
   std::vector<FixedDataset> out;
+  const std::vector<std::string> column_groups = schema.column_groups();
   H5Handle root = checked_handle(H5Gopen2(f, "/", H5P_DEFAULT), H5Gclose, "open /");
   for (const std::string& g : link_names(root, H5_INDEX_NAME)) {
     if (kStandardGroups.count(g)) continue;
+    if (std::find(column_groups.begin(), column_groups.end(), g) != column_groups.end()) continue;  // the kind's columns
     H5Handle grp(H5Gopen2(f, g.c_str(), H5P_DEFAULT), H5Gclose);
     if (!grp.valid()) continue;  // a root dataset (a dimension scale), not a group
     if (H5Aexists(grp, kTableAttribute) > 0) continue;  // an analysis table written after the run
@@ -1068,7 +1090,7 @@ ResultsContents read_results(const std::filesystem::path& path, const ResultSche
   }
 
   c.rows = ResultsReader(path, schema).rows(0, n, trajectories);
-  c.fixed = fixed_datasets(f);
+  c.fixed = fixed_datasets(f, schema);
   return c;
 }
 
