@@ -12,12 +12,15 @@ set(PERILUNE_KIND_SOURCES
   ${PROJECT_SOURCE_DIR}/kinds/lunar/tuning_horizon.cpp
   ${PROJECT_SOURCE_DIR}/kinds/lunar/frozen_averaging.cpp
   ${PROJECT_SOURCE_DIR}/kinds/common/frozen_seeding.cpp
+  ${PROJECT_SOURCE_DIR}/kinds/common/coverage_section.cpp
   ${PROJECT_SOURCE_DIR}/kinds/hill/hill_kind.cpp
   ${PROJECT_SOURCE_DIR}/kinds/cr3bp/cr3bp_inputs.cpp
   ${PROJECT_SOURCE_DIR}/kinds/cr3bp/cr3bp_kind.cpp
   ${PROJECT_SOURCE_DIR}/kinds/cr3bp/cr3bp_flight.cpp
   ${PROJECT_SOURCE_DIR}/kinds/cr3bp/periodic_orbits.cpp
   ${PROJECT_SOURCE_DIR}/kinds/cr3bp/capture_escape.cpp
+  ${PROJECT_SOURCE_DIR}/kinds/cr3bp/cr3bp_coverage.cpp
+  ${PROJECT_SOURCE_DIR}/kinds/cr3bp/moon_frame.cpp
 )
 add_library(perilune_campaigns
   campaign.cpp

@@ -48,6 +48,8 @@ struct FlightOptions {
   std::size_t n_out = 0;                                       // trajectory samples
   double out_step_tu = 0.0;
   std::vector<std::string> trajectory;                         // variable names
+  // With n_out and out_step_tu: every sampled state in double precision too (coverage).
+  std::vector<models::Cr3bpState>* states = nullptr;
 };
 
 // The start of a Poincare-map sample: y = z = 0, x' = 0, y' = sign sqrt(2 Omega(x0) - C0).

@@ -45,6 +45,13 @@ const KeyField kFields[] = {
     KEY("escape", "days", "day", escape_days),
     KEY("integrator", "tolerance", "1", tolerance),
     KEY("integrator", "max_steps", "1", max_steps),
+    KEY("coverage", "radius_km", "km", coverage_radius_km),
+    KEY("coverage", "mask_deg", "degree", coverage_mask_deg),
+    KEY("coverage", "moon_orbit_inclination_deg", "degree", coverage_moon_orbit_inclination_deg),
+    KEY("coverage", "obliquity_deg", "degree", coverage_obliquity_deg),
+    KEY("coverage", "phase_deg", "degree", coverage_phase_deg),
+    KEY("coverage", "step_tu", "TU", coverage_step_tu),
+    KEY("coverage", "periods", "1", coverage_periods),
 };
 #undef KEY
 

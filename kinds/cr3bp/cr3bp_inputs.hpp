@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "campaigns/campaign.hpp"
+#include "kinds/common/coverage_section.hpp"
 #include "models/cr3bp/cr3bp_events.hpp"
 
 namespace perilune::cr3bp {
@@ -32,6 +33,13 @@ struct Cr3bpInputs {
   double capture_alpha_deg = 70.0, capture_days = 25.4;
   double escape_alpha_deg = 0.0, escape_days = 120.0;
   double tolerance = 1e-12, max_steps = 1e7;
+  // [coverage] (kinds/cr3bp/cr3bp_coverage.hpp, reference coverage-visibility.md): the body's
+  // sphere and the elevation mask, the Moon orbit's inclination to the Earth equator, the lunar
+  // spin axis's tilt (the ecliptic pole, eps), the phase th0 of the Earth-Moon line at t = 0, and
+  // the sampling step (2e-4 TU, about 75 s: close passes set the window edges).
+  double coverage_radius_km = 1737.4, coverage_mask_deg = 0.0;
+  double coverage_moon_orbit_inclination_deg = 23.4, coverage_obliquity_deg = 23.4, coverage_phase_deg = 180.0;
+  double coverage_step_tu = 2e-4, coverage_periods = 1.0;
 
   double tu_s() const;  // time unit in seconds
 };
@@ -45,6 +53,7 @@ struct Cr3bpSettings {
   models::ThrustRule rule = models::ThrustRule::kFlipEveryCrossing;
   std::string rule_name = "flip_every_crossing";
   int crossings = 8;  // record (and stop after) this many x-axis crossings
+  kinds::CoverageSettings coverage;  // [coverage]: the half period is the last crossing's time
   // [analysis] periodic_orbits = true: at the end of a Poincare-map run (and of its resume or
   // merge) the periodic orbits are refined into /periodic_orbits, as `perilune periodic` does.
   bool periodic_orbits = false;

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "campaigns/campaign_parser.hpp"
+#include "kinds/cr3bp/cr3bp_coverage.hpp"
 #include "kinds/cr3bp/cr3bp_flight.hpp"
 #include "kinds/cr3bp/periodic_orbits.hpp"
 
@@ -119,6 +120,15 @@ void Cr3bpKind::parse(const toml::table& root, CampaignParser& p, Scenario& s) {
     p.check_keys(tb, "poincare", {"crossings"});
     if (auto* n = tb.get("crossings")) settings_.crossings = static_cast<int>(p.integer(*n, "poincare.crossings", 1, 1000));
   }
+  if (auto* t = root.get("coverage")) {
+    const auto& tb = p.table(*t, "coverage");
+    const std::vector<std::string> leaves = {"radius_km", "mask_deg", "moon_orbit_inclination_deg", "obliquity_deg",
+                                             "phase_deg", "step_tu", "periods"};
+    kinds::parse_coverage_section(tb, p, settings_.coverage, leaves);
+    p.read_numerics(tb, "coverage", leaves, s);
+    if (settings_.initial_mode != "poincare")
+      p.fail(t->source(), "coverage", "needs [initial] mode = \"poincare\": the orbit is the symmetric periodic one closed at the last [poincare] crossing");
+  }
   if (auto* t = root.get("analysis")) {
     const auto& tb = p.table(*t, "analysis");
     p.check_keys(tb, "analysis", {"periodic_orbits", "periodic_tolerance", "periodic_mission_days"});
@@ -183,6 +193,13 @@ void Cr3bpKind::check(const Scenario& sc, const CampaignParser& p) const {
   req(x.escape_days > 0 && x.escape_days <= 36500, "escape.days", "must be in (0, 36500]");
   req(x.tolerance > 0 && x.tolerance <= 1e-3, "integrator.tolerance", "must be in (0, 1e-3]");
   req(x.max_steps >= 1 && x.max_steps <= 1e12, "integrator.max_steps", "must be in [1, 1e12]");
+  req(x.coverage_radius_km > 0 && x.coverage_radius_km < x.du_km, "coverage.radius_km", "must be in (0, DU) km");
+  req(x.coverage_mask_deg >= -90 && x.coverage_mask_deg < 90, "coverage.mask_deg", "must be in [-90, 90) deg");
+  for (const char* k : {"coverage.moon_orbit_inclination_deg", "coverage.obliquity_deg", "coverage.phase_deg"})
+    req(std::isfinite(sc[cr3bp_key_index(k)]) && std::abs(sc[cr3bp_key_index(k)]) <= 720, k, "must be an angle in [-720, 720] degrees");
+  req(x.coverage_step_tu > 0 && x.coverage_step_tu <= 0.1, "coverage.step_tu", "must be in (0, 0.1] TU (the reference: 2e-4, about 75 s)");
+  req(x.coverage_periods >= 1 && x.coverage_periods <= 100 && x.coverage_periods == std::floor(x.coverage_periods), "coverage.periods",
+      "must be a whole number of periods in [1, 100]");
 }
 
 io::ResultSchema Cr3bpKind::schema(const Campaign&) const {
@@ -192,6 +209,7 @@ io::ResultSchema Cr3bpKind::schema(const Campaign&) const {
   for (std::size_t k = 1; k <= n; ++k) crossing.values.push_back(static_cast<double>(k));
   s.scales = {crossing};
   for (const Column& c : table(n)) s.columns.push_back(c.spec);
+  kinds::add_coverage_columns(settings_.coverage, s);
   for (const auto& v : cr3bp_trajectory_table()) s.trajectory.push_back({v.name, v.units, v.description});
   s.stop_events = {{"crossings", "flew the [poincare] crossings count (a complete map sample)"},
                    {"impact_moon", "reached the Moon's surface"},
@@ -258,6 +276,13 @@ io::SampleRow Cr3bpKind::fly(const Campaign& c, const campaigns::KindModels&, co
   for (const Column& col : table(static_cast<std::size_t>(settings_.crossings))) {
     col.fill(out, r.values.data() + off);
     off += col.spec.width;
+  }
+  if (settings_.coverage.enabled && out.status != io::SampleStatus::kPending) {
+    if (auto con = cr3bp_constellation(settings_, in, out, cancel)) {
+      const models::coverage::VisibilityRule rule{in.coverage_radius_km, settings_.coverage.elevation, in.coverage_mask_deg,
+                                                  settings_.coverage.wrap};
+      kinds::fill_coverage(settings_.coverage, *con, rule, sc, r.values.data());
+    }
   }
   r.trajectory = out.trajectory;
   if (r.trajectory.empty() && trajectories) r.trajectory.assign(c.trajectory.size(), std::vector<float>(o.n_out, std::nanf("")));

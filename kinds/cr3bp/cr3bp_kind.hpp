@@ -3,7 +3,7 @@
 // acceleration fixed in the rotating frame (models/cr3bp/), flown from a Poincare-map start
 // or a full state, every x-axis crossing recorded, or the capture-and-escape sequence
 // (reference ../shared/reference/cr3bp-low-thrust.md). Sections: [system], [initial],
-// [thrust], [integrator], [poincare], [capture], [escape], [analysis].
+// [thrust], [integrator], [poincare], [capture], [escape], [analysis], [coverage].
 #include "campaigns/mission_kind.hpp"
 #include "kinds/cr3bp/cr3bp_inputs.hpp"
 
@@ -14,7 +14,7 @@ class Cr3bpKind final : public campaigns::MissionKind {
   std::string name() const override { return "cr3bp"; }
   const std::vector<campaigns::NumericKey>& keys() const override { return cr3bp_keys(); }
   std::vector<std::string> sections() const override {
-    return {"system", "initial", "thrust", "integrator", "poincare", "capture", "escape", "analysis"};
+    return {"system", "initial", "thrust", "integrator", "poincare", "capture", "escape", "analysis", "coverage"};
   }
   void parse(const toml::table& root, campaigns::CampaignParser& p, campaigns::Scenario& base) override;
   void check(const campaigns::Scenario& s, const campaigns::CampaignParser& p) const override;

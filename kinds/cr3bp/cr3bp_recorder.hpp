@@ -44,6 +44,7 @@ class Cr3bpRecorder final : public engine::StepHandler<Cr3bpDynamics::kDim, Cr3b
 
  private:
   void record(std::size_t k, const State& y) {
+    if (o_.states) o_.states->push_back(y);
     for (std::size_t v = 0; v < vars_.size(); ++v) {
       double val = 0;
       switch (vars_[v]) {

@@ -8,6 +8,9 @@
 namespace perilune::models::coverage {
 
 Eigen::Vector3d site_direction(double lon_rad, double lat_rad) {
+  // The poles exactly: cos(pi/2) is 6e-17, enough to decide a satellite on the horizon (an
+  // orbit in the equator seen from a pole) by rounding.
+  if (std::abs(std::abs(lat_rad) - M_PI / 2) < 1e-12) return {0.0, 0.0, lat_rad > 0 ? 1.0 : -1.0};
   return {std::cos(lat_rad) * std::cos(lon_rad), std::cos(lat_rad) * std::sin(lon_rad), std::sin(lat_rad)};
 }
 
