@@ -12,6 +12,7 @@
 #include "engine/rk_tableaus.hpp"
 #include "io/results_file.hpp"
 #include "kinds/cr3bp/cr3bp_flight.hpp"
+#include "kinds/cr3bp/moon_frame.hpp"
 #include "models/cr3bp/cr3bp_dynamics.hpp"
 #include "models/cr3bp/equilibria.hpp"
 #include "process_support.hpp"
@@ -255,6 +256,76 @@ TEST(Cr3bp, RunRefinesPeriodicOrbitsWhenAsked) {
   } catch (const campaigns::CampaignError& e) {
     EXPECT_NE(std::string(e.what()).find("analysis.periodic_orbits"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("state.toml:8"), std::string::npos) << e.what();
+  }
+}
+
+// The reference's Moon frame (coverage-visibility.md, section 2): a point of the synodic plane
+// at synodic longitude lam has Moon-frame latitude asin(sin d sin(th + lam)), d = i - eps,
+// th = th0 + t; with i = eps it stays on the lunar equator at longitude lam (i1 from the Earth
+// towards the Moon: longitude 0 is the far side).
+TEST(Cr3bp, MoonFrameTiltsTheSynodicPlaneByIMinusEps) {
+  const double deg = M_PI / 180.0;
+  cr3bp::MoonFrameGeometry g;
+  g.inclination_rad = 28.74 * deg;
+  g.obliquity_rad = 23.4 * deg;
+  g.phase_rad = 180.0 * deg;
+  for (double t : {0.0, 0.7, 2.5, 6.3})
+    for (double lam : {0.0, 0.4, 1.9, -2.2}) {
+      const Eigen::Vector3d r = cr3bp::moon_frame_position(Eigen::Vector3d(std::cos(lam), std::sin(lam), 0.0) * 1000.0, t, g);
+      EXPECT_NEAR(std::asin(r.z() / r.norm()), std::asin(std::sin(5.34 * deg) * std::sin(M_PI + t + lam)), 1e-12) << t << " " << lam;
+    }
+  g.inclination_rad = g.obliquity_rad;
+  const Eigen::Vector3d r = cr3bp::moon_frame_position(Eigen::Vector3d(std::cos(0.3), std::sin(0.3), 0.0) * 1000.0, 1.1, g);
+  EXPECT_NEAR(r.z(), 0.0, 1e-9);
+  EXPECT_NEAR(std::atan2(r.y(), r.x()), 0.3, 1e-12);
+}
+
+// [coverage] on orbit (a) (the quick preset with the exact mirror pair of inclinations 18.06 and
+// 28.74 = 2 eps - 18.06): the span is one period 2 t_5 = 27.38 d (published 27.4); the
+// structural checks of the reference: at i = eps the direction-only map is symmetric in
+// longitude and independent of latitude; the maps at i and 2 eps - i mirror each other east-west.
+// Tolerance: one sample step for the symmetry. The mirror is exact only when the Earth-Moon line
+// turns a whole number of times per period: it turns T = 2 pi + 0.021 TU, so the mirror image of
+// the span [0, T) is shifted by 0.021 TU (0.092 d) in the line's phase; cells agree to that
+// shift plus a step, except where the shift moves a run across a merge (measured: 2 cells of
+// 264 jump by 1.4 d), so at least 98 % of the cells off the poles agree.
+TEST(Cr3bp, ConstellationVisibilityOfOrbitA) {
+  const fs::path dir = perilune::testing::temp_dir("cr3bp-coverage");
+  std::ifstream in(perilune::testing::source_root() / "campaigns/presets/deleo2022-constellation-visibility-quick.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string from = "[18.16, 23.4, 28.74]";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(), "[18.06, 23.4, 28.74]");
+  std::ofstream(dir / "c.toml") << text;
+  ASSERT_EQ(perilune::testing::run_perilune({"run", dir / "c.toml", "--out", dir / "c.h5"}).exit_status, 0);
+  const auto f = perilune::testing::read_file(dir / "c.h5");
+  ASSERT_EQ(f.contents.rows.size(), 3u);
+  const double span = f.get(0, "coverage_span_days");
+  EXPECT_NEAR(span, 27.3776, 1e-3);
+  const double dt = 1e-3 * 4.342480 * (1 + 1e-3);  // the sample step (step_tu 1e-3, rounded to a divisor of T)
+  const std::size_t nlat = 13, nlon = 24;          // 15 deg: lat -90 ... 90, lon -180 ... 165
+  auto map = [&](std::size_t row) {
+    const std::size_t off = f.schema.offset("max_visibility_days");
+    return std::vector<double>(f.contents.rows[row].values.begin() + static_cast<long>(off),
+                               f.contents.rows[row].values.begin() + static_cast<long>(off + nlat * nlon));
+  };
+  auto mirror = [&](std::size_t j) { return (nlon - j) % nlon; };  // lon -> -lon on the -180 ... 165 grid
+  const double shift = (span / 4.342480 - 2.0 * M_PI) * 4.342480;   // days of the line's extra turn
+  const auto m18 = map(0), m23 = map(1), m28 = map(2);
+  std::size_t agree = 0, cells = 0;
+  for (std::size_t i = 1; i + 1 < nlat; ++i)
+    for (std::size_t j = 0; j < nlon; ++j) {
+      EXPECT_NEAR(m23[i * nlon + j], m23[i * nlon + mirror(j)], dt) << "i = eps: symmetric in longitude";
+      EXPECT_NEAR(m23[i * nlon + j], m23[nlon * (nlat / 2) + j], dt) << "i = eps: independent of latitude";
+      ++cells;
+      if (std::abs(m18[i * nlon + mirror(j)] - m28[i * nlon + j]) <= shift + dt) ++agree;
+    }
+  EXPECT_GE(static_cast<double>(agree), 0.98 * static_cast<double>(cells)) << agree << " of " << cells;
+  // Three satellites phased by T / 3 keep both stations of the study in view.
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(f.get(k, "south_70e_longest_gap_days"), 0.0) << k;
+    EXPECT_GT(f.get(k, "south_70e_min_best_elevation_deg"), 0.0) << k;
+    EXPECT_GT(f.get(k, "coverage_continuous_fraction"), 0.5) << k;
   }
 }
 

@@ -88,7 +88,10 @@ void add_coverage_columns(const CoverageSettings& s, io::ResultSchema& schema) {
   scalar("coverage_span_days", ColumnType::kFloat64, "day", "span the visibility is counted over (one period of the orbit)");
   scalar("coverage_continuous_fraction", ColumnType::kFloat64, "1",
          "cos(lat)-weighted share of a cell-centred grid of [coverage] grid_deg seen without a gap by the constellation");
-  scalar("coverage_satellites_needed", ColumnType::kInt32, "1", "largest min_satellites of the map: satellites for every site (the study's rule)");
+  scalar("coverage_satellites_needed", ColumnType::kInt32, "1",
+         "largest min_satellites of the map's sites that see the orbit at all (the study's rule)");
+  scalar("coverage_never_visible_fraction", ColumnType::kFloat64, "1",
+         "cos(lat)-weighted share of the cell-centred grid that never sees a satellite above the mask");
   for (const CoverageStation& st : s.stations) {
     scalar(st.name + "_max_visibility_days", ColumnType::kFloat64, "day", "station " + st.name + ": longest continuous visibility of one satellite");
     scalar(st.name + "_longest_gap_days", ColumnType::kFloat64, "day", "station " + st.name + ": longest time no satellite is visible (0: continuous)");
@@ -151,6 +154,14 @@ void fill_coverage(const CoverageSettings& s, const cov::SampledConstellation& c
   const double step = s.grid_deg > 0 ? s.grid_deg : 5.0;
   const cov::VisibilityMap cells = cov::visibility_map(c, centred_axis(-90.0, 90.0, step), centred_axis(-180.0, 180.0, step), rule);
   *at("coverage_continuous_fraction") = cells.continuous_fraction;
+  double never = 0.0, weight = 0.0;
+  for (std::size_t i = 0; i < cells.lat_deg.size(); ++i)
+    for (std::size_t j = 0; j < cells.lon_deg.size(); ++j) {
+      const double w = std::cos(cells.lat_deg[i] * M_PI / 180.0);
+      weight += w;
+      if (cells.min_satellites[i * cells.lon_deg.size() + j] == 0) never += w;
+    }
+  *at("coverage_never_visible_fraction") = weight > 0 ? never / weight : 0.0;
   int needed = 0;
   if (s.grid_deg > 0) {
     const cov::VisibilityMap m = cov::visibility_map(c, s.lat_deg(), s.lon_deg(), rule);

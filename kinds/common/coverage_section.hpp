@@ -21,7 +21,8 @@
 // /coverage/elevation_deg [sample, station, satellite, series_point] with
 // /coverage/elevation_time_days [sample, series_point]; in /results the scalars
 // coverage_continuous_fraction (cos-weighted share of a cell-centred grid of the same step
-// covered without a gap), coverage_satellites_needed (the largest min_satellites of the map),
+// covered without a gap), coverage_never_visible_fraction (the share never seen),
+// coverage_satellites_needed (the largest min_satellites of the map's sites that see the orbit),
 // coverage_span_days, and per station <name>_max_visibility_days, <name>_longest_gap_days,
 // <name>_min_best_elevation_deg, <name>_min_satellites (statistics reduce these).
 #include <string>

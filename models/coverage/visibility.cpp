@@ -11,6 +11,7 @@ namespace perilune::models::coverage {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
+constexpr double kHorizonTolerance = 1e-9;  // rad
 
 // Longest run of true in `flags` (wrapping across the end when asked), in samples.
 std::size_t longest_run(const std::vector<char>& flags, bool wrap) {
@@ -46,7 +47,9 @@ SiteVisibility site_visibility(const SampledConstellation& c, double lon_deg, do
   if (c.r_km.empty() || c.samples() == 0) throw std::invalid_argument("coverage: a constellation with no samples");
   const std::size_t n = c.samples();
   const Eigen::Vector3d s = site_direction(lon_deg * kDeg, lat_deg * kDeg);
-  const double mask = rule.mask_deg * kDeg;
+  // Visible strictly above the mask, by more than rounding: a satellite on the horizon (an orbit
+  // in the equator seen from a pole) is not seen, not seen at random.
+  const double mask = rule.mask_deg * kDeg + kHorizonTolerance;
   std::vector<char> first(n), none(n);
   double min_best = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < n; ++k) {

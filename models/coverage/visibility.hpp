@@ -4,13 +4,15 @@
 // Input: the body-frame positions r_j(t_k) of N satellites at equal steps t_k = t0 + k dt,
 // k = 0 .. n-1 (the caller phases and rotates them: a constellation on one periodic orbit is
 // satellite j at state s((t + j T / N) mod T) seen in the body frame of time t). A sample is
-// visible from a site when its elevation (models/coverage/elevation.hpp) exceeds the mask;
+// visible from a site when its elevation (models/coverage/elevation.hpp) exceeds the mask (by
+// more than 1e-9 rad: a satellite on the horizon is not seen);
 // sample k stands for [t_k, t_k + dt), so a run of m visible samples lasts m dt and a site
 // seen throughout n samples is seen for n dt (one period when n dt = T).
 // Per site (../shared/reference/coverage-visibility.md, section 4):
 //   - max_continuous_days: the longest run of one satellite (satellite 0) visible, optionally
 //     wrapping across the end of the span (periodic tracks);
-//   - min_satellites = ceil(span / max_continuous) (the study's rule; 0 when never visible);
+//   - min_satellites = ceil(span / max_continuous) (the study's rule; 0: never visible, so no
+//     number of satellites on this orbit covers the site);
 //   - longest_gap_days: the longest run with no satellite visible (0: continuous coverage);
 //   - min_best_elevation_deg: the minimum over time of the highest satellite's elevation.
 // Accuracy: window edges to the sample step dt (located_windows() refines them by root
