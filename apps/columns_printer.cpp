@@ -15,10 +15,21 @@ void print_columns(const campaigns::Campaign& c, std::ostream& out) {
       << "`stop_event`, `message`, `wall_seconds`).\n\n"
       << "| column | type | units | description |\n|---|---|---|---|\n";
   for (const io::ResultColumn& col : s.columns) {
-    out << "| `" << col.name << "` | " << type_name(col.type);
-    if (col.width > 1) out << "[n, " << col.width << "]";
+    out << "| `" << (col.group == "results" ? "" : "/" + col.group + "/") << col.name << "` | " << type_name(col.type);
+    if (!col.shape.empty()) {
+      out << "[n";
+      for (std::size_t x : col.shape) out << ", " << x;
+      out << "]";
+    } else if (col.width > 1) {
+      out << "[n, " << col.width << "]";
+    }
     out << " | " << col.units << " | " << col.description;
     if (!col.scale.empty()) out << " (second dimension: `/" << col.scale << "`)";
+    if (!col.scales.empty()) {
+      out << " (dimensions:";
+      for (const std::string& sc : col.scales) out << " `/" << col.group << "/" << sc << "`";
+      out << ")";
+    }
     out << " |\n";
   }
   out << "\nTrajectory variables (`/trajectories/<variable>`, float32[n, n_out]):\n\n"

@@ -17,29 +17,35 @@
                                                          histogram and ECDF, 5/50/95 % marked
     perilune-plot envelope FILE.h5 [--value altitude_km] [--samples N] [--by GRIDKEY] --out PNG
                                                          median and 5-95 % band over time
+    perilune-plot coverage FILE.h5 [--value max_visibility_days|min_satellites|longest_gap_days] [--sample K] --out PNG
+                                                         the /coverage map of every sample (stations marked)
+    perilune-plot elevation FILE.h5 [--station NAME] [--sample K] --out PNG
+                                                         elevation of each satellite from the stations
     perilune-plot zvc --c C [--a-lt A] [--alpha-deg X] [--mu M] [--perilune BIN] --out PNG
 """
 import argparse
 import sys
 
-from perilune import montecarlo_plots, plots
+from perilune import coverage_plots, montecarlo_plots, plots
 from perilune._figures import PlotError
 
 FILE_PLOTS = {
-    "elements": lambda a: plots.elements(a.file, a.out, sample=a.sample),
-    "histogram": lambda a: plots.histogram(a.file, a.out, sample=a.sample),
+    "elements": lambda a: plots.elements(a.file, a.out, sample=a.sample or 0),
+    "histogram": lambda a: plots.histogram(a.file, a.out, sample=a.sample or 0),
     "lifetime-map": lambda a: plots.lifetime_map(a.file, a.out, value=a.value or "lifetime_days", select=a.select),
     "inclination-scan": lambda a: plots.inclination_scan(a.file, a.out, compare=a.compare or None),
     "poincare": lambda a: plots.poincare(a.file, a.out, crossing=a.crossing, select=a.select),
     "orbits": lambda a: plots.orbits(a.file, a.out),
     "frozen": lambda a: plots.frozen(a.file, a.out),
     "evector": lambda a: plots.evector(a.file, a.out),
-    "deadband": lambda a: plots.deadband(a.file, a.out, sample=a.sample),
+    "deadband": lambda a: plots.deadband(a.file, a.out, sample=a.sample or 0),
     "budget": lambda a: plots.budget(a.file, a.out),
     "sensitivity": lambda a: plots.sensitivity(a.file, a.out, value=a.value or "lifetime_days", select=a.select),
     "survival": lambda a: montecarlo_plots.survival(a.file, a.out),
     "distribution": lambda a: montecarlo_plots.distribution(a.file, a.value or "lifetime_days", a.out, by=a.by),
     "envelope": lambda a: montecarlo_plots.envelope(a.file, a.value or "altitude_km", a.out, samples=a.samples, by=a.by),
+    "coverage": lambda a: coverage_plots.coverage(a.file, a.out, value=a.value or "max_visibility_days", sample=a.sample),
+    "elevation": lambda a: coverage_plots.elevation(a.file, a.out, station=a.station, sample=a.sample or 0),
 }
 
 
@@ -50,7 +56,8 @@ def main():
         s = sub.add_parser(name)
         s.add_argument("file")
         s.add_argument("--out", required=True)
-        s.add_argument("--sample", type=int, default=0)
+        s.add_argument("--sample", type=int, default=None, help="the sample (default 0; coverage: every sample)")
+        s.add_argument("--station", default=None, help="elevation: one station (default: each)")
         s.add_argument("--value", default="", help="the column (or trajectory variable) plotted")
         s.add_argument("--select", action="append", default=[], help="AXIS=VALUE fixing an extra grid axis")
         s.add_argument("--crossing", type=int, default=1, help="poincare: the crossing index k (1-based)")

@@ -16,7 +16,9 @@ Extra axes of a column (crossing, altitude_bin, time_days, ...) keep their scale
 strings (message, stop_event) Python strings. Statistics come as "statistics_<name>" over the
 same grid dimensions (they are reductions of the per-sample variables of the same name),
 sensitivity as "sensitivity_<column>_<name>", kind tables as "<group>_<name>" over their own
-row dimension ("maneuvers_row", "periodic_orbits_orbit"). Root attributes (the campaign TOML
+row dimension ("maneuvers_row", "periodic_orbits_orbit"); other groups of per-sample arrays
+(/coverage) as "<group>_<name>" laid out like /results, their own axes kept
+("coverage_max_visibility_days" over the grid, lat_deg, lon_deg). Root attributes (the campaign TOML
 and its SHA-256 among them) are the Dataset's attributes. A file still being written is read
 as an SWMR reader: what is flushed so far.
 """
@@ -140,8 +142,9 @@ def open_results(path, trajectories=True):
                     continue
                 rest = _scale_names(h5py, d, name)[1:]
                 for k, r in enumerate(rest):
-                    if r not in coords and r in f and isinstance(f[r], h5py.Dataset):
-                        coords[r] = xr.Variable(r, _values(f[r]), _attrs(f[r]))
+                    if r not in coords and len(d.dims[k + 1]):
+                        scale = d.dims[k + 1][0]
+                        coords[r] = xr.Variable(r, _values(scale), _attrs(scale))
                 key = prefix + name
                 if key in coords:
                     key = prefix + "input_" + name
@@ -149,6 +152,12 @@ def open_results(path, trajectories=True):
 
         per_sample("inputs", skip=("grid_index",))
         per_sample("results")
+        # Other groups of per-sample arrays (/coverage): their datasets' first axis is /sample.
+        sample_groups = [g for g, grp in f.items() if g not in STANDARD and isinstance(grp, h5py.Group)
+                         and any(isinstance(d, h5py.Dataset) and d.ndim > 0 and len(d.dims[0])
+                                 and _text(h5py.h5ds.get_scale_name(d.dims[0][0].id)) == "sample" for d in grp.values())]
+        for g in sample_groups:
+            per_sample(g, prefix=g + "_")
         if trajectories and "trajectories/time_days" in f:
             t = f["trajectories/time_days"]
             coords["time_days"] = xr.Variable("time_days", t[...], _attrs(t))
@@ -178,7 +187,7 @@ def open_results(path, trajectories=True):
             if group in f:
                 grid_group(group, group + "_")
         for group, g in f.items():
-            if group in STANDARD or not isinstance(g, h5py.Group):
+            if group in STANDARD or group in sample_groups or not isinstance(g, h5py.Group):
                 continue
             for name, d in g.items():
                 if not isinstance(d, h5py.Dataset):

@@ -45,13 +45,18 @@ if "$plot" distribution "$dir/mc.h5" --value no_such_column --out "$dir/bad.png"
   echo "distribution of a missing column succeeded"; exit 1
 fi
 grep -q "total_delta_v_mps" "$dir/bad.log" || { echo "the error does not list the columns"; cat "$dir/bad.log"; exit 1; }
+# Coverage (orbit (a), three satellites): the maps at the three inclinations and the stations'
+# elevation series.
+"$bin" run "$root/campaigns/presets/deleo2022-constellation-visibility-quick.toml" --out "$dir/cov.h5" --progress none > /dev/null 2>&1
+"$plot" coverage "$dir/cov.h5" --out "$dir/coverage.png"
+"$plot" elevation "$dir/cov.h5" --sample 2 --out "$dir/elevation.png"
 rows=$("$plot" budget "$dir/song.h5" --out "$dir/budget.png" | grep -c '^| [0-9]')
 [ "$rows" -eq 4 ] || { echo "budget table has $rows rows, expected 4"; exit 1; }
-for png in map map20 lower scan elements hist poincare orbits zvc frozen evector deadband budget sensitivity refined survival survival-groups distribution envelope envelope-map envelope-impacts; do
+for png in map map20 lower scan elements hist poincare orbits zvc frozen evector deadband budget sensitivity refined survival survival-groups distribution envelope envelope-map envelope-impacts coverage elevation; do
   size=$(stat -c %s "$dir/$png.png")
   [ "$size" -gt 15000 ] || { echo "$png.png too small ($size bytes)"; exit 1; }
 done
-echo "21 plots rendered"
+echo "23 plots rendered"
 # perilune-compare: a file against itself is identical; against a different thrust level of the
 # same map it is not (the comparison can fail), and samples are matched by their grid inputs.
 cmp="$root/tools/perilune-compare"

@@ -72,7 +72,7 @@ with tempfile.TemporaryDirectory() as d:
             except Exception as e:  # noqa: BLE001 - any failure is the finding
                 check(False, f"{name}: xarray group {g}: {type(e).__name__}: {e}")
     for g in ("/", "inputs", "results", "statistics", "trajectories", "sensitivity", "maneuvers",
-              "periodic_orbits", "tuning", "frozen", "evector"):
+              "periodic_orbits", "tuning", "frozen", "evector", "coverage"):
         check(g in seen, f"no file had group {g} (the walk must cover it)")
     print(f"xarray opened every group of {len(files)} files ({', '.join(sorted(seen))})")
 
@@ -127,6 +127,14 @@ with tempfile.TemporaryDirectory() as d:
     ds = perilune.open_results(files["deleo2022-map-earth-side-quick"])
     check("periodic_orbits_x0" in ds and ds.sizes.get("periodic_orbits_orbit", 0) > 0, "cr3bp /periodic_orbits from perilune run")
     check(ds.crossing_xdot.dims == ("initial_c0", "initial_x0", "thrust_alpha_deg", "crossing"), f"cr3bp dims {ds.crossing_xdot.dims}")
+    # [coverage]: the /coverage arrays laid out like /results, with their own axes
+    ds = perilune.open_results(files["deleo2022-constellation-visibility-quick"])
+    check(ds.coverage_max_visibility_days.dims == ("coverage_moon_orbit_inclination_deg", "lat_deg", "lon_deg"),
+          f"coverage map dims {ds.coverage_max_visibility_days.dims}")
+    check(ds.coverage_elevation_deg.dims == ("coverage_moon_orbit_inclination_deg", "station", "satellite", "series_point"),
+          f"elevation dims {ds.coverage_elevation_deg.dims}")
+    ds = perilune.open_results(files["deleo2022-constellation-dispersed-quick"])
+    check("statistics_coverage_continuous_fraction_q95" in ds, "coverage statistics of the dispersed preset")
     # the quick-start and the liu2022 presets state the leap-second assumption; the file records it
     ds = perilune.open_results(files["liu2022-maintained-quick"])
     check(ds.attrs.get("epoch_leap_seconds") == "hold" and float(ds.attrs.get("epoch_tai_minus_utc_s")) == 37.0,
