@@ -8,6 +8,7 @@ set(PERILUNE_KIND_SOURCES
   ${PROJECT_SOURCE_DIR}/kinds/lunar/lunar_columns.cpp
   ${PROJECT_SOURCE_DIR}/kinds/lunar/lunar_models.cpp
   ${PROJECT_SOURCE_DIR}/kinds/lunar/lunar_flight.cpp
+  ${PROJECT_SOURCE_DIR}/kinds/lunar/lunar_coverage.cpp
   ${PROJECT_SOURCE_DIR}/kinds/lunar/tuning.cpp
   ${PROJECT_SOURCE_DIR}/kinds/lunar/tuning_horizon.cpp
   ${PROJECT_SOURCE_DIR}/kinds/lunar/frozen_averaging.cpp

@@ -30,6 +30,7 @@ perilune_test(surrogate_test surrogate_test.cpp)
 perilune_test(force_model_test force_model_additions_test.cpp)
 perilune_test(sensitivity_test sensitivity_test.cpp)
 perilune_test(coverage_test coverage_test.cpp)
+perilune_test(coverage_campaign_test coverage_campaign_test.cpp)
 
 # The results file as outside tools see it: h5py, pandas and xarray from Debian's
 # /usr/bin/python3 (the first python3 on PATH may lack them).

@@ -21,6 +21,7 @@
                                                          the /coverage map of every sample (stations marked)
     perilune-plot elevation FILE.h5 [--station NAME] [--sample K] --out PNG
                                                          elevation of each satellite from the stations
+    perilune-plot swath FILE.h5 --out PNG                the surface seen by a nadir camera against days
     perilune-plot zvc --c C [--a-lt A] [--alpha-deg X] [--mu M] [--perilune BIN] --out PNG
 """
 import argparse
@@ -46,6 +47,7 @@ FILE_PLOTS = {
     "envelope": lambda a: montecarlo_plots.envelope(a.file, a.value or "altitude_km", a.out, samples=a.samples, by=a.by),
     "coverage": lambda a: coverage_plots.coverage(a.file, a.out, value=a.value or "max_visibility_days", sample=a.sample),
     "elevation": lambda a: coverage_plots.elevation(a.file, a.out, station=a.station, sample=a.sample or 0),
+    "swath": lambda a: coverage_plots.swath(a.file, a.out),
 }
 
 

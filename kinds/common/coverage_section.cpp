@@ -27,6 +27,13 @@ std::vector<double> centred_axis(double from, double to, double step) {
 
 }  // namespace
 
+std::vector<double> CoverageSettings::swath_days(double span_days) const {
+  std::vector<double> v;
+  for (long k = 1; static_cast<double>(k) * swath_every_days <= span_days + 1e-9; ++k) v.push_back(static_cast<double>(k) * swath_every_days);
+  if (v.empty() || v.back() < span_days - 1e-9) v.push_back(span_days);
+  return v;
+}
+
 std::vector<double> CoverageSettings::lat_deg() const { return grid_deg > 0 ? node_axis(-90.0, 90.0, grid_deg) : std::vector<double>{}; }
 std::vector<double> CoverageSettings::lon_deg() const {
   return grid_deg > 0 ? node_axis(-180.0, 180.0 - grid_deg, grid_deg) : std::vector<double>{};
@@ -34,7 +41,8 @@ std::vector<double> CoverageSettings::lon_deg() const {
 
 void parse_coverage_section(const toml::table& t, campaigns::CampaignParser& p, CoverageSettings& s,
                             const std::vector<std::string>& numeric_leaves) {
-  std::set<std::string> allowed = {"stations", "grid_deg", "elevation", "satellites", "series_points", "wrap"};
+  std::set<std::string> allowed = {"stations", "grid_deg", "elevation", "satellites", "series_points", "wrap",
+                                   "swath", "swath_cell_deg", "swath_every_days", "swath_passes", "record_step_s"};
   allowed.insert(numeric_leaves.begin(), numeric_leaves.end());
   p.check_keys(t, "coverage", allowed);
   s.enabled = true;
@@ -51,6 +59,17 @@ void parse_coverage_section(const toml::table& t, campaigns::CampaignParser& p, 
   if (auto* n = t.get("satellites")) s.satellites = static_cast<int>(p.integer(*n, "coverage.satellites", 1, 64));
   if (auto* n = t.get("series_points")) s.series_points = static_cast<int>(p.integer(*n, "coverage.series_points", 0, 100000));
   if (auto* n = t.get("wrap")) s.wrap = p.boolean(*n, "coverage.wrap");
+  if (auto* n = t.get("swath")) s.swath = p.boolean(*n, "coverage.swath");
+  if (auto* n = t.get("swath_passes")) s.swath_passes = p.string(*n, "coverage.swath_passes", {"both", "ascending", "descending"});
+  auto positive = [&](const char* key, double& v, double lo, double hi, const char* what) {
+    if (auto* n = t.get(key)) {
+      v = p.number(*n, std::string("coverage.") + key);
+      if (!(v >= lo && v <= hi)) p.fail(n->source(), std::string("coverage.") + key, what);
+    }
+  };
+  positive("swath_cell_deg", s.swath_cell_deg, 0.01, 10.0, "must be in [0.01, 10] deg (cells of the swath raster)");
+  positive("swath_every_days", s.swath_every_days, 1e-3, 1e4, "must be in [0.001, 10000] days");
+  positive("record_step_s", s.record_step_s, 0.1, 3600.0, "must be in [0.1, 3600] s (the track's sampling step)");
   if (auto* n = t.get("stations")) {
     const toml::array* a = n->as_array();
     if (!a) p.fail(n->source(), "coverage.stations", "must be an array of { name, lon_deg, lat_deg } tables");
@@ -78,13 +97,26 @@ void parse_coverage_section(const toml::table& t, campaigns::CampaignParser& p, 
   }
 }
 
-void add_coverage_columns(const CoverageSettings& s, io::ResultSchema& schema) {
+void add_coverage_columns(const CoverageSettings& s, io::ResultSchema& schema, double span_days) {
   if (!s.enabled) return;
   using io::ColumnType;
   auto scalar = [&](const std::string& name, ColumnType type, const char* units, const std::string& what) {
     io::ResultColumn c = io::make_column(name.c_str(), type, units, what.c_str());
     schema.columns.push_back(c);
   };
+  if (s.swath) {
+    const std::vector<double> days = s.swath_days(span_days);
+    scalar("swath_covered_fraction", ColumnType::kFloat64, "1", "cos(lat)-weighted share of the surface the camera saw by the end of the flight");
+    scalar("swath_days_to_99_percent", ColumnType::kFloat64, "day", "first time 99 % of the surface had been seen (NaN: never)");
+    schema.scales.push_back({"swath_days", days, "day", {}, {}, "coverage"});
+    io::ResultColumn c = io::make_column("swath_fraction", ColumnType::kFloat64, "1", "covered share of the surface at each /coverage/swath_days");
+    c.group = "coverage";
+    c.shape = {days.size()};
+    c.width = days.size();
+    c.scales = {"swath_days"};
+    schema.columns.push_back(c);
+  }
+  if (!s.visibility()) return;
   scalar("coverage_span_days", ColumnType::kFloat64, "day", "span the visibility is counted over (one period of the orbit)");
   scalar("coverage_continuous_fraction", ColumnType::kFloat64, "1",
          "cos(lat)-weighted share of a cell-centred grid of [coverage] grid_deg seen without a gap by the constellation");
@@ -139,9 +171,29 @@ void add_coverage_columns(const CoverageSettings& s, io::ResultSchema& schema) {
   }
 }
 
+std::vector<std::string> coverage_metrics(const CoverageSettings& s) {
+  std::vector<std::string> m;
+  if (!s.enabled) return m;
+  if (s.swath) m.insert(m.end(), {"swath_covered_fraction", "swath_days_to_99_percent"});
+  if (!s.visibility()) return m;
+  m.insert(m.end(), {"coverage_continuous_fraction", "coverage_never_visible_fraction", "coverage_satellites_needed"});
+  for (const CoverageStation& st : s.stations)
+    for (const char* q : {"_max_visibility_days", "_longest_gap_days", "_min_best_elevation_deg"}) m.push_back(st.name + q);
+  return m;
+}
+
+void fill_swath(const std::vector<double>& fraction_at_days, double final_fraction, double days_to_99,
+                const io::ResultSchema& schema, double* row) {
+  row[schema.offset("swath_covered_fraction")] = final_fraction;
+  row[schema.offset("swath_days_to_99_percent")] = days_to_99;
+  double* at = row + schema.offset("swath_fraction");
+  const std::size_t n = schema.column("swath_fraction").width;
+  for (std::size_t k = 0; k < n; ++k) at[k] = k < fraction_at_days.size() ? fraction_at_days[k] : std::nan("");
+}
+
 void fill_coverage(const CoverageSettings& s, const cov::SampledConstellation& c, const cov::VisibilityRule& rule,
                    const io::ResultSchema& schema, double* row) {
-  if (!s.enabled) return;
+  if (!s.enabled || !s.visibility()) return;
   auto at = [&](const std::string& name) { return row + schema.offset(name); };
   *at("coverage_span_days") = c.span_days();
   for (const CoverageStation& st : s.stations) {

@@ -25,6 +25,8 @@
 // coverage_satellites_needed (the largest min_satellites of the map's sites that see the orbit),
 // coverage_span_days, and per station <name>_max_visibility_days, <name>_longest_gap_days,
 // <name>_min_best_elevation_deg, <name>_min_satellites (statistics reduce these).
+// With swath = true: /coverage/swath_fraction [sample, swath_days] and the scalars
+// swath_covered_fraction (at the end of the flight) and swath_days_to_99_percent.
 #include <string>
 #include <vector>
 
@@ -50,6 +52,16 @@ struct CoverageSettings {
   int satellites = 1;
   int series_points = 0;
   bool wrap = false;
+  // Swath coverage of a nadir camera (models/coverage/swath.hpp), for kinds that fly one orbit
+  // for days (lunar): swath = true, the half-cone is the kind's numeric key
+  // coverage.half_cone_deg; cells of swath_cell_deg, the covered fraction every
+  // swath_every_days; passes "both", "ascending" or "descending" (the daylight-only variant
+  // keeps one direction); the track sampled every record_step_s.
+  bool swath = false;
+  double swath_cell_deg = 0.25, swath_every_days = 1.0, record_step_s = 20.0;
+  std::string swath_passes = "both";
+  bool visibility() const { return !stations.empty() || grid_deg > 0; }
+  std::vector<double> swath_days(double span_days) const;  // the scale /coverage/swath_days
   std::vector<double> lat_deg() const;  // the map's node grid
   std::vector<double> lon_deg() const;
 };
@@ -59,8 +71,17 @@ struct CoverageSettings {
 void parse_coverage_section(const toml::table& section, campaigns::CampaignParser& p, CoverageSettings& s,
                             const std::vector<std::string>& numeric_leaves);
 
-// The columns and scales [coverage] adds to a kind's schema (nothing when not enabled).
-void add_coverage_columns(const CoverageSettings& s, io::ResultSchema& schema);
+// The columns and scales [coverage] adds to a kind's schema (nothing when not enabled);
+// span_days is the campaign's horizon (the swath fractions' axis).
+void add_coverage_columns(const CoverageSettings& s, io::ResultSchema& schema, double span_days = 0.0);
+
+// The swath columns of one sample: the covered fraction at every swath_days value (NaN after
+// the flight ended), the final one, and the first time 99 % was covered (NaN if never).
+void fill_swath(const std::vector<double>& fraction_at_days, double final_fraction, double days_to_99,
+                const io::ResultSchema& schema, double* row);
+
+// The scalar columns a dispersed campaign's /statistics reduces (means, quantiles, intervals).
+std::vector<std::string> coverage_metrics(const CoverageSettings& s);
 
 // One sample's values of those columns, written from `first` (the offset of the first
 // coverage column) in column order. `times_days` are the sample times of c (for the series).

@@ -226,12 +226,7 @@ io::ResultSchema Cr3bpKind::schema(const Campaign&) const {
 campaigns::StatisticsSpec Cr3bpKind::statistics() const {
   campaigns::StatisticsSpec s;
   s.metrics = {"lifetime_days", "dmin_moon_km", "dmin_earth_km"};
-  if (settings_.coverage.enabled) {  // the coverage scalars: distributions over a dispersed campaign
-    for (const char* m : {"coverage_continuous_fraction", "coverage_never_visible_fraction", "coverage_satellites_needed"})
-      s.metrics.push_back(m);
-    for (const kinds::CoverageStation& st : settings_.coverage.stations)
-      for (const char* q : {"_max_visibility_days", "_longest_gap_days", "_min_best_elevation_deg"}) s.metrics.push_back(st.name + q);
-  }
+  for (const std::string& m : kinds::coverage_metrics(settings_.coverage)) s.metrics.push_back(m);
   s.survival_column = "lifetime_days";
   return s;
 }

@@ -194,7 +194,7 @@ io::SampleRow to_row(const LunarOutcome& o, const io::ResultSchema& schema) {
   std::size_t off = 0, next = 0;
   for (const io::ResultColumn& spec : schema.columns) {
     while (next < table().size() && table()[next].spec.name != spec.name) ++next;
-    if (next == table().size()) throw std::logic_error("column " + spec.name + " is not in the lunar table");
+    if (next == table().size()) break;  // the [coverage] columns, appended after the table's (LunarKind::fly fills them)
     table()[next].fill(o, r.values.data() + off, spec.width);
     off += spec.width;
   }

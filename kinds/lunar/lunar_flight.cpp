@@ -366,7 +366,11 @@ LunarOutcome fly_scenario(const Campaign& c, const LunarModels& m, const LunarIn
   // "stormer_thrust" steps are ~5x shorter than RKF7(8)'s: fewer samples each, at most
   // 7.5 s apart (RKF7(8): 6-9 s).
   if (lunar_settings(c).method == "stormer_thrust") recorder.set_sub_samples(std::max(1, static_cast<int>(std::ceil(s.step_s / 7.5))));
-  engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>* handlers[] = {&recorder};
+  std::optional<LunarCoverageSampler> coverage;
+  if (lunar_settings(c).coverage.enabled) coverage.emplace(lunar_settings(c).coverage, s, dyn);
+  std::vector<engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>*> handler_list = {&recorder};
+  if (coverage) handler_list.push_back(&*coverage);
+  std::span<engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>* const> handlers(handler_list);
 
   engine::PropagatorSettings ps = setup.settings;
   ps.cancel = cancel;
@@ -408,6 +412,7 @@ LunarOutcome fly_scenario(const Campaign& c, const LunarModels& m, const LunarIn
     r.fuel_used_kg = (1.0 - out.y[6]) * dyn.units().mass_kg;
   }
   recorder.finish(r);
+  if (coverage) r.coverage = coverage->result();
   if (const auto* db = dynamic_cast<const models::DeadbandStrategy*>(setup.strategy.get())) {
     for (const models::Maneuver& mv : db->maneuvers()) r.burns.push_back({mv.t * days, mv.dv_mps, mv.achieved_km, mv.apsis, mv.iterations, mv.planned_dv_mps});
     r.apsis_merges = db->merged_apsides();

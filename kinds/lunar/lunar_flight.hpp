@@ -15,6 +15,7 @@
 #include "engine/split_stormer.hpp"
 #include "engine/stormer_cowell.hpp"
 #include "io/sample_row.hpp"
+#include "kinds/lunar/lunar_coverage.hpp"
 #include "kinds/lunar/lunar_inputs.hpp"
 #include "kinds/lunar/lunar_models.hpp"
 #include "models/lunar_events.hpp"
@@ -57,6 +58,7 @@ struct LunarOutcome {
   };
   std::vector<Burn> burns;
   long apsis_merges = 0;
+  LunarCoverageResult coverage;  // [coverage]
 
   LunarOutcome() { days_at_fuel_fraction.fill(std::numeric_limits<double>::quiet_NaN()); }
 };

@@ -56,6 +56,9 @@ const KeyField kFields[] = {
     KEY("control", "burn_magnitude_sigma", "1", burn_magnitude_sigma),
     KEY("control", "burn_pointing_sigma_deg", "degree", burn_pointing_sigma_deg),
     KEY("output", "e_fraction_bound", "1", e_fraction_bound),
+    KEY("coverage", "half_cone_deg", "degree", coverage_half_cone_deg),
+    KEY("coverage", "radius_km", "km", coverage_radius_km),
+    KEY("coverage", "mask_deg", "degree", coverage_mask_deg),
 };
 #undef KEY
 

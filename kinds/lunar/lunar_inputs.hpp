@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "campaigns/campaign.hpp"
+#include "kinds/common/coverage_section.hpp"
 
 namespace perilune::lunar {
 
@@ -35,6 +36,9 @@ struct LunarInputs {
   double stop_a_km = 1.0, stop_e = 0.0005, stop_i_deg = 0.1;
   double weight_a = 0.0, weight_e = 0.0, weight_i = 0.0;  // 0: auto (1 / start_tol^2)
   double e_fraction_bound = 4e-3;
+  // [coverage] (kinds/lunar/lunar_coverage.hpp): the nadir camera's half-cone, the sphere the
+  // swath and the elevations are measured on, the elevation mask of the stations.
+  double coverage_half_cone_deg = 30.0, coverage_radius_km = 1737.4, coverage_mask_deg = 0.0;
   // law "deadband" (models/deadband_strategy.hpp): reference altitude and half band above a
   // sphere of altitude_radius_km, the corrector's goal tolerance, first perturbation and
   // iteration limit, and the Isp of the burns (0: no mass model).
@@ -77,6 +81,7 @@ struct LunarSettings {
   // says so once per run, "hold" holds it silently (the campaign states the assumption),
   // "error" refuses the campaign. The file records the choice and the offset either way.
   std::string leap_seconds = "warn";
+  kinds::CoverageSettings coverage;  // [coverage]
   std::string frame = "moon_equator_epoch";
   std::string gravity_model = "LP165P";
   // [gravity] surrogate = "grid": models/gravity_surrogate.hpp over the altitude band

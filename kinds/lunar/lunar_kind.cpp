@@ -22,7 +22,7 @@ using campaigns::CampaignParser;
 using campaigns::Scenario;
 
 std::vector<std::string> LunarKind::sections() const {
-  return {"epoch", "orbit", "gravity", "perturbations", "integrator", "spacecraft", "control", "tuning"};
+  return {"epoch", "orbit", "gravity", "perturbations", "integrator", "spacecraft", "control", "tuning", "coverage"};
 }
 
 std::vector<std::string> LunarKind::keys_in_section(const std::string& section) const {
@@ -200,11 +200,23 @@ void LunarKind::parse(const toml::table& root, CampaignParser& p, Scenario& s) {
     }
     if (tb.get("e_fraction_bound")) p.read_numeric(tb, "output", "e_fraction_bound", s);
   }
+  if (auto* t = root.get("coverage")) {
+    const auto& tb = p.table(*t, "coverage");
+    const std::vector<std::string> leaves = {"half_cone_deg", "radius_km", "mask_deg"};
+    kinds::parse_coverage_section(tb, p, c.coverage, leaves);
+    p.read_numerics(tb, "coverage", leaves, s);
+    if (c.coverage.satellites != 1)
+      p.fail(tb.get("satellites")->source(), "coverage.satellites",
+             "must be 1 for kind lunar: a flown orbit is not periodic, so no constellation is phased on it");
+    if (!c.coverage.swath && !c.coverage.visibility())
+      p.fail(t->source(), "coverage", "asks for nothing: set swath = true, stations or grid_deg");
+  }
   complete(s);
   // Built once: every sample's row is laid out by it (building it per sample cost more than
   // flying a short sample).
-  schema_ = std::make_shared<const io::ResultSchema>(
-      lunar_schema(settings_.histogram, settings_.law == "deadband" ? settings_.max_maneuvers : 0));
+  io::ResultSchema schema = lunar_schema(settings_.histogram, settings_.law == "deadband" ? settings_.max_maneuvers : 0);
+  kinds::add_coverage_columns(c.coverage, schema, s[lunar_key_index("campaign.max_days")]);
+  schema_ = std::make_shared<const io::ResultSchema>(std::move(schema));
 }
 
 void LunarKind::complete(Scenario& s) const {
@@ -218,6 +230,9 @@ void LunarKind::check(const Scenario& sc, const CampaignParser& p) const {
   const double R = models::constants::kRadiusMoon;
   const std::string radius = std::to_string(static_cast<int>(R));
   auto req = [&](bool ok, const char* key, const std::string& msg) { p.require(ok, key, msg); };
+  req(x.coverage_half_cone_deg > 0 && x.coverage_half_cone_deg < 90, "coverage.half_cone_deg", "must be in (0, 90) deg");
+  req(x.coverage_radius_km > 0 && x.coverage_radius_km < x.a_km, "coverage.radius_km", "must be in (0, orbit.a_km) km");
+  req(x.coverage_mask_deg >= -90 && x.coverage_mask_deg < 90, "coverage.mask_deg", "must be in [-90, 90) deg");
   req(x.max_days > 0 && x.max_days <= 36500, "campaign.max_days", "must be in (0, 36500] days");
   req(x.a_km > R && x.a_km < 1e6, "orbit.a_km", "must be above the Moon's reference radius " + radius + " km (and below 1e6 km); got " + std::to_string(x.a_km));
   req(x.e >= 0.0 && x.e < 1.0, "orbit.e", "must satisfy 0 <= e < 1; got " + std::to_string(x.e));
@@ -263,8 +278,11 @@ void LunarKind::check(const Scenario& sc, const CampaignParser& p) const {
 
 void LunarKind::check_campaign(const Campaign&, const CampaignParser&) const {}
 
-io::ResultSchema LunarKind::schema(const Campaign&) const {
-  return schema_ ? *schema_ : lunar_schema(settings_.histogram, settings_.law == "deadband" ? settings_.max_maneuvers : 0);
+io::ResultSchema LunarKind::schema(const Campaign& c) const {
+  if (schema_) return *schema_;
+  io::ResultSchema s = lunar_schema(settings_.histogram, settings_.law == "deadband" ? settings_.max_maneuvers : 0);
+  kinds::add_coverage_columns(settings_.coverage, s, c.horizon_days);
+  return s;
 }
 
 std::vector<std::string> LunarKind::default_trajectory() const {
@@ -276,6 +294,7 @@ campaigns::StatisticsSpec LunarKind::statistics() const {
   s.metrics = {"lifetime_days", "maintenance_days", "fuel_used_kg"};
   // Impulsive maintenance: the budget is the quantity a dispersion campaign asks about.
   if (settings_.law == "deadband") s.metrics.insert(s.metrics.end(), {"total_delta_v_mps", "maneuver_count"});
+  for (const std::string& m : kinds::coverage_metrics(settings_.coverage)) s.metrics.push_back(m);
   s.proportions.push_back({"impacted_with_fuel_left", [](const io::SampleRow& r, const io::ResultSchema& sc) {
                              return r.status == io::SampleStatus::kImpact && r.get(sc, "maintenance_days") > 0 &&
                                     std::isnan(r.get(sc, "fuel_depleted_days"));
@@ -371,8 +390,21 @@ void LunarKind::finish(const Campaign& c, const std::filesystem::path& results, 
 
 io::SampleRow LunarKind::fly(const Campaign& c, const campaigns::KindModels& m, const Scenario& s, std::size_t index,
                              const std::atomic<bool>* cancel, bool trajectories) const {
-  const LunarOutcome o = fly_scenario(c, dynamic_cast<const LunarModels&>(m), lunar_inputs(s), index, cancel, trajectories);
-  return schema_ ? to_row(o, *schema_) : to_row(o, schema(c));
+  const LunarInputs in = lunar_inputs(s);
+  const LunarOutcome o = fly_scenario(c, dynamic_cast<const LunarModels&>(m), in, index, cancel, trajectories);
+  const io::ResultSchema local = schema_ ? io::ResultSchema{} : schema(c);
+  const io::ResultSchema& sc = schema_ ? *schema_ : local;
+  io::SampleRow row = to_row(o, sc);
+  if (settings_.coverage.enabled && o.status != io::SampleStatus::kPending) {
+    if (settings_.coverage.swath)
+      kinds::fill_swath(o.coverage.swath_fraction, o.coverage.swath_final, o.coverage.swath_days_to_99, sc, row.values.data());
+    if (o.coverage.track && o.coverage.track->samples() > 0) {
+      const models::coverage::VisibilityRule rule{in.coverage_radius_km, settings_.coverage.elevation, in.coverage_mask_deg,
+                                                  settings_.coverage.wrap};
+      kinds::fill_coverage(settings_.coverage, *o.coverage.track, rule, sc, row.values.data());
+    }
+  }
+  return row;
 }
 
 }  // namespace perilune::lunar

@@ -7,6 +7,9 @@
     elevation(path, station=None, sample=0)
         elevation of every satellite of the constellation over the span from one station (or
         each), the mask drawn (Figs. 16-17)
+    swath(path)
+        the covered share of the surface against days (/coverage/swath_fraction), every sample,
+        with the median and 5-95 % band over a dispersed campaign
 """
 import h5py
 import numpy as np
@@ -102,4 +105,32 @@ def elevation(path, out=None, station=None, sample=0):
             ax.legend(fontsize=7, ncol=5)
         axes[-1, 0].set_xlabel("time [days]")
         fig.suptitle(title_of(f, f": {_label(f, sample)}"), fontsize=10)
+        return finish(fig, out)
+
+
+def swath(path, out=None):
+    with _open(path) as f:
+        if "coverage/swath_fraction" not in f:
+            raise PlotError(f"{path}: no /coverage/swath_fraction (set [coverage] swath = true)")
+        days = f["coverage/swath_days"][...]
+        y = f["coverage/swath_fraction"][...]
+        keep = np.isin(f["results/status"][...], (1, 2))
+        y = y[keep]
+        if y.shape[0] == 0:
+            raise PlotError(f"{path}: no finished sample")
+        fig, ax = plt.subplots(figsize=(9, 4.8))
+        x = np.concatenate([[0.0], days])
+        for k in range(min(y.shape[0], 20)):
+            ax.plot(x, np.concatenate([[0.0], 100 * y[k]]), lw=0.7, color="tab:blue", alpha=0.5 if y.shape[0] > 1 else 1.0)
+        if y.shape[0] > 2:
+            q = np.nanquantile(y, [0.05, 0.5, 0.95], axis=0)
+            ax.fill_between(days, 100 * q[0], 100 * q[2], color="tab:orange", alpha=0.3, label="5-95 % of the samples")
+            ax.plot(days, 100 * q[1], color="tab:orange", lw=1.5, label="median")
+            ax.legend(fontsize=8)
+        ax.set_xlabel("days")
+        ax.set_ylabel("surface seen [%]")
+        ax.set_ylim(0, 101)
+        ax.grid(alpha=0.3)
+        final = np.nanmedian(y[:, -1])
+        ax.set_title(title_of(f, f": swath coverage, {100 * final:.2f} % after {days[-1]:g} days"), fontsize=9)
         return finish(fig, out)

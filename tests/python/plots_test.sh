@@ -50,13 +50,15 @@ grep -q "total_delta_v_mps" "$dir/bad.log" || { echo "the error does not list th
 "$bin" run "$root/campaigns/presets/deleo2022-constellation-visibility-quick.toml" --out "$dir/cov.h5" --progress none > /dev/null 2>&1
 "$plot" coverage "$dir/cov.h5" --out "$dir/coverage.png"
 "$plot" elevation "$dir/cov.h5" --sample 2 --out "$dir/elevation.png"
+"$bin" run "$root/campaigns/presets/song2019-coverage-30km-quick.toml" --out "$dir/swath.h5" --progress none > /dev/null 2>&1
+"$plot" swath "$dir/swath.h5" --out "$dir/swath.png"
 rows=$("$plot" budget "$dir/song.h5" --out "$dir/budget.png" | grep -c '^| [0-9]')
 [ "$rows" -eq 4 ] || { echo "budget table has $rows rows, expected 4"; exit 1; }
-for png in map map20 lower scan elements hist poincare orbits zvc frozen evector deadband budget sensitivity refined survival survival-groups distribution envelope envelope-map envelope-impacts coverage elevation; do
+for png in map map20 lower scan elements hist poincare orbits zvc frozen evector deadband budget sensitivity refined survival survival-groups distribution envelope envelope-map envelope-impacts coverage elevation swath; do
   size=$(stat -c %s "$dir/$png.png")
   [ "$size" -gt 15000 ] || { echo "$png.png too small ($size bytes)"; exit 1; }
 done
-echo "23 plots rendered"
+echo "24 plots rendered"
 # perilune-compare: a file against itself is identical; against a different thrust level of the
 # same map it is not (the comparison can fail), and samples are matched by their grid inputs.
 cmp="$root/tools/perilune-compare"
