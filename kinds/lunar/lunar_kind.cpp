@@ -230,9 +230,6 @@ void LunarKind::check(const Scenario& sc, const CampaignParser& p) const {
   const double R = models::constants::kRadiusMoon;
   const std::string radius = std::to_string(static_cast<int>(R));
   auto req = [&](bool ok, const char* key, const std::string& msg) { p.require(ok, key, msg); };
-  req(x.coverage_half_cone_deg > 0 && x.coverage_half_cone_deg < 90, "coverage.half_cone_deg", "must be in (0, 90) deg");
-  req(x.coverage_radius_km > 0 && x.coverage_radius_km < x.a_km, "coverage.radius_km", "must be in (0, orbit.a_km) km");
-  req(x.coverage_mask_deg >= -90 && x.coverage_mask_deg < 90, "coverage.mask_deg", "must be in [-90, 90) deg");
   req(x.max_days > 0 && x.max_days <= 36500, "campaign.max_days", "must be in (0, 36500] days");
   req(x.a_km > R && x.a_km < 1e6, "orbit.a_km", "must be above the Moon's reference radius " + radius + " km (and below 1e6 km); got " + std::to_string(x.a_km));
   req(x.e >= 0.0 && x.e < 1.0, "orbit.e", "must satisfy 0 <= e < 1; got " + std::to_string(x.e));
@@ -274,6 +271,9 @@ void LunarKind::check(const Scenario& sc, const CampaignParser& p) const {
   req(x.burn_isp_s >= 0, "control.burn_isp_s", "must be >= 0 (0: no mass model)");
   req(x.burn_magnitude_sigma >= 0 && x.burn_magnitude_sigma < 0.5, "control.burn_magnitude_sigma", "must be in [0, 0.5) (a fraction of the burn)");
   req(x.burn_pointing_sigma_deg >= 0 && x.burn_pointing_sigma_deg < 30, "control.burn_pointing_sigma_deg", "must be in [0, 30) degrees");
+  req(x.coverage_half_cone_deg > 0 && x.coverage_half_cone_deg < 90, "coverage.half_cone_deg", "must be in (0, 90) deg");
+  req(x.coverage_radius_km > 0 && x.coverage_radius_km < 1e5, "coverage.radius_km", "must be in (0, 1e5) km");
+  req(x.coverage_mask_deg >= -90 && x.coverage_mask_deg < 90, "coverage.mask_deg", "must be in [-90, 90) deg");
 }
 
 void LunarKind::check_campaign(const Campaign&, const CampaignParser&) const {}
