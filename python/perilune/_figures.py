@@ -2,6 +2,7 @@
 import os
 import shutil
 
+import h5py
 import matplotlib
 
 # Files, not windows, unless the caller chose a backend (Jupyter's kernel sets MPLBACKEND) or
@@ -21,6 +22,14 @@ def finish(fig, out):
     if out:
         fig.savefig(out, dpi=110)
     return fig
+
+
+def open_file(path):
+    """A results file for reading: as an SWMR reader (a file still being written), else plainly."""
+    try:
+        return h5py.File(path, "r", swmr=True)
+    except (OSError, ValueError):
+        return h5py.File(path, "r")
 
 
 def text(v):

@@ -14,14 +14,8 @@
 import h5py
 import numpy as np
 
-from perilune._figures import PlotError, finish, plt, text, title_of
+from perilune._figures import PlotError, finish, open_file as _open, plt, text, title_of
 
-
-def _open(path):
-    try:
-        return h5py.File(path, "r", swmr=True)
-    except (OSError, ValueError):
-        return h5py.File(path, "r")
 
 
 def _label(f, k):

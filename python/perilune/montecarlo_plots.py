@@ -17,16 +17,10 @@ q05/q50/q95); each function returns the matplotlib Figure and saves it when `out
 import h5py
 import numpy as np
 
-from perilune._figures import PlotError, finish, plt, text, title_of
+from perilune._figures import PlotError, finish, open_file as _open, plt, text, title_of
 
 FINISHED = (1, 2)  # status impact, max_duration
 
-
-def _open(path):
-    try:
-        return h5py.File(path, "r", swmr=True)
-    except (OSError, ValueError):
-        return h5py.File(path, "r")
 
 
 def _scale_of(d, k):
