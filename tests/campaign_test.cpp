@@ -1,11 +1,13 @@
 // Campaign files: presets parse; bad input gets one error naming file, line and key.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <sstream>
 
 #include "campaigns/campaign.hpp"
 #include "campaigns/progress.hpp"
 #include "kinds/lunar/lunar_models.hpp"
+#include "models/lunar_orientation.hpp"
 #include "test_support.hpp"
 
 using namespace perilune::campaigns;
@@ -127,4 +129,31 @@ TEST(Campaign, LeapSecondAssumptionIsStatedRecordedOrRefused) {
     EXPECT_NE(std::string(e.what()).find("epoch.leap_seconds"), std::string::npos) << e.what();
   }
   EXPECT_NE(error_of("[epoch]\nleap_seconds = \"ignore\"\n").find("hold"), std::string::npos);
+}
+
+// [orbit] frame: the axes the elements are given in. "moon_fixed_epoch" shares the epoch's pole
+// with "moon_equator_epoch" (only x differs: the prime meridian instead of the ICRF node);
+// "moon_equator_j2000" has the IAU 2009 pole of J2000.0, whose direction is computed here from
+// the IAU angles alpha0, delta0 independently of the frame code; "icrf" is the identity.
+TEST(Campaign, OrbitFramesAreTheAxesTheElementsAreGivenIn) {
+  using perilune::models::Vec3;
+  auto models_of = [](const std::string& frame) {
+    return perilune::lunar::LunarModels(
+        parse_campaign("[epoch]\nutc = \"2025-01-01T00:00:00\"\n[orbit]\nframe = \"" + frame + "\"\n[gravity]\ndegree = 4\norder = 4\n",
+                       "frame.toml"),
+        perilune::io::DataPath());
+  };
+  const auto epoch = models_of("moon_equator_epoch"), fixed = models_of("moon_fixed_epoch");
+  const auto j2000 = models_of("moon_equator_j2000"), icrf = models_of("icrf");
+  EXPECT_TRUE(icrf.elements_to_icrf().isIdentity(0.0));
+  EXPECT_TRUE(epoch.elements_to_icrf().isApprox(epoch.equator_to_icrf(), 0.0));
+  EXPECT_LT((fixed.elements_to_icrf().col(2) - epoch.elements_to_icrf().col(2)).norm(), 1e-12);
+  EXPECT_GT((fixed.elements_to_icrf().col(0) - epoch.elements_to_icrf().col(0)).norm(), 1e-3);
+  const Vec3 a = perilune::models::iau2009_moon_angles(0.0);
+  const Vec3 pole(std::cos(a[1]) * std::cos(a[0]), std::cos(a[1]) * std::sin(a[0]), std::sin(a[1]));
+  EXPECT_LT((j2000.elements_to_icrf().col(2) - pole).norm(), 1e-12);
+  // The J2000 pole is 2-3 deg from the 2025 one (the 18.6-year nodal term of the IAU series).
+  const double deg = std::acos(j2000.elements_to_icrf().col(2).dot(epoch.elements_to_icrf().col(2))) * 180.0 / M_PI;
+  EXPECT_GT(deg, 1.0);
+  EXPECT_LT(deg, 4.0);
 }

@@ -4,15 +4,17 @@
 # 50 km +-5 km), each reading a change of the LP165P 165x165 preset (song2019-table3-lp165p.toml)
 # through existing keys. Prints a Markdown table. The two rows of a reading run in parallel,
 # one thread each (about 35 s a reading on 2 cores).
-# Usage: bench/station_keeping/hypotheses.sh [--bin build/bin/perilune] [--preset P.toml]
+# Usage: bench/station_keeping/hypotheses.sh [--bin build/bin/perilune] [--preset P.toml] [--only PATTERN]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 bin="$root/build/bin/perilune"
 preset="$root/campaigns/presets/song2019-table3-lp165p.toml"
+only=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --bin) bin="$2"; shift 2 ;;
     --preset) preset="$2"; shift 2 ;;
+    --only) only="$2"; shift 2 ;;
     *) echo "usage: $0 [--bin BIN] [--preset P.toml]" >&2; exit 2 ;;
   esac
 done
@@ -25,6 +27,8 @@ trap 'rm -rf "$work"' EXIT
 readings=(
   "baseline: lunar equator of epoch, RAAN 0, osculating apsis prediction, R 1737.4 km, 30 d|"
   "H1: ICRF axes (i from the ICRF pole)|s/^frame = \"moon_equator_epoch\"/frame = \"icrf\"/"
+  "H1: J2000 lunar equator, IAU node (frame moon_equator_j2000)|s/^frame = \"moon_equator_epoch\"/frame = \"moon_equator_j2000\"/"
+  "H1: body-fixed axes of the epoch (frame moon_fixed_epoch)|s/^frame = \"moon_equator_epoch\"/frame = \"moon_fixed_epoch\"/"
   "H1: node 90 deg (lunar equator of epoch)|s/^i_deg = 90.0/i_deg = 90.0\nraan_deg = 90.0/"
   "H1: node 180 deg|s/^i_deg = 90.0/i_deg = 90.0\nraan_deg = 180.0/"
   "H1: node 270 deg|s/^i_deg = 90.0/i_deg = 90.0\nraan_deg = 270.0/"
@@ -42,6 +46,7 @@ echo "| published (Song et al. 2019, GRGM900C) | 3.0029 | 17 | 43.30 | 0.888 | 3
 k=0
 for r in "${readings[@]}"; do
   name=${r%%|*}; expr=${r#*|}
+  if [ -n "$only" ] && ! echo "$name" | grep -q -- "$only"; then continue; fi
   k=$((k + 1))
   base="$work/r$k"
   if [ -n "$expr" ]; then sed -e "$expr" "$preset" > "$base.toml"; else cp "$preset" "$base.toml"; fi

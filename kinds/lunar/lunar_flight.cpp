@@ -201,17 +201,15 @@ models::ShadowModel shadow_of(const Campaign& c) {
                                : models::ShadowModel::kCylindrical;
 }
 
-ScenarioSetup::InitialState initial_state_of(const Campaign& c, const LunarModels& m, const LunarInputs& s) {
+ScenarioSetup::InitialState initial_state_of(const Campaign& /*c*/, const LunarModels& m, const LunarInputs& s) {
   const double deg = models::constants::kDeg;
   const auto& kernel = m.kernel(static_cast<int>(s.degree), static_cast<int>(s.order));
   models::KeplerElements el{s.a_km, s.e, s.i_deg * deg, s.raan_deg * deg, s.argp_deg * deg,
                             s.mean_anomaly_deg * deg};
   ScenarioSetup::InitialState x;
   models::kepler_to_cartesian(el, kernel.mu(), x.r_km, x.v_kms);
-  if (lunar_settings(c).frame == "moon_equator_epoch") {
-    x.r_km = m.equator_to_icrf() * x.r_km;
-    x.v_kms = m.equator_to_icrf() * x.v_kms;
-  }
+  x.r_km = m.elements_to_icrf() * x.r_km;
+  x.v_kms = m.elements_to_icrf() * x.v_kms;
   return x;
 }
 

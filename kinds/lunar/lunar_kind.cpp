@@ -46,7 +46,7 @@ void LunarKind::parse(const toml::table& root, CampaignParser& p, Scenario& s) {
     const auto& tb = p.table(*t, "orbit");
     p.check_keys(tb, "orbit", {"frame", "a_km", "e", "i_deg", "raan_deg", "argp_deg", "mean_anomaly_deg", "frozen",
                                "frozen_model", "frozen_degree", "frozen_branch", "frozen_correction", "frozen_average_days"});
-    if (auto* n = tb.get("frame")) c.frame = p.string(*n, "orbit.frame", {"moon_equator_epoch", "icrf"});
+    if (auto* n = tb.get("frame")) c.frame = p.string(*n, "orbit.frame", {"moon_equator_epoch", "icrf", "moon_equator_j2000", "moon_fixed_epoch"});
     p.read_numerics(tb, "orbit", {"a_km", "e", "i_deg", "raan_deg", "argp_deg", "mean_anomaly_deg"}, s);
     if (auto* n = tb.get("frozen")) {
       // true/false, or 0/1 as a number so that [grid] can fly frozen and non-frozen side by side

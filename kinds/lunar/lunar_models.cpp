@@ -142,6 +142,9 @@ LunarModels::LunarModels(const Campaign& c, const io::DataPath& data, bool build
   env_ = std::make_unique<models::LunarEnvironment>(*ephemeris_, orientation, de405_eph.get(),
                                                     t0 - margin, t0 + max_days * 86400.0 + margin);
   eq_to_icrf_ = models::equator_of_epoch_to_icrf(env_->icrf_to_body(t0));
+  if (L.frame == "moon_equator_epoch") elements_to_icrf_ = eq_to_icrf_;
+  if (L.frame == "moon_equator_j2000") elements_to_icrf_ = models::equator_of_epoch_to_icrf(models::icrf_to_body_iau2009(0.0));
+  if (L.frame == "moon_fixed_epoch") elements_to_icrf_ = env_->icrf_to_body(t0).transpose();
 
   if (kinds::wants_frozen(c)) {
     // Frozen seeding (models/frozen/): the zonals of the named field, or of the flown one.

@@ -30,6 +30,11 @@ class LunarModels final : public campaigns::KindModels {
   const models::LunarEnvironment& environment() const { return *env_; }
   const engine::Epoch& epoch() const { return epoch_; }
   const models::Mat3& equator_to_icrf() const { return eq_to_icrf_; }
+  // Axes of [orbit] frame in ICRF (columns x, y, z): the orbit elements' frame. "icrf": the
+  // identity; "moon_equator_epoch": equator_to_icrf(); "moon_equator_j2000": the lunar equator
+  // and its ICRF node at J2000.0 (IAU 2009 pole); "moon_fixed_epoch": the body-fixed axes of
+  // the orientation model at the epoch, frozen (elements against those axes, inertial velocity).
+  const models::Mat3& elements_to_icrf() const { return elements_to_icrf_; }
   // One line per surrogate for the results file: spec, cache file, measured error.
   std::string surrogate_summary;
   // The averaged zonal + Hill theory of frozen seeding, when some sample has orbit.frozen = 1.
@@ -37,6 +42,7 @@ class LunarModels final : public campaigns::KindModels {
 
  private:
   models::GravityField field_;
+  models::Mat3 elements_to_icrf_ = models::Mat3::Identity();
   std::unique_ptr<models::AveragedZonalHill> frozen_;
   std::map<std::pair<int, int>, std::unique_ptr<models::SphericalHarmonicGravity>> kernels_;
   std::map<std::pair<int, int>, std::unique_ptr<models::GravitySurrogate>> surrogates_;

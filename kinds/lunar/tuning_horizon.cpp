@@ -29,12 +29,12 @@ double tuning_horizon_days(const campaigns::Campaign& c, const LunarModels& m, c
   const double deg = models::constants::kDeg;
   double i_rad = s.i_deg * deg;
   if (lunar_settings(c).frame != "moon_equator_epoch") {
-    // The elements are ICRF ones: the inclination that sets the node's motion is the one
-    // over the Moon's equator.
+    // The elements are given in other axes: the inclination that sets the node's motion is
+    // the one over the Moon's equator of epoch.
     models::Vec3 r, v;
     models::kepler_to_cartesian({s.a_km, s.e, s.i_deg * deg, s.raan_deg * deg, s.argp_deg * deg, s.mean_anomaly_deg * deg},
                                 m.field().mu_km3s2, r, v);
-    const models::Mat3 to_equator = m.equator_to_icrf().transpose();
+    const models::Mat3 to_equator = m.equator_to_icrf().transpose() * m.elements_to_icrf();
     i_rad = models::cartesian_to_kepler(to_equator * r, to_equator * v, m.field().mu_km3s2).i;
   }
   const double days = std::ceil(kHorizonPerCycle * nodal_cycle_days(m.field(), s.a_km, s.e, i_rad));
