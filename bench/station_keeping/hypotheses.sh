@@ -2,8 +2,10 @@
 # Issue 27's observables for each reading of the station-keeping study: the first maneuver's
 # epoch, the month's count and total delta-V at the two published Table 3 rows (20 km +-10 km,
 # 50 km +-5 km), each reading a change of the LP165P 165x165 preset (song2019-table3-lp165p.toml)
-# through existing keys. Prints a Markdown table. The two rows of a reading run in parallel,
-# one thread each (about 35 s a reading on 2 cores).
+# through its keys, from the former default frame (the preset's frame line is set back to
+# moon_equator_epoch first; the preset itself now flies moon_equator_j2000, the reading found
+# here). Prints a Markdown table. The two rows of a reading run in parallel, one thread each
+# (about 35 s a reading on 2 cores).
 # Usage: bench/station_keeping/hypotheses.sh [--bin build/bin/perilune] [--preset P.toml] [--only PATTERN]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -15,7 +17,7 @@ while [ $# -gt 0 ]; do
     --bin) bin="$2"; shift 2 ;;
     --preset) preset="$2"; shift 2 ;;
     --only) only="$2"; shift 2 ;;
-    *) echo "usage: $0 [--bin BIN] [--preset P.toml]" >&2; exit 2 ;;
+    *) echo "usage: $0 [--bin BIN] [--preset P.toml] [--only PATTERN]" >&2; exit 2 ;;
   esac
 done
 . "$root/tools/python_env.sh"
@@ -49,7 +51,8 @@ for r in "${readings[@]}"; do
   if [ -n "$only" ] && ! echo "$name" | grep -q -- "$only"; then continue; fi
   k=$((k + 1))
   base="$work/r$k"
-  if [ -n "$expr" ]; then sed -e "$expr" "$preset" > "$base.toml"; else cp "$preset" "$base.toml"; fi
+  sed -e 's/^frame = .*/frame = "moon_equator_epoch"/' "$preset" > "$base.from.toml"
+  if [ -n "$expr" ]; then sed -e "$expr" "$base.from.toml" > "$base.toml"; else cp "$base.from.toml" "$base.toml"; fi
   row "$base.toml" "$base-20" 20.0 10.0 &
   row "$base.toml" "$base-50" 50.0 5.0 &
   wait
