@@ -61,15 +61,15 @@ void parse_coverage_section(const toml::table& t, campaigns::CampaignParser& p, 
   if (auto* n = t.get("wrap")) s.wrap = p.boolean(*n, "coverage.wrap");
   if (auto* n = t.get("swath")) s.swath = p.boolean(*n, "coverage.swath");
   if (auto* n = t.get("swath_passes")) s.swath_passes = p.string(*n, "coverage.swath_passes", {"both", "ascending", "descending"});
-  auto positive = [&](const char* key, double& v, double lo, double hi, const char* what) {
+  auto in_range = [&](const char* key, double& v, double lo, double hi, const char* what) {
     if (auto* n = t.get(key)) {
       v = p.number(*n, std::string("coverage.") + key);
       if (!(v >= lo && v <= hi)) p.fail(n->source(), std::string("coverage.") + key, what);
     }
   };
-  positive("swath_cell_deg", s.swath_cell_deg, 0.01, 10.0, "must be in [0.01, 10] deg (cells of the swath raster)");
-  positive("swath_every_days", s.swath_every_days, 1e-3, 1e4, "must be in [0.001, 10000] days");
-  positive("record_step_s", s.record_step_s, 0.1, 3600.0, "must be in [0.1, 3600] s (the track's sampling step)");
+  in_range("swath_cell_deg", s.swath_cell_deg, 0.01, 10.0, "must be in [0.01, 10] deg (cells of the swath raster)");
+  in_range("swath_every_days", s.swath_every_days, 1e-3, 1e4, "must be in [0.001, 10000] days");
+  in_range("record_step_s", s.record_step_s, 0.1, 3600.0, "must be in [0.1, 3600] s (the track's sampling step)");
   if (auto* n = t.get("stations")) {
     const toml::array* a = n->as_array();
     if (!a) p.fail(n->source(), "coverage.stations", "must be an array of { name, lon_deg, lat_deg } tables");
@@ -206,14 +206,7 @@ void fill_coverage(const CoverageSettings& s, const cov::SampledConstellation& c
   const double step = s.grid_deg > 0 ? s.grid_deg : 5.0;
   const cov::VisibilityMap cells = cov::visibility_map(c, centred_axis(-90.0, 90.0, step), centred_axis(-180.0, 180.0, step), rule);
   *at("coverage_continuous_fraction") = cells.continuous_fraction;
-  double never = 0.0, weight = 0.0;
-  for (std::size_t i = 0; i < cells.lat_deg.size(); ++i)
-    for (std::size_t j = 0; j < cells.lon_deg.size(); ++j) {
-      const double w = std::cos(cells.lat_deg[i] * M_PI / 180.0);
-      weight += w;
-      if (cells.min_satellites[i * cells.lon_deg.size() + j] == 0) never += w;
-    }
-  *at("coverage_never_visible_fraction") = weight > 0 ? never / weight : 0.0;
+  *at("coverage_never_visible_fraction") = cells.never_visible_fraction;
   int needed = 0;
   if (s.grid_deg > 0) {
     const cov::VisibilityMap m = cov::visibility_map(c, s.lat_deg(), s.lon_deg(), rule);

@@ -77,7 +77,7 @@ VisibilityMap visibility_map(const SampledConstellation& c, const std::vector<do
   m.lon_deg = lon_deg;
   const std::size_t cells = lat_deg.size() * lon_deg.size();
   m.max_continuous_days.reserve(cells);
-  double weight = 0.0, covered = 0.0;
+  double weight = 0.0, covered = 0.0, never = 0.0;
   for (double lat : lat_deg) {
     for (double lon : lon_deg) {
       const SiteVisibility v = site_visibility(c, lon, lat, rule);
@@ -88,9 +88,11 @@ VisibilityMap visibility_map(const SampledConstellation& c, const std::vector<do
       const double w = std::cos(lat * kDeg);
       weight += w;
       if (v.continuous()) covered += w;
+      if (v.min_satellites == 0) never += w;
     }
   }
   m.continuous_fraction = weight > 0 ? covered / weight : 0.0;
+  m.never_visible_fraction = weight > 0 ? never / weight : 0.0;
   return m;
 }
 

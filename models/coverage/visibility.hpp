@@ -63,6 +63,8 @@ struct VisibilityMap {
   // cos(lat)-weighted share of the sites with continuous coverage (a cell-centred grid makes
   // it the covered share of the surface).
   double continuous_fraction = 0.0;
+  // The same weighting of the sites that never see a satellite (min_satellites 0).
+  double never_visible_fraction = 0.0;
 };
 VisibilityMap visibility_map(const SampledConstellation& c, const std::vector<double>& lat_deg,
                              const std::vector<double>& lon_deg, const VisibilityRule& rule);

@@ -2,7 +2,6 @@
 import os
 import shutil
 
-import h5py
 import matplotlib
 
 # Files, not windows, unless the caller chose a backend (Jupyter's kernel sets MPLBACKEND) or
@@ -10,6 +9,8 @@ import matplotlib
 if "MPLBACKEND" not in os.environ and not os.environ.get("DISPLAY"):
     matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+from perilune._h5 import open_file, text  # noqa: E402,F401 - the plots' shared readers
 
 
 class PlotError(ValueError):
@@ -22,18 +23,6 @@ def finish(fig, out):
     if out:
         fig.savefig(out, dpi=110)
     return fig
-
-
-def open_file(path):
-    """A results file for reading: as an SWMR reader (a file still being written), else plainly."""
-    try:
-        return h5py.File(path, "r", swmr=True)
-    except (OSError, ValueError):
-        return h5py.File(path, "r")
-
-
-def text(v):
-    return v.decode() if isinstance(v, bytes) else str(v)
 
 
 def title_of(f, extra=""):

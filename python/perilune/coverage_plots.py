@@ -11,7 +11,6 @@
         the covered share of the surface against days (/coverage/swath_fraction), every sample,
         with the median and 5-95 % band over a dispersed campaign
 """
-import h5py
 import numpy as np
 
 from perilune._figures import PlotError, finish, open_file as _open, plt, text, title_of

@@ -14,18 +14,19 @@
 Quantiles are numpy's (linear interpolation between order statistics, as /statistics'
 q05/q50/q95); each function returns the matplotlib Figure and saves it when `out` is given.
 """
-import h5py
 import numpy as np
 
 from perilune._figures import PlotError, finish, open_file as _open, plt, text, title_of
+from perilune._h5 import scale_name
 
 FINISHED = (1, 2)  # status impact, max_duration
 
 
 
 def _scale_of(d, k):
-    scales = d.dims[k]
-    return (text(h5py.h5ds.get_scale_name(scales[0].id)), scales[0][...]) if len(scales) else (f"dim{k}", np.arange(d.shape[k]))
+    """(name, values) of axis k's scale (its index when it has none)."""
+    name = scale_name(d, k)
+    return (name, d.dims[k][0][...]) if name is not None else (f"dim{k}", np.arange(d.shape[k]))
 
 
 def survival(path, out=None):

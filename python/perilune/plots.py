@@ -28,6 +28,7 @@ import numpy as np
 from matplotlib.colors import LogNorm
 
 from perilune._figures import PlotError, finish, perilune_binary, plt, selections, title_of
+from perilune._h5 import scale_name
 
 STATE_COLOURS = {0: ("coasting", "#7f7f7f"), 1: ("thrusting", "#d62728"), 2: ("on, in shadow", "#1f77b4")}
 
@@ -82,7 +83,7 @@ def lifetime_map(path, out=None, value="lifetime_days", select=()):
         if value not in st:
             raise PlotError(f"/statistics/{value} not found (is this a grid campaign?)")
         v = st[value]
-        names = [h5py.h5ds.get_scale_name(v.dims[k][0].id).decode() for k in range(v.ndim)]
+        names = [scale_name(v, k) for k in range(v.ndim)]
         scales = [v.dims[k][0][...] for k in range(v.ndim)]
         data = v[...]
         fuel_left = st["impacted_with_fuel_left"][...] if "impacted_with_fuel_left" in st else np.zeros_like(data)
@@ -392,7 +393,7 @@ def sensitivity(path, out=None, value="lifetime_days", select=()):
         fixed = selections(select)
         for k in range(c["first_order"].ndim - 1):  # grid axes: the --select value or the first point
             scale = c["first_order"].dims[k][0]
-            name = h5py.h5ds.get_scale_name(scale.id).decode()
+            name = scale_name(c["first_order"], k)
             values = scale[...]
             idx = int(np.argmin(np.abs(values - float(fixed[name])))) if name in fixed else 0
             sel[k] = idx

@@ -24,11 +24,10 @@ as an SWMR reader: what is flushed so far.
 """
 import numpy as np
 
+from perilune._h5 import open_file, scale_name
+from perilune._h5 import text as _text
+
 STANDARD = ("inputs", "results", "trajectories", "statistics", "sensitivity")
-
-
-def _text(v):
-    return v.decode() if isinstance(v, bytes) else v
 
 
 def _attrs(obj):
@@ -42,12 +41,8 @@ def _attrs(obj):
     return out
 
 
-def _scale_names(h5py, d, default):
-    names = []
-    for k in range(d.ndim):
-        scales = d.dims[k]
-        names.append(_text(h5py.h5ds.get_scale_name(scales[0].id)) if len(scales) else f"{default}_dim{k}")
-    return names
+def _scale_names(d, default):
+    return [scale_name(d, k, f"{default}_dim{k}") for k in range(d.ndim)]
 
 
 def _values(d):
@@ -119,11 +114,7 @@ def open_results(path, trajectories=True):
     import h5py
     import xarray as xr
 
-    try:
-        f = h5py.File(path, "r", swmr=True, locking=False)
-    except (OSError, ValueError):
-        f = h5py.File(path, "r", locking=False)
-    with f:
+    with open_file(path) as f:
         n = int(f.attrs.get("n_samples", 0))
         layout = _Layout(f, n)
         variables, coords = {}, {}
@@ -140,7 +131,7 @@ def open_results(path, trajectories=True):
                     continue
                 if h5py.h5ds.is_scale(d.id):
                     continue
-                rest = _scale_names(h5py, d, name)[1:]
+                rest = _scale_names(d, name)[1:]
                 for k, r in enumerate(rest):
                     if r not in coords and len(d.dims[k + 1]):
                         scale = d.dims[k + 1][0]
@@ -155,7 +146,7 @@ def open_results(path, trajectories=True):
         # Other groups of per-sample arrays (/coverage): their datasets' first axis is /sample.
         sample_groups = [g for g, grp in f.items() if g not in STANDARD and isinstance(grp, h5py.Group)
                          and any(isinstance(d, h5py.Dataset) and d.ndim > 0 and len(d.dims[0])
-                                 and _text(h5py.h5ds.get_scale_name(d.dims[0][0].id)) == "sample" for d in grp.values())]
+                                 and scale_name(d, 0) == "sample" for d in grp.values())]
         for g in sample_groups:
             per_sample(g, prefix=g + "_")
         if trajectories and "trajectories/time_days" in f:
@@ -176,7 +167,7 @@ def open_results(path, trajectories=True):
                 if isinstance(d, h5py.Group):
                     grid_group(f"{group}/{name}", f"{prefix}{name}_")
                     continue
-                dims = _scale_names(h5py, d, prefix + name)
+                dims = _scale_names(d, prefix + name)
                 if h5py.h5ds.is_scale(d.id):
                     if name not in coords:
                         coords[name] = xr.Variable(name, _values(d), _attrs(d))
@@ -192,7 +183,7 @@ def open_results(path, trajectories=True):
             for name, d in g.items():
                 if not isinstance(d, h5py.Dataset):
                     continue
-                dims = [f"{group}_{x}" for x in _scale_names(h5py, d, name)]
+                dims = [f"{group}_{x}" for x in _scale_names(d, name)]
                 key = f"{group}_{name}"
                 if h5py.h5ds.is_scale(d.id):
                     coords[key] = xr.Variable(key, _values(d), _attrs(d))
