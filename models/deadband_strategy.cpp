@@ -40,6 +40,24 @@ bool DeadbandStrategy::out_of_band(const OsculatingDetail& osc) const {
   return hp < s_.h_ref_km - s_.band_km || ha > s_.h_ref_km + s_.band_km;
 }
 
+bool DeadbandStrategy::violates(double t, const LunarState& y, int type, const OsculatingDetail& osc) {
+  const double low = s_.h_ref_km - s_.band_km, high = s_.h_ref_km + s_.band_km;
+  if (s_.trigger == ApsisTrigger::kReached) {
+    if (pending_ == type) {
+      pending_ = 0;
+      return true;
+    }
+    const double reached = d_->position_km(y).norm() - s_.radius_km;
+    if (type < 0 ? reached < low : reached > high) pending_ = -type;
+    return false;
+  }
+  // Predicted altitude of the next apsis of the other type.
+  double predicted = type > 0 ? osc.el.a * (1 - osc.el.e) - s_.radius_km : osc.el.a * (1 + osc.el.e) - s_.radius_km;
+  if (s_.prediction == ApsisPrediction::kPropagate) predicted = next_apsis_(t, y, -type);
+  if (s_.prediction == ApsisPrediction::kMean) predicted = mean_apsis_(t, y, -type);
+  return type > 0 ? predicted < low : predicted > high;
+}
+
 engine::EventAction DeadbandStrategy::on_apsis(double t, const LunarState& y, int type) {
   const double mu = d_->mu();
   const Vec3 r = d_->position_km(y), v = d_->velocity_kms(y);
@@ -51,21 +69,18 @@ engine::EventAction DeadbandStrategy::on_apsis(double t, const LunarState& y, in
   }
   last_type_ = type;
   last_t_ = t;
-  // Predicted altitude of the next apsis of the other type.
-  double predicted = type > 0 ? osc.el.a * (1 - osc.el.e) - s_.radius_km : osc.el.a * (1 + osc.el.e) - s_.radius_km;
-  if (s_.propagate_prediction) predicted = next_apsis_(t, y, -type);
-  const bool violates = type > 0 ? predicted < s_.h_ref_km - s_.band_km : predicted > s_.h_ref_km + s_.band_km;
-  if (!violates) return engine::EventAction::kContinue;
+  if (!violates(t, y, type, osc)) return engine::EventAction::kContinue;
+  const double goal_km = s_.h_ref_km + (type > 0 ? s_.goal_offset_km : -s_.goal_offset_km);
 
-  // Secant corrector on the full model: f(x) = h(next opposite apsis) - h_ref.
+  // Secant corrector on the full model: f(x) = h(next opposite apsis) - goal.
   const Vec3 V = v.normalized();
   const double vu = d_->units().velocity_kms();
   auto f = [&](double x_mps) {
     LunarState yb = y;
     yb.segment<3>(3) += (x_mps * 1e-3 / vu) * V;
-    return next_apsis_(t, yb, -type) - s_.h_ref_km;
+    return next_apsis_(t, yb, -type) - goal_km;
   };
-  const double rb = r.norm(), rt = s_.radius_km + s_.h_ref_km;
+  const double rb = r.norm(), rt = s_.radius_km + goal_km;
   double x0 = (std::sqrt(2 * mu * rt / (rb * (rb + rt))) - v.norm()) * 1e3;  // vis-viva guess, m/s
   double f0 = f(x0);
   for (int back = 0; !std::isfinite(f0) && back < 20; ++back) f0 = f(x0 *= 0.5);  // a guess that impacts
@@ -94,7 +109,7 @@ engine::EventAction DeadbandStrategy::on_apsis(double t, const LunarState& y, in
     return engine::EventAction::kStop;
   }
   post_ = y;
-  double delivered = x1, achieved = f1 + s_.h_ref_km;
+  double delivered = x1, achieved = f1 + goal_km;
   if (s_.magnitude_sigma > 0 || s_.pointing_sigma_rad > 0) {
     static const boost::math::normal standard(0.0, 1.0);
     const engine::RandomStream rs(s_.error_seed, engine::stream_id("control.burn_errors"));

@@ -455,3 +455,51 @@ TEST(MissionKind, DeadbandBurnErrorsHaveTheirSpreadAndDoNotDependOnThreads) {
   EXPECT_LT(sd, 0.065);
   EXPECT_GT(off, 0.1);  // a 5 % error on a ~1 m/s burn misses the target by ~100s of metres
 }
+
+// The readings of the deadband trigger and goal (issue 27) on the same two-body orbit
+// (periapsis 40 km, apoapsis 54 km, started at periapsis, band 45-55 km), where every reading
+// has an exact answer: "predicted" burns at the first apoapsis (half a period), "reached"
+// at the second (the first located periapsis, 40 km, schedules it: one and a half periods);
+// prediction "mean" equals the osculating one on a Kepler orbit (a and e constant), to the
+// corrector's tolerance; goal_offset_km = -5 targets the crossed edge (45 km) with vis-viva's
+// impulse for it. The file records the trigger and prediction.
+TEST(MissionKind, DeadbandTriggerPredictionAndGoalReadings) {
+  const fs::path dir = perilune::testing::temp_dir("deadband_readings");
+  const double R = 1737.4, rp = R + 40.0, ra = R + 54.0, a = 0.5 * (rp + ra);
+  const double mu = perilune::testing::lp165p().mu_km3s2;
+  const double period_days = 2 * M_PI * std::sqrt(a * a * a / mu) / 86400.0;
+  const double v_b = std::sqrt(mu * (2 / ra - 1 / a));
+  auto vis_viva = [&](double h) {
+    const double rt = R + h;
+    return (std::sqrt(2 * mu * rt / (ra * (ra + rt))) - v_b) * 1e3;
+  };
+  struct Reading {
+    std::string name, control;
+    double first_burn_periods, goal_km;
+  };
+  for (const Reading& k : {Reading{"predicted", "", 0.5, 50.0}, Reading{"reached", "trigger = \"reached\"\n", 1.5, 50.0},
+                           Reading{"mean", "prediction = \"mean\"\n", 0.5, 50.0},
+                           Reading{"edge", "goal_offset_km = -5.0\n", 0.5, 45.0}}) {
+    std::string text = two_body_deadband_campaign("", k.control, "");
+    text.replace(text.find("max_days = 0.06"), 15, "max_days = 0.13");  // 1.68 periods
+    const fs::path c = write(dir, k.name + ".toml", text);
+    ASSERT_EQ(run_perilune({"run", c, "--out", dir / (k.name + ".h5")}).exit_status, 0) << k.name;
+    const auto f = read_file(dir / (k.name + ".h5"));
+    ASSERT_EQ(f.get(0, "maneuver_count"), 1.0) << k.name;
+    EXPECT_NEAR(f.get(0, "first_maneuver_days"), k.first_burn_periods * period_days, 1e-6) << k.name;
+    EXPECT_NEAR(f.contents.rows[0].values[f.schema.offset("maneuver_dv_mps")], vis_viva(k.goal_km), 1e-4) << k.name;
+    EXPECT_NEAR(f.contents.rows[0].values[f.schema.offset("maneuver_altitude_km")], k.goal_km, 1e-3) << k.name;
+    EXPECT_EQ(f.contents.attrs.strings.at("control_trigger"), k.name == "reached" ? "reached" : "predicted");
+    EXPECT_EQ(f.contents.attrs.strings.at("control_prediction"), k.name == "mean" ? "mean" : "osculating");
+  }
+  // Bad readings are refused with the key and what would be valid.
+  for (const auto& [control, key] : std::vector<std::pair<std::string, std::string>>{
+           {"trigger = \"stop\"\n", "control.trigger"}, {"prediction = \"brouwer\"\n", "control.prediction"},
+           {"goal_offset_km = 6.0\n", "control.goal_offset_km"}}) {
+    const fs::path c = write(dir, "bad.toml", two_body_deadband_campaign("", control, ""));
+    const auto [status, err] = run_capturing("run " + c.string() + " --out " + (dir / "bad.h5").string());
+    EXPECT_NE(status, 0) << control;
+    EXPECT_NE(err.find(key), std::string::npos) << err;
+    EXPECT_FALSE(fs::exists(dir / "bad.h5")) << control;
+  }
+}

@@ -295,7 +295,12 @@ std::unique_ptr<models::MaintenanceStrategy> ScenarioSetup::make_deadband(const 
   ds.h_ref_km = s.h_ref_km;
   ds.band_km = s.band_km;
   ds.radius_km = s.altitude_radius_km;
-  ds.propagate_prediction = lunar_settings(c).prediction == "propagate";
+  const LunarSettings& L = lunar_settings(c);
+  ds.trigger = L.trigger == "reached" ? models::ApsisTrigger::kReached : models::ApsisTrigger::kPredicted;
+  ds.prediction = L.prediction == "propagate" ? models::ApsisPrediction::kPropagate
+                  : L.prediction == "mean"    ? models::ApsisPrediction::kMean
+                                              : models::ApsisPrediction::kOsculating;
+  ds.goal_offset_km = s.goal_offset_km;
   ds.tolerance_m = s.corrector_tolerance_m;
   ds.perturbation_mps = s.corrector_perturbation_mps;
   ds.max_iterations = static_cast<int>(s.corrector_max_iterations);
@@ -340,7 +345,43 @@ std::unique_ptr<models::MaintenanceStrategy> ScenarioSetup::make_deadband(const 
     if (out.status != engine::PropagationStatus::kReachedEnd || std::isnan(extreme.best)) return std::nan("");
     return extreme.best * d.units().length_km - radius;
   };
-  return std::make_unique<models::DeadbandStrategy>(ds, next);
+  // Prediction "mean": the osculating a (1 -+ e) - R averaged over the coming period, 64
+  // samples evenly in time on the dense output (the same targeting set-up as `next`).
+  auto mean = [this, ts, radius](double t, const State& y, int type) -> double {
+    LunarDynamics d = dyn;
+    const double mu = d.mu();
+    const models::OsculatingDetail osc = models::cartesian_to_osculating(d.position_km(y), d.velocity_kms(y), mu);
+    const double period = 2 * M_PI * std::sqrt(std::pow(std::abs(osc.el.a), 3) / mu) / d.units().time_s;
+    constexpr int kSamples = 64;
+    struct Average final : engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim> {
+      const LunarDynamics* d = nullptr;
+      double t0 = 0, period = 0, mu = 0, sign = 1, sum = 0;
+      int next = 0;
+      void on_step(const Segment& seg) override {
+        for (; next < kSamples; ++next) {
+          const double tt = t0 + (next + 0.5) * period / kSamples;
+          if (tt > seg.t1) return;
+          const State x = seg(tt);
+          const auto el = models::cartesian_to_osculating(d->position_km(x), d->velocity_kms(x), mu).el;
+          sum += el.a * (1 + sign * el.e);
+        }
+      }
+    } average;
+    average.d = &d;
+    average.t0 = t;
+    average.period = period;
+    average.mu = mu;
+    average.sign = type > 0 ? 1.0 : -1.0;
+    models::ImpactDetector impact(d, models::constants::kRadiusMoon);
+    impact.set_max_check(10.0 / d.units().time_s);
+    models::LunarDetector* dets[] = {&impact};
+    engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>* handlers[] = {&average};
+    engine::Propagator<engine::Rkf78Tableau, LunarDynamics> prop(ts);
+    const auto out = prop.run(d, t, y, t + period, dets, handlers);
+    if (out.status != engine::PropagationStatus::kReachedEnd || average.next < kSamples) return std::nan("");
+    return average.sum / kSamples - radius;
+  };
+  return std::make_unique<models::DeadbandStrategy>(ds, next, mean);
 }
 
 LunarOutcome fly_scenario(const Campaign& c, const LunarModels& m, const LunarInputs& s, std::size_t index,

@@ -49,6 +49,7 @@ const KeyField kFields[] = {
     KEY("control", "h_ref_km", "km", h_ref_km),
     KEY("control", "band_km", "km", band_km),
     KEY("control", "altitude_radius_km", "km", altitude_radius_km),
+    KEY("control", "goal_offset_km", "km", goal_offset_km),
     KEY("control", "corrector_tolerance_m", "m", corrector_tolerance_m),
     KEY("control", "corrector_perturbation_mps", "m/s", corrector_perturbation_mps),
     KEY("control", "corrector_max_iterations", "1", corrector_max_iterations),

@@ -41,8 +41,9 @@ struct LunarInputs {
   double coverage_half_cone_deg = 30.0, coverage_radius_km = 1737.4, coverage_mask_deg = 0.0;
   // law "deadband" (models/deadband_strategy.hpp): reference altitude and half band above a
   // sphere of altitude_radius_km, the corrector's goal tolerance, first perturbation and
-  // iteration limit, and the Isp of the burns (0: no mass model).
-  double h_ref_km = 50.0, band_km = 5.0, altitude_radius_km = 1737.4;
+  // iteration limit, the corrector's goal offset from h_ref (0: h_ref; -band_km: the crossed
+  // band edge) and the Isp of the burns (0: no mass model).
+  double h_ref_km = 50.0, band_km = 5.0, altitude_radius_km = 1737.4, goal_offset_km = 0.0;
   double corrector_tolerance_m = 1.0, corrector_perturbation_mps = 0.01, corrector_max_iterations = 100;
   double burn_isp_s = 0.0;
   // Execution errors of each burn (1 sigma): relative magnitude error and pointing error off
@@ -111,8 +112,10 @@ struct LunarSettings {
   // with the averaging window of each flight.
   std::string frozen_correction = "none";
   double frozen_average_days = 30.0;
-  // law "deadband": the apsis prediction ("osculating" or "propagate") and the most
-  // maneuvers a sample records in /results/maneuver_* (and /maneuvers).
+  // law "deadband": the trigger ("predicted" or "reached"), the apsis prediction
+  // ("osculating", "propagate" or "mean") and the most maneuvers a sample records in
+  // /results/maneuver_* (and /maneuvers).
+  std::string trigger = "predicted";
   std::string prediction = "osculating";
   bool a_follows_h_ref = false;  // law deadband without orbit.a_km: a = altitude_radius_km + h_ref_km
   int max_maneuvers = 200;

@@ -122,12 +122,13 @@ void LunarKind::parse(const toml::table& root, CampaignParser& p, Scenario& s) {
     p.check_keys(tb, "control", {"law", "start_tolerance", "stop_tolerance", "weights", "shadow", "h_ref_km", "band_km",
                                  "altitude_radius_km", "corrector_tolerance_m", "corrector_perturbation_mps",
                                  "corrector_max_iterations", "burn_isp_s", "burn_magnitude_sigma", "burn_pointing_sigma_deg",
-                                 "prediction", "max_maneuvers"});
+                                 "prediction", "trigger", "goal_offset_km", "max_maneuvers"});
     if (auto* n = tb.get("law")) c.law = p.string(*n, "control.law", {"none", "liu2022", "deadband"});
-    p.read_numerics(tb, "control", {"h_ref_km", "band_km", "altitude_radius_km", "corrector_tolerance_m",
+    p.read_numerics(tb, "control", {"h_ref_km", "band_km", "altitude_radius_km", "goal_offset_km", "corrector_tolerance_m",
                                     "corrector_perturbation_mps", "corrector_max_iterations", "burn_isp_s",
                                     "burn_magnitude_sigma", "burn_pointing_sigma_deg"}, s);
-    if (auto* n = tb.get("prediction")) c.prediction = p.string(*n, "control.prediction", {"osculating", "propagate"});
+    if (auto* n = tb.get("prediction")) c.prediction = p.string(*n, "control.prediction", {"osculating", "propagate", "mean"});
+    if (auto* n = tb.get("trigger")) c.trigger = p.string(*n, "control.trigger", {"predicted", "reached"});
     if (auto* n = tb.get("max_maneuvers")) c.max_maneuvers = static_cast<int>(p.integer(*n, "control.max_maneuvers", 1, 100000));
     if (auto* n = tb.get("shadow")) c.shadow = p.string(*n, "control.shadow", {"cylindrical", "conical", "none"});
     for (const char* tol : {"start_tolerance", "stop_tolerance"}) {
@@ -264,6 +265,7 @@ void LunarKind::check(const Scenario& sc, const CampaignParser& p) const {
   req(x.h_ref_km > 0 && x.h_ref_km < 1e4, "control.h_ref_km", "must be in (0, 1e4) km");
   req(x.band_km > 0 && x.band_km < x.h_ref_km + x.altitude_radius_km, "control.band_km", "must be positive");
   req(x.altitude_radius_km > 0 && x.altitude_radius_km < 1e4, "control.altitude_radius_km", "must be in (0, 1e4) km");
+  req(std::abs(x.goal_offset_km) <= x.band_km, "control.goal_offset_km", "must be within [-band_km, band_km] (0: h_ref; -band_km: the crossed edge)");
   req(x.corrector_tolerance_m > 0, "control.corrector_tolerance_m", "must be positive");
   req(x.corrector_perturbation_mps > 0 && x.corrector_perturbation_mps < 100, "control.corrector_perturbation_mps", "must be in (0, 100) m/s");
   req(x.corrector_max_iterations >= 2 && x.corrector_max_iterations <= 10000 && x.corrector_max_iterations == std::floor(x.corrector_max_iterations),

@@ -173,6 +173,10 @@ LunarModels::LunarModels(const Campaign& c, const io::DataPath& data, bool build
                   {"integrator_error_control", L.error_control},
                   {"srp", L.srp ? "cannonball, conical shadow of the Moon and the Earth, geometric Sun, L = 3.839e26 W" : "off"},
                   {"solid_tide", L.solid_tide ? "degree 2, Earth and Sun, elastic, full tide (permanent part not removed)" : "off"}};
+  if (L.law == "deadband") {  // the reading of the station-keeping study flown (docs/station-keeping.md)
+    string_attrs["control_trigger"] = L.trigger;
+    string_attrs["control_prediction"] = L.prediction;
+  }
   number_attrs = {{"gravity_degree", base.degree},
                   {"gravity_order", base.order},
                   {"epoch_tai_minus_utc_s", engine::scale_offsets_at_utc(L.epoch_utc).tai_minus_utc_s}};
