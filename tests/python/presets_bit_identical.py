@@ -1,11 +1,15 @@
 #!/usr/bin/env python3
-"""Every quick preset, and one full-fidelity single orbit (the study's uncontrolled i = 3 deg
-case, LP165P 165x165, 1e-10), gives the same values bit for bit as the main that preceded
-the mission-kind refactoring: tests/golden/<preset>.json holds the digests of that
-version's results files (tests/python/results_digest.py). A deliberate change of the
-physics regenerates them:
+"""Every quick preset (the maintained quick preset among them), the quick-start and one
+full-fidelity single orbit (the study's uncontrolled i = 3 deg case, LP165P 165x165, 1e-10)
+give the same values and root attributes bit for bit as the golden digests in
+tests/golden/<preset>.json (tests/python/results_digest.py --attributes: every dataset but the
+timing columns, every root attribute but those naming the machine or the moment). The
+digests were first taken before the mission-kind refactoring and extended to every quick
+preset and to the attributes before the architecture round (issue 28), so a refactoring is
+held to bit-identical files. A deliberate change of the physics regenerates them:
     for p in ...; do perilune run campaigns/presets/$p.toml --out /tmp/$p.h5 --overwrite
-                     tests/python/results_digest.py /tmp/$p.h5 --json tests/golden/$p.json; done
+                     tests/python/results_digest.py /tmp/$p.h5 --attributes --json tests/golden/$p.json; done
+A quick preset without a golden digest fails the test (a new preset adds its digest).
 Usage: presets_bit_identical.py PERILUNE_BINARY"""
 import json
 import os
@@ -28,7 +32,7 @@ with tempfile.TemporaryDirectory() as tmp:
                         "--progress", "none"], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         with open(os.path.join(golden, name)) as fh:
             want = json.load(fh)
-        got = digest(out)
+        got = digest(out, attributes=True)
         # Every dataset the previous main wrote must be identical; datasets added since (a new
         # input key, say) are listed, not compared.
         diff = sorted(k for k in want if want.get(k) != got.get(k))
@@ -37,5 +41,9 @@ with tempfile.TemporaryDirectory() as tmp:
               + (f" (new: {', '.join(added)})" if added else ""))
         if diff:
             failures.append(preset)
+missing = sorted(p[:-len(".toml")] for p in os.listdir(os.path.join(root, "campaigns", "presets"))
+                 if p.endswith("-quick.toml") and not os.path.exists(os.path.join(golden, p[:-len(".toml")] + ".json")))
+if missing:
+    failures.append("no golden digest for " + ", ".join(missing))
 if failures:
     sys.exit("not bit-identical: " + ", ".join(failures))

@@ -5,7 +5,11 @@ stored values. Timing columns (results/wall_seconds, tuning/core_seconds) and da
 did not exist in format 1 (results/stop_event) are left out, so the digests of two runs of
 the same campaign compare the physics, bit for bit, across format versions.
 
-Usage: results_digest.py FILE.h5 [--json OUT]"""
+With attributes=True (--attributes) every root attribute is digested too, but for those that
+name the machine or the moment (created_utc, software_version, gravity_file: the data path):
+what tests/python/presets_bit_identical.py holds the presets' files to.
+
+Usage: results_digest.py FILE.h5 [--attributes] [--json OUT]"""
 import hashlib
 import json
 import sys
@@ -14,9 +18,10 @@ import h5py
 import numpy as np
 
 SKIP = {"results/wall_seconds", "tuning/core_seconds", "results/stop_event"}
+MACHINE_ATTRIBUTES = {"created_utc", "software_version", "gravity_file"}
 
 
-def digest(path):
+def digest(path, attributes=False):
     out = {}
     with h5py.File(path, "r") as f:
         def visit(name, obj):
@@ -34,7 +39,9 @@ def digest(path):
                 data = np.ascontiguousarray(data.astype(data.dtype.newbyteorder("<")))
             out[name] = hashlib.sha256(np.ascontiguousarray(data).tobytes()).hexdigest()
         f.visititems(visit)
-        for k in ("gravity_surrogate", "control_law", "gravity_model", "n_samples"):
+        names = [k for k in f.attrs if k not in MACHINE_ATTRIBUTES] if attributes else \
+            ("gravity_surrogate", "control_law", "gravity_model", "n_samples")
+        for k in names:
             if k in f.attrs:
                 v = f.attrs[k]
                 out["@" + k] = hashlib.sha256(str(v).encode()).hexdigest()
@@ -42,9 +49,12 @@ def digest(path):
 
 
 if __name__ == "__main__":
-    d = digest(sys.argv[1])
-    if len(sys.argv) > 3 and sys.argv[2] == "--json":
-        with open(sys.argv[3], "w") as fh:
+    args = sys.argv[1:]
+    with_attributes = "--attributes" in args
+    args = [a for a in args if a != "--attributes"]
+    d = digest(args[0], with_attributes)
+    if len(args) > 2 and args[1] == "--json":
+        with open(args[2], "w") as fh:
             json.dump(d, fh, indent=1, sort_keys=True)
     else:
         print(json.dumps(d, indent=1, sort_keys=True))
