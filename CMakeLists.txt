@@ -43,6 +43,7 @@ add_subdirectory(engine)
 add_subdirectory(models)
 add_subdirectory(io)
 add_subdirectory(campaigns)
+add_subdirectory(kinds)
 add_subdirectory(apps)
 include(cmake/install.cmake)
 

@@ -6,6 +6,7 @@
 #include <iomanip>
 #include <ostream>
 
+#include "kinds/registry.hpp"
 #include "campaigns/campaign_runner.hpp"
 #include "campaigns/mission_kind.hpp"
 #include "io/results_file.hpp"
@@ -58,7 +59,7 @@ void print_equilibria(const EquilibriaOptions& o, std::ostream& out) {
 
 int run_periodic(const std::filesystem::path& map, double tolerance, double mission_days, std::ostream& out) {
   const io::RootAttributes attrs = io::read_root_attributes(map);
-  const campaigns::Campaign c = campaigns::campaign_of_file(attrs, map);
+  const campaigns::Campaign c = kinds::campaign_of_file(attrs, map);
   if (c.kind->name() != "cr3bp")
     throw campaigns::CampaignError(map.string() + ": perilune periodic needs a Poincare map of kind cr3bp (this file is of kind " +
                                    c.kind->name() + ")");

@@ -4,6 +4,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "kinds/registry.hpp"
 #include "campaigns/campaign.hpp"
 #include "campaigns/campaign_runner.hpp"
 #include "campaigns/mission_kind.hpp"
@@ -13,7 +14,7 @@ namespace perilune::apps {
 int run_mpi_worker(const io::DataPath& data, int threads, const std::atomic<bool>* cancel) {
   const campaigns::MpiCampaignMessage msg = campaigns::mpi_receive_campaign(cancel);
   if (!msg.go) return msg.exit_code;
-  campaigns::Campaign c = campaigns::parse_campaign(msg.text, msg.path);
+  campaigns::Campaign c = kinds::parse_campaign(msg.text, msg.path);
   c.overrides = msg.overrides;  // what rank 0's prepare (tuning, frozen seeding) decided
   const auto models = c.kind->build_models(c, data, true);
   return campaigns::serve_mpi_worker(c, *models, threads > 0 ? threads : campaigns::available_cpus(), cancel);

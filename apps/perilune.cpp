@@ -20,6 +20,7 @@
 #include "apps/frozen_command.hpp"
 #include "apps/mpi_run.hpp"
 #include "apps/summary_printer.hpp"
+#include "kinds/registry.hpp"
 #include "campaigns/campaign.hpp"
 #include "campaigns/campaign_runner.hpp"
 #include "models/gravity_surrogate.hpp"
@@ -243,8 +244,8 @@ int main(int argc, char** argv) {
     if (*periodic) return apps::run_periodic(map_file, periodic_tol, mission_days, std::cout);
     if (*columns) {
       const campaigns::Campaign c = campaign_file.empty()
-          ? campaigns::parse_campaign("[campaign]\nkind = \"" + (kind_name.empty() ? std::string("lunar") : kind_name) + "\"\n", "--kind")
-          : campaigns::load_campaign(campaign_file);
+          ? kinds::parse_campaign("[campaign]\nkind = \"" + (kind_name.empty() ? std::string("lunar") : kind_name) + "\"\n", "--kind")
+          : kinds::load_campaign(campaign_file);
       apps::print_columns(c, std::cout);
       return 0;
     }
@@ -261,13 +262,13 @@ int main(int argc, char** argv) {
                                                                        : campaigns::ProgressMode::kAuto;
     campaigns::set_setup_channel(&std::cerr, progress_mode, &g_stop);
     if (*merge) {
-      const std::size_t pending = campaigns::merge_results(out_file, {shard_files.begin(), shard_files.end()}, overwrite);
+      const std::size_t pending = campaigns::merge_results(out_file, {shard_files.begin(), shard_files.end()}, overwrite, kinds::registry());
       std::cout << "merged " << shard_files.size() << " file(s) into " << out_file;
       if (pending) std::cout << "; " << pending << " sample(s) still pending (missing shards?)";
       std::cout << "\n";
       return 0;
     }
-    campaigns::Campaign c = campaigns::load_campaign(campaign_file);
+    campaigns::Campaign c = kinds::load_campaign(campaign_file);
     const io::DataPath data = data_path(data_dir);
     if (*tune) {
       if (c.kind->name() != "lunar" || !lunar::lunar_settings(c).tuning.enabled) throw campaigns::CampaignError(campaign_file + ": key 'control.weights': set weights = \"optimize\" (and optionally [tuning]) to tune");

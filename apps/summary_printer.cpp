@@ -7,6 +7,7 @@
 #include <ostream>
 #include <sstream>
 
+#include "kinds/registry.hpp"
 #include "campaigns/campaign_runner.hpp"
 #include "campaigns/row_source.hpp"
 #include "campaigns/statistics.hpp"
@@ -25,7 +26,7 @@ void print_survival(const std::vector<double>& times, const std::vector<bool>& e
 // samples: the first rows for the table, then one column at a time for the statistics.
 void print_rows(const std::filesystem::path& file, std::ostream& out, std::size_t max_rows) {
   const io::RootAttributes attrs = io::read_root_attributes(file);
-  const campaigns::Campaign c = campaigns::campaign_of_file(attrs, file);
+  const campaigns::Campaign c = kinds::campaign_of_file(attrs, file);
   const io::ResultSchema schema = c.kind->schema(c);
   const io::ResultsReader reader(file, schema);
   const campaigns::FileRowSource src(reader, schema);

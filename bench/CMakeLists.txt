@@ -3,7 +3,7 @@ find_package(GeographicLib REQUIRED)
 
 # Exact gravity kernel against GeographicLib's SphericalHarmonic at the same points.
 add_executable(gravity_bench gravity_bench.cpp)
-target_link_libraries(gravity_bench PRIVATE perilune_campaigns benchmark::benchmark ${GeographicLib_LIBRARIES})
+target_link_libraries(gravity_bench PRIVATE perilune_kinds benchmark::benchmark ${GeographicLib_LIBRARIES})
 target_include_directories(gravity_bench PRIVATE ${GeographicLib_INCLUDE_DIRS})
 target_compile_options(gravity_bench PRIVATE ${PERILUNE_WARNINGS})
 
@@ -15,7 +15,7 @@ endif()
 # Integrator work-precision against Boost.Odeint (a report, not a Google Benchmark).
 find_package(Boost REQUIRED)
 add_executable(integrator_bench integrator_bench.cpp)
-target_link_libraries(integrator_bench PRIVATE perilune_campaigns)
+target_link_libraries(integrator_bench PRIVATE perilune_kinds)
 target_include_directories(integrator_bench PRIVATE ${Boost_INCLUDE_DIRS})
 target_compile_options(integrator_bench PRIVATE ${PERILUNE_WARNINGS})
 if(PERILUNE_BUILD_TESTS)
@@ -24,7 +24,7 @@ endif()
 
 # Gravity surrogate against the exact kernel: build cost, worst error in the shell, speed.
 add_executable(surrogate_bench surrogate_bench.cpp)
-target_link_libraries(surrogate_bench PRIVATE perilune_campaigns)
+target_link_libraries(surrogate_bench PRIVATE perilune_kinds)
 target_compile_options(surrogate_bench PRIVATE ${PERILUNE_WARNINGS})
 if(PERILUNE_BUILD_TESTS)
   add_test(NAME bench_surrogate_quick COMMAND surrogate_bench --quick)
@@ -34,7 +34,7 @@ endif()
 
 # The maintained scenario flown by GeographicLib + Odeint against Perilune (default, fastest).
 add_executable(peer_pipeline_bench peer_pipeline_bench.cpp)
-target_link_libraries(peer_pipeline_bench PRIVATE perilune_campaigns ${GeographicLib_LIBRARIES})
+target_link_libraries(peer_pipeline_bench PRIVATE perilune_kinds ${GeographicLib_LIBRARIES})
 target_include_directories(peer_pipeline_bench PRIVATE ${GeographicLib_INCLUDE_DIRS} ${Boost_INCLUDE_DIRS})
 target_compile_definitions(peer_pipeline_bench PRIVATE PERILUNE_SOURCE_ROOT="${PERILUNE_SOURCE_ROOT}")
 target_compile_options(peer_pipeline_bench PRIVATE ${PERILUNE_WARNINGS})
@@ -45,7 +45,7 @@ endif()
 
 # The cr3bp kind's propagation against Boost.Odeint (dopri5, rkf78) at equal accuracy.
 add_executable(cr3bp_bench cr3bp_bench.cpp)
-target_link_libraries(cr3bp_bench PRIVATE perilune_campaigns)
+target_link_libraries(cr3bp_bench PRIVATE perilune_kinds)
 target_include_directories(cr3bp_bench PRIVATE ${Boost_INCLUDE_DIRS})
 target_compile_options(cr3bp_bench PRIVATE ${PERILUNE_WARNINGS})
 if(PERILUNE_BUILD_TESTS)
@@ -54,7 +54,7 @@ endif()
 
 # The time-only part of the force model: the Chebyshev table against its ERFA sources.
 add_executable(environment_bench environment_bench.cpp)
-target_link_libraries(environment_bench PRIVATE perilune_campaigns benchmark::benchmark)
+target_link_libraries(environment_bench PRIVATE perilune_kinds benchmark::benchmark)
 target_compile_options(environment_bench PRIVATE ${PERILUNE_WARNINGS})
 if(PERILUNE_BUILD_TESTS)
   add_test(NAME bench_environment_quick COMMAND environment_bench --benchmark_min_time=0.01)

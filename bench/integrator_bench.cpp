@@ -17,6 +17,7 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // inside Boost's stepper copies
 #include <boost/numeric/odeint.hpp>
 
+#include "kinds/registry.hpp"
 #include "campaigns/campaign.hpp"
 #include "kinds/lunar/lunar_models.hpp"
 #include "engine/propagator.hpp"
@@ -57,7 +58,7 @@ int main(int argc, char** argv) {
     }
   }
   const double days = quick ? 0.1 : 1.0;
-  const campaigns::Campaign c = campaigns::parse_campaign(
+  const campaigns::Campaign c = kinds::parse_campaign(
       "[campaign]\nmax_days = " + std::to_string(days + 0.01) +
           "\n[orbit]\na_km = 1788.0\ne = 0.001\ni_deg = 27.0\nraan_deg = 240.0\n[gravity]\ndegree = 100\n",
       "integrator-bench.toml");

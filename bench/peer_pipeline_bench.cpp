@@ -24,6 +24,7 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // inside Boost's stepper copies
 #include <boost/numeric/odeint.hpp>
 
+#include "kinds/registry.hpp"
 #include "campaigns/campaign.hpp"
 #include "kinds/lunar/lunar_models.hpp"
 #include "kinds/lunar/lunar_flight.hpp"
@@ -134,7 +135,7 @@ int main(int argc, char** argv) {
   std::ifstream in(std::string(PERILUNE_SOURCE_ROOT) + "/campaigns/presets/liu2022-maintained-20mN-i3.toml");
   std::stringstream text;
   text << in.rdbuf();
-  campaigns::Campaign c = campaigns::parse_campaign(text.str(), "liu2022-maintained-20mN-i3.toml");
+  campaigns::Campaign c = kinds::parse_campaign(text.str(), "liu2022-maintained-20mN-i3.toml");
   auto set = [](campaigns::Campaign& x, const char* key, double v) { x.base[x.key_index(key)] = v; };
   auto shorten = [&](campaigns::Campaign& x) {
     set(x, "campaign.max_days", quick ? 0.3 : days);
@@ -151,7 +152,7 @@ int main(int argc, char** argv) {
   std::string fast_text = text.str();
   fast_text.replace(fast_text.find("[gravity]\n"), 10, std::string("[gravity]\nsurrogate = \"grid\"\nsurrogate_altitude_km = ") +
                                                         (quick ? "[44.0, 56.0]\n" : "[40.0, 60.0]\n"));
-  campaigns::Campaign cs = campaigns::parse_campaign(fast_text, "liu2022-maintained-20mN-i3-surrogate.toml");
+  campaigns::Campaign cs = kinds::parse_campaign(fast_text, "liu2022-maintained-20mN-i3-surrogate.toml");
   shorten(cs);
   const double tb = cpu_seconds();
   const lunar::LunarModels fast_models(cs, io::DataPath());

@@ -20,6 +20,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
 
+#include "kinds/registry.hpp"
 #include "campaigns/campaign.hpp"
 #include "kinds/lunar/lunar_models.hpp"
 #include "engine/propagator.hpp"
@@ -173,7 +174,7 @@ int main(int argc, char** argv) {
   std::ostringstream toml;
   toml << "[campaign]\nmax_days = " << prop_days + 0.1 << "\n[orbit]\na_km = " << a_mid
        << "\ne = 0.001\ni_deg = 27.0\nraan_deg = 240.0\n[gravity]\ndegree = " << degree << "\n";
-  const campaigns::Campaign c = campaigns::parse_campaign(toml.str(), "surrogate-bench.toml");
+  const campaigns::Campaign c = kinds::parse_campaign(toml.str(), "surrogate-bench.toml");
   const lunar::LunarModels m(c, io::DataPath());
   models::LunarDynamics dyn(m.kernel(degree, degree), m.environment(), {true, true, true},
                             m.epoch().tdb_seconds_since_j2000(), models::Spacecraft{},

@@ -1,28 +1,7 @@
 # Campaign files -> samples -> results: the generic engine (parsing and validation,
-# dispersions, statistics, the parallel runner, resume, shards and merge) and the mission
-# kinds it hosts (kinds/<kind>/, registered in kinds/registry.cpp).
-set(PERILUNE_KIND_SOURCES
-  ${PROJECT_SOURCE_DIR}/kinds/registry.cpp
-  ${PROJECT_SOURCE_DIR}/kinds/lunar/lunar_inputs.cpp
-  ${PROJECT_SOURCE_DIR}/kinds/lunar/lunar_kind.cpp
-  ${PROJECT_SOURCE_DIR}/kinds/lunar/lunar_columns.cpp
-  ${PROJECT_SOURCE_DIR}/kinds/lunar/lunar_models.cpp
-  ${PROJECT_SOURCE_DIR}/kinds/lunar/lunar_flight.cpp
-  ${PROJECT_SOURCE_DIR}/kinds/lunar/lunar_coverage.cpp
-  ${PROJECT_SOURCE_DIR}/kinds/lunar/tuning.cpp
-  ${PROJECT_SOURCE_DIR}/kinds/lunar/tuning_horizon.cpp
-  ${PROJECT_SOURCE_DIR}/kinds/lunar/frozen_averaging.cpp
-  ${PROJECT_SOURCE_DIR}/kinds/common/frozen_seeding.cpp
-  ${PROJECT_SOURCE_DIR}/kinds/common/coverage_section.cpp
-  ${PROJECT_SOURCE_DIR}/kinds/hill/hill_kind.cpp
-  ${PROJECT_SOURCE_DIR}/kinds/cr3bp/cr3bp_inputs.cpp
-  ${PROJECT_SOURCE_DIR}/kinds/cr3bp/cr3bp_kind.cpp
-  ${PROJECT_SOURCE_DIR}/kinds/cr3bp/cr3bp_flight.cpp
-  ${PROJECT_SOURCE_DIR}/kinds/cr3bp/periodic_orbits.cpp
-  ${PROJECT_SOURCE_DIR}/kinds/cr3bp/capture_escape.cpp
-  ${PROJECT_SOURCE_DIR}/kinds/cr3bp/cr3bp_coverage.cpp
-  ${PROJECT_SOURCE_DIR}/kinds/cr3bp/moon_frame.cpp
-)
+# dispersions, statistics, the parallel runner, resume, shards and merge). It names no mission
+# kind: the kinds (kinds/, the library above this one) register themselves in a registry the
+# caller hands the parser.
 add_library(perilune_campaigns
   campaign.cpp
   dispersion.cpp
@@ -32,11 +11,10 @@ add_library(perilune_campaigns
   grid_refinement.cpp
   progress.cpp
   campaign_runner.cpp
-  ${PERILUNE_KIND_SOURCES}
+  kind_registry.cpp
 )
 target_include_directories(perilune_campaigns PUBLIC ${PROJECT_SOURCE_DIR})
-find_package(Pagmo REQUIRED)
-target_link_libraries(perilune_campaigns PUBLIC perilune_io perilune_models tomlplusplus::tomlplusplus TBB::tbb PRIVATE Pagmo::pagmo)
+target_link_libraries(perilune_campaigns PUBLIC perilune_io perilune_models tomlplusplus::tomlplusplus TBB::tbb)
 target_compile_definitions(perilune_campaigns PRIVATE PERILUNE_VERSION="${PROJECT_VERSION}")
 target_compile_options(perilune_campaigns PRIVATE ${PERILUNE_WARNINGS})
 

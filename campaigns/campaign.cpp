@@ -11,6 +11,7 @@
 
 #include "campaigns/campaign_parser.hpp"
 #include "campaigns/mission_kind.hpp"
+#include "campaigns/kind_registry.hpp"
 #include "campaigns/grid_refinement.hpp"
 #include "campaigns/sensitivity.hpp"
 #include "io/sha256.hpp"
@@ -203,16 +204,18 @@ std::string joined(const std::vector<std::string>& v) {
 }
 
 // Reads [campaign] kind before anything else: the kind decides which sections are valid.
-std::unique_ptr<MissionKind> kind_of(const toml::table& root, const std::string& file) {
-  std::string name = "lunar";
+std::unique_ptr<MissionKind> kind_of(const toml::table& root, const std::string& file, const KindRegistry& kinds) {
+  std::string name = kinds.default_name();
   CampaignParser p0(file);
   if (const toml::node* t = root.get("campaign"); t && t->is_table()) {
     if (const toml::node* n = t->as_table()->get("kind")) {
-      const std::vector<std::string> names = kind_names();
+      const std::vector<std::string> names = kinds.names();
       name = p0.string(*n, "campaign.kind", std::set<std::string>(names.begin(), names.end()));
     }
   }
-  return make_kind(name);
+  std::unique_ptr<MissionKind> kind = kinds.make(name);
+  if (!kind) p0.fail(root.source(), "campaign.kind", "no mission kind is registered under '" + name + "'");
+  return kind;
 }
 
 // The kind's one-value result columns: what sensitivity and refinement may analyse.
@@ -288,14 +291,14 @@ void read_refinement(CampaignParser& p, const toml::node& n, Campaign& c) {
 
 }  // namespace
 
-Campaign parse_campaign(const std::string& text, const std::filesystem::path& name) {
+Campaign parse_campaign(const std::string& text, const std::filesystem::path& name, const KindRegistry& kinds) {
   toml::table root;
   try {
     root = toml::parse(text, name.string());
   } catch (const toml::parse_error& e) {
     CampaignParser(name.string()).fail(e.source(), "", std::string("TOML syntax error: ") + std::string(e.description()));
   }
-  std::unique_ptr<MissionKind> kind = kind_of(root, name.string());
+  std::unique_ptr<MissionKind> kind = kind_of(root, name.string(), kinds);
   const std::vector<NumericKey>& keys = kind->keys();
   CampaignParser p(name.string(), keys);
   Campaign c;
@@ -481,12 +484,12 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& na
   return c;
 }
 
-Campaign load_campaign(const std::filesystem::path& path) {
+Campaign load_campaign(const std::filesystem::path& path, const KindRegistry& kinds) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw CampaignError(path.string() + ": cannot read campaign file");
   std::ostringstream ss;
   ss << in.rdbuf();
-  return parse_campaign(ss.str(), path);
+  return parse_campaign(ss.str(), path, kinds);
 }
 
 }  // namespace perilune::campaigns

@@ -123,7 +123,11 @@ struct Campaign {
   std::size_t trajectory_length() const;
 };
 
-Campaign load_campaign(const std::filesystem::path& path);
-Campaign parse_campaign(const std::string& text, const std::filesystem::path& name_for_errors);
+class KindRegistry;  // campaigns/kind_registry.hpp
+
+// A campaign file parsed, its [campaign] kind looked up in `kinds` (the caller's registry:
+// kinds/registry.hpp has the built-in one); CampaignError names the file, line and key.
+Campaign load_campaign(const std::filesystem::path& path, const KindRegistry& kinds);
+Campaign parse_campaign(const std::string& text, const std::filesystem::path& name_for_errors, const KindRegistry& kinds);
 
 }  // namespace perilune::campaigns

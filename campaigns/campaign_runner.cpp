@@ -50,11 +50,11 @@ int available_cpus() {
 
 double expected_cost(const Campaign& c, const Scenario& s) { return c.kind->relative_cost(c, s); }
 
-Campaign campaign_of_file(const io::RootAttributes& attrs, const fs::path& file) {
+Campaign campaign_of_file(const io::RootAttributes& attrs, const fs::path& file, const KindRegistry& kinds) {
   const std::string toml = attrs.get("campaign_toml");
   if (toml.empty()) throw std::runtime_error(file.string() + ": no campaign_toml attribute (not a Perilune results file?)");
   try {
-    Campaign c = parse_campaign(toml, file.string() + " (campaign_toml)");
+    Campaign c = parse_campaign(toml, file.string() + " (campaign_toml)", kinds);
     if (!attrs.get("campaign_name").empty()) c.name = attrs.get("campaign_name");
     return c;
   } catch (const CampaignError& e) {
@@ -552,11 +552,11 @@ RunSummary run_campaign(const Campaign& c, const KindModels& m, const RunOptions
   return sum;
 }
 
-std::size_t merge_results(const fs::path& out, const std::vector<fs::path>& shards, bool overwrite) {
+std::size_t merge_results(const fs::path& out, const std::vector<fs::path>& shards, bool overwrite, const KindRegistry& kinds) {
   if (shards.empty()) throw RunRefused("merge needs at least one shard file");
   if (fs::exists(out) && !overwrite) throw RunRefused(out.string() + " exists; pass --overwrite to replace it");
   const io::RootAttributes first = io::read_root_attributes(shards.front());
-  const Campaign c = campaign_of_file(first, shards.front());
+  const Campaign c = campaign_of_file(first, shards.front(), kinds);
   io::ResultsLayout layout = make_layout(c, nullptr);
   const io::ResultSchema& schema = layout.schema;
   std::vector<std::unique_ptr<io::ResultsReader>> readers;

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "campaigns/campaign.hpp"
+#include "campaigns/kind_registry.hpp"
 #include "campaigns/mission_kind.hpp"
 #include "campaigns/progress.hpp"
 #include "io/results_file.hpp"
@@ -120,7 +121,7 @@ std::vector<std::size_t> shard_samples(const Campaign& c, int k, int n);
 // The root attributes, /inputs and fixed groups (/tuning) are taken from the first shard,
 // as written (tuned weights and surrogate descriptions included), not rebuilt.
 std::size_t merge_results(const std::filesystem::path& out, const std::vector<std::filesystem::path>& shards,
-                          bool overwrite);
+                          bool overwrite, const KindRegistry& kinds);
 
 // CPUs this process may run on (affinity mask and cgroup CPU quota).
 int available_cpus();
@@ -129,6 +130,6 @@ int available_cpus();
 double expected_cost(const Campaign& c, const Scenario& s);
 
 // The campaign a results file was written from (its campaign_toml, parsed), for readers.
-Campaign campaign_of_file(const io::RootAttributes& attrs, const std::filesystem::path& file);
+Campaign campaign_of_file(const io::RootAttributes& attrs, const std::filesystem::path& file, const KindRegistry& kinds);
 
 }  // namespace perilune::campaigns

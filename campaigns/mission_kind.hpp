@@ -5,8 +5,9 @@
 // per sample (fly); inside fly the kind runs its own propagation with its own compile-time
 // state dimension, so no dispatch reaches the right-hand side.
 //
-// Adding a kind: kinds/<name>/ with a class deriving from MissionKind, one line in
-// kinds/registry.cpp, its sources in campaigns/CMakeLists.txt (docs/architecture.md).
+// Adding a kind: kinds/<name>/ with a class deriving from MissionKind that registers itself
+// (PERILUNE_REGISTER_KIND, kinds/registry.hpp) and a CMakeLists.txt adding its sources, plus one
+// add_subdirectory line in kinds/CMakeLists.txt (docs/architecture.md).
 #include <atomic>
 #include <functional>
 #include <iosfwd>
@@ -106,12 +107,5 @@ class MissionKind {
   virtual io::SampleRow fly(const Campaign& c, const KindModels& m, const Scenario& s, std::size_t index,
                             const std::atomic<bool>* cancel, bool trajectories) const = 0;
 };
-
-// kinds/registry.cpp: a fresh kind by name (nullptr when unknown), and the known names.
-std::unique_ptr<MissionKind> make_kind(const std::string& name);
-std::vector<std::string> kind_names();
-// Adds a kind by name (before any campaign is parsed; not thread-safe): tests register
-// analytic kinds this way so they run through the same engine as the built-in ones.
-void register_kind(const std::string& name, std::function<std::unique_ptr<MissionKind>()> make);
 
 }  // namespace perilune::campaigns

@@ -1,7 +1,7 @@
 # libFuzzer harnesses (configure preset "fuzz": clang, AddressSanitizer + UBSan), run by
 # scripts/fuzz for a bounded time from a seed corpus. Not part of CI.
 add_executable(fuzz_campaign fuzz_campaign.cpp)
-target_link_libraries(fuzz_campaign PRIVATE perilune_campaigns)
+target_link_libraries(fuzz_campaign PRIVATE perilune_kinds)
 target_link_options(fuzz_campaign PRIVATE -fsanitize=fuzzer)
 foreach(ext cof sha gfc)
   add_executable(fuzz_gravity_${ext} fuzz_gravity.cpp)

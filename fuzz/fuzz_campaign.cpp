@@ -5,13 +5,14 @@
 #include <cstdint>
 #include <string>
 
+#include "kinds/registry.hpp"
 #include "campaigns/campaign.hpp"
 #include "campaigns/mission_kind.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    const perilune::campaigns::Campaign c = perilune::campaigns::parse_campaign(text, "fuzz.toml");
+    const perilune::campaigns::Campaign c = perilune::kinds::parse_campaign(text, "fuzz.toml");
     const auto schema = c.kind->schema(c);
     const std::size_t n = c.sample_count();
     for (std::size_t k : {std::size_t{0}, n / 2, n - 1}) {

@@ -1,37 +1,26 @@
-// The mission kinds this build knows, by the name [campaign] kind gives. A new kind adds
-// its one line here. Kinds registered at run time (register_kind: the tests' analytic
-// functions) come after the built-in ones.
-#include "campaigns/mission_kind.hpp"
-#include "kinds/cr3bp/cr3bp_kind.hpp"
-#include "kinds/hill/hill_kind.hpp"
-#include "kinds/lunar/lunar_kind.hpp"
+#include "kinds/registry.hpp"
 
-namespace perilune::campaigns {
+#include "campaigns/campaign_runner.hpp"
 
-namespace {
-std::vector<std::pair<std::string, std::function<std::unique_ptr<MissionKind>()>>>& registered() {
-  static std::vector<std::pair<std::string, std::function<std::unique_ptr<MissionKind>()>>> r;
+namespace perilune::kinds {
+
+campaigns::KindRegistry& registry() {
+  static campaigns::KindRegistry r = [] {
+    campaigns::KindRegistry k;
+    k.set_default("lunar");  // ../shared/spec/interface.md: a campaign without [campaign] kind is lunar
+    return k;
+  }();
   return r;
 }
-}  // namespace
 
-void register_kind(const std::string& name, std::function<std::unique_ptr<MissionKind>()> make) {
-  registered().emplace_back(name, std::move(make));
+campaigns::Campaign parse_campaign(const std::string& text, const std::filesystem::path& name_for_errors) {
+  return campaigns::parse_campaign(text, name_for_errors, registry());
 }
 
-std::unique_ptr<MissionKind> make_kind(const std::string& name) {
-  for (const auto& [n, make] : registered())
-    if (n == name) return make();
-  if (name == "lunar") return std::make_unique<lunar::LunarKind>();
-  if (name == "cr3bp") return std::make_unique<cr3bp::Cr3bpKind>();
-  if (name == "hill") return std::make_unique<hill::HillKind>();
-  return nullptr;
+campaigns::Campaign load_campaign(const std::filesystem::path& path) { return campaigns::load_campaign(path, registry()); }
+
+campaigns::Campaign campaign_of_file(const io::RootAttributes& attrs, const std::filesystem::path& file) {
+  return campaigns::campaign_of_file(attrs, file, registry());
 }
 
-std::vector<std::string> kind_names() {
-  std::vector<std::string> names = {"lunar", "cr3bp", "hill"};
-  for (const auto& [n, make] : registered()) names.push_back(n);
-  return names;
-}
-
-}  // namespace perilune::campaigns
+}  // namespace perilune::kinds

@@ -5,7 +5,7 @@ find_package(Boost REQUIRED)
 # Every test binary gets the repository root so it can find presets and the data path.
 function(perilune_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE perilune_campaigns GTest::gtest_main ${GeographicLib_LIBRARIES})
+  target_link_libraries(${name} PRIVATE perilune_kinds GTest::gtest_main ${GeographicLib_LIBRARIES})
   target_include_directories(${name} PRIVATE ${GeographicLib_INCLUDE_DIRS} ${Boost_INCLUDE_DIRS})
   target_compile_definitions(${name} PRIVATE PERILUNE_SOURCE_ROOT="${PERILUNE_SOURCE_ROOT}"
     PERILUNE_BINARY="$<TARGET_FILE:perilune>")

@@ -8,6 +8,7 @@
 #include <set>
 #include <thread>
 
+#include "kinds/registry.hpp"
 #include "campaigns/campaign.hpp"
 #include "campaigns/statistics.hpp"
 #include "io/results_file.hpp"
@@ -71,8 +72,8 @@ std::size_t final_rows(const fs::path& p) {
 
 TEST(Dispersion, DrawsDependOnlyOnSeedKeyAndSample) {
   const std::string base = "[campaign]\nseed = 5\n[dispersion]\nsamples_per_point = 64\nsampler = \"random\"\n";
-  const auto one = campaigns::parse_campaign(base + "\"orbit.a_km\" = { normal = 0.1 }\n", "a.toml");
-  const auto two = campaigns::parse_campaign(
+  const auto one = kinds::parse_campaign(base + "\"orbit.a_km\" = { normal = 0.1 }\n", "a.toml");
+  const auto two = kinds::parse_campaign(
       base + "\"spacecraft.thrust_mN\" = { normal_pct = 2.0 }\n\"orbit.a_km\" = { normal = 0.1 }\n", "b.toml");
   ASSERT_EQ(one.sample_count(), 64u);
   double mean = 0;
@@ -81,13 +82,13 @@ TEST(Dispersion, DrawsDependOnlyOnSeedKeyAndSample) {
     mean += one.value(one.sample(k), "orbit.a_km") - 1788.0;
   }
   EXPECT_LT(std::abs(mean / 64), 4 * 0.1 / 8);  // 4 sigma of the mean
-  const auto seed2 = campaigns::parse_campaign("[campaign]\nseed = 6\n[dispersion]\nsamples_per_point = 64\n\"orbit.a_km\" = { normal = 0.1 }\n", "c.toml");
+  const auto seed2 = kinds::parse_campaign("[campaign]\nseed = 6\n[dispersion]\nsamples_per_point = 64\n\"orbit.a_km\" = { normal = 0.1 }\n", "c.toml");
   EXPECT_NE(one.value(one.sample(0), "orbit.a_km"), seed2.value(seed2.sample(0), "orbit.a_km"));
 }
 
 TEST(Dispersion, LatinHypercubeAndSobolFillStrata) {
   for (const char* sampler : {"lhs", "sobol"}) {
-    const auto c = campaigns::parse_campaign(std::string("[dispersion]\nsamples_per_point = 32\nsampler = \"") + sampler +
+    const auto c = kinds::parse_campaign(std::string("[dispersion]\nsamples_per_point = 32\nsampler = \"") + sampler +
                                                  "\"\n\"orbit.i_deg\" = { uniform = [0.0, 32.0] }\n",
                                              "s.toml");
     std::set<int> strata;

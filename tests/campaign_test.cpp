@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "kinds/registry.hpp"
 #include "campaigns/campaign.hpp"
 #include "campaigns/progress.hpp"
 #include "kinds/lunar/lunar_models.hpp"
@@ -11,6 +12,8 @@
 #include "test_support.hpp"
 
 using namespace perilune::campaigns;
+using perilune::kinds::load_campaign;
+using perilune::kinds::parse_campaign;
 
 namespace {
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "kinds/registry.hpp"
 #include "campaigns/campaign.hpp"
 #include "process_support.hpp"
 #include "test_support.hpp"
@@ -57,7 +58,7 @@ TEST(CoverageCampaign, SwathOfAFlownOrbitGrowsAndHalvesWithOneDirection) {
 TEST(CoverageCampaign, BadKeysAreNamed) {
   auto error_of = [](const std::string& coverage) {
     try {
-      campaigns::parse_campaign("[gravity]\ndegree = 8\n[coverage]\n" + coverage, "cov.toml");
+      kinds::parse_campaign("[gravity]\ndegree = 8\n[coverage]\n" + coverage, "cov.toml");
     } catch (const campaigns::CampaignError& e) {
       return std::string(e.what());
     }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "kinds/registry.hpp"
 #include "campaigns/campaign.hpp"
 #include "engine/propagator.hpp"
 #include "engine/rk_tableaus.hpp"
@@ -249,7 +250,7 @@ TEST(Cr3bp, RunRefinesPeriodicOrbitsWhenAsked) {
   EXPECT_EQ(x0_of(dir / "a.h5"), by_command);
 
   try {
-    campaigns::parse_campaign("[campaign]\nkind = \"cr3bp\"\n[initial]\nmode = \"state\"\nx = 0.9\nvy = 0.1\n"
+    kinds::parse_campaign("[campaign]\nkind = \"cr3bp\"\n[initial]\nmode = \"state\"\nx = 0.9\nvy = 0.1\n"
                               "[analysis]\nperiodic_orbits = true\n",
                               "state.toml");
     FAIL() << "periodic_orbits accepted without a Poincare map";

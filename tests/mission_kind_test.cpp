@@ -11,6 +11,7 @@
 #include <sstream>
 #include <type_traits>
 
+#include "kinds/registry.hpp"
 #include "campaigns/campaign.hpp"
 #include "campaigns/campaign_runner.hpp"
 #include "campaigns/mission_kind.hpp"
@@ -61,8 +62,8 @@ std::string two_body_deadband_campaign(const std::string& campaign, const std::s
 }  // namespace
 
 TEST(MissionKind, RegistryKnowsLunarAndEveryKindHasTheHorizonKey) {
-  for (const std::string& name : campaigns::kind_names()) {
-    const auto k = campaigns::make_kind(name);
+  for (const std::string& name : kinds::registry().names()) {
+    const auto k = kinds::registry().make(name);
     ASSERT_NE(k, nullptr) << name;
     EXPECT_EQ(k->name(), name);
     bool horizon = false;
@@ -73,12 +74,12 @@ TEST(MissionKind, RegistryKnowsLunarAndEveryKindHasTheHorizonKey) {
     }
     EXPECT_TRUE(horizon) << name;
   }
-  EXPECT_EQ(campaigns::make_kind("no-such-kind"), nullptr);
+  EXPECT_EQ(kinds::registry().make("no-such-kind"), nullptr);
   // [campaign] kind defaults to lunar; an unknown one names the valid ones.
-  EXPECT_EQ(campaigns::parse_campaign("", "k.toml").kind->name(), "lunar");
-  EXPECT_EQ(campaigns::parse_campaign("[campaign]\nkind = \"lunar\"\n", "k.toml").kind->name(), "lunar");
+  EXPECT_EQ(kinds::parse_campaign("", "k.toml").kind->name(), "lunar");
+  EXPECT_EQ(kinds::parse_campaign("[campaign]\nkind = \"lunar\"\n", "k.toml").kind->name(), "lunar");
   try {
-    campaigns::parse_campaign("[campaign]\nkind = \"mars\"\n", "k.toml");
+    kinds::parse_campaign("[campaign]\nkind = \"mars\"\n", "k.toml");
     FAIL();
   } catch (const campaigns::CampaignError& e) {
     EXPECT_NE(std::string(e.what()).find("k.toml:2: key 'campaign.kind'"), std::string::npos) << e.what();
@@ -87,7 +88,7 @@ TEST(MissionKind, RegistryKnowsLunarAndEveryKindHasTheHorizonKey) {
 }
 
 TEST(MissionKind, LunarColumnTableIsConsistent) {
-  const campaigns::Campaign c = campaigns::parse_campaign("[output]\naltitude_histogram_km = { start = 30.0, stop = 60.0, step = 5.0 }\n", "t.toml");
+  const campaigns::Campaign c = kinds::parse_campaign("[output]\naltitude_histogram_km = { start = 30.0, stop = 60.0, step = 5.0 }\n", "t.toml");
   const io::ResultSchema s = c.kind->schema(c);
   std::set<std::string> names;
   for (const auto& col : s.columns) {
@@ -114,7 +115,7 @@ TEST(MissionKind, DispersedHorizonSizesTrajectoriesAndSurvival) {
   const fs::path c = write(dir, "h.toml",
                            "[campaign]\nseed = 4\nmax_days = 0.5\n[gravity]\ndegree = 4\n[dispersion]\nsamples_per_point = 4\n"
                            "\"campaign.max_days\" = { uniform = [0.0, 0.5] }\n[output]\ntrajectory_step_min = 60.0\n");
-  const campaigns::Campaign parsed = campaigns::load_campaign(c);
+  const campaigns::Campaign parsed = kinds::load_campaign(c);
   double longest = 0;
   for (std::size_t k = 0; k < parsed.sample_count(); ++k) longest = std::max(longest, parsed.value(parsed.sample(k), "campaign.max_days"));
   ASSERT_GT(longest, 0.6);
@@ -189,7 +190,7 @@ TEST(MissionKind, ReadersReleaseEveryHandleOnErrors) {
     }
     return p;
   };
-  const campaigns::Campaign c = campaigns::parse_campaign("", "x.toml");
+  const campaigns::Campaign c = kinds::parse_campaign("", "x.toml");
   const io::ResultSchema schema = c.kind->schema(c);
   for (const fs::path& p : {make("bad-count.h5", "oops"), make("no-results.h5", "3")}) {
     EXPECT_THROW(io::read_results(p, schema, true), std::runtime_error) << p;
@@ -221,8 +222,8 @@ TEST(MissionKind, NegativeThreadCountNamesTheValidRange) {
 TEST(MissionKind, SurfaceCheckFollowsTheRadiusConstant) {
   const double R = models::constants::kRadiusMoon;
   auto text = [](double a) { return "[orbit]\ne = 0.0\na_km = " + std::to_string(a) + "\n"; };
-  EXPECT_NO_THROW(campaigns::parse_campaign(text(R + 0.01), "r.toml"));
-  EXPECT_THROW(campaigns::parse_campaign(text(R), "r.toml"), campaigns::CampaignError);
+  EXPECT_NO_THROW(kinds::parse_campaign(text(R + 0.01), "r.toml"));
+  EXPECT_THROW(kinds::parse_campaign(text(R), "r.toml"), campaigns::CampaignError);
 }
 
 // A file of format 1 (tests/fixtures/format1-small.h5, written by the previous main) still reads,

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "kinds/registry.hpp"
 #include "campaigns/campaign.hpp"
 #include "campaigns/campaign_parser.hpp"
 #include "campaigns/campaign_runner.hpp"
@@ -62,7 +63,7 @@ class IshigamiKind final : public campaigns::MissionKind {
   }
 };
 
-const bool kRegistered = (campaigns::register_kind("ishigami", [] { return std::make_unique<IshigamiKind>(); }), true);
+const bool kRegistered = (kinds::registry().add("ishigami", [] { return std::make_unique<IshigamiKind>(); }), true);
 
 // Analytic indices (Sobol' & Levitan 1999; Saltelli et al. 2010, sec. 4): a = 7, b = 0.1.
 struct Truth {
@@ -87,7 +88,7 @@ std::string ishigami_campaign(const std::string& sampler, int n) {
 
 io::SensitivityContents run_ishigami(const std::string& sampler, int n, const std::string& tag) {
   const fs::path dir = perilune::testing::temp_dir("sobol-" + tag);
-  const campaigns::Campaign c = campaigns::parse_campaign(ishigami_campaign(sampler, n), dir / "ishigami.toml");
+  const campaigns::Campaign c = kinds::parse_campaign(ishigami_campaign(sampler, n), dir / "ishigami.toml");
   const auto models = c.kind->build_models(c, io::DataPath(), true);
   campaigns::RunOptions o;
   o.out = dir / "ishigami.h5";
@@ -104,7 +105,7 @@ io::SensitivityContents run_ishigami(const std::string& sampler, int n, const st
 TEST(Sensitivity, SaltelliDesignSwapsOneColumnFromB) {
   ASSERT_TRUE(kRegistered);
   const int N = 16;
-  const campaigns::Campaign c = campaigns::parse_campaign(ishigami_campaign("random", N), "design.toml");
+  const campaigns::Campaign c = kinds::parse_campaign(ishigami_campaign("random", N), "design.toml");
   ASSERT_EQ(c.sample_count(), static_cast<std::size_t>(N * 5));
   ASSERT_EQ(c.sensitivity.base_samples, static_cast<std::size_t>(N));
   for (int r = 0; r < N; ++r) {
@@ -119,16 +120,16 @@ TEST(Sensitivity, SaltelliDesignSwapsOneColumnFromB) {
   // A is the plain dispersion of the same keys: turning sensitivity on adds B and the A_B^(i).
   std::string plain = ishigami_campaign("random", N);
   plain = plain.substr(0, plain.find("[statistics]"));
-  const campaigns::Campaign p = campaigns::parse_campaign(plain, "plain.toml");
+  const campaigns::Campaign p = kinds::parse_campaign(plain, "plain.toml");
   for (int r = 0; r < N; ++r) EXPECT_EQ(p.sample(r).values, c.sample(r).values);
 }
 
 TEST(Sensitivity, RefusesWithoutDispersedInputs) {
   ASSERT_TRUE(kRegistered);
-  EXPECT_THROW(campaigns::parse_campaign("[campaign]\nkind = \"ishigami\"\n[statistics]\nsensitivity = \"sobol\"\n", "x.toml"),
+  EXPECT_THROW(kinds::parse_campaign("[campaign]\nkind = \"ishigami\"\n[statistics]\nsensitivity = \"sobol\"\n", "x.toml"),
                campaigns::CampaignError);
   try {
-    campaigns::parse_campaign(ishigami_campaign("random", 8) + "sensitivity_columns = [\"z\"]\n", "cols.toml");
+    kinds::parse_campaign(ishigami_campaign("random", 8) + "sensitivity_columns = [\"z\"]\n", "cols.toml");
     FAIL() << "an unknown column was accepted";
   } catch (const campaigns::CampaignError& e) {
     EXPECT_NE(std::string(e.what()).find("statistics.sensitivity_columns"), std::string::npos) << e.what();

@@ -10,6 +10,7 @@
 
 #include <cstring>
 
+#include "kinds/registry.hpp"
 #include "campaigns/campaign_runner.hpp"
 #include "campaigns/row_source.hpp"
 #include "campaigns/statistics.hpp"
@@ -47,7 +48,7 @@ TEST(StreamedStatistics, EqualTheInMemoryOnesBitForBit) {
   const fs::path preset = perilune::testing::source_root() / "campaigns/presets/sensitivity-quick.toml";
   const int rc = perilune::testing::run_perilune({"run", preset, "--out", file, "--threads", "2"}).exit_status;
   ASSERT_TRUE(rc == 0 || rc == 3) << rc;
-  const campaigns::Campaign c = campaigns::campaign_of_file(io::read_root_attributes(file), file);
+  const campaigns::Campaign c = kinds::campaign_of_file(io::read_root_attributes(file), file);
   const io::ResultSchema schema = c.kind->schema(c);
   const io::ResultsContents contents = io::read_results(file, schema, false);
   const auto in_memory = campaigns::compute_statistics(c, schema, contents.rows);

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <thread>
 
+#include "kinds/registry.hpp"
 #include "campaigns/campaign.hpp"
 #include "kinds/lunar/lunar_models.hpp"
 #include "engine/propagator.hpp"
@@ -258,7 +259,7 @@ TEST(GravitySurrogate, UnwritableCacheFallsBackWithOneWarning) {
 }
 
 TEST(GravitySurrogate, OneDayPropagationStaysWithinOneMetre) {
-  const campaigns::Campaign c = campaigns::parse_campaign(
+  const campaigns::Campaign c = kinds::parse_campaign(
       "[campaign]\nmax_days = 1.1\n[orbit]\na_km = 1788.0\ne = 0.001\ni_deg = 27.0\nraan_deg = 240.0\n[gravity]\ndegree = 40\n",
       "surrogate-test.toml");
   const lunar::LunarModels m(c, io::DataPath());
@@ -281,20 +282,20 @@ TEST(GravitySurrogate, OneDayPropagationStaysWithinOneMetre) {
 }
 
 TEST(GravitySurrogate, CampaignKeysAndErrors) {
-  const auto c = campaigns::parse_campaign(
+  const auto c = kinds::parse_campaign(
       "[gravity]\ndegree = 20\nsurrogate = \"grid\"\nsurrogate_altitude_km = [30.0, 70.0]\nsurrogate_cache = \"/tmp/x\"\n", "k.toml");
   EXPECT_EQ(lunar::lunar_settings(c).surrogate, "grid");
   ASSERT_TRUE(lunar::lunar_settings(c).surrogate_altitude_km.has_value());
   EXPECT_EQ((*lunar::lunar_settings(c).surrogate_altitude_km)[1], 70.0);
   EXPECT_EQ(lunar::lunar_settings(c).surrogate_cache, "/tmp/x");
   try {
-    campaigns::parse_campaign("[gravity]\nsurrogate = \"chebyshev\"\n", "bad.toml");
+    kinds::parse_campaign("[gravity]\nsurrogate = \"chebyshev\"\n", "bad.toml");
     FAIL();
   } catch (const campaigns::CampaignError& e) {
     EXPECT_NE(std::string(e.what()).find("bad.toml:2: key 'gravity.surrogate'"), std::string::npos) << e.what();
   }
   try {
-    campaigns::parse_campaign("[gravity]\nsurrogate_altitude_km = [70.0, 30.0]\n", "bad2.toml");
+    kinds::parse_campaign("[gravity]\nsurrogate_altitude_km = [70.0, 30.0]\n", "bad2.toml");
     FAIL();
   } catch (const campaigns::CampaignError& e) {
     EXPECT_NE(std::string(e.what()).find("bad2.toml:2: key 'gravity.surrogate_altitude_km'"), std::string::npos) << e.what();
@@ -303,7 +304,7 @@ TEST(GravitySurrogate, CampaignKeysAndErrors) {
 
 TEST(GravitySurrogate, ValidateDescribesTheBuildWithoutBuilding) {
   const auto dir = perilune::testing::temp_dir("surrogate-plan");
-  const auto c = campaigns::parse_campaign(
+  const auto c = kinds::parse_campaign(
       "[gravity]\ndegree = 165\nsurrogate = \"grid\"\nsurrogate_cache = \"" + dir.string() + "\"\n", "plan.toml");
   const lunar::LunarModels m(c, io::DataPath(), /*build_surrogates=*/false);
   ASSERT_EQ(m.notes.size(), 1u);

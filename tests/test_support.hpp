@@ -7,6 +7,7 @@
 #include <cmath>
 #include <vector>
 
+#include "kinds/registry.hpp"
 #include "campaigns/campaign.hpp"
 #include "campaigns/campaign_runner.hpp"
 #include "kinds/lunar/lunar_flight.hpp"
@@ -32,7 +33,7 @@ inline lunar::LunarOutcome fly_maintained_6_days(const std::string& integrator_l
       "[campaign]\nmax_days = 6.0\n[orbit]\na_km = 1788.0\ne = 0.0005\ni_deg = 3.0\nraan_deg = 240.0\n"
       "[gravity]\ndegree = 30\n[spacecraft]\nthrust_mN = 20.0\n[control]\nlaw = \"liu2022\"\n"
       "[output]\ntrajectory_step_min = 0\n[integrator]\n" + integrator_lines;
-  const campaigns::Campaign c = campaigns::parse_campaign(text, "maintained-6-days.toml");
+  const campaigns::Campaign c = kinds::parse_campaign(text, "maintained-6-days.toml");
   const lunar::LunarModels m(c, io::DataPath());
   return lunar::fly_sample(c, m, 0);
 }
@@ -72,7 +73,7 @@ struct FileContents {
 };
 inline FileContents read_file(const std::filesystem::path& p, bool trajectories = true) {
   const io::RootAttributes attrs = io::read_root_attributes(p);
-  const campaigns::Campaign c = campaigns::campaign_of_file(attrs, p);
+  const campaigns::Campaign c = kinds::campaign_of_file(attrs, p);
   FileContents f;
   f.schema = c.kind->schema(c);
   f.contents = io::read_results(p, f.schema, trajectories);

@@ -8,6 +8,7 @@
 #include <complex>
 #include <fstream>
 
+#include "kinds/registry.hpp"
 #include "campaigns/campaign.hpp"
 #include "io/gravity_readers.hpp"
 #include "kinds/lunar/lunar_models.hpp"
@@ -83,7 +84,7 @@ weights = "optimize"
 [tuning]
 budget = 4
 )";
-  const campaigns::Campaign c = campaigns::parse_campaign(text, "auto.toml");
+  const campaigns::Campaign c = kinds::parse_campaign(text, "auto.toml");
   ASSERT_TRUE(lunar::lunar_settings(c).tuning.horizon_auto);
   const lunar::LunarModels m(c, io::DataPath());
   const lunar::LunarInputs s = lunar::lunar_inputs(c.base);
@@ -93,12 +94,12 @@ budget = 4
   // A number overrides the rule; anything else is refused with the key and what is valid.
   std::string fixed = text;
   fixed += "horizon_days = 12.5\n";
-  const campaigns::Campaign cf = campaigns::parse_campaign(fixed, "fixed.toml");
+  const campaigns::Campaign cf = kinds::parse_campaign(fixed, "fixed.toml");
   EXPECT_EQ(lunar::tuning_horizon_days(cf, m, s), 12.5);
   std::string bad = text;
   bad += "horizon_days = \"long\"\n";
   try {
-    (void)campaigns::parse_campaign(bad, "bad.toml");
+    (void)kinds::parse_campaign(bad, "bad.toml");
     FAIL() << "accepted horizon_days = \"long\"";
   } catch (const campaigns::CampaignError& e) {
     EXPECT_NE(std::string(e.what()).find("tuning.horizon_days"), std::string::npos) << e.what();

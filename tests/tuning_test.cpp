@@ -4,6 +4,7 @@
 
 #include <fstream>
 
+#include "kinds/registry.hpp"
 #include "campaigns/campaign.hpp"
 #include "kinds/lunar/lunar_models.hpp"
 #include "kinds/lunar/tuning.hpp"
@@ -39,7 +40,7 @@ trajectory_step_min = 0.0
 }  // namespace
 
 TEST(Tuning, NeverWorseThanStartAndReproducible) {
-  const campaigns::Campaign c = campaigns::parse_campaign(kCheap, "cheap.toml");
+  const campaigns::Campaign c = kinds::parse_campaign(kCheap, "cheap.toml");
   const lunar::LunarModels m(c, io::DataPath());
   const auto a = lunar::tune_sample(c, m, 0, 2);
   ASSERT_GE(a.history.size(), 12u);
@@ -64,7 +65,7 @@ TEST(Tuning, RunWithOptimizeRecordsTunedWeightsAndHistory) {
     if (d.group == "tuning" && d.name == "horizon_days") horizon_recorded = d.values == std::vector<double>{1.5};
   EXPECT_TRUE(horizon_recorded);
   ASSERT_EQ(perilune::testing::run_perilune({"tune", dir / "c.toml", "--out", dir / "tuned.toml"}).exit_status, 0);
-  const campaigns::Campaign tuned = campaigns::load_campaign(dir / "tuned.toml");
+  const campaigns::Campaign tuned = kinds::load_campaign(dir / "tuned.toml");
   ASSERT_TRUE(lunar::lunar_settings(tuned).weights_given);
   EXPECT_FALSE(lunar::lunar_settings(tuned).tuning.enabled);
   // The run's weights are the ones `perilune tune` writes.

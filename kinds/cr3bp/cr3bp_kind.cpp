@@ -1,5 +1,7 @@
 #include "kinds/cr3bp/cr3bp_kind.hpp"
 
+#include "kinds/registry.hpp"
+
 #include <cmath>
 #include <ostream>
 #include <sstream>
@@ -291,3 +293,6 @@ io::SampleRow Cr3bpKind::fly(const Campaign& c, const campaigns::KindModels&, co
 }
 
 }  // namespace perilune::cr3bp
+
+// Registers the kind under [campaign] kind = "cr3bp" (kinds/registry.hpp).
+PERILUNE_REGISTER_KIND(registered_cr3bp_kind, "cr3bp", perilune::cr3bp::Cr3bpKind)

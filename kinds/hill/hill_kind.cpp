@@ -1,5 +1,7 @@
 #include "kinds/hill/hill_kind.hpp"
 
+#include "kinds/registry.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -313,3 +315,6 @@ io::SampleRow HillKind::fly(const Campaign& c, const campaigns::KindModels& km, 
 }
 
 }  // namespace perilune::hill
+
+// Registers the kind under [campaign] kind = "hill" (kinds/registry.hpp).
+PERILUNE_REGISTER_KIND(registered_hill_kind, "hill", perilune::hill::HillKind)

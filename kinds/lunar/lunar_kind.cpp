@@ -1,5 +1,7 @@
 #include "kinds/lunar/lunar_kind.hpp"
 
+#include "kinds/registry.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <ostream>
@@ -410,3 +412,6 @@ io::SampleRow LunarKind::fly(const Campaign& c, const campaigns::KindModels& m, 
 }
 
 }  // namespace perilune::lunar
+
+// Registers the kind under [campaign] kind = "lunar" (kinds/registry.hpp).
+PERILUNE_REGISTER_KIND(registered_lunar_kind, "lunar", perilune::lunar::LunarKind)
