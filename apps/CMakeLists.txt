@@ -1,7 +1,9 @@
 # The command line: thin, parses arguments and calls the campaign library.
 # GeographicLib is linked only for `perilune bench`, which times it beside Perilune's kernel.
 find_package(GeographicLib REQUIRED)
-add_executable(perilune perilune.cpp mpi_run.cpp summary_printer.cpp columns_printer.cpp cr3bp_commands.cpp frozen_command.cpp bench_command.cpp fma_peak.cpp)
+add_executable(perilune perilune.cpp command.cpp exit_status.cpp run_command.cpp validate_command.cpp tune_command.cpp
+               merge_command.cpp summary_command.cpp columns_printer.cpp cr3bp_commands.cpp frozen_command.cpp bench_command.cpp
+               fma_peak.cpp)
 target_link_libraries(perilune PRIVATE perilune_kinds CLI11::CLI11 ${GeographicLib_LIBRARIES})
 target_include_directories(perilune PRIVATE ${GeographicLib_INCLUDE_DIRS})
 target_compile_options(perilune PRIVATE ${PERILUNE_WARNINGS})

@@ -1,4 +1,10 @@
 #include "apps/bench_command.hpp"
+
+#include <iostream>
+#include <memory>
+
+#include "apps/command.hpp"
+#include "kinds/registry.hpp"
 #include "apps/fma_peak.hpp"
 
 #include <GeographicLib/SphericalHarmonic.hpp>
@@ -390,6 +396,24 @@ int run_bench(bool quick, const std::string& json_path, const io::DataPath& data
     out << "wrote " << json_path << "\n";
   }
   return 0;
+}
+
+}  // namespace perilune::apps
+
+namespace perilune::apps {
+
+Subcommand add_bench_command(CLI::App& app, const CommandContext&) {
+  struct Args {
+    bool quick = false;
+    std::string json, data_dir;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "bench", "measure this machine's throughput (gravity vs GeographicLib, days per core-second, parallel efficiency)");
+  cmd->add_flag("--quick", a->quick, "a short run (about a minute)");
+  cmd->add_option("--json", a->json, "also write the figures as JSON");
+  add_data_dir_option(cmd, a->data_dir);
+  return {cmd, [a] { return run_bench(a->quick, a->json, data_path(a->data_dir), std::cout); }};
 }
 
 }  // namespace perilune::apps

@@ -1,5 +1,11 @@
 #include "apps/columns_printer.hpp"
 
+#include <iostream>
+#include <memory>
+
+#include "apps/command.hpp"
+#include "kinds/registry.hpp"
+
 #include <ostream>
 
 #include "campaigns/mission_kind.hpp"
@@ -37,6 +43,30 @@ void print_columns(const campaigns::Campaign& c, std::ostream& out) {
   for (const io::TrajectoryVariable& v : s.trajectory) out << "| `" << v.name << "` | " << v.units << " | " << v.description << " |\n";
   out << "\nValues of `/results/stop_event`:\n\n| stop_event | meaning |\n|---|---|\n";
   for (const auto& [e, what] : s.stop_events) out << "| `" << e << "` | " << what << " |\n";
+}
+
+}  // namespace perilune::apps
+
+namespace perilune::apps {
+
+Subcommand add_columns_command(CLI::App& app, const CommandContext&) {
+  struct Args {
+    std::string campaign, kind;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* cmd =
+      app.add_subcommand("columns", "print a mission kind's result columns, trajectory variables and stop events (Markdown)");
+  auto* file = cmd->add_option("campaign", a->campaign, "campaign file whose kind (and histogram) to describe");
+  cmd->add_option("--kind", a->kind, "a kind by name instead (default layout)")->excludes(file);
+  return {cmd, [a] {
+            const campaigns::Campaign c =
+                a->campaign.empty()
+                    ? kinds::parse_campaign("[campaign]\nkind = \"" + (a->kind.empty() ? kinds::registry().default_name() : a->kind) + "\"\n",
+                                            "--kind")
+                    : kinds::load_campaign(a->campaign);
+            print_columns(c, std::cout);
+            return 0;
+          }};
 }
 
 }  // namespace perilune::apps

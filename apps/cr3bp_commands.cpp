@@ -1,5 +1,10 @@
 #include "apps/cr3bp_commands.hpp"
 
+#include <iostream>
+#include <memory>
+
+#include "apps/command.hpp"
+
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
@@ -71,6 +76,37 @@ int run_periodic(const std::filesystem::path& map, double tolerance, double miss
   cr3bp::write_periodic_orbits(map, orbits);
   out << "wrote /periodic_orbits (" << orbits.size() << " rows) into " << map.string() << "\n";
   return 0;
+}
+
+}  // namespace perilune::apps
+
+namespace perilune::apps {
+
+Subcommand add_equilibria_command(CLI::App& app, const CommandContext&) {
+  auto eq = std::make_shared<EquilibriaOptions>();
+  CLI::App* cmd = app.add_subcommand("equilibria", "cr3bp: equilibria with thrust, gateway Jacobi values, and the angles where gateways open");
+  cmd->add_option("--mu", eq->mu, "mass ratio (default the study's 0.0121550991)")->check(CLI::Range(1e-9, 0.5));
+  cmd->add_option("--a-lt", eq->a_lt, "thrust acceleration, DU/TU^2 (default 0.07)")->check(CLI::Range(0.0, 10.0));
+  cmd->add_option("--alpha-deg", eq->alpha_deg, "in-plane thrust angle, degrees (default 70)")->check(CLI::Range(-720.0, 720.0));
+  cmd->add_option("--beta-deg", eq->beta_deg, "out-of-plane angle, degrees (default 0)")->check(CLI::Range(-90.0, 90.0));
+  cmd->add_option("--json", eq->json, "also write the equilibria as JSON");
+  return {cmd, [eq] {
+            print_equilibria(*eq, std::cout);
+            return 0;
+          }};
+}
+
+Subcommand add_periodic_command(CLI::App& app, const CommandContext&) {
+  struct Args {
+    std::string map;
+    double tolerance = 1e-10, mission_days = 1826.25;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand("periodic", "cr3bp: refine periodic orbits from a Poincare-map results file into its /periodic_orbits table");
+  cmd->add_option("map", a->map, "results file of a cr3bp map campaign")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--tolerance", a->tolerance, "|x'_k| at the refined x0 (default 1e-10)")->check(CLI::Range(1e-15, 1e-3));
+  cmd->add_option("--mission-days", a->mission_days, "mission time for the mass ratio (default 5 years)")->check(CLI::Range(0.0, 36500.0));
+  return {cmd, [a] { return run_periodic(a->map, a->tolerance, a->mission_days, std::cout); }};
 }
 
 }  // namespace perilune::apps

@@ -1,5 +1,11 @@
 #include "apps/frozen_command.hpp"
 
+#include <iostream>
+#include <memory>
+
+#include "apps/command.hpp"
+#include "kinds/registry.hpp"
+
 #include <boost/math/tools/roots.hpp>
 #include <tbb/parallel_for.h>
 
@@ -139,6 +145,34 @@ int run_frozen(const FrozenOptions& o, const io::DataPath& data, std::ostream& o
   for (const auto& [a, b] : gaps) out << " " << std::fixed << std::setprecision(1) << a << "-" << b << std::defaultfloat;
   out << " deg\nwrote " << o.out.string() << " (/frozen)\n";
   return 0;
+}
+
+}  // namespace perilune::apps
+
+namespace perilune::apps {
+
+Subcommand add_frozen_command(CLI::App& app, const CommandContext&) {
+  struct Args {
+    FrozenOptions fz;
+    std::string out, data_dir;
+    bool no_earth = false;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand("frozen", "frozen-orbit e-I diagram of the averaged zonal + Hill theory at one semi-major axis");
+  cmd->add_option("--a-km", a->fz.a_km, "semi-major axis, km")->required()->check(CLI::Range(1.0, 1e6));
+  cmd->add_option("--model", a->fz.model, "gravity file or model name (default LP150Q-zonals50.cof, through the data path)");
+  cmd->add_option("--degree", a->fz.degree, "zonal truncation N (default: every zonal of the file)")->check(CLI::Range(2, 3000));
+  cmd->add_option("--i-deg", a->fz.i_deg, "inclinations START:STOP:STEP in degrees (default 0.5:89.9:0.1)");
+  cmd->add_flag("--no-earth", a->no_earth, "leave out the Hill (Earth) term");
+  cmd->add_option("--sigma", a->fz.sigma, "also write e-vector diagrams (/evector) at these sigma = eta cos I")->delimiter(',');
+  cmd->add_option("--out", a->out, "HDF5 file to write (/frozen)")->required();
+  add_data_dir_option(cmd, a->data_dir);
+  return {cmd, [a] {
+            FrozenOptions fz = a->fz;
+            fz.earth = !a->no_earth;
+            fz.out = a->out;
+            return run_frozen(fz, data_path(a->data_dir), std::cout);
+          }};
 }
 
 }  // namespace perilune::apps

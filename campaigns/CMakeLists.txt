@@ -12,6 +12,8 @@ add_library(perilune_campaigns
   progress.cpp
   campaign_runner.cpp
   kind_registry.cpp
+  run_pipeline.cpp
+  results_summary.cpp
 )
 target_include_directories(perilune_campaigns PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(perilune_campaigns PUBLIC perilune_io perilune_models tomlplusplus::tomlplusplus TBB::tbb)

@@ -163,6 +163,12 @@ SurvivalCurve kaplan_meier(const std::vector<double>& times, const std::vector<b
   return out;
 }
 
+double survival_median(const SurvivalCurve& s, const std::vector<double>& grid) {
+  for (std::size_t k = 0; k < grid.size() && k < s.survival.size(); ++k)
+    if (s.survival[k] <= 0.5) return grid[k];
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
 void plan_statistics(const Campaign& c, io::ResultsLayout& L) {
   plan_sensitivity(c, L);
   const std::vector<std::string> dims = grid_dims(c);

@@ -38,6 +38,8 @@ struct SurvivalCurve {
 // times: lifetimes; event[k]: true if sample k impacted (false: censored at times[k]).
 SurvivalCurve kaplan_meier(const std::vector<double>& times, const std::vector<bool>& event,
                            const std::vector<double>& grid);
+// The first grid time at which the curve is at or below one half (NaN: it never is).
+double survival_median(const SurvivalCurve& s, const std::vector<double>& grid);
 
 // Datasets and scales /statistics will hold (known before the run, as SWMR requires), from
 // the kind's StatisticsSpec: per grid point each metric column (and with dispersions its

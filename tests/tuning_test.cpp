@@ -7,6 +7,7 @@
 #include "kinds/registry.hpp"
 #include "campaigns/campaign.hpp"
 #include "kinds/lunar/lunar_models.hpp"
+#include "kinds/lunar/tuned_campaign.hpp"
 #include "kinds/lunar/tuning.hpp"
 #include "io/results_file.hpp"
 #include "process_support.hpp"
@@ -73,4 +74,24 @@ TEST(Tuning, RunWithOptimizeRecordsTunedWeightsAndHistory) {
   const std::size_t cw = rows.schema.offset("control_weights");
   EXPECT_NEAR(rows.contents.rows[0].values[cw], w.weight_a, 1e-9 * w.weight_a);
   EXPECT_NEAR(rows.contents.rows[0].values[cw + 2], w.weight_i, 1e-9 * w.weight_i);
+}
+
+// perilune tune's rewrite (kinds/lunar/tuned_campaign.hpp): the weights' value replaced where
+// toml++ located it and the [tuning] section's lines removed, comments and everything else
+// kept byte for byte; the result parses with the weights given.
+TEST(Tuning, TunedCampaignKeepsTheUsersText) {
+  const std::string text =
+      "# my campaign\n[campaign]\nmax_days = 1.0\n\n[control]\nlaw = \"liu2022\"\nweights = \"optimize\"   # tuned below\n\n"
+      "[tuning]\nbudget = 8  # cheap\n\n[output]\ntrajectory_step_min = 0\n";
+  const std::string out = lunar::campaign_with_weights(text, "c.toml", {0.5, 2.0, 300.0});
+  EXPECT_EQ(out,
+            "# my campaign\n[campaign]\nmax_days = 1.0\n\n[control]\nlaw = \"liu2022\"\nweights = { a = 0.5, e = 2, i = 300 }   # tuned below\n\n"
+            "[output]\ntrajectory_step_min = 0\n");
+  const campaigns::Campaign c = kinds::parse_campaign(out, "tuned.toml");
+  EXPECT_TRUE(lunar::lunar_settings(c).weights_given);
+  EXPECT_DOUBLE_EQ(lunar::lunar_inputs(c.base).weight_i, 300.0);
+  // [tuning] last in the file: removed to the end.
+  EXPECT_EQ(lunar::campaign_with_weights("[control]\nweights = \"optimize\"\n[tuning]\nbudget = 8\n", "c.toml", {1, 2, 3}),
+            "[control]\nweights = { a = 1, e = 2, i = 3 }\n");
+  EXPECT_THROW(lunar::campaign_with_weights("[control]\nlaw = \"liu2022\"\n", "c.toml", {1, 2, 3}), campaigns::CampaignError);
 }

@@ -1,4 +1,4 @@
-#include "apps/summary_printer.hpp"
+#include "campaigns/results_summary.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,35 +7,29 @@
 #include <ostream>
 #include <sstream>
 
-#include "kinds/registry.hpp"
 #include "campaigns/campaign_runner.hpp"
 #include "campaigns/row_source.hpp"
 #include "campaigns/statistics.hpp"
 #include "io/results_file.hpp"
 
-namespace perilune::apps {
+namespace perilune::campaigns {
 
 namespace {
 
 void print_survival(const std::vector<double>& times, const std::vector<bool>& events, const std::string& column,
                     std::ostream& out);
 
-// The table and statistics of a results file, in the layout of the kind that wrote it
-// (read from its campaign_toml): the columns the kind marks `summary`, its metrics and
-// proportions, and the Kaplan-Meier median of its survival column. Read in blocks of
-// samples: the first rows for the table, then one column at a time for the statistics.
-void print_rows(const std::filesystem::path& file, std::ostream& out, std::size_t max_rows) {
-  const io::RootAttributes attrs = io::read_root_attributes(file);
-  const campaigns::Campaign c = kinds::campaign_of_file(attrs, file);
-  const io::ResultSchema schema = c.kind->schema(c);
-  const io::ResultsReader reader(file, schema);
-  const campaigns::FileRowSource src(reader, schema);
-  const std::size_t n = reader.n_samples(), base = std::min(n, c.base_sample_count()), B = campaigns::kRowBlock;
-  static const char* kStatus[] = {"pending", "impact", "max_duration", "failed", "skipped"};
-  auto status_of = [](io::SampleStatus st) { return std::clamp(static_cast<int>(st), 0, 4); };
+using Status = io::SampleStatus;
+const char* const kStatus[] = {"pending", "impact", "max_duration", "failed", "skipped"};
+int status_of(Status st) { return std::clamp(static_cast<int>(st), 0, 4); }
+bool usable(Status st) { return st == Status::kImpact || st == Status::kMaxDuration; }
+
+// The header: file, campaign, field and the samples by status.
+void print_header(const std::filesystem::path& file, const io::RootAttributes& attrs, const Campaign& c,
+                  const FileRowSource& src, std::size_t n, std::ostream& out) {
   std::size_t counts[5] = {0, 0, 0, 0, 0};
-  for (std::size_t b = 0; b < n; b += B)
-    for (io::SampleStatus st : src.statuses(b, std::min(n, b + B))) counts[status_of(st)]++;
+  for (std::size_t b = 0; b < n; b += kRowBlock)
+    for (Status st : src.statuses(b, std::min(n, b + kRowBlock))) counts[status_of(st)]++;
   out << "file:      " << file.string() << "\n"
       << "campaign:  " << attrs.get("campaign_name") << "  (sha256 " << attrs.get("campaign_sha256").substr(0, 12)
       << ", kind " << c.kind->name() << ")\n";
@@ -45,20 +39,30 @@ void print_rows(const std::filesystem::path& file, std::ostream& out, std::size_
       << counts[3] << ", pending " << counts[0];
   if (counts[4]) out << ", skipped by refinement " << counts[4];
   out << ")\n\n";
+}
 
-  // Inputs that vary between samples.
+// The indices of the inputs that vary between samples.
+std::vector<std::size_t> varying_inputs(const io::ResultsReader& reader, std::size_t n) {
   const std::vector<std::string> names = reader.input_names();
   std::vector<std::size_t> varying;
   for (std::size_t k = 0; k < names.size(); ++k) {
     bool varies = false;
     double first = 0.0;
-    for (std::size_t b = 0; b < n && !varies; b += B) {
-      const std::vector<double> v = reader.input(names[k], b, std::min(n, b + B));
+    for (std::size_t b = 0; b < n && !varies; b += kRowBlock) {
+      const std::vector<double> v = reader.input(names[k], b, std::min(n, b + kRowBlock));
       if (b == 0 && !v.empty()) first = v.front();
       for (double x : v) varies |= x != first;
     }
     if (varies) varying.push_back(k);
   }
+  return varying;
+}
+
+// The first max_rows samples: varying inputs, status, the kind's summary columns, wall time.
+void print_table(const io::ResultsReader& reader, const FileRowSource& src, const io::ResultSchema& schema, std::size_t n,
+                 std::size_t max_rows, std::ostream& out) {
+  const std::vector<std::string> names = reader.input_names();
+  const std::vector<std::size_t> varying = varying_inputs(reader, n);
   const std::size_t shown = std::min(n, max_rows);
   std::vector<std::vector<double>> shown_inputs;
   for (std::size_t k : varying) shown_inputs.push_back(reader.input(names[k], 0, shown));
@@ -92,60 +96,79 @@ void print_rows(const std::filesystem::path& file, std::ostream& out, std::size_
     if (!messages[r].empty()) out << "        message: " << messages[r] << "\n";
   }
   if (n > max_rows) out << "... (" << n - max_rows << " more rows; read the file with h5py for all)\n";
+}
 
-  // Campaign-wide statistics with their 95% intervals (per grid point: /statistics), over the
-  // base grid (refinement candidates sit where the map changes, not uniformly).
-  auto usable = [](io::SampleStatus st) { return st == io::SampleStatus::kImpact || st == io::SampleStatus::kMaxDuration; };
-  std::size_t n_ok = 0;
-  for (std::size_t b = 0; b < base; b += B)
-    for (io::SampleStatus st : src.statuses(b, std::min(base, b + B))) n_ok += usable(st) ? 1 : 0;
-  if (n_ok < 2) return;
-  const campaigns::StatisticsSpec spec = c.kind->statistics();
-  out << "\nstatistics over " << n_ok << " finished samples (95% intervals):\n";
-  // One column of the finished samples at a time (8 bytes a sample), with their statuses.
-  auto finished = [&](const std::string& column, std::vector<bool>* events) {
-    std::vector<double> x;
-    for (std::size_t b = 0; b < base; b += B) {
-      const std::size_t e = std::min(base, b + B);
-      const std::vector<io::SampleStatus> st = src.statuses(b, e);
-      const std::vector<double> v = src.column(column, b, e);
-      for (std::size_t k = 0; k < e - b; ++k) {
-        if (!usable(st[k])) continue;
-        x.push_back(v[k]);
-        if (events) events->push_back(st[k] == io::SampleStatus::kImpact);
-      }
+// One column of the finished base samples (8 bytes a sample), with their statuses as events.
+std::vector<double> finished_column(const FileRowSource& src, std::size_t base, const std::string& column,
+                                    std::vector<bool>* events) {
+  std::vector<double> x;
+  for (std::size_t b = 0; b < base; b += kRowBlock) {
+    const std::size_t e = std::min(base, b + kRowBlock);
+    const std::vector<Status> st = src.statuses(b, e);
+    const std::vector<double> v = src.column(column, b, e);
+    for (std::size_t k = 0; k < e - b; ++k) {
+      if (!usable(st[k])) continue;
+      x.push_back(v[k]);
+      if (events) events->push_back(st[k] == Status::kImpact);
     }
-    return x;
-  };
+  }
+  return x;
+}
+
+void print_proportions(const StatisticsSpec& spec, const FileRowSource& src, const io::ResultSchema& schema,
+                       std::size_t base, std::size_t n_ok, std::ostream& out) {
+  std::vector<std::size_t> k(spec.proportions.size(), 0);
+  for (std::size_t b = 0; b < base; b += kRowBlock)
+    for (const io::SampleRow& r : src.rows(b, std::min(base, b + kRowBlock)))
+      if (usable(r.status))
+        for (std::size_t p = 0; p < spec.proportions.size(); ++p) k[p] += spec.proportions[p].test(r, schema) ? 1 : 0;
+  for (std::size_t p = 0; p < spec.proportions.size(); ++p) {
+    const auto w = wilson_interval(k[p], n_ok);
+    std::string label = spec.proportions[p].name;
+    std::replace(label.begin(), label.end(), '_', ' ');
+    out << "  " << label << ": " << k[p] << "/" << n_ok << " = " << std::fixed << std::setprecision(3) << w.estimate << " ["
+        << w.low << ", " << w.high << "] (Wilson)\n";
+  }
+}
+
+// Campaign-wide statistics with their 95% intervals (per grid point: /statistics), over the
+// base grid (refinement candidates sit where the map changes, not uniformly).
+void print_statistics(const Campaign& c, const FileRowSource& src, const io::ResultSchema& schema, std::size_t base,
+                      std::ostream& out) {
+  std::size_t n_ok = 0;
+  for (std::size_t b = 0; b < base; b += kRowBlock)
+    for (Status st : src.statuses(b, std::min(base, b + kRowBlock))) n_ok += usable(st) ? 1 : 0;
+  if (n_ok < 2) return;
+  const StatisticsSpec spec = c.kind->statistics();
+  out << "\nstatistics over " << n_ok << " finished samples (95% intervals):\n";
   for (const std::string& m : spec.metrics) {
-    std::vector<double> x = finished(m, nullptr);
-    const auto mi = campaigns::mean_interval(x);
+    std::vector<double> x = finished_column(src, base, m, nullptr);
+    const auto mi = mean_interval(x);
     std::sort(x.begin(), x.end());
-    const auto q50 = campaigns::quantile_interval_sorted(x, 0.5);
+    const auto q50 = quantile_interval_sorted(x, 0.5);
     out << "  " << std::left << std::setw(18) << m << std::right << std::fixed << std::setprecision(3) << " mean "
         << mi.estimate << " [" << mi.low << ", " << mi.high << "]  median " << q50.estimate << " [" << q50.low << ", "
-        << q50.high << "]  5% " << campaigns::quantile_interval_sorted(x, 0.05).estimate << "  95% "
-        << campaigns::quantile_interval_sorted(x, 0.95).estimate << std::defaultfloat << "\n";
+        << q50.high << "]  5% " << quantile_interval_sorted(x, 0.05).estimate << "  95% "
+        << quantile_interval_sorted(x, 0.95).estimate << std::defaultfloat << "\n";
   }
-  if (!spec.proportions.empty()) {
-    std::vector<std::size_t> k(spec.proportions.size(), 0);
-    for (std::size_t b = 0; b < base; b += B)
-      for (const io::SampleRow& r : src.rows(b, std::min(base, b + B)))
-        if (usable(r.status))
-          for (std::size_t p = 0; p < spec.proportions.size(); ++p) k[p] += spec.proportions[p].test(r, schema) ? 1 : 0;
-    for (std::size_t p = 0; p < spec.proportions.size(); ++p) {
-      const auto w = campaigns::wilson_interval(k[p], n_ok);
-      std::string label = spec.proportions[p].name;
-      std::replace(label.begin(), label.end(), '_', ' ');
-      out << "  " << label << ": " << k[p] << "/" << n_ok << " = " << std::fixed << std::setprecision(3) << w.estimate
-          << " [" << w.low << ", " << w.high << "] (Wilson)\n";
-    }
-  }
+  if (!spec.proportions.empty()) print_proportions(spec, src, schema, base, n_ok, out);
   if (!spec.survival_column.empty()) {
     std::vector<bool> events;
-    const std::vector<double> times = finished(spec.survival_column, &events);
+    const std::vector<double> times = finished_column(src, base, spec.survival_column, &events);
     print_survival(times, events, spec.survival_column, out);
   }
+}
+
+// The table and statistics of a results file, in the layout of the kind that wrote it.
+void print_rows(const std::filesystem::path& file, const Campaign& c, std::ostream& out, std::size_t max_rows) {
+  const io::RootAttributes attrs = io::read_root_attributes(file);
+  const io::ResultSchema schema = c.kind->schema(c);
+  const io::ResultsReader reader(file, schema);
+  const FileRowSource src(reader, schema);
+  const std::size_t n = reader.n_samples(), base = std::min(n, c.base_sample_count());
+  print_header(file, attrs, c, src, n, out);
+  print_table(reader, src, schema, n, max_rows, out);
+  print_statistics(c, src, schema, base, out);
 }
 
 // /sensitivity: per analysed column, first and total Sobol' indices of each input with their
@@ -178,17 +201,17 @@ void print_sensitivity(const std::filesystem::path& file, std::ostream& out) {
 
 }  // namespace
 
-void print_summary(const std::filesystem::path& file, std::ostream& out, std::size_t max_rows) {
-  print_rows(file, out, max_rows);
+void print_summary(const std::filesystem::path& file, const Campaign& c, std::ostream& out, std::size_t max_rows) {
+  print_rows(file, c, out, max_rows);
   print_sensitivity(file, out);
   // Analysis tables added after the run (e.g. /periodic_orbits of a Poincare map).
   for (const auto& [group, cols] : io::read_tables(file)) {
     const std::size_t n = cols.empty() ? 0 : (cols[0].is_string ? cols[0].strings.size() : cols[0].values.size());
     out << "\n/" << group << " (" << n << " rows):\n";
     std::vector<int> width;
-    for (const auto& c : cols) {
-      std::size_t w = std::max<std::size_t>(c.name.size(), 12);
-      for (std::size_t r = 0; c.is_string && r < n && r < max_rows; ++r) w = std::max(w, c.strings[r].size());
+    for (const auto& col : cols) {
+      std::size_t w = std::max<std::size_t>(col.name.size(), 12);
+      for (std::size_t r = 0; col.is_string && r < n && r < max_rows; ++r) w = std::max(w, col.strings[r].size());
       width.push_back(static_cast<int>(w + 2));
     }
     for (std::size_t k = 0; k < cols.size(); ++k) out << std::setw(width[k]) << cols[k].name;
@@ -211,13 +234,7 @@ void print_survival(const std::vector<double>& times, const std::vector<bool>& e
                     std::ostream& out) {
   std::vector<double> grid;
   for (int k = 0; k <= 3650; ++k) grid.push_back(0.1 * k);
-  const auto km = campaigns::kaplan_meier(times, events, grid);
-  double median = std::numeric_limits<double>::quiet_NaN();
-  for (std::size_t k = 0; k < grid.size(); ++k)
-    if (km.survival[k] <= 0.5) {
-      median = grid[k];
-      break;
-    }
+  const double median = survival_median(kaplan_meier(times, events, grid), grid);
   out << "  Kaplan-Meier median " << column << ": ";
   if (std::isnan(median)) out << "beyond the longest (more than half censored)\n";
   else out << median << " days (0.1-day grid)\n";
@@ -226,4 +243,4 @@ void print_survival(const std::vector<double>& times, const std::vector<bool>& e
 
 }  // namespace
 
-}  // namespace perilune::apps
+}  // namespace perilune::campaigns

@@ -1,0 +1,145 @@
+#include "campaigns/run_pipeline.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <iomanip>
+#include <memory>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+
+#include "campaigns/mission_kind.hpp"
+#include "campaigns/results_summary.hpp"
+#ifdef PERILUNE_MPI
+#include "campaigns/mpi_campaign.hpp"
+#endif
+
+namespace perilune::campaigns {
+namespace fs = std::filesystem;
+
+namespace {
+
+#ifdef PERILUNE_MPI
+// Rank 0: unless the dispatcher announced the campaign (it does when run_campaign starts it),
+// the workers are told to exit with status 2 (a campaign error, an existing output file, a
+// held lock, ...), so that no worker waits forever.
+class MpiStartGuard {
+ public:
+  explicit MpiStartGuard(const MpiSession* s) : s_(s) {}
+  ~MpiStartGuard() {
+    if (s_ && s_->size() > 1 && !(d_ && d_->announced())) mpi_announce_failure(2, s_->size());
+  }
+  MpiStartGuard(const MpiStartGuard&) = delete;
+  MpiStartGuard& operator=(const MpiStartGuard&) = delete;
+  void watch(const MpiDispatcher* d) { d_ = d; }
+
+ private:
+  const MpiSession* s_;
+  const MpiDispatcher* d_ = nullptr;
+};
+
+// One line on the coordinator's work (for docs/performance.md's measurements), composed first
+// and written at once: mpirun forwards stdout and stderr on their own, so stdout could land
+// inside the line otherwise (seen in CI).
+void print_dispatcher_stats(const MpiDispatcher& d, const RunSummary& s, int size, std::ostream& out) {
+  const double n = s.n_run > 0 ? static_cast<double>(s.n_run) : 1.0;
+  std::ostringstream line;
+  line << "mpi: " << size - 1 << " worker rank(s); coordinator received " << d.messages_received() << " messages, "
+       << d.bytes_received() << " bytes (" << std::fixed << std::setprecision(0) << static_cast<double>(d.bytes_received()) / n
+       << " per sample), dispatch " << std::setprecision(3) << d.busy_seconds() << " s (" << std::setprecision(1)
+       << 1e6 * d.busy_seconds() / n << " us per sample), writer " << std::setprecision(3) << s.writer_seconds << " s ("
+       << std::setprecision(1) << 1e6 * s.writer_seconds / n << " us per sample)\n";
+  out << line.str() << std::flush;
+}
+#endif
+
+// The output's directory, created when missing, must be writable.
+void check_output_directory(const fs::path& out) {
+  const fs::path dir = out.has_parent_path() ? out.parent_path() : fs::path(".");
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (access(dir.c_str(), W_OK) != 0) throw RunRefused("cannot write to directory " + dir.string());
+}
+
+}  // namespace
+
+void check_output_path(const fs::path& out, bool overwrite, bool resume) {
+  if (fs::exists(out) && !overwrite && !resume)
+    throw RunRefused(out.string() + " exists; pass --resume to continue it or --overwrite to replace it");
+}
+
+int run_pipeline(PipelineOptions o, std::ostream& out, std::ostream& log) {
+#ifdef PERILUNE_MPI
+  std::unique_ptr<MpiDispatcher> dispatcher;  // outlives the guard that reads it
+  MpiStartGuard mpi_start(o.mpi);  // before anything can fail: an error below must release the workers too
+#endif
+  if (!o.kinds) throw std::logic_error("run_pipeline: no kind registry");
+  Campaign c = load_campaign(o.campaign, *o.kinds);
+  RunOptions& opt = o.run;
+  if (opt.out.empty()) opt.out = fs::path("results") / (c.name + ".h5");
+  check_output_path(opt.out, opt.overwrite, opt.resume);
+  check_output_directory(opt.out);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto models = c.kind->build_models(c, o.data, true);
+  for (const auto& w : models->warnings) log << "warning: " << w << "\n";
+  for (const auto& w : models->notes) log << "note: " << w << "\n";
+  opt.extra = c.kind->prepare(c, *models, opt.threads > 0 ? opt.threads : available_cpus(), log, opt.cancel);
+  const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (o.before_samples) o.before_samples();
+#ifdef PERILUNE_MPI
+  if (o.mpi && o.mpi->size() > 1) {
+    dispatcher = std::make_unique<MpiDispatcher>(o.mpi->size());
+    opt.executor = dispatcher.get();
+    mpi_start.watch(dispatcher.get());
+  }
+#endif
+  const RunSummary s = run_campaign(c, *models, opt, log);
+#ifdef PERILUNE_MPI
+  if (dispatcher) {
+    dispatcher->stop();
+    print_dispatcher_stats(*dispatcher, s, o.mpi->size(), log);
+  }
+#endif
+  out << "\n";
+  print_summary(opt.out, c, out, 20);
+  out << "\nwall time: " << std::fixed << std::setprecision(2) << s.wall_seconds + setup << " s (" << setup << " s set-up) on "
+      << s.threads << " thread(s), " << s.writer_seconds << " s of it writing\nresults: " << fs::absolute(opt.out).string() << "\n";
+  if (s.interrupted) {
+    log << "interrupted: " << s.n_pending << " sample(s) left pending; continue with --resume\n";
+    return 130;
+  }
+  return s.n_failed > 0 ? 3 : 0;
+}
+
+int validate_campaign(const fs::path& campaign, const KindRegistry& kinds, const io::DataPath& data, std::ostream& out) {
+  const Campaign c = load_campaign(campaign, kinds);
+  const auto models = c.kind->build_models(c, data, false);
+  for (const auto& w : models->warnings) out << "warning: " << w << "\n";
+  for (const auto& w : models->notes) out << "note: " << w << "\n";
+  out << campaign.string() << ": valid\n";
+  double core_seconds = 0.0;
+  for (std::size_t k = 0; k < c.sample_count(); ++k) core_seconds += c.kind->core_seconds(c, c.sample(k));
+  const int cpus = available_cpus();
+  out << "samples: " << c.sample_count() << "\n"
+      << "estimated cost (upper bound, every sample flown to max_days, weight tuning included): " << std::fixed << std::setprecision(0)
+      << core_seconds << " core-seconds, about " << std::setprecision(1) << core_seconds / cpus / 60.0 << " minutes on " << cpus
+      << " CPU(s)\n";
+  return 0;
+}
+
+int run_mpi_worker(const io::DataPath& data, int threads, const std::atomic<bool>* cancel, const KindRegistry& kinds) {
+#ifdef PERILUNE_MPI
+  const MpiCampaignMessage msg = mpi_receive_campaign(cancel);
+  if (!msg.go) return msg.exit_code;
+  Campaign c = parse_campaign(msg.text, msg.path, kinds);
+  c.overrides = msg.overrides;  // what rank 0's prepare (tuning, frozen seeding) decided
+  const auto models = c.kind->build_models(c, data, true);
+  return serve_mpi_worker(c, *models, threads > 0 ? threads : available_cpus(), cancel);
+#else
+  (void)data, (void)threads, (void)cancel, (void)kinds;
+  throw std::logic_error("run_mpi_worker: this build has no MPI (PERILUNE_MPI off)");
+#endif
+}
+
+}  // namespace perilune::campaigns

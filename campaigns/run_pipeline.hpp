@@ -1,0 +1,51 @@
+#pragma once
+// `perilune run` as one library call: the output checks, the kind's models and preparation,
+// the samples on this process's threads or on the ranks of an MPI job, the summary, and the
+// exit status (../shared/spec/interface.md: 0 every sample ended normally, 3 some failed,
+// 130 interrupted; refusals and write failures are thrown: RunRefused, CampaignError,
+// RunWriteFailure). MPI: rank 0 runs this; ranks > 0 run run_mpi_worker.
+#include <atomic>
+#include <filesystem>
+#include <functional>
+#include <iosfwd>
+
+#include "campaigns/campaign.hpp"
+#include "campaigns/campaign_runner.hpp"
+#include "campaigns/kind_registry.hpp"
+#include "io/data_path.hpp"
+
+namespace perilune::campaigns {
+
+class MpiSession;
+
+struct PipelineOptions {
+  std::filesystem::path campaign;     // the campaign file
+  const KindRegistry* kinds = nullptr;  // the kinds it may name
+  RunOptions run;           // run.out empty: results/<campaign name>.h5
+  io::DataPath data;
+  MpiSession* mpi = nullptr;  // rank 0 of an MPI job of more than one rank, or nullptr
+  // Called after the set-up, before the first sample (the command line re-installs its
+  // SIGINT/SIGTERM handlers there: the set-up's libraries may have replaced them).
+  std::function<void()> before_samples;
+};
+
+// Runs the campaign file: results in o.run.out, progress and notes on `log`, the summary and
+// wall time on `out`.
+int run_pipeline(PipelineOptions o, std::ostream& out, std::ostream& log);
+
+// The one check before anything is built or flown: `out` may be written as asked (it does not
+// exist, or --overwrite or --resume says what to do with it); RunRefused otherwise.
+void check_output_path(const std::filesystem::path& out, bool overwrite, bool resume);
+
+// `perilune validate`: the campaign parsed and its models built without the expensive parts
+// (data files and degrees are checked), warnings and notes printed, then "valid" and the
+// kind's cost estimate (an upper bound: every sample to max_days) on `out`. Returns 0.
+int validate_campaign(const std::filesystem::path& campaign, const KindRegistry& kinds, const io::DataPath& data,
+                      std::ostream& out);
+
+// Ranks > 0 of `mpirun -n N perilune run ...`: wait for rank 0's campaign (parsed with
+// `kinds`), build the models, fly batches. Returns the exit status (rank 0's when it failed
+// before starting). Without PERILUNE_MPI: not available (std::logic_error).
+int run_mpi_worker(const io::DataPath& data, int threads, const std::atomic<bool>* cancel, const KindRegistry& kinds);
+
+}  // namespace perilune::campaigns
