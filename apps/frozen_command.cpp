@@ -6,9 +6,6 @@
 #include "apps/command.hpp"
 #include "kinds/registry.hpp"
 
-#include <boost/math/tools/roots.hpp>
-#include <tbb/parallel_for.h>
-
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
@@ -18,7 +15,7 @@
 #include "campaigns/campaign.hpp"
 #include "io/gravity_readers.hpp"
 #include "io/results_file.hpp"
-#include "models/frozen/averaged_zonal_hill.hpp"
+#include "models/frozen/frozen_diagram.hpp"
 
 namespace perilune::apps {
 
@@ -32,62 +29,11 @@ int run_frozen(const FrozenOptions& o, const io::DataPath& data, std::ostream& o
   if (!(o.a_km > f.radius_km)) throw campaigns::CampaignError("--a-km " + std::to_string(o.a_km) + " lies inside the reference sphere of " + f.name);
   const int N = o.degree > 0 ? std::min(o.degree, f.degree) : f.degree;
   if (o.degree > f.degree) throw campaigns::CampaignError("--degree " + std::to_string(o.degree) + ": " + f.name + " holds degree " + std::to_string(f.degree));
-  std::vector<double> cn(static_cast<std::size_t>(N) + 1, 0.0);
-  for (int n = 2; n <= N; ++n) cn[static_cast<std::size_t>(n)] = std::sqrt(2.0 * n + 1.0) * f.c(n, 0);
-  const models::AveragedZonalHill m(f.mu_km3s2, f.radius_km, cn, o.earth ? o.nu : 0.0);
+  const models::AveragedZonalHill m(f.mu_km3s2, f.radius_km, f.unnormalized_zonals(N), o.earth ? o.nu : 0.0);
   const double e_imp = 1.0 - f.radius_km / o.a_km;
   // Scan a quarter beyond the impact eccentricity, so impacting branches show where they start.
-  const double e_max = std::min(0.9, 1.25 * e_imp);
-  const int samples = 300;
-
-  std::vector<models::FrozenOrbit> all;
-  std::vector<models::FrozenOrbit> previous;
-  int branches = 0;
-  const long steps = static_cast<long>(std::floor((i1 - i0) / di + 1e-9));
-  // Inclinations are independent: solved in parallel, then chained into branches in order.
-  std::vector<std::vector<models::FrozenOrbit>> per_i(static_cast<std::size_t>(steps) + 1);
-  tbb::parallel_for(tbb::blocked_range<long>(0, steps + 1), [&](const tbb::blocked_range<long>& r) {
-    for (long k = r.begin(); k != r.end(); ++k)
-      per_i[static_cast<std::size_t>(k)] = models::frozen_orbits(m, o.a_km, i0 + static_cast<double>(k) * di, e_max, samples);
-  });
-  for (long k = 0; k <= steps; ++k) {
-    std::vector<models::FrozenOrbit> now = std::move(per_i[static_cast<std::size_t>(k)]);
-    // Continuation in I: a root within 0.01 in signed e of one at the previous step is on
-    // its branch.
-    for (models::FrozenOrbit& r : now) {
-      double best = 0.01;
-      for (const models::FrozenOrbit& p : previous)
-        if (std::abs(p.e_signed - r.e_signed) < best) {
-          best = std::abs(p.e_signed - r.e_signed);
-          r.branch = p.branch;
-        }
-      if (r.branch < 0) r.branch = branches++;
-    }
-    all.insert(all.end(), now.begin(), now.end());
-    previous = std::move(now);
-  }
-  // Circular frozen orbits: zeros of A(I) = F(0, I) (the Earth term drops out at e = 0).
-  auto A = [&](double inc_deg) { return m.frozen_function(o.a_km, 0.0, inc_deg * M_PI / 180.0); };
-  std::vector<double> circular;
-  for (long k = 0; k < steps; ++k) {
-    const double a = i0 + static_cast<double>(k) * di, b = a + di, fa = A(a), fb = A(b);
-    if ((fa < 0) != (fb < 0)) {
-      boost::uintmax_t iters = 100;
-      const auto r = boost::math::tools::toms748_solve(A, a, b, fa, fb, [](double l, double u) { return std::abs(u - l) < 1e-10; }, iters);
-      circular.push_back(0.5 * (r.first + r.second));
-    }
-  }
-  // Gaps: inclination steps with no non-impact frozen orbit.
-  std::vector<std::pair<double, double>> gaps;
-  for (long k = 0; k <= steps; ++k) {
-    const double inc = i0 + static_cast<double>(k) * di;
-    bool any = false;
-    for (const auto& r : all) any |= std::abs(r.i_deg - inc) < 1e-9 && !r.impact;
-    if (!any) {
-      if (!gaps.empty() && std::abs(gaps.back().second + di - inc) < 1e-9) gaps.back().second = inc;
-      else gaps.emplace_back(inc, inc);
-    }
-  }
+  const models::FrozenDiagram d = models::frozen_diagram(m, o.a_km, {i0, i1, di}, std::min(0.9, 1.25 * e_imp), 300);
+  const std::vector<models::FrozenOrbit>& all = d.orbits;
 
   auto column = [&](const char* name, const char* unit, const char* what, auto get) {
     io::TableColumn c{name, unit, what, false, {}, {}};
@@ -105,7 +51,7 @@ int run_frozen(const FrozenOptions& o, const io::DataPath& data, std::ostream& o
       column("lambda2", "s^-2", "lambda^2 = (dg'/dG)(dG'/dg) at fixed L, H", [](const models::FrozenOrbit& r) { return r.lambda2; }),
   };
   std::string circ;
-  for (double c : circular) circ += (circ.empty() ? "" : ", ") + std::to_string(c);
+  for (double c : d.circular_i_deg) circ += (circ.empty() ? "" : ", ") + std::to_string(c);
   io::create_table_file(o.out, "frozen", cols,
                         {{"format", "perilune-frozen"}, {"gravity_model", f.name}, {"gravity_sha256", f.sha256},
                          {"circular_frozen_i_deg", circ}},
@@ -114,35 +60,23 @@ int run_frozen(const FrozenOptions& o, const io::DataPath& data, std::ostream& o
   if (!o.sigma.empty()) {
     const int n = std::max(11, o.grid);
     io::TableColumn q{"q", "1", "e cos w", false, {}, {}}, p{"p", "1", "e sin w", false, {}, {}}, sg{"sigma", "1", "sigma = eta cos I of each pt_<k>", false, o.sigma, {}};
-    for (int k = 0; k < n; ++k) q.values.push_back(-e_imp + 2.0 * e_imp * k / (n - 1));
-    p.values = q.values;
     std::vector<io::FixedDataset> grids;
     for (std::size_t k = 0; k < o.sigma.size(); ++k) {
       io::FixedDataset g{"evector", "pt_" + std::to_string(k), "km^2/s^2",
                          "Pt(q, p) at sigma = " + std::to_string(o.sigma[k]) + " ([p][q]; NaN outside |e| < e_impact or where |cos I| > 1)",
-                         {static_cast<std::size_t>(n), static_cast<std::size_t>(n)}, {}};
-      for (int ip = 0; ip < n; ++ip)
-        for (int iq = 0; iq < n; ++iq) {
-          const double e = std::hypot(q.values[static_cast<std::size_t>(iq)], p.values[static_cast<std::size_t>(ip)]);
-          const double eta = std::sqrt(1 - e * e), c = o.sigma[k] / eta;
-          if (e >= e_imp || std::abs(c) > 1) {
-            g.values.push_back(std::nan(""));
-            continue;
-          }
-          const double w = std::atan2(p.values[static_cast<std::size_t>(ip)], q.values[static_cast<std::size_t>(iq)]);
-          g.values.push_back(m.pt(o.a_km, e, std::sqrt(1 - c * c), w).value);
-        }
+                         {static_cast<std::size_t>(n), static_cast<std::size_t>(n)}, models::evector_diagram(m, o.a_km, e_imp, o.sigma[k], n, q.values)};
       grids.push_back(std::move(g));
     }
+    p.values = q.values;
     io::write_table(o.out, "evector", {q, p, sg}, grids);
   }
   out << "frozen orbits at a = " << o.a_km << " km, " << f.name << " " << N << "x0" << (o.earth ? " + Hill (Earth)" : "")
-      << ", I " << o.i_deg << " deg: " << all.size() << " found on " << branches << " branches (e_impact " << std::setprecision(5)
+      << ", I " << o.i_deg << " deg: " << all.size() << " found on " << d.branches << " branches (e_impact " << std::setprecision(5)
       << e_imp << ")\n";
   out << "circular frozen orbits at I =";
-  for (double c : circular) out << " " << std::fixed << std::setprecision(2) << c << std::defaultfloat;
+  for (double c : d.circular_i_deg) out << " " << std::fixed << std::setprecision(2) << c << std::defaultfloat;
   out << " deg\ninclinations without a non-impact frozen orbit:";
-  for (const auto& [a, b] : gaps) out << " " << std::fixed << std::setprecision(1) << a << "-" << b << std::defaultfloat;
+  for (const auto& [a, b] : d.gaps_deg) out << " " << std::fixed << std::setprecision(1) << a << "-" << b << std::defaultfloat;
   out << " deg\nwrote " << o.out.string() << " (/frozen)\n";
   return 0;
 }

@@ -14,6 +14,7 @@ add_library(perilune_models
   deadband_strategy.cpp
   cr3bp/equilibria.cpp
   frozen/averaged_zonal_hill.cpp
+  frozen/frozen_diagram.cpp
   coverage/elevation.cpp
   coverage/visibility.cpp
   coverage/swath.cpp

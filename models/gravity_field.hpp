@@ -4,6 +4,7 @@
 // is 1, no Condon-Shortley phase), gravitational parameter and reference radius.
 // C_00 is 1 by convention (the central term); models that omit degree 1 have it zero.
 #include <cstddef>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,14 @@ struct GravityField {
       for (int d = m; d <= n; ++d) c_out.push_back(c(d, m));
     for (int m = 1; m <= n; ++m)
       for (int d = m; d <= n; ++d) s_out.push_back(s(d, m));
+  }
+
+  // The unnormalized zonal coefficients C_n = sqrt(2n + 1) Cbar_n0 for n = 2..n_max (index n;
+  // 0 and 1 are zero), the form the zonal theories take (models/frozen/). n_max <= degree.
+  std::vector<double> unnormalized_zonals(int n_max) const {
+    std::vector<double> cn(static_cast<std::size_t>(n_max) + 1, 0.0);
+    for (int n = 2; n <= n_max; ++n) cn[static_cast<std::size_t>(n)] = std::sqrt(2.0 * n + 1.0) * c(n, 0);
+    return cn;
   }
 
   // Storage for degree N with every coefficient zero except C_00 = 1.

@@ -24,9 +24,7 @@ const double kNu = 2 * M_PI / (27.321661 * 86400.0);
 
 std::vector<double> lp150q_cn(int degree) {
   const models::GravityField f = io::load_gravity_model("LP150Q-zonals50.cof", io::DataPath());
-  std::vector<double> cn(static_cast<std::size_t>(degree) + 1, 0.0);
-  for (int n = 2; n <= degree; ++n) cn[static_cast<std::size_t>(n)] = std::sqrt(2.0 * n + 1.0) * f.c(n, 0);
-  return cn;
+  return f.unnormalized_zonals(degree);
 }
 
 }  // namespace

@@ -20,6 +20,12 @@ std::optional<FrozenMean> frozen_mean_elements(const models::AveragedZonalHill& 
   return FrozenMean{best->e, best->argp_deg, best->stable};
 }
 
+double parse_frozen_flag(const toml::node& n, campaigns::CampaignParser& p, const std::string& key) {
+  const double v = n.is_boolean() ? (p.boolean(n, key) ? 1.0 : 0.0) : p.number(n, key);
+  p.note(key, n.source());
+  return v;
+}
+
 bool wants_frozen(const campaigns::Campaign& c, const FrozenKeys& keys) {
   const std::size_t kf = c.key_index(keys.frozen);
   if (c.base[kf] == 1.0) return true;

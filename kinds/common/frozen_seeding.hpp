@@ -12,6 +12,7 @@
 #include <string>
 
 #include "campaigns/campaign.hpp"
+#include "campaigns/campaign_parser.hpp"
 #include "models/frozen/averaged_zonal_hill.hpp"
 
 namespace perilune::kinds {
@@ -27,6 +28,10 @@ struct FrozenMean {
 };
 std::optional<FrozenMean> frozen_mean_elements(const models::AveragedZonalHill& theory, double a_km, double i_deg,
                                                const std::string& branch);
+
+// The `frozen` key's value: true/false, or 0/1 as a number so that [grid] can fly frozen and
+// non-frozen side by side (noted for the campaign's errors like every key read).
+double parse_frozen_flag(const toml::node& n, campaigns::CampaignParser& p, const std::string& key = "orbit.frozen");
 
 // True when some sample of the campaign asks for seeding.
 bool wants_frozen(const campaigns::Campaign& c, const FrozenKeys& keys = {});

@@ -15,6 +15,7 @@
 
 #include "engine/propagator.hpp"
 #include "engine/rk_tableaus.hpp"
+#include "kinds/common/propagation_status.hpp"
 #include "kinds/cr3bp/cr3bp_flight.hpp"
 #include "kinds/cr3bp/cr3bp_recorder.hpp"
 #include "models/cr3bp/equilibria.hpp"
@@ -121,23 +122,17 @@ Cr3bpOutcome fly_capture_escape(const Cr3bpInputs& in, const FlightOptions& o, c
     r.y_end = out.y;
     r.end_tu = out.t;
     r.lifetime_days = out.t / day;
-    switch (out.status) {
-      case engine::PropagationStatus::kStoppedByEvent:
-        r.stop_event = names[out.stopped_by];
-        r.status = r.stop_event == "escape" ? io::SampleStatus::kMaxDuration : io::SampleStatus::kImpact;
-        return false;
-      case engine::PropagationStatus::kFailed:
-        r.status = io::SampleStatus::kFailed;
-        r.stop_event = "failed";
-        r.message = out.message;
-        return false;
-      case engine::PropagationStatus::kCancelled:
-        r.status = io::SampleStatus::kPending;
-        return false;
-      case engine::PropagationStatus::kReachedEnd:
-        break;
+    if (out.status == engine::PropagationStatus::kReachedEnd) return true;  // the arc ended: go on
+    const kinds::StopOutcome stop = kinds::stop_outcome(out, [&](int detector) -> kinds::StopOutcome {
+      const std::string name = names[detector];
+      return {name == "escape" ? io::SampleStatus::kMaxDuration : io::SampleStatus::kImpact, name, ""};
+    });
+    r.status = stop.status;
+    if (r.status != io::SampleStatus::kPending) {
+      r.stop_event = stop.stop_event;
+      r.message = stop.message;
     }
-    return true;
+    return false;
   };
   auto distances = [&] {
     r.dmin_moon_km = std::min(dmin_moon, (r.y_end.head<3>() - dyn.moon()).norm()) * in.du_km - in.r_moon_km;

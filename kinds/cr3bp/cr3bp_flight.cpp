@@ -1,3 +1,4 @@
+#include "kinds/common/propagation_status.hpp"
 #include "kinds/cr3bp/cr3bp_flight.hpp"
 
 #include <algorithm>
@@ -99,24 +100,13 @@ Cr3bpOutcome fly_cr3bp(const Cr3bpSettings& settings, const Cr3bpInputs& in, con
   const auto out = prop.run(dyn, 0.0, y0, t_end, detectors, handlers);
   r.n_steps = out.stats.n_steps;
   r.n_evals = out.stats.n_evals;
-  switch (out.status) {
-    case engine::PropagationStatus::kStoppedByEvent:
-      r.stop_event = stop_names[out.stopped_by];
-      r.status = out.stopped_by == 0 ? io::SampleStatus::kMaxDuration : io::SampleStatus::kImpact;
-      break;
-    case engine::PropagationStatus::kReachedEnd:
-      r.status = io::SampleStatus::kMaxDuration;
-      r.stop_event = "max_days";
-      break;
-    case engine::PropagationStatus::kFailed:
-      r.status = io::SampleStatus::kFailed;
-      r.stop_event = "failed";
-      r.message = out.message;
-      break;
-    case engine::PropagationStatus::kCancelled:
-      r.status = io::SampleStatus::kPending;
-      return r;
-  }
+  const kinds::StopOutcome stop = kinds::stop_outcome(out, [&](int detector) -> kinds::StopOutcome {
+    return {detector == 0 ? io::SampleStatus::kMaxDuration : io::SampleStatus::kImpact, stop_names[detector], ""};
+  });
+  r.status = stop.status;
+  r.stop_event = stop.stop_event;
+  r.message = stop.message;
+  if (r.status == io::SampleStatus::kPending) return r;
   r.y_end = out.y;
   r.end_tu = out.t;
   r.lifetime_days = out.t * tu / 86400.0;

@@ -1,3 +1,4 @@
+#include "kinds/common/propagation_status.hpp"
 #include "kinds/hill/hill_kind.hpp"
 
 #include "kinds/registry.hpp"
@@ -172,10 +173,7 @@ void HillKind::parse(const toml::table& root, campaigns::CampaignParser& p, Scen
     const auto& tb = p.table(*t, "orbit");
     p.check_keys(tb, "orbit", {"a_km", "e", "i_deg", "raan_deg", "argp_deg", "mean_anomaly_deg", "frozen", "frozen_branch"});
     p.read_numerics(tb, "orbit", {"a_km", "e", "i_deg", "raan_deg", "argp_deg", "mean_anomaly_deg"}, s);
-    if (auto* n = tb.get("frozen")) {
-      s[index_of("orbit.frozen")] = n->is_boolean() ? (p.boolean(*n, "orbit.frozen") ? 1.0 : 0.0) : p.number(*n, "orbit.frozen");
-      p.note("orbit.frozen", n->source());
-    }
+    if (auto* n = tb.get("frozen")) s[index_of("orbit.frozen")] = kinds::parse_frozen_flag(*n, p);
     if (auto* n = tb.get("frozen_branch")) settings_.frozen_branch = p.string(*n, "orbit.frozen_branch", {"lowest_e", "argp_90", "argp_270"});
   }
   if (auto* t = root.get("model")) {
@@ -243,8 +241,7 @@ std::unique_ptr<campaigns::KindModels> HillKind::build_models(const Campaign& c,
   const models::GravityField f = io::load_gravity_model(settings_.model, data);
   m->field.mu = f.mu_km3s2;
   m->field.rho = f.radius_km;
-  m->field.cn.assign(static_cast<std::size_t>(f.degree) + 1, 0.0);
-  for (int n = 2; n <= f.degree; ++n) m->field.cn[static_cast<std::size_t>(n)] = std::sqrt(2.0 * n + 1.0) * f.c(n, 0);
+  m->field.cn = f.unnormalized_zonals(f.degree);
   m->max_degree = f.degree;
   for (std::size_t k = 0; k < c.sample_count(); ++k)
     if (inputs_of(c.sample(k)).degree > f.degree)
@@ -295,12 +292,9 @@ io::SampleRow HillKind::fly(const Campaign& c, const campaigns::KindModels& km, 
   Outcome o;
   o.n_steps = out.stats.n_steps, o.n_evals = out.stats.n_evals;
   o.lifetime_days = out.t / 86400.0;
-  switch (out.status) {
-    case engine::PropagationStatus::kStoppedByEvent: o.status = io::SampleStatus::kImpact, o.stop_event = "impact"; break;
-    case engine::PropagationStatus::kReachedEnd: o.status = io::SampleStatus::kMaxDuration, o.stop_event = "max_days"; break;
-    case engine::PropagationStatus::kFailed: o.status = io::SampleStatus::kFailed, o.stop_event = "failed", o.message = out.message; break;
-    case engine::PropagationStatus::kCancelled: o.status = io::SampleStatus::kPending; break;
-  }
+  const kinds::StopOutcome stop =
+      kinds::stop_outcome(out, [](int) -> kinds::StopOutcome { return {io::SampleStatus::kImpact, "impact", ""}; });
+  o.status = stop.status, o.stop_event = stop.stop_event, o.message = stop.message;
   rec.finish(o);
   o.jacobi_error = dyn.jacobi(out.y) / c0 - 1.0;
   io::SampleRow row;

@@ -1,3 +1,4 @@
+#include "kinds/common/propagation_status.hpp"
 #include "kinds/lunar/lunar_flight.hpp"
 
 #include <algorithm>
@@ -418,33 +419,17 @@ LunarOutcome fly_scenario(const Campaign& c, const LunarModels& m, const LunarIn
   const double days = T / 86400.0;
   r.n_steps = out.stats.n_steps;
   r.n_force_evals = out.stats.n_evals;
-  switch (out.status) {
-    case engine::PropagationStatus::kStoppedByEvent:
-      r.lifetime_days = out.t * days;
-      if (out.stopped_by == 0) {
-        r.status = SampleStatus::kImpact;
-        r.stop_event = "impact";
-      } else {  // a strategy stopped it: the deadband corrector failed
-        r.status = SampleStatus::kFailed;
-        r.stop_event = "corrector_failed";
-        if (const auto* db = dynamic_cast<const models::DeadbandStrategy*>(setup.strategy.get())) r.message = db->failure();
-      }
-      break;
-    case engine::PropagationStatus::kReachedEnd:
-      r.status = SampleStatus::kMaxDuration;
-      r.stop_event = "max_days";
-      r.lifetime_days = s.max_days;
-      break;
-    case engine::PropagationStatus::kFailed:
-      r.status = SampleStatus::kFailed;
-      r.stop_event = "failed";
-      r.lifetime_days = out.t * days;
-      r.message = out.message;
-      break;
-    case engine::PropagationStatus::kCancelled:
-      r.status = SampleStatus::kPending;
-      return r;
-  }
+  const kinds::StopOutcome stop = kinds::stop_outcome(out, [&](int detector) -> kinds::StopOutcome {
+    if (detector == 0) return {SampleStatus::kImpact, "impact", ""};
+    // A strategy stopped it: the deadband corrector failed.
+    const auto* db = dynamic_cast<const models::DeadbandStrategy*>(setup.strategy.get());
+    return {SampleStatus::kFailed, "corrector_failed", db ? db->failure() : ""};
+  });
+  r.status = stop.status;
+  r.stop_event = stop.stop_event;
+  r.message = stop.message;
+  if (r.status == SampleStatus::kPending) return r;
+  r.lifetime_days = out.status == engine::PropagationStatus::kReachedEnd ? s.max_days : out.t * days;
   r.fuel_depleted_days = log.fuel_depleted_t * days;
   if (maintained) {
     r.maintenance_days = std::isnan(r.fuel_depleted_days) ? r.lifetime_days : r.fuel_depleted_days;

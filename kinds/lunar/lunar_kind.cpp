@@ -50,11 +50,7 @@ void LunarKind::parse(const toml::table& root, CampaignParser& p, Scenario& s) {
                                "frozen_model", "frozen_degree", "frozen_branch", "frozen_correction", "frozen_average_days"});
     if (auto* n = tb.get("frame")) c.frame = p.string(*n, "orbit.frame", {"moon_equator_epoch", "icrf", "moon_equator_j2000", "moon_fixed_epoch"});
     p.read_numerics(tb, "orbit", {"a_km", "e", "i_deg", "raan_deg", "argp_deg", "mean_anomaly_deg"}, s);
-    if (auto* n = tb.get("frozen")) {
-      // true/false, or 0/1 as a number so that [grid] can fly frozen and non-frozen side by side
-      s[lunar_key_index("orbit.frozen")] = n->is_boolean() ? (p.boolean(*n, "orbit.frozen") ? 1.0 : 0.0) : p.number(*n, "orbit.frozen");
-      p.note("orbit.frozen", n->source());
-    }
+    if (auto* n = tb.get("frozen")) s[lunar_key_index("orbit.frozen")] = kinds::parse_frozen_flag(*n, p);
     if (auto* n = tb.get("frozen_model")) c.frozen_model = p.string(*n, "orbit.frozen_model");
     if (auto* n = tb.get("frozen_degree")) c.frozen_degree = static_cast<int>(p.integer(*n, "orbit.frozen_degree", 2, 3000));
     if (auto* n = tb.get("frozen_branch")) c.frozen_branch = p.string(*n, "orbit.frozen_branch", {"lowest_e", "argp_90", "argp_270"});

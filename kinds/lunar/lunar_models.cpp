@@ -150,8 +150,7 @@ LunarModels::LunarModels(const Campaign& c, const io::DataPath& data, bool build
     // Frozen seeding (models/frozen/): the zonals of the named field, or of the flown one.
     const models::GravityField zf = L.frozen_model.empty() ? field_ : io::load_gravity_model(L.frozen_model, data);
     const int n = L.frozen_degree > 0 ? std::min(L.frozen_degree, zf.degree) : zf.degree;
-    std::vector<double> cn(static_cast<std::size_t>(n) + 1, 0.0);
-    for (int k = 2; k <= n; ++k) cn[static_cast<std::size_t>(k)] = std::sqrt(2.0 * k + 1.0) * zf.c(k, 0);
+    const std::vector<double> cn = zf.unnormalized_zonals(n);
     const double nu = L.earth ? 2.0 * M_PI / (27.321661 * 86400.0) : 0.0;
     frozen_ = std::make_unique<models::AveragedZonalHill>(zf.mu_km3s2, zf.radius_km, cn, nu);
     std::ostringstream o;
