@@ -1,5 +1,9 @@
 #include "apps/bench_command.hpp"
 
+#include <nlohmann/json.hpp>
+
+#include <limits>
+
 #include <iostream>
 #include <memory>
 
@@ -98,12 +102,9 @@ Spread spread_of(std::vector<double> v) {
   s.max = v.back();
   return s;
 }
-std::string spread_json(const Spread& s) {
-  if (s.n == 0) return "null";
-  std::ostringstream o;
-  o << std::setprecision(6) << "{\"median\": " << s.median << ", \"min\": " << s.min << ", \"max\": " << s.max
-    << ", \"repeats\": " << s.n << "}";
-  return o.str();
+nlohmann::json spread_json(const Spread& s) {
+  if (s.n == 0) return nullptr;
+  return {{"median", s.median}, {"min", s.min}, {"max", s.max}, {"repeats", s.n}};
 }
 std::string spread_text(const Spread& s) {
   if (s.n == 0) return "not measured";
@@ -167,21 +168,25 @@ std::map<std::string, std::optional<double>> bench_figures(const std::string& ex
   for (std::string line; std::getline(lg, line);) out << "  " << line << "\n";
   if (rc != 0) return got;
   std::ifstream j(json);
-  const std::string text((std::istreambuf_iterator<char>(j)), std::istreambuf_iterator<char>());
-  for (const auto& key : keys) {
-    const std::size_t at = text.find("\"" + key + "\":");
-    if (at == std::string::npos) continue;
-    const double v = std::strtod(text.c_str() + at + key.size() + 3, nullptr);
-    if (std::isfinite(v)) got[key] = v;
-  }
+  const nlohmann::json doc = nlohmann::json::parse(j, nullptr, /*allow_exceptions=*/false);
+  if (!doc.is_object()) return got;
+  for (const auto& key : keys)
+    if (const auto it = doc.find(key); it != doc.end() && it->is_number() && std::isfinite(it->get<double>())) got[key] = it->get<double>();
   return got;
 }
 
-std::string json_number(const std::optional<double>& v) {
-  if (!v) return "null";
-  std::ostringstream o;
-  o << std::setprecision(6) << *v;
-  return o.str();
+// null when not measured (or not a number: JSON has no NaN). value_or rather than *v: GCC 12
+// warns of an uninitialized optional inside nlohmann's constructor otherwise.
+nlohmann::json json_number(const std::optional<double>& v) {
+  const double x = v.value_or(std::numeric_limits<double>::quiet_NaN());
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
+}
+
+// A map keyed by degree or thread count as a JSON object with string keys.
+nlohmann::json by_key(const std::map<int, double>& m) {
+  nlohmann::json o = nlohmann::json::object();
+  for (const auto& [k, v] : m) o[std::to_string(k)] = v;
+  return o;
 }
 
 }  // namespace
@@ -349,50 +354,35 @@ int run_bench(bool quick, const std::string& json_path, const io::DataPath& data
   fs::remove_all(dir);
 
   if (!json_path.empty()) {
-    std::ostringstream j;
-    auto obj = [&](const std::map<int, double>& m) {
-      std::ostringstream o;
-      o << "{";
-      bool first = true;
-      for (const auto& [k, v] : m) {
-        o << (first ? "" : ", ") << "\"" << k << "\": " << std::setprecision(6) << v;
-        first = false;
-      }
-      o << "}";
-      return o.str();
+    nlohmann::json ratios = nlohmann::json::object();
+    for (const auto& [n, sp] : ratio_spread) ratios[std::to_string(n)] = spread_json(sp);
+    const nlohmann::json j = {
+        {"machine", {{"cpu", cpu_model()}, {"cpus", cpus}}},
+        {"quick", quick},
+        {"gravity_ns_per_eval", by_key(ours)},
+        {"geographiclib_ns_per_eval", by_key(geolib)},
+        {"gravity_ratio_vs_geographiclib", ratios},
+        {"gravity_flops_per_eval_165", flops_165},
+        {"gravity_gflops_165", gflops_165},
+        {"core_peak_gflops", core_peak},
+        {"kernel_code_peak_gflops", kernel_peak},
+        {"core_isa", core_isa},
+        {"kernel_isa", kernel_isa(core_isa)},
+        {"surrogate_speedup_165_spread", spread_json(speedup_spread)},
+        {"peer_pipeline_ratio_spread", spread_json(peer_spread)},
+        {"integrator_evals_ratio_vs_odeint_rkf78", json_number(ratio)},
+        {"surrogate_speedup_165", json_number(speedup)},
+        {"surrogate_max_accel_error_mps2", json_number(sur_err)},
+        {"days_per_core_second", by_key(days_per_cs)},
+        {"samples_per_minute", 60.0 * samples / wall[cpus]},
+        {"parallel_efficiency", by_key(eff)},
+        {"peer_pipeline_ratio", json_number(peer)},
+        {"maintained_core_s_per_day", spread_json(maint_st)},
+        {"maintained_core_s_per_day_rkf78", spread_json(maint_rk)},
+        {"maintained_speedup_vs_rkf78", spread_json(maint_speedup)},
+        {"peak_rss_mb", rss},
     };
-    j << "{\n  \"machine\": {\"cpu\": \"" << cpu_model() << "\", \"cpus\": " << cpus << "},\n"
-      << "  \"quick\": " << (quick ? "true" : "false") << ",\n"
-      << "  \"gravity_ns_per_eval\": " << obj(ours) << ",\n"
-      << "  \"geographiclib_ns_per_eval\": " << obj(geolib) << ",\n"
-      << "  \"gravity_ratio_vs_geographiclib\": {";
-    {
-      bool first = true;
-      for (const auto& [n, s] : ratio_spread) {
-        j << (first ? "" : ", ") << "\"" << n << "\": " << spread_json(s);
-        first = false;
-      }
-    }
-    j << "},\n"
-      << "  \"gravity_flops_per_eval_165\": " << std::setprecision(6) << flops_165 << ",\n"
-      << "  \"gravity_gflops_165\": " << gflops_165 << ",\n"
-      << "  \"core_peak_gflops\": " << core_peak << ",\n"
-      << "  \"kernel_code_peak_gflops\": " << kernel_peak << ",\n"
-      << "  \"core_isa\": \"" << core_isa << "\", \"kernel_isa\": \"" << kernel_isa(core_isa) << "\",\n"
-      << "  \"surrogate_speedup_165_spread\": " << spread_json(speedup_spread) << ",\n"
-      << "  \"peer_pipeline_ratio_spread\": " << spread_json(peer_spread) << ",\n"
-      << "  \"integrator_evals_ratio_vs_odeint_rkf78\": " << json_number(ratio) << ",\n"
-      << "  \"surrogate_speedup_165\": " << json_number(speedup) << ",\n"
-      << "  \"surrogate_max_accel_error_mps2\": " << json_number(sur_err) << ",\n"
-      << "  \"days_per_core_second\": " << obj(days_per_cs) << ",\n"
-      << "  \"samples_per_minute\": " << std::setprecision(6) << 60.0 * samples / wall[cpus] << ",\n"
-      << "  \"parallel_efficiency\": " << obj(eff) << ",\n"
-      << "  \"peer_pipeline_ratio\": " << json_number(peer) << ",\n"
-      << "  \"maintained_core_s_per_day\": " << spread_json(maint_st) << ",\n"
-      << "  \"maintained_core_s_per_day_rkf78\": " << spread_json(maint_rk) << ",\n"
-      << "  \"maintained_speedup_vs_rkf78\": " << spread_json(maint_speedup) << ",\n"
-      << "  \"peak_rss_mb\": " << rss << "\n}\n";
-    io::write_text_file(json_path, j.str());
+    io::write_text_file(json_path, j.dump(2) + "\n");
     out << "wrote " << json_path << "\n";
   }
   return 0;
