@@ -225,14 +225,114 @@ models::PerturbationSwitches perturbations_of(const Campaign& c, const LunarInpu
   return p;
 }
 
+// Law "deadband": its corrector flies copies of the set-up's dynamics (the set-up owns the
+// strategy, so it outlives the lookahead functions that refer to it).
+std::unique_ptr<models::MaintenanceStrategy> make_deadband(const Campaign& c, const LunarInputs& s, const ScenarioSetup& setup,
+                                                           std::size_t sample_index) {
+  models::DeadbandSettings ds;
+  ds.h_ref_km = s.h_ref_km;
+  ds.band_km = s.band_km;
+  ds.radius_km = s.altitude_radius_km;
+  const LunarSettings& L = lunar_settings(c);
+  ds.trigger = L.trigger == "reached" ? models::ApsisTrigger::kReached : models::ApsisTrigger::kPredicted;
+  ds.prediction = L.prediction == "propagate" ? models::ApsisPrediction::kPropagate
+                  : L.prediction == "mean"    ? models::ApsisPrediction::kMean
+                                              : models::ApsisPrediction::kOsculating;
+  ds.goal_offset_km = s.goal_offset_km;
+  ds.tolerance_m = s.corrector_tolerance_m;
+  ds.perturbation_mps = s.corrector_perturbation_mps;
+  ds.max_iterations = static_cast<int>(s.corrector_max_iterations);
+  ds.isp_s = s.burn_isp_s;
+  ds.magnitude_sigma = s.burn_magnitude_sigma;
+  ds.pointing_sigma_rad = s.burn_pointing_sigma_deg * M_PI / 180.0;
+  ds.error_seed = c.seed;
+  ds.error_sample = sample_index;
+  // The targeting arc: a copy of this sample's dynamics (same field, environment and mode) flown
+  // with RKF7(8) at the sample's tolerance to the next apsis of the wanted type.
+  engine::PropagatorSettings ts = setup.settings;
+  const double radius = ds.radius_km;
+  // The altitude of "the next apsis of the other type" is taken as the extreme radius over
+  // the window from a quarter to three quarters of a period after the burn (sampled 16 times
+  // per step on the dense output): the same apsis for a well-defined orbit, and continuous in
+  // the burn size when mascons add spurious r.v sign changes near a near-circular orbit's
+  // apsides (a first-sign-change search made the corrector jump between them).
+  auto next = [&setup, ts, radius](double t, const State& y, int type) -> double {
+    LunarDynamics d = setup.dyn;
+    const double mu = d.mu();
+    const models::OsculatingDetail osc = models::cartesian_to_osculating(d.position_km(y), d.velocity_kms(y), mu);
+    const double period = 2 * M_PI * std::sqrt(std::pow(std::abs(osc.el.a), 3) / mu) / d.units().time_s;
+    struct Extreme final : engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim> {
+      double from, sign, best = std::nan("");
+      void on_step(const Segment& seg) override {
+        for (int k = 0; k <= 16; ++k) {
+          const double tt = seg.t0 + (seg.t1 - seg.t0) * k / 16.0;
+          if (tt < from) continue;
+          const double r = seg(tt).segment<3>(0).norm();
+          if (std::isnan(best) || sign * r > sign * best) best = r;
+        }
+      }
+    } extreme;
+    extreme.from = t + 0.25 * period;
+    extreme.sign = type > 0 ? 1.0 : -1.0;  // apoapsis: largest radius; periapsis: smallest
+    models::ImpactDetector impact(d, models::constants::kRadiusMoon);
+    impact.set_max_check(10.0 / d.units().time_s);
+    models::LunarDetector* dets[] = {&impact};
+    engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>* handlers[] = {&extreme};
+    engine::Propagator<engine::Rkf78Tableau, LunarDynamics> prop(ts);
+    const auto out = prop.run(d, t, y, t + 0.75 * period, dets, handlers);
+    if (out.status != engine::PropagationStatus::kReachedEnd || std::isnan(extreme.best)) return std::nan("");
+    return extreme.best * d.units().length_km - radius;
+  };
+  // Prediction "mean": the osculating a (1 -+ e) - R averaged over the coming period, 64
+  // samples evenly in time on the dense output (the same targeting set-up as `next`).
+  auto mean = [&setup, ts, radius](double t, const State& y, int type) -> double {
+    LunarDynamics d = setup.dyn;
+    const double mu = d.mu();
+    const models::OsculatingDetail osc = models::cartesian_to_osculating(d.position_km(y), d.velocity_kms(y), mu);
+    const double period = 2 * M_PI * std::sqrt(std::pow(std::abs(osc.el.a), 3) / mu) / d.units().time_s;
+    constexpr int kSamples = 64;
+    struct Average final : engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim> {
+      const LunarDynamics* d = nullptr;
+      double t0 = 0, period = 0, mu = 0, sign = 1, sum = 0;
+      int next = 0;
+      void on_step(const Segment& seg) override {
+        for (; next < kSamples; ++next) {
+          const double tt = t0 + (next + 0.5) * period / kSamples;
+          if (tt > seg.t1) return;
+          const State x = seg(tt);
+          const auto el = models::cartesian_to_osculating(d->position_km(x), d->velocity_kms(x), mu).el;
+          sum += el.a * (1 + sign * el.e);
+        }
+      }
+    } average;
+    average.d = &d;
+    average.t0 = t;
+    average.period = period;
+    average.mu = mu;
+    average.sign = type > 0 ? 1.0 : -1.0;
+    models::ImpactDetector impact(d, models::constants::kRadiusMoon);
+    impact.set_max_check(10.0 / d.units().time_s);
+    models::LunarDetector* dets[] = {&impact};
+    engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>* handlers[] = {&average};
+    engine::Propagator<engine::Rkf78Tableau, LunarDynamics> prop(ts);
+    const auto out = prop.run(d, t, y, t + period, dets, handlers);
+    if (out.status != engine::PropagationStatus::kReachedEnd || average.next < kSamples) return std::nan("");
+    return average.sum / kSamples - radius;
+  };
+  return std::make_unique<models::DeadbandStrategy>(ds, next, mean);
+}
+
 }  // namespace
 
 std::unique_ptr<models::MaintenanceStrategy> make_strategy(const Campaign& c, const LunarInputs& s, const LunarModels& m,
-                                                           const models::Vec3& r0, const models::Vec3& v0) {
-  if (lunar_settings(c).law == "liu2022") {
+                                                           const ScenarioSetup& setup, const models::Vec3& r0,
+                                                           const models::Vec3& v0, std::size_t sample_index) {
+  const std::string& law = lunar_settings(c).law;
+  if (law == "liu2022") {
     const double mu = m.kernel(static_cast<int>(s.degree), static_cast<int>(s.order)).mu();
     return std::make_unique<models::Liu2022Strategy>(make_law(s, r0, v0, m, mu), s.fuel_kg, s.thrust_mN);
   }
+  if (law == "deadband") return make_deadband(c, s, setup, sample_index);
   return std::make_unique<models::NoMaintenance>();
 }
 
@@ -281,108 +381,12 @@ ScenarioSetup::ScenarioSetup(const Campaign& c, const LunarModels& m, const Luna
     impact->set_max_check(10.0 / T);
     owned.push_back(std::move(impact));
   }
-  // The deadband strategy's corrector flies copies of this setup's dynamics, so it is built here.
   if (coast)
     strategy = std::make_unique<models::NoMaintenance>();
   else
-    strategy = lunar_settings(c).law == "deadband" ? make_deadband(c, s, sample_index) : make_strategy(c, s, m, x0.r_km, x0.v_kms);
+    strategy = make_strategy(c, s, m, *this, x0.r_km, x0.v_kms, sample_index);
   strategy->attach(dyn, y0, log, owned);
   for (auto& d : owned) detectors.push_back(d.get());
-}
-
-std::unique_ptr<models::MaintenanceStrategy> ScenarioSetup::make_deadband(const Campaign& c, const LunarInputs& s,
-                                                                          std::size_t sample_index) {
-  models::DeadbandSettings ds;
-  ds.h_ref_km = s.h_ref_km;
-  ds.band_km = s.band_km;
-  ds.radius_km = s.altitude_radius_km;
-  const LunarSettings& L = lunar_settings(c);
-  ds.trigger = L.trigger == "reached" ? models::ApsisTrigger::kReached : models::ApsisTrigger::kPredicted;
-  ds.prediction = L.prediction == "propagate" ? models::ApsisPrediction::kPropagate
-                  : L.prediction == "mean"    ? models::ApsisPrediction::kMean
-                                              : models::ApsisPrediction::kOsculating;
-  ds.goal_offset_km = s.goal_offset_km;
-  ds.tolerance_m = s.corrector_tolerance_m;
-  ds.perturbation_mps = s.corrector_perturbation_mps;
-  ds.max_iterations = static_cast<int>(s.corrector_max_iterations);
-  ds.isp_s = s.burn_isp_s;
-  ds.magnitude_sigma = s.burn_magnitude_sigma;
-  ds.pointing_sigma_rad = s.burn_pointing_sigma_deg * M_PI / 180.0;
-  ds.error_seed = c.seed;
-  ds.error_sample = sample_index;
-  // The targeting arc: a copy of this sample's dynamics (same field, environment and mode) flown
-  // with RKF7(8) at the sample's tolerance to the next apsis of the wanted type.
-  engine::PropagatorSettings ts = settings;
-  const double radius = ds.radius_km;
-  // The altitude of "the next apsis of the other type" is taken as the extreme radius over
-  // the window from a quarter to three quarters of a period after the burn (sampled 16 times
-  // per step on the dense output): the same apsis for a well-defined orbit, and continuous in
-  // the burn size when mascons add spurious r.v sign changes near a near-circular orbit's
-  // apsides (a first-sign-change search made the corrector jump between them).
-  auto next = [this, ts, radius](double t, const State& y, int type) -> double {
-    LunarDynamics d = dyn;
-    const double mu = d.mu();
-    const models::OsculatingDetail osc = models::cartesian_to_osculating(d.position_km(y), d.velocity_kms(y), mu);
-    const double period = 2 * M_PI * std::sqrt(std::pow(std::abs(osc.el.a), 3) / mu) / d.units().time_s;
-    struct Extreme final : engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim> {
-      double from, sign, best = std::nan("");
-      void on_step(const Segment& seg) override {
-        for (int k = 0; k <= 16; ++k) {
-          const double tt = seg.t0 + (seg.t1 - seg.t0) * k / 16.0;
-          if (tt < from) continue;
-          const double r = seg(tt).segment<3>(0).norm();
-          if (std::isnan(best) || sign * r > sign * best) best = r;
-        }
-      }
-    } extreme;
-    extreme.from = t + 0.25 * period;
-    extreme.sign = type > 0 ? 1.0 : -1.0;  // apoapsis: largest radius; periapsis: smallest
-    models::ImpactDetector impact(d, models::constants::kRadiusMoon);
-    impact.set_max_check(10.0 / d.units().time_s);
-    models::LunarDetector* dets[] = {&impact};
-    engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>* handlers[] = {&extreme};
-    engine::Propagator<engine::Rkf78Tableau, LunarDynamics> prop(ts);
-    const auto out = prop.run(d, t, y, t + 0.75 * period, dets, handlers);
-    if (out.status != engine::PropagationStatus::kReachedEnd || std::isnan(extreme.best)) return std::nan("");
-    return extreme.best * d.units().length_km - radius;
-  };
-  // Prediction "mean": the osculating a (1 -+ e) - R averaged over the coming period, 64
-  // samples evenly in time on the dense output (the same targeting set-up as `next`).
-  auto mean = [this, ts, radius](double t, const State& y, int type) -> double {
-    LunarDynamics d = dyn;
-    const double mu = d.mu();
-    const models::OsculatingDetail osc = models::cartesian_to_osculating(d.position_km(y), d.velocity_kms(y), mu);
-    const double period = 2 * M_PI * std::sqrt(std::pow(std::abs(osc.el.a), 3) / mu) / d.units().time_s;
-    constexpr int kSamples = 64;
-    struct Average final : engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim> {
-      const LunarDynamics* d = nullptr;
-      double t0 = 0, period = 0, mu = 0, sign = 1, sum = 0;
-      int next = 0;
-      void on_step(const Segment& seg) override {
-        for (; next < kSamples; ++next) {
-          const double tt = t0 + (next + 0.5) * period / kSamples;
-          if (tt > seg.t1) return;
-          const State x = seg(tt);
-          const auto el = models::cartesian_to_osculating(d->position_km(x), d->velocity_kms(x), mu).el;
-          sum += el.a * (1 + sign * el.e);
-        }
-      }
-    } average;
-    average.d = &d;
-    average.t0 = t;
-    average.period = period;
-    average.mu = mu;
-    average.sign = type > 0 ? 1.0 : -1.0;
-    models::ImpactDetector impact(d, models::constants::kRadiusMoon);
-    impact.set_max_check(10.0 / d.units().time_s);
-    models::LunarDetector* dets[] = {&impact};
-    engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>* handlers[] = {&average};
-    engine::Propagator<engine::Rkf78Tableau, LunarDynamics> prop(ts);
-    const auto out = prop.run(d, t, y, t + period, dets, handlers);
-    if (out.status != engine::PropagationStatus::kReachedEnd || average.next < kSamples) return std::nan("");
-    return average.sum / kSamples - radius;
-  };
-  return std::make_unique<models::DeadbandStrategy>(ds, next, mean);
 }
 
 LunarOutcome fly_scenario(const Campaign& c, const LunarModels& m, const LunarInputs& s, std::size_t index,

@@ -63,12 +63,6 @@ struct LunarOutcome {
   LunarOutcome() { days_at_fuel_fraction.fill(std::numeric_limits<double>::quiet_NaN()); }
 };
 
-// The strategy [control] law names, for one scenario: "none" or "liu2022" ("deadband" needs
-// the scenario's dynamics for its corrector: ScenarioSetup builds it).
-std::unique_ptr<models::MaintenanceStrategy> make_strategy(const campaigns::Campaign& c, const LunarInputs& s,
-                                                           const LunarModels& m, const models::Vec3& r0_icrf,
-                                                           const models::Vec3& v0_icrf);
-
 // Everything one scenario flies with: dynamics (with the campaign's surrogate, if any), the
 // initial state and mode, the strategy and the detectors (impact, then the strategy's),
 // ready for a propagator. Benches fly the same set-up with other integrators.
@@ -99,10 +93,15 @@ struct ScenarioSetup {
   std::vector<std::unique_ptr<models::LunarDetector>> owned;
   std::vector<models::LunarDetector*> detectors;  // detectors[0] is the impact detector
 
- private:
-  std::unique_ptr<models::MaintenanceStrategy> make_deadband(const campaigns::Campaign& c, const LunarInputs& s,
-                                                             std::size_t sample_index);
 };
+
+// The one factory of maintenance strategies: the one [control] law names for one scenario,
+// "none", "liu2022" or "deadband" (whose corrector flies copies of the set-up's dynamics;
+// sample_index seeds its per-burn execution errors).
+std::unique_ptr<models::MaintenanceStrategy> make_strategy(const campaigns::Campaign& c, const LunarInputs& s,
+                                                           const LunarModels& m, const ScenarioSetup& setup,
+                                                           const models::Vec3& r0_icrf, const models::Vec3& v0_icrf,
+                                                           std::size_t sample_index);
 
 // [integrator] method = "stormer": explicit Stormer (positions) / Adams-Bashforth (the
 // rest), 10 backward differences, fixed step (engine/stormer_cowell.hpp). Order 10 in PE
