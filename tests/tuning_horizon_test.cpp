@@ -89,13 +89,14 @@ budget = 4
   const lunar::LunarModels m(c, io::DataPath());
   const lunar::LunarInputs s = lunar::lunar_inputs(c.base);
   const double rule = std::ceil(1.2 * lunar::nodal_cycle_days(m.field(), s.a_km, s.e, s.i_deg * kDeg));
-  EXPECT_EQ(lunar::tuning_horizon_days(c, m, s), rule);
+  EXPECT_EQ(lunar::tuning_horizon_days(m, s), rule);
   EXPECT_EQ(rule, 30.0);  // 1.2 x 24.9 days
   // A number overrides the rule; anything else is refused with the key and what is valid.
   std::string fixed = text;
   fixed += "horizon_days = 12.5\n";
   const campaigns::Campaign cf = kinds::parse_campaign(fixed, "fixed.toml");
-  EXPECT_EQ(lunar::tuning_horizon_days(cf, m, s), 12.5);
+  const lunar::LunarModels mf(cf, io::DataPath());
+  EXPECT_EQ(lunar::tuning_horizon_days(mf, s), 12.5);
   std::string bad = text;
   bad += "horizon_days = \"long\"\n";
   try {

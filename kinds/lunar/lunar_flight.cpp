@@ -36,9 +36,9 @@ class SampleRecorder final : public engine::StepHandler<LunarDynamics::kDim, Lun
   // their own count for the same spacing (set_sub_samples).
   static constexpr int kSubSamples = 8;
 
-  SampleRecorder(const Campaign& c, LunarDynamics& d, const models::MaintenanceStrategy& strategy, double t_end,
+  SampleRecorder(const Campaign& c, const LunarSettings& L, LunarDynamics& d, const models::MaintenanceStrategy& strategy, double t_end,
                  std::size_t n_out)
-      : d_(d), strategy_(strategy), edges_(lunar_settings(c).histogram.edges()), e_bound_(0.0) {
+      : d_(d), strategy_(strategy), edges_(L.histogram.edges()), e_bound_(0.0) {
     for (const std::string& v : c.trajectory) vars_.push_back(trajectory_var(v));
     const double step = c.trajectory_step_min * 60.0 / d.units().time_s;
     out_step_ = step;
@@ -195,8 +195,8 @@ models::Liu2022Law make_law(const LunarInputs& s, const models::Vec3& r0_icrf, c
   return l;
 }
 
-models::ShadowModel shadow_of(const Campaign& c) {
-  const std::string& shadow = lunar_settings(c).shadow;
+models::ShadowModel shadow_of(const LunarSettings& L) {
+  const std::string& shadow = L.shadow;
   return shadow == "none"      ? models::ShadowModel::kNone
          : shadow == "conical" ? models::ShadowModel::kConical
                                : models::ShadowModel::kCylindrical;
@@ -214,8 +214,7 @@ ScenarioSetup::InitialState initial_state_of(const Campaign& /*c*/, const LunarM
   return x;
 }
 
-models::PerturbationSwitches perturbations_of(const Campaign& c, const LunarInputs& s) {
-  const LunarSettings& L = lunar_settings(c);
+models::PerturbationSwitches perturbations_of(const LunarSettings& L, const LunarInputs& s) {
   models::PerturbationSwitches p{L.earth, L.earth_j2, L.sun};
   p.srp = L.srp;
   p.solid_tide = L.solid_tide;
@@ -227,13 +226,12 @@ models::PerturbationSwitches perturbations_of(const Campaign& c, const LunarInpu
 
 // Law "deadband": its corrector flies copies of the set-up's dynamics (the set-up owns the
 // strategy, so it outlives the lookahead functions that refer to it).
-std::unique_ptr<models::MaintenanceStrategy> make_deadband(const Campaign& c, const LunarInputs& s, const ScenarioSetup& setup,
-                                                           std::size_t sample_index) {
+std::unique_ptr<models::MaintenanceStrategy> make_deadband(const Campaign& c, const LunarSettings& L, const LunarInputs& s,
+                                                           const ScenarioSetup& setup, std::size_t sample_index) {
   models::DeadbandSettings ds;
   ds.h_ref_km = s.h_ref_km;
   ds.band_km = s.band_km;
   ds.radius_km = s.altitude_radius_km;
-  const LunarSettings& L = lunar_settings(c);
   ds.trigger = L.trigger == "reached" ? models::ApsisTrigger::kReached : models::ApsisTrigger::kPredicted;
   ds.prediction = L.prediction == "propagate" ? models::ApsisPrediction::kPropagate
                   : L.prediction == "mean"    ? models::ApsisPrediction::kMean
@@ -327,12 +325,12 @@ std::unique_ptr<models::MaintenanceStrategy> make_deadband(const Campaign& c, co
 std::unique_ptr<models::MaintenanceStrategy> make_strategy(const Campaign& c, const LunarInputs& s, const LunarModels& m,
                                                            const ScenarioSetup& setup, const models::Vec3& r0,
                                                            const models::Vec3& v0, std::size_t sample_index) {
-  const std::string& law = lunar_settings(c).law;
+  const std::string& law = m.settings().law;
   if (law == "liu2022") {
     const double mu = m.kernel(static_cast<int>(s.degree), static_cast<int>(s.order)).mu();
     return std::make_unique<models::Liu2022Strategy>(make_law(s, r0, v0, m, mu), s.fuel_kg, s.thrust_mN);
   }
-  if (law == "deadband") return make_deadband(c, s, setup, sample_index);
+  if (law == "deadband") return make_deadband(c, m.settings(), s, setup, sample_index);
   return std::make_unique<models::NoMaintenance>();
 }
 
@@ -360,16 +358,16 @@ ScenarioSetup::ScenarioSetup(const Campaign& c, const LunarModels& m, const Luna
 
 ScenarioSetup::ScenarioSetup(const Campaign& c, const LunarModels& m, const LunarInputs& s, const InitialState& x0,
                              std::size_t sample_index, bool coast)
-    : dyn(m.kernel(static_cast<int>(s.degree), static_cast<int>(s.order)), m.environment(), perturbations_of(c, s),
+    : dyn(m.kernel(static_cast<int>(s.degree), static_cast<int>(s.order)), m.environment(), perturbations_of(m.settings(), s),
           m.epoch().tdb_seconds_since_j2000(),
-          models::Spacecraft{s.mass_kg, s.fuel_kg, s.thrust_mN, s.isp_s}, shadow_of(c), m.equator_to_icrf()) {
+          models::Spacecraft{s.mass_kg, s.fuel_kg, s.thrust_mN, s.isp_s}, shadow_of(m.settings()), m.equator_to_icrf()) {
   dyn.use_surrogate(m.surrogate(static_cast<int>(s.degree), static_cast<int>(s.order)));
   y0 = dyn.initial_state(x0.r_km, x0.v_kms);
   const double T = dyn.units().time_s;
   t_end = s.max_days * 86400.0 / T;
   settings.tolerance = s.tolerance;
   settings.error_norm =
-      lunar_settings(c).error_control == "relative_state" ? engine::ErrorNorm::kStateRelative : engine::ErrorNorm::kMixed;
+      m.settings().error_control == "relative_state" ? engine::ErrorNorm::kStateRelative : engine::ErrorNorm::kMixed;
   settings.absolute_tolerance = s.absolute_tolerance;
   settings.event_time_tol = 1e-3 / T;
   settings.initial_step = s.initial_step_s / T;
@@ -405,20 +403,21 @@ LunarOutcome fly_scenario(const Campaign& c, const LunarModels& m, const LunarIn
   models::EventLog& log = setup.log;
   std::vector<models::LunarDetector*>& detectors = setup.detectors;
 
-  SampleRecorder recorder(c, dyn, *setup.strategy, t_end, trajectories ? c.trajectory_length() : 0);
+  const LunarSettings& L = m.settings();
+  SampleRecorder recorder(c, L, dyn, *setup.strategy, t_end, trajectories ? c.trajectory_length() : 0);
   recorder.set_e_bound(s.e_fraction_bound);
   // "stormer_thrust" steps are ~5x shorter than RKF7(8)'s: fewer samples each, at most
   // 7.5 s apart (RKF7(8): 6-9 s).
-  if (lunar_settings(c).method == "stormer_thrust") recorder.set_sub_samples(std::max(1, static_cast<int>(std::ceil(s.step_s / 7.5))));
+  if (L.method == "stormer_thrust") recorder.set_sub_samples(std::max(1, static_cast<int>(std::ceil(s.step_s / 7.5))));
   std::optional<LunarCoverageSampler> coverage;
-  if (lunar_settings(c).coverage.enabled) coverage.emplace(lunar_settings(c).coverage, s, dyn);
+  if (L.coverage.enabled) coverage.emplace(L.coverage, s, dyn);
   std::vector<engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>*> handler_list = {&recorder};
   if (coverage) handler_list.push_back(&*coverage);
   std::span<engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>* const> handlers(handler_list);
 
   engine::PropagatorSettings ps = setup.settings;
   ps.cancel = cancel;
-  const auto out = propagate(lunar_settings(c).method, ps, setup.fixed_step, dyn, y0, t_end, detectors, handlers);
+  const auto out = propagate(L.method, ps, setup.fixed_step, dyn, y0, t_end, detectors, handlers);
 
   const double days = T / 86400.0;
   r.n_steps = out.stats.n_steps;

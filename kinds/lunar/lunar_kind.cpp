@@ -340,7 +340,7 @@ double LunarKind::core_seconds(const Campaign& c, const Scenario& sc) const {
 }
 
 std::unique_ptr<campaigns::KindModels> LunarKind::build_models(const Campaign& c, const io::DataPath& data, bool build) const {
-  return std::make_unique<LunarModels>(c, data, build);
+  return std::make_unique<LunarModels>(c, settings_, data, build);
 }
 
 std::vector<io::FixedDataset> LunarKind::prepare(Campaign& c, const campaigns::KindModels& m, int threads, std::ostream& log,

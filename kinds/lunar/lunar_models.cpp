@@ -17,9 +17,9 @@ namespace perilune::lunar {
 using campaigns::Campaign;
 using campaigns::CampaignError;
 
-LunarModels::LunarModels(const Campaign& c, const io::DataPath& data, bool build_surrogates)
-    : field_(io::load_gravity_model(lunar_settings(c).gravity_model, data)) {
-  const LunarSettings& L = lunar_settings(c);
+LunarModels::LunarModels(const Campaign& c, const LunarSettings& settings, const io::DataPath& data, bool build_surrogates)
+    : settings_(settings), field_(io::load_gravity_model(settings.gravity_model, data)) {
+  const LunarSettings& L = settings_;
   try {
     epoch_ = engine::epoch_from_utc_iso(L.epoch_utc);
   } catch (const std::invalid_argument& e) {

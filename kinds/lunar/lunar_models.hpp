@@ -21,7 +21,15 @@ namespace perilune::lunar {
 class LunarModels final : public campaigns::KindModels {
  public:
   // build_surrogates = false (perilune validate): only describe what a run would build.
-  LunarModels(const campaigns::Campaign& c, const io::DataPath& data, bool build_surrogates = true);
+  // `settings`: the campaign's, handed over by its kind (LunarKind::build_models) and kept here,
+  // so that the code flying a sample reads them from the models it is given (settings()),
+  // never by looking the kind up.
+  LunarModels(const campaigns::Campaign& c, const LunarSettings& settings, const io::DataPath& data, bool build_surrogates = true);
+  // For callers that hold only the campaign (tests, benches, perilune tune): its kind's settings.
+  LunarModels(const campaigns::Campaign& c, const io::DataPath& data, bool build_surrogates = true)
+      : LunarModels(c, lunar_settings(c), data, build_surrogates) {}
+
+  const LunarSettings& settings() const { return settings_; }
 
   const models::GravityField& field() const { return field_; }
   const models::SphericalHarmonicGravity& kernel(int degree, int order) const;
@@ -41,6 +49,7 @@ class LunarModels final : public campaigns::KindModels {
   const models::AveragedZonalHill* frozen_theory() const { return frozen_.get(); }
 
  private:
+  LunarSettings settings_;
   models::GravityField field_;
   models::Mat3 elements_to_icrf_ = models::Mat3::Identity();
   std::unique_ptr<models::AveragedZonalHill> frozen_;

@@ -123,9 +123,9 @@ TuningOutcome tune_sample(const Campaign& c, const LunarModels& m, std::size_t s
   sh->c = &c;
   sh->m = &m;
   sh->base = lunar_inputs(c.sample(sample));
-  const TuningSpec& tuning = lunar_settings(c).tuning;
+  const TuningSpec& tuning = m.settings().tuning;
   sh->index = sample;
-  sh->horizon_days = tuning_horizon_days(c, m, sh->base);
+  sh->horizon_days = tuning_horizon_days(m, sh->base);
   const double deg = models::constants::kDeg;
   sh->auto_w = {1.0 / (sh->base.start_a_km * sh->base.start_a_km), 1.0 / (sh->base.start_e * sh->base.start_e),
                 1.0 / std::pow(sh->base.start_i_deg * deg, 2)};
@@ -176,7 +176,7 @@ TuningOutcome tune_sample(const Campaign& c, const LunarModels& m, std::size_t s
 std::vector<TuningOutcome> tune_campaign(Campaign& c, const LunarModels& m, int threads, std::ostream& log,
                                          const std::atomic<bool>* cancel) {
   const std::size_t N = c.dispersion.samples_per_point;
-  const bool per_sample = lunar_settings(c).tuning.per == "sample";
+  const bool per_sample = m.settings().tuning.per == "sample";
   const std::size_t targets = per_sample ? c.sample_count() : c.grid_point_count();
   if (c.refine.enabled())
     throw campaigns::CampaignError(c.path.string() + ": key 'grid.refine': cannot be combined with [control] weights = \"optimize\" "
@@ -185,7 +185,7 @@ std::vector<TuningOutcome> tune_campaign(Campaign& c, const LunarModels& m, int 
   std::vector<std::array<double, 3>> weights(c.sample_count());
   // Evaluations done of the whole budget, best objective of the orbit being tuned, ETA.
   const std::unique_ptr<campaigns::ProgressLine> line = campaigns::setup_progress(
-      "weight tuning", static_cast<double>(targets) * lunar_settings(c).tuning.budget, "evaluations");
+      "weight tuning", static_cast<double>(targets) * m.settings().tuning.budget, "evaluations");
   double evaluations = 0.0;
   for (std::size_t t = 0; t < targets; ++t) {
     const std::size_t sample = per_sample ? t : t * N;

@@ -23,12 +23,12 @@ double nodal_cycle_days(const models::GravityField& field, double a_km, double e
   return 2.0 * M_PI / std::abs(relative);
 }
 
-double tuning_horizon_days(const campaigns::Campaign& c, const LunarModels& m, const LunarInputs& s) {
-  const TuningSpec& t = lunar_settings(c).tuning;
+double tuning_horizon_days(const LunarModels& m, const LunarInputs& s) {
+  const TuningSpec& t = m.settings().tuning;
   if (!t.horizon_auto) return t.horizon_days;
   const double deg = models::constants::kDeg;
   double i_rad = s.i_deg * deg;
-  if (lunar_settings(c).frame != "moon_equator_epoch") {
+  if (m.settings().frame != "moon_equator_epoch") {
     // The elements are given in other axes: the inclination that sets the node's motion is
     // the one over the Moon's equator of epoch.
     models::Vec3 r, v;

@@ -32,6 +32,6 @@ double nodal_cycle_days(const models::GravityField& field, double a_km, double e
 // The horizon a sample is tuned over: [tuning] horizon_days when given, else the rule above
 // applied to its initial orbit (inclination taken in the Moon's equator of epoch, whatever
 // orbit.frame the campaign uses).
-double tuning_horizon_days(const campaigns::Campaign& c, const LunarModels& m, const LunarInputs& s);
+double tuning_horizon_days(const LunarModels& m, const LunarInputs& s);
 
 }  // namespace perilune::lunar
