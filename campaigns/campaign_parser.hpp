@@ -32,6 +32,17 @@ class CampaignParser {
   double number(const toml::node& n, const std::string& key) const;
   std::string string(const toml::node& n, const std::string& key, const std::set<std::string>& valid = {}) const;
   bool boolean(const toml::node& n, const std::string& key) const;
+  // A string key whose values each name an enumerator: the enumerator (an error lists the valid
+  // names, as string() does).
+  template <class E>
+  E choice(const toml::node& n, const std::string& key, const std::vector<std::pair<std::string, E>>& options) const {
+    std::set<std::string> names;
+    for (const auto& o : options) names.insert(o.first);
+    const std::string s = string(n, key, names);
+    for (const auto& o : options)
+      if (o.first == s) return o.second;
+    return options.front().second;  // not reached: string() refused any other value
+  }
   const toml::table& table(const toml::node& n, const std::string& key) const;
   // A non-negative integer in [lo, hi].
   long long integer(const toml::node& n, const std::string& key, long long lo, long long hi) const;
@@ -55,5 +66,16 @@ class CampaignParser {
   const std::vector<NumericKey>& keys_;  // the kind's table: lives as long as the kind
   std::map<std::string, toml::source_region> where_;  // dotted key -> location
 };
+
+// The values of a string key with a fixed set of names, and the name of one (for the results
+// file's attributes).
+template <class E>
+using Choices = std::vector<std::pair<std::string, E>>;
+template <class E>
+const std::string& choice_name(E e, const Choices<E>& options) {
+  for (const auto& o : options)
+    if (o.second == e) return o.first;
+  return options.front().first;
+}
 
 }  // namespace perilune::campaigns

@@ -195,13 +195,6 @@ models::Liu2022Law make_law(const LunarInputs& s, const models::Vec3& r0_icrf, c
   return l;
 }
 
-models::ShadowModel shadow_of(const LunarSettings& L) {
-  const std::string& shadow = L.shadow;
-  return shadow == "none"      ? models::ShadowModel::kNone
-         : shadow == "conical" ? models::ShadowModel::kConical
-                               : models::ShadowModel::kCylindrical;
-}
-
 ScenarioSetup::InitialState initial_state_of(const Campaign& /*c*/, const LunarModels& m, const LunarInputs& s) {
   const double deg = models::constants::kDeg;
   const auto& kernel = m.kernel(static_cast<int>(s.degree), static_cast<int>(s.order));
@@ -232,10 +225,8 @@ std::unique_ptr<models::MaintenanceStrategy> make_deadband(const Campaign& c, co
   ds.h_ref_km = s.h_ref_km;
   ds.band_km = s.band_km;
   ds.radius_km = s.altitude_radius_km;
-  ds.trigger = L.trigger == "reached" ? models::ApsisTrigger::kReached : models::ApsisTrigger::kPredicted;
-  ds.prediction = L.prediction == "propagate" ? models::ApsisPrediction::kPropagate
-                  : L.prediction == "mean"    ? models::ApsisPrediction::kMean
-                                              : models::ApsisPrediction::kOsculating;
+  ds.trigger = L.trigger;
+  ds.prediction = L.prediction;
   ds.goal_offset_km = s.goal_offset_km;
   ds.tolerance_m = s.corrector_tolerance_m;
   ds.perturbation_mps = s.corrector_perturbation_mps;
@@ -325,25 +316,25 @@ std::unique_ptr<models::MaintenanceStrategy> make_deadband(const Campaign& c, co
 std::unique_ptr<models::MaintenanceStrategy> make_strategy(const Campaign& c, const LunarInputs& s, const LunarModels& m,
                                                            const ScenarioSetup& setup, const models::Vec3& r0,
                                                            const models::Vec3& v0, std::size_t sample_index) {
-  const std::string& law = m.settings().law;
-  if (law == "liu2022") {
+  const ControlLaw law = m.settings().law;
+  if (law == ControlLaw::kLiu2022) {
     const double mu = m.kernel(static_cast<int>(s.degree), static_cast<int>(s.order)).mu();
     return std::make_unique<models::Liu2022Strategy>(make_law(s, r0, v0, m, mu), s.fuel_kg, s.thrust_mN);
   }
-  if (law == "deadband") return make_deadband(c, m.settings(), s, setup, sample_index);
+  if (law == ControlLaw::kDeadband) return make_deadband(c, m.settings(), s, setup, sample_index);
   return std::make_unique<models::NoMaintenance>();
 }
 
 engine::PropagationOutcome<LunarDynamics::kDim> propagate(
-    const std::string& method, engine::PropagatorSettings ps, double fixed_step, LunarDynamics& dyn,
+    IntegratorMethod method, engine::PropagatorSettings ps, double fixed_step, LunarDynamics& dyn,
     const State& y0, double t_end, std::span<models::LunarDetector* const> detectors,
     std::span<engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>* const> handlers) {
-  if (method == "stormer") {
+  if (method == IntegratorMethod::kStormer) {
     ps.initial_step = fixed_step;
     engine::Propagator<engine::Rkf78Tableau, LunarDynamics, StormerStepper> prop(ps);
     return prop.run(dyn, 0.0, y0, t_end, detectors, handlers);
   }
-  if (method == "stormer_thrust") {
+  if (method == IntegratorMethod::kStormerThrust) {
     ps.initial_step = fixed_step;
     engine::Propagator<engine::Rkf78Tableau, LunarDynamics, SplitStormerStepper> prop(ps);
     return prop.run(dyn, 0.0, y0, t_end, detectors, handlers);
@@ -360,14 +351,13 @@ ScenarioSetup::ScenarioSetup(const Campaign& c, const LunarModels& m, const Luna
                              std::size_t sample_index, bool coast)
     : dyn(m.kernel(static_cast<int>(s.degree), static_cast<int>(s.order)), m.environment(), perturbations_of(m.settings(), s),
           m.epoch().tdb_seconds_since_j2000(),
-          models::Spacecraft{s.mass_kg, s.fuel_kg, s.thrust_mN, s.isp_s}, shadow_of(m.settings()), m.equator_to_icrf()) {
+          models::Spacecraft{s.mass_kg, s.fuel_kg, s.thrust_mN, s.isp_s}, m.settings().shadow, m.equator_to_icrf()) {
   dyn.use_surrogate(m.surrogate(static_cast<int>(s.degree), static_cast<int>(s.order)));
   y0 = dyn.initial_state(x0.r_km, x0.v_kms);
   const double T = dyn.units().time_s;
   t_end = s.max_days * 86400.0 / T;
   settings.tolerance = s.tolerance;
-  settings.error_norm =
-      m.settings().error_control == "relative_state" ? engine::ErrorNorm::kStateRelative : engine::ErrorNorm::kMixed;
+  settings.error_norm = m.settings().error_control;
   settings.absolute_tolerance = s.absolute_tolerance;
   settings.event_time_tol = 1e-3 / T;
   settings.initial_step = s.initial_step_s / T;
@@ -408,7 +398,7 @@ LunarOutcome fly_scenario(const Campaign& c, const LunarModels& m, const LunarIn
   recorder.set_e_bound(s.e_fraction_bound);
   // "stormer_thrust" steps are ~5x shorter than RKF7(8)'s: fewer samples each, at most
   // 7.5 s apart (RKF7(8): 6-9 s).
-  if (L.method == "stormer_thrust") recorder.set_sub_samples(std::max(1, static_cast<int>(std::ceil(s.step_s / 7.5))));
+  if (L.method == IntegratorMethod::kStormerThrust) recorder.set_sub_samples(std::max(1, static_cast<int>(std::ceil(s.step_s / 7.5))));
   std::optional<LunarCoverageSampler> coverage;
   if (L.coverage.enabled) coverage.emplace(L.coverage, s, dyn);
   std::vector<engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>*> handler_list = {&recorder};

@@ -114,10 +114,10 @@ using StormerStepper = engine::StormerCowell<models::LunarDynamics, 10, false>;
 // (engine/split_stormer.hpp); only impulsive burns restart it.
 using SplitStormerStepper = engine::SplitStormer<models::LunarDynamics, 10>;
 
-// Flies y0 from t = 0 to t_end with the named method ("rkf78", "stormer" or "stormer_thrust";
-// fixed_step in normalized time for the multistep ones). Events are located and re-stepped exactly by either.
+// Flies y0 from t = 0 to t_end with the method (rkf78, stormer or stormer_thrust; fixed_step in
+// normalized time for the multistep ones). Events are located and re-stepped exactly by either.
 engine::PropagationOutcome<models::LunarDynamics::kDim> propagate(
-    const std::string& method, engine::PropagatorSettings ps, double fixed_step, models::LunarDynamics& dyn,
+    IntegratorMethod method, engine::PropagatorSettings ps, double fixed_step, models::LunarDynamics& dyn,
     const models::LunarDynamics::State& y0, double t_end, std::span<models::LunarDetector* const> detectors,
     std::span<engine::StepHandler<models::LunarDynamics::kDim, models::LunarDynamics::kSecondOrderDim>* const> handlers);
 

@@ -83,6 +83,24 @@ std::vector<double> HistogramSpec::edges() const {
   return e;
 }
 
+const campaigns::Choices<ControlLaw> kControlLaws = {
+    {"none", ControlLaw::kNone}, {"liu2022", ControlLaw::kLiu2022}, {"deadband", ControlLaw::kDeadband}};
+const campaigns::Choices<IntegratorMethod> kIntegratorMethods = {
+    {"rkf78", IntegratorMethod::kRkf78}, {"stormer", IntegratorMethod::kStormer}, {"stormer_thrust", IntegratorMethod::kStormerThrust}};
+const campaigns::Choices<ElementsFrame> kElementsFrames = {{"moon_equator_epoch", ElementsFrame::kMoonEquatorEpoch},
+                                                           {"icrf", ElementsFrame::kIcrf},
+                                                           {"moon_equator_j2000", ElementsFrame::kMoonEquatorJ2000},
+                                                           {"moon_fixed_epoch", ElementsFrame::kMoonFixedEpoch}};
+const campaigns::Choices<engine::ErrorNorm> kErrorNorms = {{"mixed", engine::ErrorNorm::kMixed},
+                                                           {"relative_state", engine::ErrorNorm::kStateRelative}};
+const campaigns::Choices<models::ShadowModel> kShadowModels = {
+    {"cylindrical", models::ShadowModel::kCylindrical}, {"conical", models::ShadowModel::kConical}, {"none", models::ShadowModel::kNone}};
+const campaigns::Choices<models::ApsisTrigger> kApsisTriggers = {{"predicted", models::ApsisTrigger::kPredicted},
+                                                                 {"reached", models::ApsisTrigger::kReached}};
+const campaigns::Choices<models::ApsisPrediction> kApsisPredictions = {{"osculating", models::ApsisPrediction::kOsculating},
+                                                                       {"propagate", models::ApsisPrediction::kPropagate},
+                                                                       {"mean", models::ApsisPrediction::kMean}};
+
 const LunarSettings& lunar_settings(const campaigns::Campaign& c) {
   const auto* k = dynamic_cast<const LunarKind*>(c.kind.get());
   if (!k) throw std::logic_error("campaign " + c.name + " is not of kind lunar");

@@ -8,6 +8,10 @@
 #include <vector>
 
 #include "campaigns/campaign.hpp"
+#include "campaigns/campaign_parser.hpp"
+#include "engine/error_control.hpp"
+#include "models/deadband_strategy.hpp"
+#include "models/shadow.hpp"
 #include "kinds/common/coverage_section.hpp"
 
 namespace perilune::lunar {
@@ -76,6 +80,21 @@ struct HistogramSpec {
   std::vector<double> edges() const;
 };
 
+
+// The named choices of the lunar kind's settings: each key's enumerators and their names in the
+// campaign file and the results file (campaigns::CampaignParser::choice, choice_name).
+enum class ControlLaw { kNone, kLiu2022, kDeadband };
+enum class IntegratorMethod { kRkf78, kStormer, kStormerThrust };
+// [orbit] frame: the axes the initial elements are given in (LunarModels::elements_to_icrf).
+enum class ElementsFrame { kMoonEquatorEpoch, kIcrf, kMoonEquatorJ2000, kMoonFixedEpoch };
+extern const campaigns::Choices<ControlLaw> kControlLaws;
+extern const campaigns::Choices<IntegratorMethod> kIntegratorMethods;
+extern const campaigns::Choices<ElementsFrame> kElementsFrames;
+extern const campaigns::Choices<engine::ErrorNorm> kErrorNorms;
+extern const campaigns::Choices<models::ShadowModel> kShadowModels;
+extern const campaigns::Choices<models::ApsisTrigger> kApsisTriggers;
+extern const campaigns::Choices<models::ApsisPrediction> kApsisPredictions;
+
 struct LunarSettings {
   std::string epoch_utc = "2030-01-01T00:00:00";
   // An epoch beyond ERFA's leap-second table (the 2030s): "warn" holds the last TAI-UTC and
@@ -83,7 +102,7 @@ struct LunarSettings {
   // "error" refuses the campaign. The file records the choice and the offset either way.
   std::string leap_seconds = "warn";
   kinds::CoverageSettings coverage;  // [coverage]
-  std::string frame = "moon_equator_epoch";
+  ElementsFrame frame = ElementsFrame::kMoonEquatorEpoch;
   std::string gravity_model = "LP165P";
   // [gravity] surrogate = "grid": models/gravity_surrogate.hpp over the altitude band
   // (default: 20 km to the highest initial apoapsis + 30 km), cached in surrogate_cache
@@ -95,13 +114,13 @@ struct LunarSettings {
   bool srp = false, solid_tide = false;  // models/solar_radiation_pressure.hpp, models/solid_tide.hpp
   std::string ephemeris = "erfa";
   std::string orientation = "iau2009";
-  std::string method = "rkf78";
-  std::string error_control = "mixed";  // or "relative_state" (engine/error_control.hpp)
-  std::string law = "none";
+  IntegratorMethod method = IntegratorMethod::kRkf78;
+  engine::ErrorNorm error_control = engine::ErrorNorm::kMixed;  // "mixed" or "relative_state"
+  ControlLaw law = ControlLaw::kNone;
   bool weights_given = false;
   bool order_given = false;  // [gravity] order absent: order = degree
   TuningSpec tuning;
-  std::string shadow = "cylindrical";
+  models::ShadowModel shadow = models::ShadowModel::kCylindrical;
   HistogramSpec histogram;
   // Frozen seeding: the zonal field of the theory (default: the campaign's gravity model),
   // its truncation (0: every zonal) and the branch when an (a, i) has several frozen orbits.
@@ -115,8 +134,8 @@ struct LunarSettings {
   // law "deadband": the trigger ("predicted" or "reached"), the apsis prediction
   // ("osculating", "propagate" or "mean") and the most maneuvers a sample records in
   // /results/maneuver_* (and /maneuvers).
-  std::string trigger = "predicted";
-  std::string prediction = "osculating";
+  models::ApsisTrigger trigger = models::ApsisTrigger::kPredicted;
+  models::ApsisPrediction prediction = models::ApsisPrediction::kOsculating;
   bool a_follows_h_ref = false;  // law deadband without orbit.a_km: a = altitude_radius_km + h_ref_km
   int max_maneuvers = 200;
 };

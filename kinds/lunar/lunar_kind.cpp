@@ -48,7 +48,7 @@ void LunarKind::parse(const toml::table& root, CampaignParser& p, Scenario& s) {
     const auto& tb = p.table(*t, "orbit");
     p.check_keys(tb, "orbit", {"frame", "a_km", "e", "i_deg", "raan_deg", "argp_deg", "mean_anomaly_deg", "frozen",
                                "frozen_model", "frozen_degree", "frozen_branch", "frozen_correction", "frozen_average_days"});
-    if (auto* n = tb.get("frame")) c.frame = p.string(*n, "orbit.frame", {"moon_equator_epoch", "icrf", "moon_equator_j2000", "moon_fixed_epoch"});
+    if (auto* n = tb.get("frame")) c.frame = p.choice(*n, "orbit.frame", kElementsFrames);
     p.read_numerics(tb, "orbit", {"a_km", "e", "i_deg", "raan_deg", "argp_deg", "mean_anomaly_deg"}, s);
     if (auto* n = tb.get("frozen")) s[lunar_key_index("orbit.frozen")] = kinds::parse_frozen_flag(*n, p);
     if (auto* n = tb.get("frozen_model")) c.frozen_model = p.string(*n, "orbit.frozen_model");
@@ -104,8 +104,8 @@ void LunarKind::parse(const toml::table& root, CampaignParser& p, Scenario& s) {
     const auto& tb = p.table(*t, "integrator");
     p.check_keys(tb, "integrator", {"method", "tolerance", "max_steps", "step_s", "error_control", "absolute_tolerance",
                                     "initial_step_s", "max_step_s"});
-    if (auto* n = tb.get("method")) c.method = p.string(*n, "integrator.method", {"rkf78", "stormer", "stormer_thrust"});
-    if (auto* n = tb.get("error_control")) c.error_control = p.string(*n, "integrator.error_control", {"mixed", "relative_state"});
+    if (auto* n = tb.get("method")) c.method = p.choice(*n, "integrator.method", kIntegratorMethods);
+    if (auto* n = tb.get("error_control")) c.error_control = p.choice(*n, "integrator.error_control", kErrorNorms);
     p.read_numerics(tb, "integrator", {"tolerance", "max_steps", "step_s", "absolute_tolerance", "initial_step_s", "max_step_s"}, s);
   }
 
@@ -121,14 +121,14 @@ void LunarKind::parse(const toml::table& root, CampaignParser& p, Scenario& s) {
                                  "altitude_radius_km", "corrector_tolerance_m", "corrector_perturbation_mps",
                                  "corrector_max_iterations", "burn_isp_s", "burn_magnitude_sigma", "burn_pointing_sigma_deg",
                                  "prediction", "trigger", "goal_offset_km", "max_maneuvers"});
-    if (auto* n = tb.get("law")) c.law = p.string(*n, "control.law", {"none", "liu2022", "deadband"});
+    if (auto* n = tb.get("law")) c.law = p.choice(*n, "control.law", kControlLaws);
     p.read_numerics(tb, "control", {"h_ref_km", "band_km", "altitude_radius_km", "goal_offset_km", "corrector_tolerance_m",
                                     "corrector_perturbation_mps", "corrector_max_iterations", "burn_isp_s",
                                     "burn_magnitude_sigma", "burn_pointing_sigma_deg"}, s);
-    if (auto* n = tb.get("prediction")) c.prediction = p.string(*n, "control.prediction", {"osculating", "propagate", "mean"});
-    if (auto* n = tb.get("trigger")) c.trigger = p.string(*n, "control.trigger", {"predicted", "reached"});
+    if (auto* n = tb.get("prediction")) c.prediction = p.choice(*n, "control.prediction", kApsisPredictions);
+    if (auto* n = tb.get("trigger")) c.trigger = p.choice(*n, "control.trigger", kApsisTriggers);
     if (auto* n = tb.get("max_maneuvers")) c.max_maneuvers = static_cast<int>(p.integer(*n, "control.max_maneuvers", 1, 100000));
-    if (auto* n = tb.get("shadow")) c.shadow = p.string(*n, "control.shadow", {"cylindrical", "conical", "none"});
+    if (auto* n = tb.get("shadow")) c.shadow = p.choice(*n, "control.shadow", kShadowModels);
     for (const char* tol : {"start_tolerance", "stop_tolerance"}) {
       if (auto* n = tb.get(tol)) {
         const std::string sec = std::string("control.") + tol;
@@ -180,10 +180,10 @@ void LunarKind::parse(const toml::table& root, CampaignParser& p, Scenario& s) {
     }
     if (!c.tuning.enabled) p.fail(t->source(), "tuning", "[tuning] needs [control] weights = \"optimize\"");
   }
-  if (c.tuning.enabled && c.law != "liu2022") p.fail({}, "control.weights", "\"optimize\" needs law = \"liu2022\"");
+  if (c.tuning.enabled && c.law != ControlLaw::kLiu2022) p.fail({}, "control.weights", "\"optimize\" needs law = \"liu2022\"");
   // Deadband orbits start on their reference altitude: a follows h_ref (and the sphere's
   // radius) unless orbit.a_km is given, so a [grid] over control.h_ref_km moves the orbit.
-  c.a_follows_h_ref = c.law == "deadband" && !p.was_read("orbit.a_km");
+  c.a_follows_h_ref = c.law == ControlLaw::kDeadband && !p.was_read("orbit.a_km");
 
   if (auto* t = root.get("output")) {
     const auto& tb = p.table(*t, "output");
@@ -213,7 +213,7 @@ void LunarKind::parse(const toml::table& root, CampaignParser& p, Scenario& s) {
   complete(s);
   // Built once: every sample's row is laid out by it (building it per sample cost more than
   // flying a short sample).
-  io::ResultSchema schema = lunar_schema(settings_.histogram, settings_.law == "deadband" ? settings_.max_maneuvers : 0);
+  io::ResultSchema schema = lunar_schema(settings_.histogram, settings_.law == ControlLaw::kDeadband ? settings_.max_maneuvers : 0);
   kinds::add_coverage_columns(c.coverage, schema, s[lunar_key_index("campaign.max_days")]);
   schema_ = std::make_shared<const io::ResultSchema>(std::move(schema));
 }
@@ -280,7 +280,7 @@ void LunarKind::check_campaign(const Campaign&, const CampaignParser&) const {}
 
 io::ResultSchema LunarKind::schema(const Campaign& c) const {
   if (schema_) return *schema_;
-  io::ResultSchema s = lunar_schema(settings_.histogram, settings_.law == "deadband" ? settings_.max_maneuvers : 0);
+  io::ResultSchema s = lunar_schema(settings_.histogram, settings_.law == ControlLaw::kDeadband ? settings_.max_maneuvers : 0);
   kinds::add_coverage_columns(settings_.coverage, s, c.horizon_days);
   return s;
 }
@@ -293,7 +293,7 @@ campaigns::StatisticsSpec LunarKind::statistics() const {
   campaigns::StatisticsSpec s;
   s.metrics = {"lifetime_days", "maintenance_days", "fuel_used_kg"};
   // Impulsive maintenance: the budget is the quantity a dispersion campaign asks about.
-  if (settings_.law == "deadband") s.metrics.insert(s.metrics.end(), {"total_delta_v_mps", "maneuver_count"});
+  if (settings_.law == ControlLaw::kDeadband) s.metrics.insert(s.metrics.end(), {"total_delta_v_mps", "maneuver_count"});
   for (const std::string& m : kinds::coverage_metrics(settings_.coverage)) s.metrics.push_back(m);
   s.proportions.push_back({"impacted_with_fuel_left", [](const io::SampleRow& r, const io::ResultSchema& sc) {
                              return r.status == io::SampleStatus::kImpact && r.get(sc, "maintenance_days") > 0 &&
@@ -321,9 +321,9 @@ double LunarKind::core_seconds(const Campaign& c, const Scenario& sc) const {
   // the RKF7(8) figure (thrust arcs are flown adaptively).
   const LunarInputs s = lunar_inputs(sc);
   double evals_per_day = 15000.0 * std::pow(1e-10 / s.tolerance, 0.125);
-  if (settings_.method == "stormer") evals_per_day = std::min(evals_per_day, 86400.0 / s.step_s);
+  if (settings_.method == IntegratorMethod::kStormer) evals_per_day = std::min(evals_per_day, 86400.0 / s.step_s);
   // "stormer_thrust" flies thrust arcs at the fixed step too: one evaluation per step.
-  if (settings_.method == "stormer_thrust") evals_per_day = 86400.0 / s.step_s;
+  if (settings_.method == IntegratorMethod::kStormerThrust) evals_per_day = 86400.0 / s.step_s;
   const double exact = 0.7e-9 * (s.degree + 2.0) * (s.degree + 3.0) / 2.0;
   const double field = settings_.surrogate == "grid" ? std::min(0.45e-6, exact) : exact;
   const double per_day = evals_per_day * (field + 3.0e-6);
@@ -357,7 +357,7 @@ std::vector<io::FixedDataset> LunarKind::prepare(Campaign& c, const campaigns::K
 }
 
 void LunarKind::finish(const Campaign& c, const std::filesystem::path& results, std::ostream& /*log*/) const {
-  if (settings_.law != "deadband") return;
+  if (settings_.law != ControlLaw::kDeadband) return;
   // The maneuver log: one row per burn of every final sample, pandas reads it in one call
   // (pd.DataFrame({k: f["maneuvers"][k][...] for k in f["maneuvers"]})).
   const io::ResultSchema sc = schema(c);

@@ -142,9 +142,9 @@ LunarModels::LunarModels(const Campaign& c, const LunarSettings& settings, const
   env_ = std::make_unique<models::LunarEnvironment>(*ephemeris_, orientation, de405_eph.get(),
                                                     t0 - margin, t0 + max_days * 86400.0 + margin);
   eq_to_icrf_ = models::equator_of_epoch_to_icrf(env_->icrf_to_body(t0));
-  if (L.frame == "moon_equator_epoch") elements_to_icrf_ = eq_to_icrf_;
-  if (L.frame == "moon_equator_j2000") elements_to_icrf_ = models::equator_of_epoch_to_icrf(models::icrf_to_body_iau2009(0.0));
-  if (L.frame == "moon_fixed_epoch") elements_to_icrf_ = env_->icrf_to_body(t0).transpose();
+  if (L.frame == ElementsFrame::kMoonEquatorEpoch) elements_to_icrf_ = eq_to_icrf_;
+  if (L.frame == ElementsFrame::kMoonEquatorJ2000) elements_to_icrf_ = models::equator_of_epoch_to_icrf(models::icrf_to_body_iau2009(0.0));
+  if (L.frame == ElementsFrame::kMoonFixedEpoch) elements_to_icrf_ = env_->icrf_to_body(t0).transpose();
 
   if (kinds::wants_frozen(c)) {
     // Frozen seeding (models/frozen/): the zonals of the named field, or of the flown one.
@@ -168,13 +168,13 @@ LunarModels::LunarModels(const Campaign& c, const LunarSettings& settings, const
                   {"epoch_leap_second_table", beyond_table ? "beyond ERFA's table: last TAI-UTC held" : "within ERFA's table"},
                   {"ephemeris", L.ephemeris},
                   {"orientation", L.orientation},
-                  {"control_law", L.law},
-                  {"integrator_error_control", L.error_control},
+                  {"control_law", campaigns::choice_name(L.law, kControlLaws)},
+                  {"integrator_error_control", campaigns::choice_name(L.error_control, kErrorNorms)},
                   {"srp", L.srp ? "cannonball, conical shadow of the Moon and the Earth, geometric Sun, L = 3.839e26 W" : "off"},
                   {"solid_tide", L.solid_tide ? "degree 2, Earth and Sun, elastic, full tide (permanent part not removed)" : "off"}};
-  if (L.law == "deadband") {  // the reading of the station-keeping study flown (docs/station-keeping.md)
-    string_attrs["control_trigger"] = L.trigger;
-    string_attrs["control_prediction"] = L.prediction;
+  if (L.law == ControlLaw::kDeadband) {  // the reading of the station-keeping study flown (docs/station-keeping.md)
+    string_attrs["control_trigger"] = campaigns::choice_name(L.trigger, kApsisTriggers);
+    string_attrs["control_prediction"] = campaigns::choice_name(L.prediction, kApsisPredictions);
   }
   number_attrs = {{"gravity_degree", base.degree},
                   {"gravity_order", base.order},

@@ -28,7 +28,7 @@ double tuning_horizon_days(const LunarModels& m, const LunarInputs& s) {
   if (!t.horizon_auto) return t.horizon_days;
   const double deg = models::constants::kDeg;
   double i_rad = s.i_deg * deg;
-  if (m.settings().frame != "moon_equator_epoch") {
+  if (m.settings().frame != ElementsFrame::kMoonEquatorEpoch) {
     // The elements are given in other axes: the inclination that sets the node's motion is
     // the one over the Moon's equator of epoch.
     models::Vec3 r, v;
