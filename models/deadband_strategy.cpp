@@ -40,6 +40,13 @@ bool DeadbandStrategy::out_of_band(const OsculatingDetail& osc) const {
   return hp < s_.h_ref_km - s_.band_km || ha > s_.h_ref_km + s_.band_km;
 }
 
+void DeadbandStrategy::report(StrategyReport& r) const {
+  r.maneuvers = maneuvers_;
+  r.apsis_merges = merged_;
+  r.burns_spend_mass = s_.isp_s > 0;
+  r.failure = failure_;
+}
+
 bool DeadbandStrategy::violates(double t, const LunarState& y, int type, const OsculatingDetail& osc) {
   const double low = s_.h_ref_km - s_.band_km, high = s_.h_ref_km + s_.band_km;
   if (s_.trigger == ApsisTrigger::kReached) {

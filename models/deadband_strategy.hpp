@@ -55,14 +55,6 @@ struct DeadbandSettings {
   std::uint64_t error_seed = 0, error_sample = 0;          // their stream: campaign seed, sample index
 };
 
-struct Maneuver {
-  double t = 0;          // normalized time of the burn
-  int apsis = 0;         // +1 apoapsis, -1 periapsis
-  double dv_mps = 0;     // signed delivered magnitude (along the velocity without pointing errors)
-  double planned_dv_mps = 0;  // the corrector's solution (= dv_mps without execution errors)
-  int iterations = 0;
-  double achieved_km = 0;  // altitude reached at the targeted apsis
-};
 
 class DeadbandStrategy final : public MaintenanceStrategy {
  public:
@@ -85,6 +77,7 @@ class DeadbandStrategy final : public MaintenanceStrategy {
   const std::vector<Maneuver>& maneuvers() const { return maneuvers_; }
   long merged_apsides() const { return merged_; }
   const std::string& failure() const { return failure_; }
+  void report(StrategyReport& r) const override;
   const DeadbandSettings& settings() const { return s_; }
 
   // Used by the apsis detector.

@@ -7,12 +7,34 @@
 // own apsis detectors (engine::EventAction::kResetState).
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "models/lunar_events.hpp"
 
 namespace perilune::models {
+
+// One impulsive burn of a strategy that resets the state (the deadband strategy).
+struct Maneuver {
+  double t = 0;          // normalized time of the burn
+  int apsis = 0;         // +1 apoapsis, -1 periapsis
+  double dv_mps = 0;     // signed delivered magnitude (along the velocity without pointing errors)
+  double planned_dv_mps = 0;  // the corrector's solution (= dv_mps without execution errors)
+  int iterations = 0;
+  double achieved_km = 0;  // altitude reached at the targeted apsis
+};
+
+// What a strategy tells the results file about its flight, read once the flight has ended
+// (the kind maps it onto its columns): the steering weights it flew, its impulsive burns and
+// merged apsis events, whether the burns spent propellant, why it stopped the flight.
+struct StrategyReport {
+  std::optional<std::array<double, 3>> control_weights;  // a_km, e, i_rad weights of a steering law
+  std::vector<Maneuver> maneuvers;
+  long apsis_merges = 0;
+  bool burns_spend_mass = false;
+  std::string failure;
+};
 
 class MaintenanceStrategy {
  public:
@@ -27,6 +49,8 @@ class MaintenanceStrategy {
   // Outside the band the strategy keeps (its time fraction is out_of_band_fraction). Reads
   // a, e, i, radius and mean motion only: callers may pass cartesian_to_shape's result.
   virtual bool out_of_band(const OsculatingDetail& /*osc*/) const { return false; }
+  // Fills what this strategy reports (nothing, by default).
+  virtual void report(StrategyReport& /*r*/) const {}
 };
 
 // law = "none": nothing attached, never maintained.

@@ -384,8 +384,6 @@ LunarOutcome fly_scenario(const Campaign& c, const LunarModels& m, const LunarIn
   r.index = index;
   ScenarioSetup setup(c, m, s, index);
   LunarDynamics& dyn = setup.dyn;
-  if (const auto* liu = dynamic_cast<const models::Liu2022Strategy*>(setup.strategy.get()))
-    r.control_weights = {liu->law().weights.a_km, liu->law().weights.e, liu->law().weights.i_rad};
   const bool maintained = setup.strategy->maintains();
   const State& y0 = setup.y0;
   const double T = dyn.units().time_s;
@@ -412,11 +410,12 @@ LunarOutcome fly_scenario(const Campaign& c, const LunarModels& m, const LunarIn
   const double days = T / 86400.0;
   r.n_steps = out.stats.n_steps;
   r.n_force_evals = out.stats.n_evals;
+  models::StrategyReport report;
+  setup.strategy->report(report);
+  if (report.control_weights) r.control_weights = *report.control_weights;
   const kinds::StopOutcome stop = kinds::stop_outcome(out, [&](int detector) -> kinds::StopOutcome {
     if (detector == 0) return {SampleStatus::kImpact, "impact", ""};
-    // A strategy stopped it: the deadband corrector failed.
-    const auto* db = dynamic_cast<const models::DeadbandStrategy*>(setup.strategy.get());
-    return {SampleStatus::kFailed, "corrector_failed", db ? db->failure() : ""};
+    return {SampleStatus::kFailed, "corrector_failed", report.failure};  // a strategy stopped it: its corrector failed
   });
   r.status = stop.status;
   r.stop_event = stop.stop_event;
@@ -430,11 +429,10 @@ LunarOutcome fly_scenario(const Campaign& c, const LunarModels& m, const LunarIn
   }
   recorder.finish(r);
   if (coverage) r.coverage = coverage->result();
-  if (const auto* db = dynamic_cast<const models::DeadbandStrategy*>(setup.strategy.get())) {
-    for (const models::Maneuver& mv : db->maneuvers()) r.burns.push_back({mv.t * days, mv.dv_mps, mv.achieved_km, mv.apsis, mv.iterations, mv.planned_dv_mps});
-    r.apsis_merges = db->merged_apsides();
-    if (db->settings().isp_s > 0) r.fuel_used_kg = (1.0 - out.y[6]) * dyn.units().mass_kg;
-  }
+  for (const models::Maneuver& mv : report.maneuvers)
+    r.burns.push_back({mv.t * days, mv.dv_mps, mv.achieved_km, mv.apsis, mv.iterations, mv.planned_dv_mps});
+  r.apsis_merges = report.apsis_merges;
+  if (report.burns_spend_mass) r.fuel_used_kg = (1.0 - out.y[6]) * dyn.units().mass_kg;
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return r;
 }
