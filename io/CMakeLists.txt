@@ -10,7 +10,10 @@ add_library(perilune_io
   chebyshev_file.cpp
   result_schema.cpp
   sample_row_codec.cpp
-  results_file.cpp
+  results_file_internal.cpp
+  results_writer.cpp
+  results_reader.cpp
+  results_tables.cpp
   row_journal.cpp
   write_error.cpp
 )
