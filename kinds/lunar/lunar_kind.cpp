@@ -32,184 +32,203 @@ std::vector<std::string> LunarKind::keys_in_section(const std::string& section) 
   return {};
 }
 
+namespace {
+
+// [epoch]: the start (UTC) and what to do beyond ERFA's leap-second table.
+void parse_epoch_section(const toml::table& tb, CampaignParser& p, LunarSettings& c, Scenario& /*s*/) {
+  p.check_keys(tb, "epoch", {"utc", "leap_seconds"});
+  if (auto* n = tb.get("utc")) {
+    c.epoch_utc = p.string(*n, "epoch.utc");
+    p.note("epoch.utc", n->source());
+  }
+  if (auto* n = tb.get("leap_seconds")) c.leap_seconds = p.string(*n, "epoch.leap_seconds", {"warn", "hold", "error"});
+}
+
+// [orbit]: the initial elements, their frame, and frozen seeding.
+void parse_orbit_section(const toml::table& tb, CampaignParser& p, LunarSettings& c, Scenario& s) {
+  p.check_keys(tb, "orbit", {"frame", "a_km", "e", "i_deg", "raan_deg", "argp_deg", "mean_anomaly_deg", "frozen",
+                             "frozen_model", "frozen_degree", "frozen_branch", "frozen_correction", "frozen_average_days"});
+  if (auto* n = tb.get("frame")) c.frame = p.choice(*n, "orbit.frame", kElementsFrames);
+  p.read_numerics(tb, "orbit", {"a_km", "e", "i_deg", "raan_deg", "argp_deg", "mean_anomaly_deg"}, s);
+  if (auto* n = tb.get("frozen")) s[lunar_key_index("orbit.frozen")] = kinds::parse_frozen_flag(*n, p);
+  if (auto* n = tb.get("frozen_model")) c.frozen_model = p.string(*n, "orbit.frozen_model");
+  if (auto* n = tb.get("frozen_degree")) c.frozen_degree = static_cast<int>(p.integer(*n, "orbit.frozen_degree", 2, 3000));
+  if (auto* n = tb.get("frozen_branch")) c.frozen_branch = p.string(*n, "orbit.frozen_branch", {"lowest_e", "argp_90", "argp_270"});
+  if (auto* n = tb.get("frozen_correction")) c.frozen_correction = p.string(*n, "orbit.frozen_correction", {"none", "averaged"});
+  if (auto* n = tb.get("frozen_average_days")) {
+    c.frozen_average_days = p.number(*n, "orbit.frozen_average_days");
+    if (!(c.frozen_average_days >= 1.0 && c.frozen_average_days <= 365.0))
+      p.fail(n->source(), "orbit.frozen_average_days", "must be in [1, 365] days");
+  }
+}
+
+// [gravity]: the field, its truncation, and the surrogate.
+void parse_gravity_section(const toml::table& tb, CampaignParser& p, LunarSettings& c, Scenario& s) {
+  p.check_keys(tb, "gravity", {"model", "degree", "order", "surrogate", "surrogate_altitude_km", "surrogate_cache"});
+  if (auto* n = tb.get("model")) c.gravity_model = p.string(*n, "gravity.model");
+  if (auto* n = tb.get("surrogate")) c.surrogate = p.string(*n, "gravity.surrogate", {"none", "grid"});
+  if (auto* n = tb.get("surrogate_cache")) c.surrogate_cache = p.string(*n, "gravity.surrogate_cache");
+  if (auto* n = tb.get("surrogate_altitude_km")) {
+    const toml::array* arr = n->as_array();
+    if (!arr || arr->size() != 2)
+      p.fail(n->source(), "gravity.surrogate_altitude_km", "expected [lowest, highest] altitude in km, e.g. [20.0, 90.0]");
+    const double lo = p.number((*arr)[0], "gravity.surrogate_altitude_km");
+    const double hi = p.number((*arr)[1], "gravity.surrogate_altitude_km");
+    if (!(lo >= -50.0 && hi > lo && hi <= 5000.0))
+      p.fail(n->source(), "gravity.surrogate_altitude_km", "need -50 <= lowest < highest <= 5000 km");
+    c.surrogate_altitude_km = {lo, hi};
+  }
+  if (tb.get("degree")) p.read_numeric(tb, "gravity", "degree", s);
+  if (tb.get("order")) {
+    p.read_numeric(tb, "gravity", "order", s);
+    c.order_given = true;
+  }
+}
+
+// [perturbations]: third bodies, their ephemeris and orientation, SRP and the solid tide.
+void parse_perturbations_section(const toml::table& tb, CampaignParser& p, LunarSettings& c, Scenario& s) {
+  p.check_keys(tb, "perturbations", {"earth", "earth_j2", "sun", "ephemeris", "orientation", "srp", "solid_tide", "love_k2"});
+  if (auto* n = tb.get("earth")) c.earth = p.boolean(*n, "perturbations.earth");
+  if (auto* n = tb.get("srp")) c.srp = p.boolean(*n, "perturbations.srp");
+  if (auto* n = tb.get("solid_tide")) c.solid_tide = p.boolean(*n, "perturbations.solid_tide");
+  p.read_numerics(tb, "perturbations", {"love_k2"}, s);
+  if (auto* n = tb.get("earth_j2")) c.earth_j2 = p.boolean(*n, "perturbations.earth_j2");
+  if (auto* n = tb.get("sun")) c.sun = p.boolean(*n, "perturbations.sun");
+  if (auto* n = tb.get("ephemeris")) c.ephemeris = p.string(*n, "perturbations.ephemeris", {"erfa", "de405"});
+  if (auto* n = tb.get("orientation")) c.orientation = p.string(*n, "perturbations.orientation", {"iau2009", "de405"});
+}
+
+// [integrator]: method, tolerances and steps.
+void parse_integrator_section(const toml::table& tb, CampaignParser& p, LunarSettings& c, Scenario& s) {
+  p.check_keys(tb, "integrator", {"method", "tolerance", "max_steps", "step_s", "error_control", "absolute_tolerance",
+                                  "initial_step_s", "max_step_s"});
+  if (auto* n = tb.get("method")) c.method = p.choice(*n, "integrator.method", kIntegratorMethods);
+  if (auto* n = tb.get("error_control")) c.error_control = p.choice(*n, "integrator.error_control", kErrorNorms);
+  p.read_numerics(tb, "integrator", {"tolerance", "max_steps", "step_s", "absolute_tolerance", "initial_step_s", "max_step_s"}, s);
+}
+
+// [spacecraft]: mass, fuel, thrust, Isp and the SRP cross-section.
+void parse_spacecraft_section(const toml::table& tb, CampaignParser& p, LunarSettings& /*c*/, Scenario& s) {
+  p.check_keys(tb, "spacecraft", {"mass_kg", "fuel_kg", "thrust_mN", "isp_s", "area_m2", "cr"});
+  p.read_numerics(tb, "spacecraft", {"mass_kg", "fuel_kg", "thrust_mN", "isp_s", "area_m2", "cr"}, s);
+}
+
+// [control]: the maintenance law and its keys (liu2022 tolerances and weights, deadband band and corrector).
+void parse_control_section(const toml::table& tb, CampaignParser& p, LunarSettings& c, Scenario& s) {
+  p.check_keys(tb, "control", {"law", "start_tolerance", "stop_tolerance", "weights", "shadow", "h_ref_km", "band_km",
+                               "altitude_radius_km", "corrector_tolerance_m", "corrector_perturbation_mps",
+                               "corrector_max_iterations", "burn_isp_s", "burn_magnitude_sigma", "burn_pointing_sigma_deg",
+                               "prediction", "trigger", "goal_offset_km", "max_maneuvers"});
+  if (auto* n = tb.get("law")) c.law = p.choice(*n, "control.law", kControlLaws);
+  p.read_numerics(tb, "control", {"h_ref_km", "band_km", "altitude_radius_km", "goal_offset_km", "corrector_tolerance_m",
+                                  "corrector_perturbation_mps", "corrector_max_iterations", "burn_isp_s",
+                                  "burn_magnitude_sigma", "burn_pointing_sigma_deg"}, s);
+  if (auto* n = tb.get("prediction")) c.prediction = p.choice(*n, "control.prediction", kApsisPredictions);
+  if (auto* n = tb.get("trigger")) c.trigger = p.choice(*n, "control.trigger", kApsisTriggers);
+  if (auto* n = tb.get("max_maneuvers")) c.max_maneuvers = static_cast<int>(p.integer(*n, "control.max_maneuvers", 1, 100000));
+  if (auto* n = tb.get("shadow")) c.shadow = p.choice(*n, "control.shadow", kShadowModels);
+  for (const char* tol : {"start_tolerance", "stop_tolerance"}) {
+    if (auto* n = tb.get(tol)) {
+      const std::string sec = std::string("control.") + tol;
+      const auto& tt = p.table(*n, sec);
+      p.check_keys(tt, sec, {"a_km", "e", "i_deg"});
+      for (const char* k : {"a_km", "e", "i_deg"})
+        if (tt.get(k)) p.read_numeric(tt, "control", k, s, std::string(tol) + "." + k);
+    }
+  }
+  if (auto* n = tb.get("weights")) {
+    if (n->is_string()) {
+      c.tuning.enabled = p.string(*n, "control.weights", {"auto", "optimize"}) == "optimize";
+    } else {
+      const auto& tt = p.table(*n, "control.weights");
+      p.check_keys(tt, "control.weights", {"a", "e", "i"});
+      for (const char* k : {"a", "e", "i"}) {
+        if (!tt.get(k)) p.fail(n->source(), "control.weights", "give all of a, e, i (or \"auto\")");
+        p.read_numeric(tt, "control", k, s, std::string("weights.") + k);
+      }
+      c.weights_given = true;
+    }
+  }
+}
+
+// [tuning]: the liu2022 weight optimizer (needs weights = "optimize").
+void parse_tuning_section(const toml::table& tb, CampaignParser& p, LunarSettings& c, Scenario& /*s*/) {
+  p.check_keys(tb, "tuning", {"horizon_days", "budget", "optimizer", "per", "log10_range"});
+  if (auto* n = tb.get("horizon_days")) {
+    if (n->is_string()) {
+      if (p.string(*n, "tuning.horizon_days") != "auto")
+        p.fail(n->source(), "tuning.horizon_days", "must be \"auto\" or a number of days in (0, 36500]");
+    } else {
+      c.tuning.horizon_auto = false;
+      c.tuning.horizon_days = p.number(*n, "tuning.horizon_days");
+      if (!(c.tuning.horizon_days > 0 && c.tuning.horizon_days <= 36500))
+        p.fail(n->source(), "tuning.horizon_days", "must be \"auto\" or a number of days in (0, 36500]");
+    }
+  }
+  if (auto* n = tb.get("budget")) {
+    if (!n->is_integer() || *n->value<int64_t>() < 4 || *n->value<int64_t>() > 100000)
+      p.fail(n->source(), "tuning.budget", "expected an integer number of evaluations in [4, 100000]");
+    c.tuning.budget = static_cast<int>(*n->value<int64_t>());
+  }
+  if (auto* n = tb.get("optimizer")) c.tuning.optimizer = p.string(*n, "tuning.optimizer", {"pso", "cmaes"});
+  if (auto* n = tb.get("per")) c.tuning.per = p.string(*n, "tuning.per", {"orbit", "sample"});
+  if (auto* n = tb.get("log10_range")) {
+    c.tuning.log10_range = p.number(*n, "tuning.log10_range");
+    if (!(c.tuning.log10_range > 0 && c.tuning.log10_range <= 6)) p.fail(n->source(), "tuning.log10_range", "must be in (0, 6]");
+  }
+  if (!c.tuning.enabled) p.fail(tb.source(), "tuning", "[tuning] needs [control] weights = \"optimize\"");
+}
+
+// [output]: the altitude histogram and the e-fraction bound (the generic keys are the engine's).
+void parse_output_section(const toml::table& tb, CampaignParser& p, LunarSettings& c, Scenario& s) {
+  if (auto* n = tb.get("altitude_histogram_km")) {
+    const auto& tt = p.table(*n, "output.altitude_histogram_km");
+    p.check_keys(tt, "output.altitude_histogram_km", {"start", "stop", "step"});
+    if (auto* v = tt.get("start")) c.histogram.start_km = p.number(*v, "output.altitude_histogram_km.start");
+    if (auto* v = tt.get("stop")) c.histogram.stop_km = p.number(*v, "output.altitude_histogram_km.stop");
+    if (auto* v = tt.get("step")) c.histogram.step_km = p.number(*v, "output.altitude_histogram_km.step");
+    const double nb = (c.histogram.stop_km - c.histogram.start_km) / c.histogram.step_km;
+    if (!(c.histogram.step_km > 0) || !(nb >= 1) || std::abs(nb - std::round(nb)) > 1e-9 || nb > 10000)
+      p.fail(n->source(), "output.altitude_histogram_km", "needs step > 0 and (stop - start) a whole multiple of step (1..10000 bins)");
+  }
+  if (tb.get("e_fraction_bound")) p.read_numeric(tb, "output", "e_fraction_bound", s);
+}
+
+// [coverage]: the swath and ground-station visibility of the flown orbit.
+void parse_coverage_section(const toml::table& tb, CampaignParser& p, LunarSettings& c, Scenario& s) {
+  const std::vector<std::string> leaves = {"half_cone_deg", "radius_km", "mask_deg"};
+  kinds::parse_coverage_section(tb, p, c.coverage, leaves);
+  p.read_numerics(tb, "coverage", leaves, s);
+  if (c.coverage.satellites != 1)
+    p.fail(tb.get("satellites")->source(), "coverage.satellites",
+           "must be 1 for kind lunar: a flown orbit is not periodic, so no constellation is phased on it");
+  if (!c.coverage.swath && !c.coverage.visibility())
+    p.fail(tb.source(), "coverage", "asks for nothing: set swath = true, stations or grid_deg");
+}
+
+}  // namespace
+
 void LunarKind::parse(const toml::table& root, CampaignParser& p, Scenario& s) {
   LunarSettings& c = settings_;
-  if (auto* t = root.get("epoch")) {
-    const auto& tb = p.table(*t, "epoch");
-    p.check_keys(tb, "epoch", {"utc", "leap_seconds"});
-    if (auto* n = tb.get("utc")) {
-      c.epoch_utc = p.string(*n, "epoch.utc");
-      p.note("epoch.utc", n->source());
-    }
-    if (auto* n = tb.get("leap_seconds")) c.leap_seconds = p.string(*n, "epoch.leap_seconds", {"warn", "hold", "error"});
-  }
-
-  if (auto* t = root.get("orbit")) {
-    const auto& tb = p.table(*t, "orbit");
-    p.check_keys(tb, "orbit", {"frame", "a_km", "e", "i_deg", "raan_deg", "argp_deg", "mean_anomaly_deg", "frozen",
-                               "frozen_model", "frozen_degree", "frozen_branch", "frozen_correction", "frozen_average_days"});
-    if (auto* n = tb.get("frame")) c.frame = p.choice(*n, "orbit.frame", kElementsFrames);
-    p.read_numerics(tb, "orbit", {"a_km", "e", "i_deg", "raan_deg", "argp_deg", "mean_anomaly_deg"}, s);
-    if (auto* n = tb.get("frozen")) s[lunar_key_index("orbit.frozen")] = kinds::parse_frozen_flag(*n, p);
-    if (auto* n = tb.get("frozen_model")) c.frozen_model = p.string(*n, "orbit.frozen_model");
-    if (auto* n = tb.get("frozen_degree")) c.frozen_degree = static_cast<int>(p.integer(*n, "orbit.frozen_degree", 2, 3000));
-    if (auto* n = tb.get("frozen_branch")) c.frozen_branch = p.string(*n, "orbit.frozen_branch", {"lowest_e", "argp_90", "argp_270"});
-    if (auto* n = tb.get("frozen_correction")) c.frozen_correction = p.string(*n, "orbit.frozen_correction", {"none", "averaged"});
-    if (auto* n = tb.get("frozen_average_days")) {
-      c.frozen_average_days = p.number(*n, "orbit.frozen_average_days");
-      if (!(c.frozen_average_days >= 1.0 && c.frozen_average_days <= 365.0))
-        p.fail(n->source(), "orbit.frozen_average_days", "must be in [1, 365] days");
-    }
-  }
+  if (auto* t = root.get("epoch")) parse_epoch_section(p.table(*t, "epoch"), p, c, s);
+  if (auto* t = root.get("orbit")) parse_orbit_section(p.table(*t, "orbit"), p, c, s);
 
   const std::size_t degree = lunar_key_index("gravity.degree"), order = lunar_key_index("gravity.order");
-  if (auto* t = root.get("gravity")) {
-    const auto& tb = p.table(*t, "gravity");
-    p.check_keys(tb, "gravity", {"model", "degree", "order", "surrogate", "surrogate_altitude_km", "surrogate_cache"});
-    if (auto* n = tb.get("model")) c.gravity_model = p.string(*n, "gravity.model");
-    if (auto* n = tb.get("surrogate")) c.surrogate = p.string(*n, "gravity.surrogate", {"none", "grid"});
-    if (auto* n = tb.get("surrogate_cache")) c.surrogate_cache = p.string(*n, "gravity.surrogate_cache");
-    if (auto* n = tb.get("surrogate_altitude_km")) {
-      const toml::array* arr = n->as_array();
-      if (!arr || arr->size() != 2)
-        p.fail(n->source(), "gravity.surrogate_altitude_km", "expected [lowest, highest] altitude in km, e.g. [20.0, 90.0]");
-      const double lo = p.number((*arr)[0], "gravity.surrogate_altitude_km");
-      const double hi = p.number((*arr)[1], "gravity.surrogate_altitude_km");
-      if (!(lo >= -50.0 && hi > lo && hi <= 5000.0))
-        p.fail(n->source(), "gravity.surrogate_altitude_km", "need -50 <= lowest < highest <= 5000 km");
-      c.surrogate_altitude_km = {lo, hi};
-    }
-    if (tb.get("degree")) p.read_numeric(tb, "gravity", "degree", s);
-    if (tb.get("order")) {
-      p.read_numeric(tb, "gravity", "order", s);
-      c.order_given = true;
-    }
-  }
+  if (auto* t = root.get("gravity")) parse_gravity_section(p.table(*t, "gravity"), p, c, s);
   if (!c.order_given) s[order] = s[degree];
 
-  if (auto* t = root.get("perturbations")) {
-    const auto& tb = p.table(*t, "perturbations");
-    p.check_keys(tb, "perturbations", {"earth", "earth_j2", "sun", "ephemeris", "orientation", "srp", "solid_tide", "love_k2"});
-    if (auto* n = tb.get("earth")) c.earth = p.boolean(*n, "perturbations.earth");
-    if (auto* n = tb.get("srp")) c.srp = p.boolean(*n, "perturbations.srp");
-    if (auto* n = tb.get("solid_tide")) c.solid_tide = p.boolean(*n, "perturbations.solid_tide");
-    p.read_numerics(tb, "perturbations", {"love_k2"}, s);
-    if (auto* n = tb.get("earth_j2")) c.earth_j2 = p.boolean(*n, "perturbations.earth_j2");
-    if (auto* n = tb.get("sun")) c.sun = p.boolean(*n, "perturbations.sun");
-    if (auto* n = tb.get("ephemeris")) c.ephemeris = p.string(*n, "perturbations.ephemeris", {"erfa", "de405"});
-    if (auto* n = tb.get("orientation")) c.orientation = p.string(*n, "perturbations.orientation", {"iau2009", "de405"});
-  }
-
-  if (auto* t = root.get("integrator")) {
-    const auto& tb = p.table(*t, "integrator");
-    p.check_keys(tb, "integrator", {"method", "tolerance", "max_steps", "step_s", "error_control", "absolute_tolerance",
-                                    "initial_step_s", "max_step_s"});
-    if (auto* n = tb.get("method")) c.method = p.choice(*n, "integrator.method", kIntegratorMethods);
-    if (auto* n = tb.get("error_control")) c.error_control = p.choice(*n, "integrator.error_control", kErrorNorms);
-    p.read_numerics(tb, "integrator", {"tolerance", "max_steps", "step_s", "absolute_tolerance", "initial_step_s", "max_step_s"}, s);
-  }
-
-  if (auto* t = root.get("spacecraft")) {
-    const auto& tb = p.table(*t, "spacecraft");
-    p.check_keys(tb, "spacecraft", {"mass_kg", "fuel_kg", "thrust_mN", "isp_s", "area_m2", "cr"});
-    p.read_numerics(tb, "spacecraft", {"mass_kg", "fuel_kg", "thrust_mN", "isp_s", "area_m2", "cr"}, s);
-  }
-
-  if (auto* t = root.get("control")) {
-    const auto& tb = p.table(*t, "control");
-    p.check_keys(tb, "control", {"law", "start_tolerance", "stop_tolerance", "weights", "shadow", "h_ref_km", "band_km",
-                                 "altitude_radius_km", "corrector_tolerance_m", "corrector_perturbation_mps",
-                                 "corrector_max_iterations", "burn_isp_s", "burn_magnitude_sigma", "burn_pointing_sigma_deg",
-                                 "prediction", "trigger", "goal_offset_km", "max_maneuvers"});
-    if (auto* n = tb.get("law")) c.law = p.choice(*n, "control.law", kControlLaws);
-    p.read_numerics(tb, "control", {"h_ref_km", "band_km", "altitude_radius_km", "goal_offset_km", "corrector_tolerance_m",
-                                    "corrector_perturbation_mps", "corrector_max_iterations", "burn_isp_s",
-                                    "burn_magnitude_sigma", "burn_pointing_sigma_deg"}, s);
-    if (auto* n = tb.get("prediction")) c.prediction = p.choice(*n, "control.prediction", kApsisPredictions);
-    if (auto* n = tb.get("trigger")) c.trigger = p.choice(*n, "control.trigger", kApsisTriggers);
-    if (auto* n = tb.get("max_maneuvers")) c.max_maneuvers = static_cast<int>(p.integer(*n, "control.max_maneuvers", 1, 100000));
-    if (auto* n = tb.get("shadow")) c.shadow = p.choice(*n, "control.shadow", kShadowModels);
-    for (const char* tol : {"start_tolerance", "stop_tolerance"}) {
-      if (auto* n = tb.get(tol)) {
-        const std::string sec = std::string("control.") + tol;
-        const auto& tt = p.table(*n, sec);
-        p.check_keys(tt, sec, {"a_km", "e", "i_deg"});
-        for (const char* k : {"a_km", "e", "i_deg"})
-          if (tt.get(k)) p.read_numeric(tt, "control", k, s, std::string(tol) + "." + k);
-      }
-    }
-    if (auto* n = tb.get("weights")) {
-      if (n->is_string()) {
-        c.tuning.enabled = p.string(*n, "control.weights", {"auto", "optimize"}) == "optimize";
-      } else {
-        const auto& tt = p.table(*n, "control.weights");
-        p.check_keys(tt, "control.weights", {"a", "e", "i"});
-        for (const char* k : {"a", "e", "i"}) {
-          if (!tt.get(k)) p.fail(n->source(), "control.weights", "give all of a, e, i (or \"auto\")");
-          p.read_numeric(tt, "control", k, s, std::string("weights.") + k);
-        }
-        c.weights_given = true;
-      }
-    }
-  }
-
-  if (auto* t = root.get("tuning")) {
-    const auto& tb = p.table(*t, "tuning");
-    p.check_keys(tb, "tuning", {"horizon_days", "budget", "optimizer", "per", "log10_range"});
-    if (auto* n = tb.get("horizon_days")) {
-      if (n->is_string()) {
-        if (p.string(*n, "tuning.horizon_days") != "auto")
-          p.fail(n->source(), "tuning.horizon_days", "must be \"auto\" or a number of days in (0, 36500]");
-      } else {
-        c.tuning.horizon_auto = false;
-        c.tuning.horizon_days = p.number(*n, "tuning.horizon_days");
-        if (!(c.tuning.horizon_days > 0 && c.tuning.horizon_days <= 36500))
-          p.fail(n->source(), "tuning.horizon_days", "must be \"auto\" or a number of days in (0, 36500]");
-      }
-    }
-    if (auto* n = tb.get("budget")) {
-      if (!n->is_integer() || *n->value<int64_t>() < 4 || *n->value<int64_t>() > 100000)
-        p.fail(n->source(), "tuning.budget", "expected an integer number of evaluations in [4, 100000]");
-      c.tuning.budget = static_cast<int>(*n->value<int64_t>());
-    }
-    if (auto* n = tb.get("optimizer")) c.tuning.optimizer = p.string(*n, "tuning.optimizer", {"pso", "cmaes"});
-    if (auto* n = tb.get("per")) c.tuning.per = p.string(*n, "tuning.per", {"orbit", "sample"});
-    if (auto* n = tb.get("log10_range")) {
-      c.tuning.log10_range = p.number(*n, "tuning.log10_range");
-      if (!(c.tuning.log10_range > 0 && c.tuning.log10_range <= 6)) p.fail(n->source(), "tuning.log10_range", "must be in (0, 6]");
-    }
-    if (!c.tuning.enabled) p.fail(t->source(), "tuning", "[tuning] needs [control] weights = \"optimize\"");
-  }
+  if (auto* t = root.get("perturbations")) parse_perturbations_section(p.table(*t, "perturbations"), p, c, s);
+  if (auto* t = root.get("integrator")) parse_integrator_section(p.table(*t, "integrator"), p, c, s);
+  if (auto* t = root.get("spacecraft")) parse_spacecraft_section(p.table(*t, "spacecraft"), p, c, s);
+  if (auto* t = root.get("control")) parse_control_section(p.table(*t, "control"), p, c, s);
+  if (auto* t = root.get("tuning")) parse_tuning_section(p.table(*t, "tuning"), p, c, s);
   if (c.tuning.enabled && c.law != ControlLaw::kLiu2022) p.fail({}, "control.weights", "\"optimize\" needs law = \"liu2022\"");
   // Deadband orbits start on their reference altitude: a follows h_ref (and the sphere's
   // radius) unless orbit.a_km is given, so a [grid] over control.h_ref_km moves the orbit.
   c.a_follows_h_ref = c.law == ControlLaw::kDeadband && !p.was_read("orbit.a_km");
 
-  if (auto* t = root.get("output")) {
-    const auto& tb = p.table(*t, "output");
-    if (auto* n = tb.get("altitude_histogram_km")) {
-      const auto& tt = p.table(*n, "output.altitude_histogram_km");
-      p.check_keys(tt, "output.altitude_histogram_km", {"start", "stop", "step"});
-      if (auto* v = tt.get("start")) c.histogram.start_km = p.number(*v, "output.altitude_histogram_km.start");
-      if (auto* v = tt.get("stop")) c.histogram.stop_km = p.number(*v, "output.altitude_histogram_km.stop");
-      if (auto* v = tt.get("step")) c.histogram.step_km = p.number(*v, "output.altitude_histogram_km.step");
-      const double nb = (c.histogram.stop_km - c.histogram.start_km) / c.histogram.step_km;
-      if (!(c.histogram.step_km > 0) || !(nb >= 1) || std::abs(nb - std::round(nb)) > 1e-9 || nb > 10000)
-        p.fail(n->source(), "output.altitude_histogram_km", "needs step > 0 and (stop - start) a whole multiple of step (1..10000 bins)");
-    }
-    if (tb.get("e_fraction_bound")) p.read_numeric(tb, "output", "e_fraction_bound", s);
-  }
-  if (auto* t = root.get("coverage")) {
-    const auto& tb = p.table(*t, "coverage");
-    const std::vector<std::string> leaves = {"half_cone_deg", "radius_km", "mask_deg"};
-    kinds::parse_coverage_section(tb, p, c.coverage, leaves);
-    p.read_numerics(tb, "coverage", leaves, s);
-    if (c.coverage.satellites != 1)
-      p.fail(tb.get("satellites")->source(), "coverage.satellites",
-             "must be 1 for kind lunar: a flown orbit is not periodic, so no constellation is phased on it");
-    if (!c.coverage.swath && !c.coverage.visibility())
-      p.fail(t->source(), "coverage", "asks for nothing: set swath = true, stations or grid_deg");
-  }
+  if (auto* t = root.get("output")) parse_output_section(p.table(*t, "output"), p, c, s);
+  if (auto* t = root.get("coverage")) parse_coverage_section(p.table(*t, "coverage"), p, c, s);
   complete(s);
   // Built once: every sample's row is laid out by it (building it per sample cost more than
   // flying a short sample).
