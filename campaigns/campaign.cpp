@@ -291,6 +291,179 @@ void read_refinement(CampaignParser& p, const toml::node& n, Campaign& c) {
 
 }  // namespace
 
+namespace {
+
+// [campaign]: name, seed, max_days (and the kind's own keys there).
+void read_campaign_section(CampaignParser& p, const toml::table& tb, const std::set<std::string>& allowed, Campaign& c, Scenario& s) {
+  p.check_keys(tb, "campaign", allowed);
+  if (auto* n = tb.get("name")) c.name = p.string(*n, "campaign.name");
+  if (auto* n = tb.get("seed")) {
+    if (!n->is_integer() || *n->value<int64_t>() < 0) p.fail(n->source(), "campaign.seed", "expected a non-negative integer");
+    c.seed = static_cast<std::uint64_t>(*n->value<int64_t>());
+  }
+  if (tb.get("max_days")) p.read_numeric(tb, "campaign", "max_days", s);
+}
+
+// [output]'s generic keys: the trajectory step and variables (checked against the kind's).
+void read_output_section(CampaignParser& p, const toml::table& tb, Campaign& c) {
+  if (auto* n = tb.get("trajectory_step_min")) {
+    c.trajectory_step_min = p.number(*n, "output.trajectory_step_min");
+    if (!(c.trajectory_step_min >= 0)) p.fail(n->source(), "output.trajectory_step_min", "must be >= 0 (0: no trajectories)");
+  }
+  if (auto* n = tb.get("trajectory")) {
+    const toml::array* arr = n->as_array();
+    if (!arr) p.fail(n->source(), "output.trajectory", "expected a list of variable names");
+    c.trajectory.clear();
+    std::set<std::string> valid;
+    for (const io::TrajectoryVariable& v : c.kind->schema(c).trajectory) valid.insert(v.name);
+    for (const toml::node& v : *arr) c.trajectory.push_back(p.string(v, "output.trajectory", valid));
+  }
+}
+
+// [grid]: one axis per numeric key; returns grid.refine's node (nullptr when absent).
+const toml::node* read_grid_section(CampaignParser& p, const toml::table& tb, const std::vector<std::string>& key_names, Campaign& c) {
+  const toml::node* refine_node = nullptr;
+  for (auto&& [k, v] : tb) {
+    const std::string key(k.str());
+    if (key == "refine") {
+      refine_node = &v;
+      continue;
+    }
+    if (!c.find_key(key)) p.fail(k.source(), "grid." + key, "not a numeric campaign key (nor refine); valid: " + joined(key_names));
+    for (const GridAxis& ax : c.grid)
+      if (ax.key == key) p.fail(k.source(), "grid." + key, "given twice");
+    c.grid.push_back({key, range_values(p, v, "grid." + key)});
+    p.note(key, k.source());
+  }
+  return refine_node;
+}
+
+// One dispersed key: { normal = sigma }, { normal_pct = p } or { uniform = [lo, hi] }.
+DispersionSpec read_dispersion_spec(CampaignParser& p, const std::string& key, const toml::node& v) {
+  const std::string dotted = "dispersion." + key;
+  const auto& spec = p.table(v, dotted);
+  if (spec.size() != 1) p.fail(v.source(), dotted, "give exactly one of normal, normal_pct, uniform");
+  DispersionSpec d;
+  d.key = key;
+  if (auto* n = spec.get("normal")) {
+    d.dist = Distribution::kNormal;
+    d.a = p.number(*n, dotted + ".normal");
+    if (!(d.a >= 0) || !std::isfinite(d.a)) p.fail(n->source(), dotted + ".normal", "sigma must be finite and >= 0");
+  } else if (auto* n2 = spec.get("normal_pct")) {
+    d.dist = Distribution::kNormalPct;
+    d.a = p.number(*n2, dotted + ".normal_pct");
+    if (!(d.a >= 0) || !std::isfinite(d.a)) p.fail(n2->source(), dotted + ".normal_pct", "percentage must be finite and >= 0");
+  } else if (auto* n3 = spec.get("uniform")) {
+    const toml::array* arr = n3->as_array();
+    if (!arr || arr->size() != 2) p.fail(n3->source(), dotted + ".uniform", "expected [low, high] offsets");
+    d.dist = Distribution::kUniform;
+    d.a = p.number(*arr->get(0), dotted + ".uniform");
+    d.b = p.number(*arr->get(1), dotted + ".uniform");
+    if (!(d.b >= d.a) || !std::isfinite(d.a) || !std::isfinite(d.b)) p.fail(n3->source(), dotted + ".uniform", "needs finite offsets with high >= low");
+  } else {
+    p.fail(v.source(), dotted, "expected { normal = sigma }, { normal_pct = p } or { uniform = [lo, hi] }");
+  }
+  return d;
+}
+
+// [dispersion]: samples_per_point, sampler, and the dispersed keys.
+void read_dispersion_section(CampaignParser& p, const toml::table& tb, const std::vector<std::string>& key_names, Campaign& c) {
+  for (auto&& [k, v] : tb) {
+    const std::string key(k.str());
+    const std::string dotted = "dispersion." + key;
+    if (key == "samples_per_point") {
+      c.dispersion.samples_per_point = static_cast<std::size_t>(p.integer(v, dotted, 1, 10'000'000));
+      continue;
+    }
+    if (key == "sampler") {
+      const std::string sm = p.string(v, dotted, {"random", "lhs", "sobol"});
+      c.dispersion.sampler = sm == "lhs" ? Sampler::kLhs : sm == "sobol" ? Sampler::kSobol : Sampler::kRandom;
+      continue;
+    }
+    if (!c.find_key(key)) p.fail(k.source(), dotted, "not a numeric campaign key (nor samples_per_point or sampler); valid: " + joined(key_names));
+    const DispersionSpec d = read_dispersion_spec(p, key, v);
+    for (const DispersionSpec& other : c.dispersion.keys)
+      if (other.key == key) p.fail(k.source(), dotted, "given twice");
+    c.dispersion.keys.push_back(d);
+  }
+}
+
+// Physical checks on the base and on every grid value, then the kind's campaign-wide ones
+// and the sample-count bound.
+void check_samples(CampaignParser& p, const Campaign& c) {
+  const MissionKind& K = *c.kind;
+  K.check(c.base, p);
+  for (const GridAxis& ax : c.grid) {
+    for (double v : ax.values) {
+      Scenario x = c.base;
+      x[c.key_index(ax.key)] = v;
+      K.complete(x);
+      try {
+        K.check(x, p);
+      } catch (const CampaignError& e) {
+        p.fail_at(ax.key, "grid." + ax.key, "value " + std::to_string(v) + " is invalid: " + e.what());
+      }
+    }
+  }
+  K.check_campaign(c, p);
+  // Overflow-safe product of the axis lengths.
+  double total = static_cast<double>(c.dispersion.samples_per_point);
+  for (const GridAxis& ax : c.grid) total *= static_cast<double>(ax.values.size());
+  if (total > 100'000'000) p.fail({}, "grid", "more than 1e8 samples (grid points x samples_per_point)");
+}
+
+// grid.refine: the refinement and its candidate slots, each candidate checked.
+void read_refine(CampaignParser& p, const toml::node& refine_node, Campaign& c) {
+  read_refinement(p, refine_node, c);
+  c.refine_slots = refinement_slots(c);
+  for (std::size_t slot = 0; slot < c.refine_slots.size(); ++slot) {
+    try {
+      c.kind->check(c.sample(c.base_sample_count() + slot), p);
+    } catch (const CampaignError& e) {
+      p.fail(refine_node.source(), "grid.refine", std::string("a refined grid point is invalid: ") + e.what());
+    }
+  }
+  if (static_cast<double>(c.sample_count()) > 100'000'000) p.fail(refine_node.source(), "grid.refine", "more than 1e8 samples with every refinement candidate");
+}
+
+// Dispersed values, drawn once (the input table): value of key d for sample k.
+void draw_dispersions(Campaign& c) {
+  const std::size_t nk = c.dispersion.keys.size(), n_points = c.grid_point_count();
+  const std::size_t N = c.dispersion.samples_per_point;
+  if (!c.sensitivity.enabled()) c.dispersed.assign(c.sample_count() * nk, 0.0);
+  else draw_saltelli_design(c);
+  for (std::size_t d = 0; d < nk && !c.sensitivity.enabled(); ++d) {
+    const DispersionSpec& spec = c.dispersion.keys[d];
+    const std::vector<double> u = c.dispersion.units(c.seed, spec, n_points);
+    const std::size_t field = c.key_index(spec.key);
+    for (std::size_t g = 0; g < n_points; ++g) {
+      const double nominal = c.grid_point(g)[field];
+      for (std::size_t j = 0; j < N; ++j) c.dispersed[(g * N + j) * nk + d] = DispersionSet::value(spec, u[g * N + j], nominal);
+    }
+  }
+}
+
+// The horizon: the longest max_days of any sample.
+void find_horizon(CampaignParser& p, Campaign& c) {
+  const std::size_t h = c.key_index(kHorizonKey);
+  c.horizon_days = c.base[h];
+  bool horizon_dispersed = false;
+  for (const DispersionSpec& d : c.dispersion.keys) horizon_dispersed |= d.key == kHorizonKey;
+  if (horizon_dispersed) {
+    for (std::size_t k = 0; k < c.sample_count(); ++k) {
+      const double m = c.sample(k)[h];
+      if (!(m > 0 && m <= 36500)) p.fail_at(kHorizonKey, "a dispersed value " + std::to_string(m) + " leaves (0, 36500] days");
+      c.horizon_days = std::max(c.horizon_days, m);
+    }
+  } else {
+    for (const GridAxis& ax : c.grid)
+      if (ax.key == kHorizonKey)
+        for (double v : ax.values) c.horizon_days = std::max(c.horizon_days, v);
+  }
+}
+
+}  // namespace
+
 Campaign parse_campaign(const std::string& text, const std::filesystem::path& name, const KindRegistry& kinds) {
   toml::table root;
   try {
@@ -315,172 +488,27 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& na
     for (const std::string& k : kind->keys_in_section(section)) generic.insert(k);
     return generic;
   };
-
-  if (auto* t = root.get("campaign")) {
-    const auto& tb = p.table(*t, "campaign");
-    p.check_keys(tb, "campaign", with_kind_keys({"name", "seed", "max_days", "kind"}, "campaign"));
-    if (auto* n = tb.get("name")) c.name = p.string(*n, "campaign.name");
-    if (auto* n = tb.get("seed")) {
-      if (!n->is_integer() || *n->value<int64_t>() < 0) p.fail(n->source(), "campaign.seed", "expected a non-negative integer");
-      c.seed = static_cast<std::uint64_t>(*n->value<int64_t>());
-    }
-    if (tb.get("max_days")) p.read_numeric(tb, "campaign", "max_days", s);
-  }
+  if (auto* t = root.get("campaign"))
+    read_campaign_section(p, p.table(*t, "campaign"), with_kind_keys({"name", "seed", "max_days", "kind"}, "campaign"), c, s);
   if (c.name.empty()) c.name = name.stem().string();
-
   if (auto* t = root.get("output")) {
     p.check_keys(p.table(*t, "output"), "output", with_kind_keys({"trajectory_step_min", "trajectory"}, "output"));
   }
   kind->parse(root, p, s);
   c.kind = std::shared_ptr<const MissionKind>(std::move(kind));
   c.trajectory = c.kind->default_trajectory();
-
-  if (auto* t = root.get("output")) {
-    const auto& tb = p.table(*t, "output");
-    if (auto* n = tb.get("trajectory_step_min")) {
-      c.trajectory_step_min = p.number(*n, "output.trajectory_step_min");
-      if (!(c.trajectory_step_min >= 0)) p.fail(n->source(), "output.trajectory_step_min", "must be >= 0 (0: no trajectories)");
-    }
-    if (auto* n = tb.get("trajectory")) {
-      const toml::array* arr = n->as_array();
-      if (!arr) p.fail(n->source(), "output.trajectory", "expected a list of variable names");
-      c.trajectory.clear();
-      std::set<std::string> valid;
-      for (const io::TrajectoryVariable& v : c.kind->schema(c).trajectory) valid.insert(v.name);
-      for (const toml::node& v : *arr) c.trajectory.push_back(p.string(v, "output.trajectory", valid));
-    }
-  }
+  if (auto* t = root.get("output")) read_output_section(p, p.table(*t, "output"), c);
 
   std::vector<std::string> key_names;
   for (const NumericKey& k : keys) key_names.push_back(k.name);
   const toml::node* refine_node = nullptr;
-  if (auto* t = root.get("grid")) {
-    const auto& tb = p.table(*t, "grid");
-    for (auto&& [k, v] : tb) {
-      const std::string key(k.str());
-      if (key == "refine") {
-        refine_node = &v;
-        continue;
-      }
-      if (!c.find_key(key)) p.fail(k.source(), "grid." + key, "not a numeric campaign key (nor refine); valid: " + joined(key_names));
-      for (const GridAxis& ax : c.grid)
-        if (ax.key == key) p.fail(k.source(), "grid." + key, "given twice");
-      c.grid.push_back({key, range_values(p, v, "grid." + key)});
-      p.note(key, k.source());
-    }
-  }
-
-  if (auto* t = root.get("dispersion")) {
-    const auto& tb = p.table(*t, "dispersion");
-    for (auto&& [k, v] : tb) {
-      const std::string key(k.str());
-      const std::string dotted = "dispersion." + key;
-      if (key == "samples_per_point") {
-        c.dispersion.samples_per_point = static_cast<std::size_t>(p.integer(v, dotted, 1, 10'000'000));
-        continue;
-      }
-      if (key == "sampler") {
-        const std::string sm = p.string(v, dotted, {"random", "lhs", "sobol"});
-        c.dispersion.sampler = sm == "lhs" ? Sampler::kLhs : sm == "sobol" ? Sampler::kSobol : Sampler::kRandom;
-        continue;
-      }
-      if (!c.find_key(key)) p.fail(k.source(), dotted, "not a numeric campaign key (nor samples_per_point or sampler); valid: " + joined(key_names));
-      const auto& spec = p.table(v, dotted);
-      if (spec.size() != 1) p.fail(v.source(), dotted, "give exactly one of normal, normal_pct, uniform");
-      DispersionSpec d;
-      d.key = key;
-      if (auto* n = spec.get("normal")) {
-        d.dist = Distribution::kNormal;
-        d.a = p.number(*n, dotted + ".normal");
-        if (!(d.a >= 0) || !std::isfinite(d.a)) p.fail(n->source(), dotted + ".normal", "sigma must be finite and >= 0");
-      } else if (auto* n2 = spec.get("normal_pct")) {
-        d.dist = Distribution::kNormalPct;
-        d.a = p.number(*n2, dotted + ".normal_pct");
-        if (!(d.a >= 0) || !std::isfinite(d.a)) p.fail(n2->source(), dotted + ".normal_pct", "percentage must be finite and >= 0");
-      } else if (auto* n3 = spec.get("uniform")) {
-        const toml::array* arr = n3->as_array();
-        if (!arr || arr->size() != 2) p.fail(n3->source(), dotted + ".uniform", "expected [low, high] offsets");
-        d.dist = Distribution::kUniform;
-        d.a = p.number(*arr->get(0), dotted + ".uniform");
-        d.b = p.number(*arr->get(1), dotted + ".uniform");
-        if (!(d.b >= d.a) || !std::isfinite(d.a) || !std::isfinite(d.b)) p.fail(n3->source(), dotted + ".uniform", "needs finite offsets with high >= low");
-      } else {
-        p.fail(v.source(), dotted, "expected { normal = sigma }, { normal_pct = p } or { uniform = [lo, hi] }");
-      }
-      for (const DispersionSpec& other : c.dispersion.keys)
-        if (other.key == key) p.fail(k.source(), dotted, "given twice");
-      c.dispersion.keys.push_back(d);
-    }
-  }
-
-  // Physical checks on the base and on every grid value.
-  const MissionKind& K = *c.kind;
-  K.check(c.base, p);
-  for (const GridAxis& ax : c.grid) {
-    for (double v : ax.values) {
-      Scenario x = c.base;
-      x[c.key_index(ax.key)] = v;
-      K.complete(x);
-      try {
-        K.check(x, p);
-      } catch (const CampaignError& e) {
-        p.fail_at(ax.key, "grid." + ax.key, "value " + std::to_string(v) + " is invalid: " + e.what());
-      }
-    }
-  }
-  K.check_campaign(c, p);
-  {
-    // Overflow-safe product of the axis lengths.
-    double total = static_cast<double>(c.dispersion.samples_per_point);
-    for (const GridAxis& ax : c.grid) total *= static_cast<double>(ax.values.size());
-    if (total > 100'000'000) p.fail({}, "grid", "more than 1e8 samples (grid points x samples_per_point)");
-  }
-
+  if (auto* t = root.get("grid")) refine_node = read_grid_section(p, p.table(*t, "grid"), key_names, c);
+  if (auto* t = root.get("dispersion")) read_dispersion_section(p, p.table(*t, "dispersion"), key_names, c);
+  check_samples(p, c);
   if (auto* t = root.get("statistics")) read_statistics_section(p, p.table(*t, "statistics"), c);
-  if (refine_node) {
-    read_refinement(p, *refine_node, c);
-    c.refine_slots = refinement_slots(c);
-    for (std::size_t slot = 0; slot < c.refine_slots.size(); ++slot) {
-      try {
-        K.check(c.sample(c.base_sample_count() + slot), p);
-      } catch (const CampaignError& e) {
-        p.fail(refine_node->source(), "grid.refine", std::string("a refined grid point is invalid: ") + e.what());
-      }
-    }
-    if (static_cast<double>(c.sample_count()) > 100'000'000) p.fail(refine_node->source(), "grid.refine", "more than 1e8 samples with every refinement candidate");
-  }
-
-  // Dispersed values, drawn once (the input table): value of key d for sample k.
-  const std::size_t nk = c.dispersion.keys.size(), n_points = c.grid_point_count();
-  const std::size_t N = c.dispersion.samples_per_point;
-  if (!c.sensitivity.enabled()) c.dispersed.assign(c.sample_count() * nk, 0.0);
-  else draw_saltelli_design(c);
-  for (std::size_t d = 0; d < nk && !c.sensitivity.enabled(); ++d) {
-    const DispersionSpec& spec = c.dispersion.keys[d];
-    const std::vector<double> u = c.dispersion.units(c.seed, spec, n_points);
-    const std::size_t field = c.key_index(spec.key);
-    for (std::size_t g = 0; g < n_points; ++g) {
-      const double nominal = c.grid_point(g)[field];
-      for (std::size_t j = 0; j < N; ++j) c.dispersed[(g * N + j) * nk + d] = DispersionSet::value(spec, u[g * N + j], nominal);
-    }
-  }
-
-  // The horizon: the longest max_days of any sample.
-  const std::size_t h = c.key_index(kHorizonKey);
-  c.horizon_days = c.base[h];
-  bool horizon_dispersed = false;
-  for (const DispersionSpec& d : c.dispersion.keys) horizon_dispersed |= d.key == kHorizonKey;
-  if (horizon_dispersed) {
-    for (std::size_t k = 0; k < c.sample_count(); ++k) {
-      const double m = c.sample(k)[h];
-      if (!(m > 0 && m <= 36500)) p.fail_at(kHorizonKey, "a dispersed value " + std::to_string(m) + " leaves (0, 36500] days");
-      c.horizon_days = std::max(c.horizon_days, m);
-    }
-  } else {
-    for (const GridAxis& ax : c.grid)
-      if (ax.key == kHorizonKey)
-        for (double v : ax.values) c.horizon_days = std::max(c.horizon_days, v);
-  }
+  if (refine_node) read_refine(p, *refine_node, c);
+  draw_dispersions(c);
+  find_horizon(p, c);
   return c;
 }
 
