@@ -146,7 +146,17 @@ struct ResultsWriter::Impl {
   bool closed = false;
   bool failed = false;  // a write failed: nothing more is written (close only releases)
 
+  std::map<std::string, H5Handle> column_groups;  // groups of columns outside /results, while creating
+
+  // create(): the file, then each part of the layout in turn.
   void create(const ResultsLayout& L, bool overwrite);
+  void create_file(const ResultsLayout& L, bool overwrite);
+  hid_t group_of(const std::string& g);
+  void create_inputs(const ResultsLayout& L, hid_t sample);
+  void create_results(const ResultsLayout& L, hid_t sample, const std::map<std::string, H5Handle>& col_scales);
+  void create_trajectories(const ResultsLayout& L, hid_t sample);
+  void create_statistics(const ResultsLayout& L);
+  void create_fixed(const ResultsLayout& L);
 
   // Runs one write step; an HDF5 failure becomes a WriteError naming the file and the OS
   // reason, and the writer stops writing (a second attempt could only tear the file further).
@@ -173,192 +183,211 @@ ResultsWriter::ResultsWriter(const std::filesystem::path& path, const ResultsLay
   impl_->guarded("create the file", [&] { impl_->create(L, overwrite); });
 }
 
-void ResultsWriter::Impl::create(const ResultsLayout& L, bool overwrite) {
-  Impl& I = *this;
-
-  I.layout = L;
+// The file and its root attributes (the newest format: SWMR needs it).
+void ResultsWriter::Impl::create_file(const ResultsLayout& L, bool overwrite) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   {
     H5Handle fapl = checked_handle(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "file access list");
     H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
-    I.file = H5Handle(H5Fcreate(path.c_str(), overwrite ? H5F_ACC_TRUNC : H5F_ACC_EXCL, H5P_DEFAULT, fapl), H5Fclose);
+    file = H5Handle(H5Fcreate(path.c_str(), overwrite ? H5F_ACC_TRUNC : H5F_ACC_EXCL, H5P_DEFAULT, fapl), H5Fclose);
   }
-  if (!I.file.valid()) {
+  if (!file.valid()) {
     note_hdf5_failure();
     throw std::runtime_error("cannot create results file " + path.string());
   }
+  for (const auto& [k, v] : L.string_attrs) attr_string(file, k, v);
+  for (const auto& [k, v] : L.number_attrs) attr_double(file, k, v);
+}
+
+// A group of columns outside /results (e.g. /coverage) or of their scales, made on first use.
+hid_t ResultsWriter::Impl::group_of(const std::string& g) {
+  if (g.empty()) return file;
+  auto it = column_groups.find(g);
+  if (it == column_groups.end())
+    it = column_groups.emplace(g, checked_handle(H5Gcreate2(file, g.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group " + g)).first;
+  return it->second;
+}
+
+// /inputs
+void ResultsWriter::Impl::create_inputs(const ResultsLayout& L, hid_t sample) {
+  Impl& I = *this;
+  const std::size_t n = L.n_samples;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  H5Handle gin = checked_handle(H5Gcreate2(I.file, "inputs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group inputs");
+  std::vector<H5Handle> cols;
+  for (const InputColumn& col : L.inputs) {
+    H5Handle dsx = make_dataset(gin, col.name, H5T_NATIVE_DOUBLE, {n}, {std::min<std::size_t>(n, 65536)}, &nan, n > 4096, col.unit);
+    if (!col.values.empty()) write_all(dsx, H5T_NATIVE_DOUBLE, col.values.data());
+    H5DSattach_scale(dsx, sample, 0);
+    cols.push_back(std::move(dsx));
+  }
+  const std::size_t na = L.grid_axes.size(), width = std::max<std::size_t>(na, 1);
+  const std::int32_t zero = 0;
+  H5Handle g = make_dataset(gin, "grid_index", H5T_NATIVE_INT32, {n, width}, {std::min<std::size_t>(n, 65536), width}, &zero, false, "1");
+  if (L.input_rows) {
+    // Block by block, in the chunks' size: memory does not grow with the samples.
+    constexpr std::size_t kBlock = 65536;
+    std::vector<std::vector<double>> block;
+    std::vector<std::int32_t> gi;
+    for (std::size_t b = 0; b < n; b += kBlock) {
+      const std::size_t e = std::min(n, b + kBlock);
+      L.input_rows(b, e, block, gi);
+      const RowRuns run = {{b, e - b}};
+      for (std::size_t k = 0; k < L.inputs.size(); ++k)
+        if (L.inputs[k].values.empty()) write_runs(cols[k], H5T_NATIVE_DOUBLE, run, e - b, block.at(k).data());
+      if (L.grid_index.empty()) write_runs(g, H5T_NATIVE_INT32, run, e - b, gi.data());
+    }
+  }
+  if (!L.grid_index.empty()) {
+    std::vector<std::int32_t> gi(n * width, 0);
+    for (std::size_t s = 0; s < n && na; ++s)
+      for (std::size_t a = 0; a < na; ++a) gi[s * na + a] = L.grid_index[s][a];
+    write_all(g, H5T_NATIVE_INT32, gi.data());
+  }
+  attr_strings(g, "axes", L.grid_axes);
+  H5DSattach_scale(g, sample, 0);
+  // The second axis named by the grid's keys, so netCDF readers see [sample, grid_axis].
+  H5Handle axis = string_scale(I.file, "grid_axis", na ? L.grid_axes : std::vector<std::string>{"none"});
+  H5DSattach_scale(g, axis, 1);
+}
+
+// /results: status, stop_event, message, wall_seconds, then the kind's columns.
+void ResultsWriter::Impl::create_results(const ResultsLayout& L, hid_t sample, const std::map<std::string, H5Handle>& col_scales) {
+  Impl& I = *this;
   const std::size_t n = L.n_samples;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const ResultSchema& S = L.schema;
-
-  for (const auto& [k, v] : L.string_attrs) attr_string(I.file, k, v);
-  for (const auto& [k, v] : L.number_attrs) attr_double(I.file, k, v);
-
-  std::vector<double> idx(n);
-  for (std::size_t k = 0; k < n; ++k) idx[k] = static_cast<double>(k);
-  H5Handle sample = make_scale(I.file, "sample", idx, "");
-  // Groups of columns outside /results (e.g. /coverage) and of their scales.
-  std::map<std::string, H5Handle> column_groups;
-  auto group_of = [&](const std::string& g) -> hid_t {
-    if (g.empty()) return I.file;
-    auto it = column_groups.find(g);
-    if (it == column_groups.end())
-      it = column_groups.emplace(g, checked_handle(H5Gcreate2(I.file, g.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group " + g)).first;
-    return it->second;
-  };
-  std::map<std::string, H5Handle> col_scales;
-  for (const ColumnScale& sc : S.scales) {
-    H5Handle s = make_scale(group_of(sc.group), sc.name, sc.values, sc.unit);
-    if (!sc.names.empty()) attr_strings(s, "names", sc.names);
-    for (const auto& [an, av] : sc.double_attrs) attr_doubles(s, an, av);
-    col_scales.emplace(sc.name, std::move(s));
-  }
-
-  // /inputs
-  {
-    H5Handle gin = checked_handle(H5Gcreate2(I.file, "inputs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group inputs");
-    std::vector<H5Handle> cols;
-    for (const InputColumn& col : L.inputs) {
-      H5Handle dsx = make_dataset(gin, col.name, H5T_NATIVE_DOUBLE, {n}, {std::min<std::size_t>(n, 65536)}, &nan, n > 4096, col.unit);
-      if (!col.values.empty()) write_all(dsx, H5T_NATIVE_DOUBLE, col.values.data());
-      H5DSattach_scale(dsx, sample, 0);
-      cols.push_back(std::move(dsx));
-    }
-    const std::size_t na = L.grid_axes.size(), width = std::max<std::size_t>(na, 1);
-    const std::int32_t zero = 0;
-    H5Handle g = make_dataset(gin, "grid_index", H5T_NATIVE_INT32, {n, width}, {std::min<std::size_t>(n, 65536), width}, &zero, false, "1");
-    if (L.input_rows) {
-      // Block by block, in the chunks' size: memory does not grow with the samples.
-      constexpr std::size_t kBlock = 65536;
-      std::vector<std::vector<double>> block;
-      std::vector<std::int32_t> gi;
-      for (std::size_t b = 0; b < n; b += kBlock) {
-        const std::size_t e = std::min(n, b + kBlock);
-        L.input_rows(b, e, block, gi);
-        const RowRuns run = {{b, e - b}};
-        for (std::size_t k = 0; k < L.inputs.size(); ++k)
-          if (L.inputs[k].values.empty()) write_runs(cols[k], H5T_NATIVE_DOUBLE, run, e - b, block.at(k).data());
-        if (L.grid_index.empty()) write_runs(g, H5T_NATIVE_INT32, run, e - b, gi.data());
+  const hid_t gres = group_of("results");
+  const hsize_t rchunk = std::min<std::size_t>(std::max<std::size_t>(n, 1), 1024);
+  I.status_t = status_enum_type(L.status_skipped);
+  I.msg_t = fixed_string_type(kMessageLength);
+  I.event_t = fixed_string_type(kStopEventLength);
+  const std::int8_t status_pending = 0;
+  I.status_ds = make_dataset(gres, "status", I.status_t, {n}, {rchunk}, &status_pending, false, "");
+  attr_string(I.status_ds, "description", "pending 0, impact 1, max_duration 2, failed 3; a row is final once not pending");
+  char empty[kMessageLength] = {};
+  I.message_ds = make_dataset(gres, "message", I.msg_t, {n}, {rchunk}, empty, false, "");
+  attr_string(I.message_ds, "description", "why a sample failed (empty otherwise)");
+  I.event_ds = make_dataset(gres, "stop_event", I.event_t, {n}, {rchunk}, empty, false, "");
+  std::string events;
+  for (const auto& [e, what] : S.stop_events) events += (events.empty() ? "" : "; ") + e + ": " + what;
+  attr_string(I.event_ds, "description", "the event that ended the sample (" + events + ")");
+  std::vector<std::pair<std::string, hid_t>> attach;
+  H5Handle wall = make_dataset(gres, "wall_seconds", H5T_NATIVE_DOUBLE, {n}, {rchunk}, &nan, false, "s");
+  attr_string(wall, "description", "wall time of the sample's propagation");
+  for (const ResultColumn& c : S.columns) {
+    const hid_t type = native_type(c.type);
+    const std::int64_t blank_i = static_cast<std::int64_t>(std::isnan(c.blank) ? 0.0 : c.blank);
+    const std::int32_t blank_i32 = static_cast<std::int32_t>(blank_i);
+    const void* fill = c.type == ColumnType::kFloat64 ? static_cast<const void*>(&c.blank)
+                       : c.type == ColumnType::kInt32 ? static_cast<const void*>(&blank_i32)
+                                                      : static_cast<const void*>(&blank_i);
+    std::vector<hsize_t> dims = {n}, chunk = {rchunk};
+    if (!c.shape.empty()) {
+      // [n, a, b, ...]: chunks of whole rows, fewer rows when a row is large.
+      hsize_t per_row = 1;
+      for (std::size_t x : c.shape) per_row *= std::max<hsize_t>(x, 1);
+      chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(rchunk, (1u << 17) / per_row));
+      for (std::size_t x : c.shape) {
+        dims.push_back(x);
+        chunk.push_back(std::max<hsize_t>(x, 1));
       }
+    } else if (c.width > 1) {
+      dims.push_back(c.width);
+      chunk.push_back(c.width);
     }
-    if (!L.grid_index.empty()) {
-      std::vector<std::int32_t> gi(n * width, 0);
-      for (std::size_t s = 0; s < n && na; ++s)
-        for (std::size_t a = 0; a < na; ++a) gi[s * na + a] = L.grid_index[s][a];
-      write_all(g, H5T_NATIVE_INT32, gi.data());
-    }
-    attr_strings(g, "axes", L.grid_axes);
-    H5DSattach_scale(g, sample, 0);
-    // The second axis named by the grid's keys, so netCDF readers see [sample, grid_axis].
-    H5Handle axis = string_scale(I.file, "grid_axis", na ? L.grid_axes : std::vector<std::string>{"none"});
-    H5DSattach_scale(g, axis, 1);
+    H5Handle d = make_dataset(group_of(c.group), c.name, type, dims, chunk, fill, !c.shape.empty(), c.units);
+    if (!c.description.empty()) attr_string(d, "description", c.description);
+    for (const auto& [an, av] : c.double_attrs) attr_doubles(d, an, av);
+    H5DSattach_scale(d, sample, 0);
+    if (c.shape.empty() && c.width > 1 && !c.scale.empty()) H5DSattach_scale(d, col_scales.at(c.scale), 1);
+    for (std::size_t a = 0; a < c.scales.size(); ++a) H5DSattach_scale(d, col_scales.at(c.scales[a]), static_cast<unsigned>(a + 1));
+    I.columns.push_back(std::move(d));
   }
+  for (hid_t d : {I.status_ds.id, I.message_ds.id, I.event_ds.id, wall.id}) H5DSattach_scale(d, sample, 0);
+  I.columns.push_back(std::move(wall));  // last: written from SampleRow::wall_seconds
+}
 
-  // /results: status, stop_event, message, wall_seconds, then the kind's columns.
-  {
-    const hid_t gres = group_of("results");
-    const hsize_t rchunk = std::min<std::size_t>(std::max<std::size_t>(n, 1), 1024);
-    I.status_t = status_enum_type(L.status_skipped);
-    I.msg_t = fixed_string_type(kMessageLength);
-    I.event_t = fixed_string_type(kStopEventLength);
-    const std::int8_t status_pending = 0;
-    I.status_ds = make_dataset(gres, "status", I.status_t, {n}, {rchunk}, &status_pending, false, "");
-    attr_string(I.status_ds, "description", "pending 0, impact 1, max_duration 2, failed 3; a row is final once not pending");
-    char empty[kMessageLength] = {};
-    I.message_ds = make_dataset(gres, "message", I.msg_t, {n}, {rchunk}, empty, false, "");
-    attr_string(I.message_ds, "description", "why a sample failed (empty otherwise)");
-    I.event_ds = make_dataset(gres, "stop_event", I.event_t, {n}, {rchunk}, empty, false, "");
-    std::string events;
-    for (const auto& [e, what] : S.stop_events) events += (events.empty() ? "" : "; ") + e + ": " + what;
-    attr_string(I.event_ds, "description", "the event that ended the sample (" + events + ")");
-    std::vector<std::pair<std::string, hid_t>> attach;
-    H5Handle wall = make_dataset(gres, "wall_seconds", H5T_NATIVE_DOUBLE, {n}, {rchunk}, &nan, false, "s");
-    attr_string(wall, "description", "wall time of the sample's propagation");
-    for (const ResultColumn& c : S.columns) {
-      const hid_t type = native_type(c.type);
-      const std::int64_t blank_i = static_cast<std::int64_t>(std::isnan(c.blank) ? 0.0 : c.blank);
-      const std::int32_t blank_i32 = static_cast<std::int32_t>(blank_i);
-      const void* fill = c.type == ColumnType::kFloat64 ? static_cast<const void*>(&c.blank)
-                         : c.type == ColumnType::kInt32 ? static_cast<const void*>(&blank_i32)
-                                                        : static_cast<const void*>(&blank_i);
-      std::vector<hsize_t> dims = {n}, chunk = {rchunk};
-      if (!c.shape.empty()) {
-        // [n, a, b, ...]: chunks of whole rows, fewer rows when a row is large.
-        hsize_t per_row = 1;
-        for (std::size_t x : c.shape) per_row *= std::max<hsize_t>(x, 1);
-        chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(rchunk, (1u << 17) / per_row));
-        for (std::size_t x : c.shape) {
-          dims.push_back(x);
-          chunk.push_back(std::max<hsize_t>(x, 1));
-        }
-      } else if (c.width > 1) {
-        dims.push_back(c.width);
-        chunk.push_back(c.width);
-      }
-      H5Handle d = make_dataset(group_of(c.group), c.name, type, dims, chunk, fill, !c.shape.empty(), c.units);
-      if (!c.description.empty()) attr_string(d, "description", c.description);
-      for (const auto& [an, av] : c.double_attrs) attr_doubles(d, an, av);
-      H5DSattach_scale(d, sample, 0);
-      if (c.shape.empty() && c.width > 1 && !c.scale.empty()) H5DSattach_scale(d, col_scales.at(c.scale), 1);
-      for (std::size_t a = 0; a < c.scales.size(); ++a) H5DSattach_scale(d, col_scales.at(c.scales[a]), static_cast<unsigned>(a + 1));
-      I.columns.push_back(std::move(d));
-    }
-    for (hid_t d : {I.status_ds.id, I.message_ds.id, I.event_ds.id, wall.id}) H5DSattach_scale(d, sample, 0);
-    I.columns.push_back(std::move(wall));  // last: written from SampleRow::wall_seconds
+// /trajectories. Creation order is tracked so readers get the variables in the campaign's order.
+void ResultsWriter::Impl::create_trajectories(const ResultsLayout& L, hid_t sample) {
+  Impl& I = *this;
+  const std::size_t n = L.n_samples;
+  const ResultSchema& S = L.schema;
+  H5Handle gcpl = checked_handle(H5Pcreate(H5P_GROUP_CREATE), H5Pclose, "group property list");
+  H5Pset_link_creation_order(gcpl, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
+  H5Handle gtr = checked_handle(H5Gcreate2(I.file, "trajectories", H5P_DEFAULT, gcpl, H5P_DEFAULT), H5Gclose, "group trajectories");
+  H5Handle time = make_scale(gtr, "time_days", L.time_days, "day");
+  const float fnan = std::numeric_limits<float>::quiet_NaN();
+  for (const std::string& v : L.trajectory_vars) {
+    const TrajectoryVariable* tv = S.trajectory_variable(v);
+    H5Handle t = make_dataset(gtr, v, H5T_NATIVE_FLOAT, {n, L.time_days.size()}, {1, L.time_days.size()}, &fnan, true, tv ? tv->units : "1");
+    if (tv && !tv->description.empty()) attr_string(t, "description", tv->description);
+    H5DSattach_scale(t, sample, 0);
+    if (!L.time_days.empty()) H5DSattach_scale(t, time, 1);
+    I.traj.push_back(std::move(t));
   }
+}
 
-  // /trajectories. Creation order is tracked so readers get the variables in the campaign's order.
-  {
-    H5Handle gcpl = checked_handle(H5Pcreate(H5P_GROUP_CREATE), H5Pclose, "group property list");
-    H5Pset_link_creation_order(gcpl, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
-    H5Handle gtr = checked_handle(H5Gcreate2(I.file, "trajectories", H5P_DEFAULT, gcpl, H5P_DEFAULT), H5Gclose, "group trajectories");
-    H5Handle time = make_scale(gtr, "time_days", L.time_days, "day");
-    const float fnan = std::numeric_limits<float>::quiet_NaN();
-    for (const std::string& v : L.trajectory_vars) {
-      const TrajectoryVariable* tv = S.trajectory_variable(v);
-      H5Handle t = make_dataset(gtr, v, H5T_NATIVE_FLOAT, {n, L.time_days.size()}, {1, L.time_days.size()}, &fnan, true, tv ? tv->units : "1");
-      if (tv && !tv->description.empty()) attr_string(t, "description", tv->description);
-      H5DSattach_scale(t, sample, 0);
-      if (!L.time_days.empty()) H5DSattach_scale(t, time, 1);
-      I.traj.push_back(std::move(t));
-    }
+// /statistics: datasets over their scales, filled by write_statistics().
+void ResultsWriter::Impl::create_statistics(const ResultsLayout& L) {
+  Impl& I = *this;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::map<std::string, H5Handle> scales;
+  std::map<std::string, std::size_t> sizes;
+  H5Handle gst = checked_handle(H5Gcreate2(I.file, "statistics", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group statistics");
+  for (const StatScale& sc : L.stat_scales) {
+    scales.emplace(sc.name, make_scale(gst, sc.name, sc.values, sc.unit));
+    sizes[sc.name] = sc.values.size();
   }
-
-  // /statistics: datasets over their scales, filled by write_statistics().
-  {
-    std::map<std::string, H5Handle> scales;
-    std::map<std::string, std::size_t> sizes;
-    H5Handle gst = checked_handle(H5Gcreate2(I.file, "statistics", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group statistics");
-    for (const StatScale& sc : L.stat_scales) {
-      scales.emplace(sc.name, make_scale(gst, sc.name, sc.values, sc.unit));
-      sizes[sc.name] = sc.values.size();
-    }
-    for (const StatSpec& sp : L.stat_specs) {
-      std::vector<hsize_t> shape;
-      for (const std::string& d : sp.dims) shape.push_back(sizes.at(d));
-      H5Handle sd = make_dataset(gst, sp.name, H5T_NATIVE_DOUBLE, shape, shape, &nan, false, sp.unit);
-      for (std::size_t a2 = 0; a2 < sp.dims.size(); ++a2) H5DSattach_scale(sd, scales.at(sp.dims[a2]), static_cast<unsigned>(a2));
-      I.stats.emplace(sp.name, std::move(sd));
-    }
+  for (const StatSpec& sp : L.stat_specs) {
+    std::vector<hsize_t> shape;
+    for (const std::string& d : sp.dims) shape.push_back(sizes.at(d));
+    H5Handle sd = make_dataset(gst, sp.name, H5T_NATIVE_DOUBLE, shape, shape, &nan, false, sp.unit);
+    for (std::size_t a2 = 0; a2 < sp.dims.size(); ++a2) H5DSattach_scale(sd, scales.at(sp.dims[a2]), static_cast<unsigned>(a2));
+    I.stats.emplace(sp.name, std::move(sd));
   }
+}
 
-  if (L.has_sensitivity)
-    for (auto& [name, d] : create_sensitivity(I.file, L.sensitivity, n, sample, L.stat_scales)) I.stats.emplace(name, std::move(d));
-
+// Groups outside the standard layout (e.g. /tuning): datasets written now, with index scales.
+void ResultsWriter::Impl::create_fixed(const ResultsLayout& L) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
   std::map<std::string, H5Handle> fixed_groups;
   for (const FixedDataset& fx : L.fixed) {
     if (!fixed_groups.count(fx.group))
-      fixed_groups.emplace(fx.group, checked_handle(H5Gcreate2(I.file, fx.group.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group " + fx.group));
+      fixed_groups.emplace(fx.group, checked_handle(H5Gcreate2(file, fx.group.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group " + fx.group));
     std::vector<hsize_t> dims(fx.dims.begin(), fx.dims.end());
     H5Handle d = make_dataset(fixed_groups.at(fx.group), fx.name, H5T_NATIVE_DOUBLE, dims, dims, &nan, false, fx.unit);
     if (!fx.values.empty()) write_all(d, H5T_NATIVE_DOUBLE, fx.values.data());
     if (!fx.description.empty()) attr_string(d, "description", fx.description);
     attach_index_scales(fixed_groups.at(fx.group), d, fx.name, dims, fx.dim_names);
   }
+}
 
-  I.pending.columns.resize(S.columns.size());
-  I.pending.traj.resize(I.traj.size());
-  check(H5Fstart_swmr_write(I.file), "start SWMR write mode");
+void ResultsWriter::Impl::create(const ResultsLayout& L, bool overwrite) {
+  layout = L;
+  create_file(L, overwrite);
+  const std::size_t n = L.n_samples;
+  std::vector<double> idx(n);
+  for (std::size_t k = 0; k < n; ++k) idx[k] = static_cast<double>(k);
+  H5Handle sample = make_scale(file, "sample", idx, "");
+  std::map<std::string, H5Handle> col_scales;
+  for (const ColumnScale& sc : L.schema.scales) {
+    H5Handle s = make_scale(group_of(sc.group), sc.name, sc.values, sc.unit);
+    if (!sc.names.empty()) attr_strings(s, "names", sc.names);
+    for (const auto& [an, av] : sc.double_attrs) attr_doubles(s, an, av);
+    col_scales.emplace(sc.name, std::move(s));
+  }
+  create_inputs(L, sample);
+  create_results(L, sample, col_scales);
+  create_trajectories(L, sample);
+  create_statistics(L);
+  if (L.has_sensitivity)
+    for (auto& [name, d] : create_sensitivity(file, L.sensitivity, n, sample, L.stat_scales)) stats.emplace(name, std::move(d));
+  create_fixed(L);
+  pending.columns.resize(L.schema.columns.size());
+  pending.traj.resize(traj.size());
+  column_groups.clear();  // closed now, as every handle of the layout but the datasets written later
+  check(H5Fstart_swmr_write(file), "start SWMR write mode");
 }
 
 ResultsWriter::~ResultsWriter() {
