@@ -182,6 +182,9 @@ nlohmann::json json_number(const std::optional<double>& v) {
   return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
 }
 
+// The median of a repeated figure (null when it was not measured).
+nlohmann::json median_or_null(const Spread& s) { return s.n ? nlohmann::json(s.median) : nlohmann::json(nullptr); }
+
 // A map keyed by degree or thread count as a JSON object with string keys.
 nlohmann::json by_key(const std::map<int, double>& m) {
   nlohmann::json o = nlohmann::json::object();
@@ -189,21 +192,18 @@ nlohmann::json by_key(const std::map<int, double>& m) {
   return o;
 }
 
-}  // namespace
-
-int run_bench(bool quick, const std::string& json_path, const io::DataPath& data, std::ostream& out) {
-  const models::GravityField field = io::load_gravity_model("LP165P", data);
+// Gravity ns per evaluation at degree 20/50/100/165, Perilune's kernel and GeographicLib's,
+// with the ratio from interleaved repeats; returns Perilune's ns at degree 165.
+double bench_gravity(const models::GravityField& field, bool quick, std::ostream& out, nlohmann::json& j) {
   std::mt19937_64 rng(2024);
   std::normal_distribution<double> G(0, 1);
   std::uniform_real_distribution<double> H(10.0, 100.0);
   std::vector<Eigen::Vector3d> pts;
   for (int k = 0; k < 1000; ++k) pts.push_back(Eigen::Vector3d(G(rng), G(rng), G(rng)).normalized() * (1738.0 + H(rng)));
-
   const int calls = quick ? 500 : 5000, repeats = quick ? 5 : 9;
   std::map<int, double> ours, geolib;
   std::map<int, Spread> ratio_spread;
-  out << "machine: " << cpu_model() << ", " << campaigns::available_cpus() << " CPU(s) usable\n\n"
-      << "gravity, LP165P, ns per evaluation (same 1000 points, 10-100 km):\n"
+  out << "gravity, LP165P, ns per evaluation (same 1000 points, 10-100 km):\n"
       << "  degree    Perilune  GeographicLib   ratio (median of " << repeats << " interleaved repeats, range)\n";
   for (int n : {20, 50, 100, 165}) {
     models::SphericalHarmonicGravity kernel(field, n, n);
@@ -232,9 +232,18 @@ int run_bench(bool quick, const std::string& json_path, const io::DataPath& data
         << geolib[n] << "   " << spread_text(ratio_spread[n]) << "\n";
   }
 
-  // Achieved rate of the exact kernel at 165 against the core's peak.
+  nlohmann::json ratios = nlohmann::json::object();
+  for (const auto& [n, sp] : ratio_spread) ratios[std::to_string(n)] = spread_json(sp);
+  j["gravity_ns_per_eval"] = by_key(ours);
+  j["geographiclib_ns_per_eval"] = by_key(geolib);
+  j["gravity_ratio_vs_geographiclib"] = ratios;
+  return ours[165];
+}
+
+// The exact kernel's achieved rate at degree 165 against the core's measured FMA peak.
+void bench_kernel_peak(const models::GravityField& field, double ns_165, std::ostream& out, nlohmann::json& j) {
   const double flops_165 = models::SphericalHarmonicGravity(field, 165, 165).flops_per_evaluation();
-  const double gflops_165 = flops_165 / ours[165];
+  const double gflops_165 = flops_165 / ns_165;
   const auto [core_isa, ghz] = core_isa_and_ghz();
   // Peaks measured by an FMA-bound loop at the core's widest vectors and at the kernel's (4
   // lanes); the nominal-clock figures only where no such loop can run (SSE2 cores).
@@ -251,11 +260,16 @@ int run_bench(bool quick, const std::string& json_path, const io::DataPath& data
       << 100.0 * gflops_165 / kernel_peak << "%); the nominal " << std::setprecision(2) << ghz << " GHz would give "
       << nominal_core << " and " << nominal_kernel << "\n" << std::setprecision(2);
 
-  std::string dirname = "perilune-bench-";
-  dirname += std::to_string(getpid());
-  const fs::path dir = fs::temp_directory_path() / dirname;
-  fs::create_directories(dir);
-  // Simulated days per core-second, one uncontrolled orbit per degree.
+  j["gravity_flops_per_eval_165"] = flops_165;
+  j["gravity_gflops_165"] = gflops_165;
+  j["core_peak_gflops"] = core_peak;
+  j["kernel_code_peak_gflops"] = kernel_peak;
+  j["core_isa"] = core_isa;
+  j["kernel_isa"] = kernel_isa(core_isa);
+}
+
+// Simulated days per core-second, one uncontrolled orbit per degree.
+void bench_propagation(bool quick, const io::DataPath& data, std::ostream& out, nlohmann::json& j) {
   std::map<int, double> days_per_cs;
   const double days = quick ? 0.25 : 1.0;
   out << "\npropagation, one uncontrolled 50 km orbit, " << days << " day(s):\n";
@@ -269,9 +283,13 @@ int run_bench(bool quick, const std::string& json_path, const io::DataPath& data
     out << "  degree " << std::setw(3) << n << ": " << std::setprecision(2) << days_per_cs[n] << " simulated days per core-second ("
         << r.n_force_evals << " force evaluations)\n";
   }
-  // Core-seconds per maintained simulated day, one cell (20 mN, a = 1788 km, i = 0) flown with
-  // RKF7(8) at 1e-10 and with stormer_thrust at 15 s, interleaved (each repeat times both, so
-  // a neighbour's burst hits one ratio, not one side); exact kernel at the bench's degree.
+  j["days_per_core_second"] = by_key(days_per_cs);
+}
+
+// Core-seconds per maintained simulated day, one cell (20 mN, a = 1788 km, i = 0) flown with
+// RKF7(8) at 1e-10 and with stormer_thrust at 15 s, interleaved (each repeat times both, so
+// a neighbour's burst hits one ratio, not one side); exact kernel at the bench's degree.
+void bench_maintained(bool quick, const io::DataPath& data, std::ostream& out, nlohmann::json& j) {
   const int mdeg = quick ? 20 : 165, mrep = quick ? 3 : 5;
   const double mdays = quick ? 0.5 : 2.0;
   std::vector<double> per_day_st, per_day_rk, speedups;
@@ -296,7 +314,13 @@ int run_bench(bool quick, const std::string& json_path, const io::DataPath& data
       << ")\n  rkf78 (1e-10): " << maint_rk.median << " (" << maint_rk.min << "-" << maint_rk.max
       << ")\n  speed-up: " << spread_text(maint_speedup) << "\n" << std::setprecision(2);
 
-  // Parallel efficiency and samples per minute on a small maintained campaign.
+  j["maintained_core_s_per_day"] = spread_json(maint_st);
+  j["maintained_core_s_per_day_rkf78"] = spread_json(maint_rk);
+  j["maintained_speedup_vs_rkf78"] = spread_json(maint_speedup);
+}
+
+// Parallel efficiency and samples per minute on a small maintained campaign (files in dir).
+void bench_campaign(bool quick, const io::DataPath& data, const fs::path& dir, std::ostream& out, nlohmann::json& j) {
   const int cpus = campaigns::available_cpus();
   const int samples = std::max(8, 8 * cpus);
   const campaigns::Campaign pc = kinds::parse_campaign(campaign_text(quick ? 1.0 : 5.0, 20, "liu2022", samples), "bench.toml");
@@ -322,6 +346,15 @@ int run_bench(bool quick, const std::string& json_path, const io::DataPath& data
   const double rss = peak_rss_mb();  // of this process; the bench/ runs below report their own
   out << "\npeak RSS: " << std::setprecision(1) << rss << " MB\n";
 
+  j["machine"]["cpus"] = cpus;
+  j["samples_per_minute"] = 60.0 * samples / wall[cpus];
+  j["parallel_efficiency"] = by_key(eff);
+  j["peak_rss_mb"] = rss;
+}
+
+// The bench/ executables beside this binary (integrator, surrogate, peer pipeline), their
+// timed ratios repeated (median and range).
+void bench_executables(bool quick, const fs::path& dir, std::ostream& out, nlohmann::json& j) {
   const std::string q = quick ? "--quick" : "";
   out << "\nintegrator work-precision (bench/integrator_bench" << (quick ? ", quick: 0.1 day, 1 cm" : "") << "):\n";
   const auto ratio = bench_figures("integrator_bench", q, {"integrator_evals_ratio_vs_odeint_rkf78"}, dir, out)
@@ -344,44 +377,37 @@ int run_bench(bool quick, const std::string& json_path, const io::DataPath& data
       << "):\n";
   const std::string sargs = quick ? "--quick" : "--degree 165 --alt 40:60 --points 50000";
   const auto [sur, speedup_spread] = repeated("surrogate_bench", sargs, {"speedup_orbit", "max_accel_error_mps2"}, "speedup_orbit");
-  const std::optional<double> speedup = speedup_spread.n ? std::optional<double>(speedup_spread.median) : std::nullopt;
   const auto sur_err = sur.at("max_accel_error_mps2");
   out << "  surrogate speed-up: " << spread_text(speedup_spread) << "\n";
   out << "\npeer pipeline (bench/peer_pipeline_bench" << (quick ? ", quick: degree 30, 0.3 days" : ", 5 days") << "):\n";
   const auto [peer_first, peer_spread] = repeated("peer_pipeline_bench", q, {"peer_pipeline_ratio"}, "peer_pipeline_ratio");
-  const std::optional<double> peer = peer_spread.n ? std::optional<double>(peer_spread.median) : std::nullopt;
   out << "  peer pipeline ratio: " << spread_text(peer_spread) << "\n";
-  fs::remove_all(dir);
+  j["integrator_evals_ratio_vs_odeint_rkf78"] = json_number(ratio);
+  j["surrogate_speedup_165"] = median_or_null(speedup_spread);
+  j["surrogate_speedup_165_spread"] = spread_json(speedup_spread);
+  j["surrogate_max_accel_error_mps2"] = json_number(sur_err);
+  j["peer_pipeline_ratio"] = median_or_null(peer_spread);
+  j["peer_pipeline_ratio_spread"] = spread_json(peer_spread);
+}
 
+}  // namespace
+
+int run_bench(bool quick, const std::string& json_path, const io::DataPath& data, std::ostream& out) {
+  const models::GravityField field = io::load_gravity_model("LP165P", data);
+  out << "machine: " << cpu_model() << ", " << campaigns::available_cpus() << " CPU(s) usable\n\n";
+  nlohmann::json j = {{"machine", {{"cpu", cpu_model()}}}, {"quick", quick}};
+  const double ns_165 = bench_gravity(field, quick, out, j);
+  bench_kernel_peak(field, ns_165, out, j);
+  std::string dirname = "perilune-bench-";
+  dirname += std::to_string(getpid());
+  const fs::path dir = fs::temp_directory_path() / dirname;
+  fs::create_directories(dir);
+  bench_propagation(quick, data, out, j);
+  bench_maintained(quick, data, out, j);
+  bench_campaign(quick, data, dir, out, j);
+  bench_executables(quick, dir, out, j);
+  fs::remove_all(dir);
   if (!json_path.empty()) {
-    nlohmann::json ratios = nlohmann::json::object();
-    for (const auto& [n, sp] : ratio_spread) ratios[std::to_string(n)] = spread_json(sp);
-    const nlohmann::json j = {
-        {"machine", {{"cpu", cpu_model()}, {"cpus", cpus}}},
-        {"quick", quick},
-        {"gravity_ns_per_eval", by_key(ours)},
-        {"geographiclib_ns_per_eval", by_key(geolib)},
-        {"gravity_ratio_vs_geographiclib", ratios},
-        {"gravity_flops_per_eval_165", flops_165},
-        {"gravity_gflops_165", gflops_165},
-        {"core_peak_gflops", core_peak},
-        {"kernel_code_peak_gflops", kernel_peak},
-        {"core_isa", core_isa},
-        {"kernel_isa", kernel_isa(core_isa)},
-        {"surrogate_speedup_165_spread", spread_json(speedup_spread)},
-        {"peer_pipeline_ratio_spread", spread_json(peer_spread)},
-        {"integrator_evals_ratio_vs_odeint_rkf78", json_number(ratio)},
-        {"surrogate_speedup_165", json_number(speedup)},
-        {"surrogate_max_accel_error_mps2", json_number(sur_err)},
-        {"days_per_core_second", by_key(days_per_cs)},
-        {"samples_per_minute", 60.0 * samples / wall[cpus]},
-        {"parallel_efficiency", by_key(eff)},
-        {"peer_pipeline_ratio", json_number(peer)},
-        {"maintained_core_s_per_day", spread_json(maint_st)},
-        {"maintained_core_s_per_day_rkf78", spread_json(maint_rk)},
-        {"maintained_speedup_vs_rkf78", spread_json(maint_speedup)},
-        {"peak_rss_mb", rss},
-    };
     io::write_text_file(json_path, j.dump(2) + "\n");
     out << "wrote " << json_path << "\n";
   }
