@@ -219,6 +219,76 @@ models::PerturbationSwitches perturbations_of(const LunarSettings& L, const Luna
 
 // Law "deadband": its corrector flies copies of the set-up's dynamics (the set-up owns the
 // strategy, so it outlives the lookahead functions that refer to it).
+// The altitude of "the next apsis of the other type" is taken as the extreme radius over
+// the window from a quarter to three quarters of a period after the burn (sampled 16 times
+// per step on the dense output): the same apsis for a well-defined orbit, and continuous in
+// the burn size when mascons add spurious r.v sign changes near a near-circular orbit's
+// apsides (a first-sign-change search made the corrector jump between them).
+double next_apsis_altitude(const ScenarioSetup& setup, const engine::PropagatorSettings& ts, double radius, double t, const State& y, int type) {
+  LunarDynamics d = setup.dyn;
+  const double mu = d.mu();
+  const models::OsculatingDetail osc = models::cartesian_to_osculating(d.position_km(y), d.velocity_kms(y), mu);
+  const double period = 2 * M_PI * std::sqrt(std::pow(std::abs(osc.el.a), 3) / mu) / d.units().time_s;
+  struct Extreme final : engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim> {
+    double from, sign, best = std::nan("");
+    void on_step(const Segment& seg) override {
+      for (int k = 0; k <= 16; ++k) {
+        const double tt = seg.t0 + (seg.t1 - seg.t0) * k / 16.0;
+        if (tt < from) continue;
+        const double r = seg(tt).segment<3>(0).norm();
+        if (std::isnan(best) || sign * r > sign * best) best = r;
+      }
+    }
+  } extreme;
+  extreme.from = t + 0.25 * period;
+  extreme.sign = type > 0 ? 1.0 : -1.0;  // apoapsis: largest radius; periapsis: smallest
+  models::ImpactDetector impact(d, models::constants::kRadiusMoon);
+  impact.set_max_check(10.0 / d.units().time_s);
+  models::LunarDetector* dets[] = {&impact};
+  engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>* handlers[] = {&extreme};
+  engine::Propagator<engine::Rkf78Tableau, LunarDynamics> prop(ts);
+  const auto out = prop.run(d, t, y, t + 0.75 * period, dets, handlers);
+  if (out.status != engine::PropagationStatus::kReachedEnd || std::isnan(extreme.best)) return std::nan("");
+  return extreme.best * d.units().length_km - radius;
+}
+
+// Prediction "mean": the osculating a (1 -+ e) - R averaged over the coming period, 64
+// samples evenly in time on the dense output (the same targeting set-up as `next`).
+double mean_apsis_altitude(const ScenarioSetup& setup, const engine::PropagatorSettings& ts, double radius, double t, const State& y, int type) {
+  LunarDynamics d = setup.dyn;
+  const double mu = d.mu();
+  const models::OsculatingDetail osc = models::cartesian_to_osculating(d.position_km(y), d.velocity_kms(y), mu);
+  const double period = 2 * M_PI * std::sqrt(std::pow(std::abs(osc.el.a), 3) / mu) / d.units().time_s;
+  constexpr int kSamples = 64;
+  struct Average final : engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim> {
+    const LunarDynamics* d = nullptr;
+    double t0 = 0, period = 0, mu = 0, sign = 1, sum = 0;
+    int next = 0;
+    void on_step(const Segment& seg) override {
+      for (; next < kSamples; ++next) {
+        const double tt = t0 + (next + 0.5) * period / kSamples;
+        if (tt > seg.t1) return;
+        const State x = seg(tt);
+        const auto el = models::cartesian_to_osculating(d->position_km(x), d->velocity_kms(x), mu).el;
+        sum += el.a * (1 + sign * el.e);
+      }
+    }
+  } average;
+  average.d = &d;
+  average.t0 = t;
+  average.period = period;
+  average.mu = mu;
+  average.sign = type > 0 ? 1.0 : -1.0;
+  models::ImpactDetector impact(d, models::constants::kRadiusMoon);
+  impact.set_max_check(10.0 / d.units().time_s);
+  models::LunarDetector* dets[] = {&impact};
+  engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>* handlers[] = {&average};
+  engine::Propagator<engine::Rkf78Tableau, LunarDynamics> prop(ts);
+  const auto out = prop.run(d, t, y, t + period, dets, handlers);
+  if (out.status != engine::PropagationStatus::kReachedEnd || average.next < kSamples) return std::nan("");
+  return average.sum / kSamples - radius;
+}
+
 std::unique_ptr<models::MaintenanceStrategy> make_deadband(const Campaign& c, const LunarSettings& L, const LunarInputs& s,
                                                            const ScenarioSetup& setup, std::size_t sample_index) {
   models::DeadbandSettings ds;
@@ -240,74 +310,8 @@ std::unique_ptr<models::MaintenanceStrategy> make_deadband(const Campaign& c, co
   // with RKF7(8) at the sample's tolerance to the next apsis of the wanted type.
   engine::PropagatorSettings ts = setup.settings;
   const double radius = ds.radius_km;
-  // The altitude of "the next apsis of the other type" is taken as the extreme radius over
-  // the window from a quarter to three quarters of a period after the burn (sampled 16 times
-  // per step on the dense output): the same apsis for a well-defined orbit, and continuous in
-  // the burn size when mascons add spurious r.v sign changes near a near-circular orbit's
-  // apsides (a first-sign-change search made the corrector jump between them).
-  auto next = [&setup, ts, radius](double t, const State& y, int type) -> double {
-    LunarDynamics d = setup.dyn;
-    const double mu = d.mu();
-    const models::OsculatingDetail osc = models::cartesian_to_osculating(d.position_km(y), d.velocity_kms(y), mu);
-    const double period = 2 * M_PI * std::sqrt(std::pow(std::abs(osc.el.a), 3) / mu) / d.units().time_s;
-    struct Extreme final : engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim> {
-      double from, sign, best = std::nan("");
-      void on_step(const Segment& seg) override {
-        for (int k = 0; k <= 16; ++k) {
-          const double tt = seg.t0 + (seg.t1 - seg.t0) * k / 16.0;
-          if (tt < from) continue;
-          const double r = seg(tt).segment<3>(0).norm();
-          if (std::isnan(best) || sign * r > sign * best) best = r;
-        }
-      }
-    } extreme;
-    extreme.from = t + 0.25 * period;
-    extreme.sign = type > 0 ? 1.0 : -1.0;  // apoapsis: largest radius; periapsis: smallest
-    models::ImpactDetector impact(d, models::constants::kRadiusMoon);
-    impact.set_max_check(10.0 / d.units().time_s);
-    models::LunarDetector* dets[] = {&impact};
-    engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>* handlers[] = {&extreme};
-    engine::Propagator<engine::Rkf78Tableau, LunarDynamics> prop(ts);
-    const auto out = prop.run(d, t, y, t + 0.75 * period, dets, handlers);
-    if (out.status != engine::PropagationStatus::kReachedEnd || std::isnan(extreme.best)) return std::nan("");
-    return extreme.best * d.units().length_km - radius;
-  };
-  // Prediction "mean": the osculating a (1 -+ e) - R averaged over the coming period, 64
-  // samples evenly in time on the dense output (the same targeting set-up as `next`).
-  auto mean = [&setup, ts, radius](double t, const State& y, int type) -> double {
-    LunarDynamics d = setup.dyn;
-    const double mu = d.mu();
-    const models::OsculatingDetail osc = models::cartesian_to_osculating(d.position_km(y), d.velocity_kms(y), mu);
-    const double period = 2 * M_PI * std::sqrt(std::pow(std::abs(osc.el.a), 3) / mu) / d.units().time_s;
-    constexpr int kSamples = 64;
-    struct Average final : engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim> {
-      const LunarDynamics* d = nullptr;
-      double t0 = 0, period = 0, mu = 0, sign = 1, sum = 0;
-      int next = 0;
-      void on_step(const Segment& seg) override {
-        for (; next < kSamples; ++next) {
-          const double tt = t0 + (next + 0.5) * period / kSamples;
-          if (tt > seg.t1) return;
-          const State x = seg(tt);
-          const auto el = models::cartesian_to_osculating(d->position_km(x), d->velocity_kms(x), mu).el;
-          sum += el.a * (1 + sign * el.e);
-        }
-      }
-    } average;
-    average.d = &d;
-    average.t0 = t;
-    average.period = period;
-    average.mu = mu;
-    average.sign = type > 0 ? 1.0 : -1.0;
-    models::ImpactDetector impact(d, models::constants::kRadiusMoon);
-    impact.set_max_check(10.0 / d.units().time_s);
-    models::LunarDetector* dets[] = {&impact};
-    engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>* handlers[] = {&average};
-    engine::Propagator<engine::Rkf78Tableau, LunarDynamics> prop(ts);
-    const auto out = prop.run(d, t, y, t + period, dets, handlers);
-    if (out.status != engine::PropagationStatus::kReachedEnd || average.next < kSamples) return std::nan("");
-    return average.sum / kSamples - radius;
-  };
+  auto next = [&setup, ts, radius](double t, const State& y, int type) { return next_apsis_altitude(setup, ts, radius, t, y, type); };
+  auto mean = [&setup, ts, radius](double t, const State& y, int type) { return mean_apsis_altitude(setup, ts, radius, t, y, type); };
   return std::make_unique<models::DeadbandStrategy>(ds, next, mean);
 }
 
