@@ -509,8 +509,8 @@ RunSummary run_campaign(const Campaign& c, const KindModels& m, const RunOptions
     n_reused = for_each_reused(sources, o.out, schema, sum.n_samples, false, [](const io::SampleRow&) {});
     log << "resume: " << n_reused << " of " << sum.n_samples << " samples already final in " << o.out.string()
         << " and its journal; they are not flown again\n";
-  } else if (fs::exists(o.out) && !o.overwrite) {
-    throw RunRefused(o.out.string() + " exists; pass --resume to continue it or --overwrite to replace it");
+  } else {
+    check_output_path(o.out, o.overwrite, false);
   }
   std::atomic<bool> local_stop{false};
   std::atomic<bool>& stop = o.cancel ? *o.cancel : local_stop;
@@ -550,6 +550,11 @@ RunSummary run_campaign(const Campaign& c, const KindModels& m, const RunOptions
   }
   sum.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sum;
+}
+
+void check_output_path(const fs::path& out, bool overwrite, bool resume) {
+  if (fs::exists(out) && !overwrite && !resume)
+    throw RunRefused(out.string() + " exists; pass --resume to continue it or --overwrite to replace it");
 }
 
 std::size_t merge_results(const fs::path& out, const std::vector<fs::path>& shards, bool overwrite, const KindRegistry& kinds) {

@@ -112,6 +112,11 @@ struct RunSummary {
 io::ResultsLayout make_layout(const Campaign& c, const KindModels* models);
 RunSummary run_campaign(const Campaign& c, const KindModels& m, const RunOptions& o, std::ostream& log);
 
+// `out` may be written as asked: it does not exist, or --overwrite or --resume says what to do
+// with it; RunRefused otherwise (run_pipeline checks before building anything, run_campaign
+// again for its direct callers).
+void check_output_path(const std::filesystem::path& out, bool overwrite, bool resume);
+
 // The sample indices shard k of n runs: longest-processing-time-first assignment of the
 // base grid's samples by expected cost, so shards take about equal time (refinement
 // candidates are flown by a --resume of the merged file).

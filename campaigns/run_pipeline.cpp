@@ -64,11 +64,6 @@ void check_output_directory(const fs::path& out) {
 
 }  // namespace
 
-void check_output_path(const fs::path& out, bool overwrite, bool resume) {
-  if (fs::exists(out) && !overwrite && !resume)
-    throw RunRefused(out.string() + " exists; pass --resume to continue it or --overwrite to replace it");
-}
-
 int run_pipeline(PipelineOptions o, std::ostream& out, std::ostream& log) {
 #ifdef PERILUNE_MPI
   std::unique_ptr<MpiDispatcher> dispatcher;  // outlives the guard that reads it

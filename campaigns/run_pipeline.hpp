@@ -33,10 +33,6 @@ struct PipelineOptions {
 // wall time on `out`.
 int run_pipeline(PipelineOptions o, std::ostream& out, std::ostream& log);
 
-// The one check before anything is built or flown: `out` may be written as asked (it does not
-// exist, or --overwrite or --resume says what to do with it); RunRefused otherwise.
-void check_output_path(const std::filesystem::path& out, bool overwrite, bool resume);
-
 // `perilune validate`: the campaign parsed and its models built without the expensive parts
 // (data files and degrees are checked), warnings and notes printed, then "valid" and the
 // kind's cost estimate (an upper bound: every sample to max_days) on `out`. Returns 0.

@@ -74,11 +74,8 @@ class DeadbandStrategy final : public MaintenanceStrategy {
   bool maintains() const override { return true; }
   bool out_of_band(const OsculatingDetail& osc) const override;
 
-  const std::vector<Maneuver>& maneuvers() const { return maneuvers_; }
-  long merged_apsides() const { return merged_; }
-  const std::string& failure() const { return failure_; }
+  // The burns, merged apsides, whether burns spend mass and a corrector failure's reason.
   void report(StrategyReport& r) const override;
-  const DeadbandSettings& settings() const { return s_; }
 
   // Used by the apsis detector.
   engine::EventAction on_apsis(double t, const LunarState& y, int type);

@@ -22,7 +22,6 @@ class Liu2022Strategy final : public MaintenanceStrategy, public ThrustDirection
   Vec3 direction(const Vec3& r_icrf_km, const Vec3& v_icrf_kms) const override;
   Vec3 direction_estimate(const Vec3& r_icrf_km, const Vec3& v_icrf_kms) const override;
 
-  const Liu2022Law& law() const { return law_; }
   void report(StrategyReport& r) const override { r.control_weights = {{law_.weights.a_km, law_.weights.e, law_.weights.i_rad}}; }
 
  private:

@@ -219,16 +219,38 @@ models::PerturbationSwitches perturbations_of(const LunarSettings& L, const Luna
 
 // Law "deadband": its corrector flies copies of the set-up's dynamics (the set-up owns the
 // strategy, so it outlives the lookahead functions that refer to it).
+// A lookahead flight of the deadband corrector: a copy of the set-up's dynamics (same field,
+// environment and mode) and the osculating period at y (normalized), flown by fly_lookahead
+// with RKF7(8) at the sample's tolerance, stopped by an impact; `handler` sees every step.
+struct Lookahead {
+  LunarDynamics d;
+  double mu, period;
+};
+Lookahead lookahead_from(const ScenarioSetup& setup, const State& y) {
+  Lookahead L{setup.dyn, 0.0, 0.0};
+  L.mu = L.d.mu();
+  const models::OsculatingDetail osc = models::cartesian_to_osculating(L.d.position_km(y), L.d.velocity_kms(y), L.mu);
+  L.period = 2 * M_PI * std::sqrt(std::pow(std::abs(osc.el.a), 3) / L.mu) / L.d.units().time_s;
+  return L;
+}
+bool fly_lookahead(Lookahead& L, const engine::PropagatorSettings& ts, double t, const State& y, double t_end,
+                   engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>& handler) {
+  models::ImpactDetector impact(L.d, models::constants::kRadiusMoon);
+  impact.set_max_check(10.0 / L.d.units().time_s);
+  models::LunarDetector* dets[] = {&impact};
+  engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>* handlers[] = {&handler};
+  engine::Propagator<engine::Rkf78Tableau, LunarDynamics> prop(ts);
+  return prop.run(L.d, t, y, t_end, dets, handlers).status == engine::PropagationStatus::kReachedEnd;
+}
+
 // The altitude of "the next apsis of the other type" is taken as the extreme radius over
 // the window from a quarter to three quarters of a period after the burn (sampled 16 times
 // per step on the dense output): the same apsis for a well-defined orbit, and continuous in
 // the burn size when mascons add spurious r.v sign changes near a near-circular orbit's
 // apsides (a first-sign-change search made the corrector jump between them).
 double next_apsis_altitude(const ScenarioSetup& setup, const engine::PropagatorSettings& ts, double radius, double t, const State& y, int type) {
-  LunarDynamics d = setup.dyn;
-  const double mu = d.mu();
-  const models::OsculatingDetail osc = models::cartesian_to_osculating(d.position_km(y), d.velocity_kms(y), mu);
-  const double period = 2 * M_PI * std::sqrt(std::pow(std::abs(osc.el.a), 3) / mu) / d.units().time_s;
+  Lookahead L = lookahead_from(setup, y);
+  const double period = L.period;
   struct Extreme final : engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim> {
     double from, sign, best = std::nan("");
     void on_step(const Segment& seg) override {
@@ -242,23 +264,15 @@ double next_apsis_altitude(const ScenarioSetup& setup, const engine::PropagatorS
   } extreme;
   extreme.from = t + 0.25 * period;
   extreme.sign = type > 0 ? 1.0 : -1.0;  // apoapsis: largest radius; periapsis: smallest
-  models::ImpactDetector impact(d, models::constants::kRadiusMoon);
-  impact.set_max_check(10.0 / d.units().time_s);
-  models::LunarDetector* dets[] = {&impact};
-  engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>* handlers[] = {&extreme};
-  engine::Propagator<engine::Rkf78Tableau, LunarDynamics> prop(ts);
-  const auto out = prop.run(d, t, y, t + 0.75 * period, dets, handlers);
-  if (out.status != engine::PropagationStatus::kReachedEnd || std::isnan(extreme.best)) return std::nan("");
-  return extreme.best * d.units().length_km - radius;
+  if (!fly_lookahead(L, ts, t, y, t + 0.75 * period, extreme) || std::isnan(extreme.best)) return std::nan("");
+  return extreme.best * L.d.units().length_km - radius;
 }
 
 // Prediction "mean": the osculating a (1 -+ e) - R averaged over the coming period, 64
-// samples evenly in time on the dense output (the same targeting set-up as `next`).
+// samples evenly in time on the dense output (the same lookahead flight as next_apsis_altitude).
 double mean_apsis_altitude(const ScenarioSetup& setup, const engine::PropagatorSettings& ts, double radius, double t, const State& y, int type) {
-  LunarDynamics d = setup.dyn;
-  const double mu = d.mu();
-  const models::OsculatingDetail osc = models::cartesian_to_osculating(d.position_km(y), d.velocity_kms(y), mu);
-  const double period = 2 * M_PI * std::sqrt(std::pow(std::abs(osc.el.a), 3) / mu) / d.units().time_s;
+  Lookahead L = lookahead_from(setup, y);
+  const double period = L.period;
   constexpr int kSamples = 64;
   struct Average final : engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim> {
     const LunarDynamics* d = nullptr;
@@ -274,18 +288,12 @@ double mean_apsis_altitude(const ScenarioSetup& setup, const engine::PropagatorS
       }
     }
   } average;
-  average.d = &d;
+  average.d = &L.d;
   average.t0 = t;
   average.period = period;
-  average.mu = mu;
+  average.mu = L.mu;
   average.sign = type > 0 ? 1.0 : -1.0;
-  models::ImpactDetector impact(d, models::constants::kRadiusMoon);
-  impact.set_max_check(10.0 / d.units().time_s);
-  models::LunarDetector* dets[] = {&impact};
-  engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>* handlers[] = {&average};
-  engine::Propagator<engine::Rkf78Tableau, LunarDynamics> prop(ts);
-  const auto out = prop.run(d, t, y, t + period, dets, handlers);
-  if (out.status != engine::PropagationStatus::kReachedEnd || average.next < kSamples) return std::nan("");
+  if (!fly_lookahead(L, ts, t, y, t + period, average) || average.next < kSamples) return std::nan("");
   return average.sum / kSamples - radius;
 }
 
