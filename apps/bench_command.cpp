@@ -32,10 +32,10 @@
 #include <thread>
 #include <vector>
 
-#include "kinds/registry.hpp"
 #include "campaigns/campaign.hpp"
 #include "campaigns/campaign_runner.hpp"
 #include "kinds/lunar/lunar_flight.hpp"
+#include "kinds/lunar/lunar_kind.hpp"
 #include "io/gravity_readers.hpp"
 #include "io/write_error.hpp"
 #include "models/spherical_harmonic_gravity.hpp"
@@ -274,7 +274,7 @@ void bench_propagation(bool quick, const io::DataPath& data, std::ostream& out, 
   const double days = quick ? 0.25 : 1.0;
   out << "\npropagation, one uncontrolled 50 km orbit, " << days << " day(s):\n";
   for (int n : {50, 165}) {
-    const campaigns::Campaign c = kinds::parse_campaign(campaign_text(days, n, "none", 1), "bench.toml");
+    const lunar::LunarCampaign c = lunar::parse_lunar_campaign(campaign_text(days, n, "none", 1), "bench.toml");
     const lunar::LunarModels m(c, data);
     const double c0 = cpu_seconds();
     const auto r = lunar::fly_sample(c, m, 0);
@@ -298,7 +298,7 @@ void bench_maintained(bool quick, const io::DataPath& data, std::ostream& out, n
     for (int k = 0; k < 2; ++k) {
       const std::string integ = k == 0 ? "[integrator]\nmethod = \"rkf78\"\ntolerance = 1e-10\n"
                                        : "[integrator]\nmethod = \"stormer_thrust\"\nstep_s = 15.0\n";
-      const campaigns::Campaign c = kinds::parse_campaign(campaign_text(mdays, mdeg, "liu2022", 1) + integ, "bench.toml");
+      const lunar::LunarCampaign c = lunar::parse_lunar_campaign(campaign_text(mdays, mdeg, "liu2022", 1) + integ, "bench.toml");
       const lunar::LunarModels m(c, data);
       const double c0 = cpu_seconds();
       const auto res = lunar::fly_sample(c, m, 0);
@@ -323,7 +323,7 @@ void bench_maintained(bool quick, const io::DataPath& data, std::ostream& out, n
 void bench_campaign(bool quick, const io::DataPath& data, const fs::path& dir, std::ostream& out, nlohmann::json& j) {
   const int cpus = campaigns::available_cpus();
   const int samples = std::max(8, 8 * cpus);
-  const campaigns::Campaign pc = kinds::parse_campaign(campaign_text(quick ? 1.0 : 5.0, 20, "liu2022", samples), "bench.toml");
+  const lunar::LunarCampaign pc = lunar::parse_lunar_campaign(campaign_text(quick ? 1.0 : 5.0, 20, "liu2022", samples), "bench.toml");
   const lunar::LunarModels pm(pc, data);
   std::map<int, double> wall, eff;
   std::ostringstream sink_log;

@@ -16,6 +16,7 @@
 #include "campaigns/mission_kind.hpp"
 #include "io/results_file.hpp"
 #include "io/write_error.hpp"
+#include "kinds/cr3bp/cr3bp_kind.hpp"
 #include "kinds/cr3bp/periodic_orbits.hpp"
 #include "models/cr3bp/equilibria.hpp"
 
@@ -64,15 +65,15 @@ void print_equilibria(const EquilibriaOptions& o, std::ostream& out) {
 
 int run_periodic(const std::filesystem::path& map, double tolerance, double mission_days, std::ostream& out) {
   const io::RootAttributes attrs = io::read_root_attributes(map);
-  const campaigns::Campaign c = kinds::campaign_of_file(attrs, map);
-  if (c.kind->name() != "cr3bp")
+  if (attrs.get("kind") != "cr3bp")
     throw campaigns::CampaignError(map.string() + ": perilune periodic needs a Poincare map of kind cr3bp (this file is of kind " +
-                                   c.kind->name() + ")");
+                                   attrs.get("kind") + ")");
+  const auto c = kinds::campaign_of_file_as<cr3bp::Cr3bpKind>(attrs, map);
   const io::ResultsContents contents = io::read_results(map, c.kind->schema(c), false);
   cr3bp::PeriodicSearch s;
   s.tolerance = tolerance;
   s.mission_days = mission_days;
-  const auto orbits = cr3bp::find_periodic_orbits(c, contents, s, out);
+  const auto orbits = cr3bp::find_periodic_orbits(c, c.settings(), contents, s, out);
   cr3bp::write_periodic_orbits(map, orbits);
   out << "wrote /periodic_orbits (" << orbits.size() << " rows) into " << map.string() << "\n";
   return 0;

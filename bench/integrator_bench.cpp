@@ -19,6 +19,7 @@
 
 #include "kinds/registry.hpp"
 #include "campaigns/campaign.hpp"
+#include "kinds/lunar/lunar_kind.hpp"
 #include "kinds/lunar/lunar_models.hpp"
 #include "engine/propagator.hpp"
 #include "engine/rk_tableaus.hpp"
@@ -58,7 +59,7 @@ int main(int argc, char** argv) {
     }
   }
   const double days = quick ? 0.1 : 1.0;
-  const campaigns::Campaign c = kinds::parse_campaign(
+  const lunar::LunarCampaign c = lunar::parse_lunar_campaign(
       "[campaign]\nmax_days = " + std::to_string(days + 0.01) +
           "\n[orbit]\na_km = 1788.0\ne = 0.001\ni_deg = 27.0\nraan_deg = 240.0\n[gravity]\ndegree = 100\n",
       "integrator-bench.toml");

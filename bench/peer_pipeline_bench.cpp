@@ -26,6 +26,7 @@
 
 #include "kinds/registry.hpp"
 #include "campaigns/campaign.hpp"
+#include "kinds/lunar/lunar_kind.hpp"
 #include "kinds/lunar/lunar_models.hpp"
 #include "kinds/lunar/lunar_flight.hpp"
 #include "engine/propagator.hpp"
@@ -50,7 +51,7 @@ struct Outcome {
 Outcome fly_perilune(const campaigns::Campaign& c, const lunar::LunarModels& m) {
   lunar::ScenarioSetup s(c, m, lunar::lunar_inputs(c.base));
   const double t0 = cpu_seconds();
-  const auto out = lunar::propagate(lunar::lunar_settings(c).method, s.settings, s.fixed_step, s.dyn, s.y0, s.t_end, s.detectors, {});
+  const auto out = lunar::propagate(m.settings().method, s.settings, s.fixed_step, s.dyn, s.y0, s.t_end, s.detectors, {});
   return {cpu_seconds() - t0, out.stats.n_evals, out.y, s.log.engine_on_switches + s.log.engine_off_switches};
 }
 
@@ -135,7 +136,7 @@ int main(int argc, char** argv) {
   std::ifstream in(std::string(PERILUNE_SOURCE_ROOT) + "/campaigns/presets/liu2022-maintained-20mN-i3.toml");
   std::stringstream text;
   text << in.rdbuf();
-  campaigns::Campaign c = kinds::parse_campaign(text.str(), "liu2022-maintained-20mN-i3.toml");
+  lunar::LunarCampaign c = lunar::parse_lunar_campaign(text.str(), "liu2022-maintained-20mN-i3.toml");
   auto set = [](campaigns::Campaign& x, const char* key, double v) { x.base[x.key_index(key)] = v; };
   auto shorten = [&](campaigns::Campaign& x) {
     set(x, "campaign.max_days", quick ? 0.3 : days);
@@ -152,7 +153,7 @@ int main(int argc, char** argv) {
   std::string fast_text = text.str();
   fast_text.replace(fast_text.find("[gravity]\n"), 10, std::string("[gravity]\nsurrogate = \"grid\"\nsurrogate_altitude_km = ") +
                                                         (quick ? "[44.0, 56.0]\n" : "[40.0, 60.0]\n"));
-  campaigns::Campaign cs = kinds::parse_campaign(fast_text, "liu2022-maintained-20mN-i3-surrogate.toml");
+  lunar::LunarCampaign cs = lunar::parse_lunar_campaign(fast_text, "liu2022-maintained-20mN-i3-surrogate.toml");
   shorten(cs);
   const double tb = cpu_seconds();
   const lunar::LunarModels fast_models(cs, io::DataPath());

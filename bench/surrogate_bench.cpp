@@ -22,6 +22,7 @@
 
 #include "kinds/registry.hpp"
 #include "campaigns/campaign.hpp"
+#include "kinds/lunar/lunar_kind.hpp"
 #include "kinds/lunar/lunar_models.hpp"
 #include "engine/propagator.hpp"
 #include "engine/rk_tableaus.hpp"
@@ -174,7 +175,7 @@ int main(int argc, char** argv) {
   std::ostringstream toml;
   toml << "[campaign]\nmax_days = " << prop_days + 0.1 << "\n[orbit]\na_km = " << a_mid
        << "\ne = 0.001\ni_deg = 27.0\nraan_deg = 240.0\n[gravity]\ndegree = " << degree << "\n";
-  const campaigns::Campaign c = kinds::parse_campaign(toml.str(), "surrogate-bench.toml");
+  const lunar::LunarCampaign c = lunar::parse_lunar_campaign(toml.str(), "surrogate-bench.toml");
   const lunar::LunarModels m(c, io::DataPath());
   models::LunarDynamics dyn(m.kernel(degree, degree), m.environment(), {true, true, true},
                             m.epoch().tdb_seconds_since_j2000(), models::Spacecraft{},

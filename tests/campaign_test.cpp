@@ -7,6 +7,7 @@
 #include "kinds/registry.hpp"
 #include "campaigns/campaign.hpp"
 #include "campaigns/progress.hpp"
+#include "kinds/lunar/lunar_kind.hpp"
 #include "kinds/lunar/lunar_models.hpp"
 #include "models/lunar_orientation.hpp"
 #include "test_support.hpp"
@@ -57,7 +58,7 @@ TEST(Campaign, UnknownKeysAndImpossibleValuesNameFileLineKey) {
 }
 
 TEST(Campaign, DegreeAboveTheModelIsRejectedWithKey) {
-  const Campaign c = parse_campaign("[gravity]\nmodel = \"LP165P\"\ndegree = 200\n", "deg.toml");
+  const auto c = perilune::lunar::parse_lunar_campaign("[gravity]\nmodel = \"LP165P\"\ndegree = 200\n", "deg.toml");
   try {
     perilune::lunar::LunarModels m(c, perilune::io::DataPath());
     FAIL();
@@ -107,7 +108,7 @@ TEST(Progress, LogLinesAndSilence) {
 TEST(Campaign, LeapSecondAssumptionIsStatedRecordedOrRefused) {
   const std::string grav = "[gravity]\nmodel = \"LP165P\"\ndegree = 4\norder = 4\n";
   auto models_of = [&](const std::string& epoch) {
-    return perilune::lunar::LunarModels(parse_campaign(epoch + grav, "leap.toml"), perilune::io::DataPath());
+    return perilune::lunar::LunarModels(perilune::lunar::parse_lunar_campaign(epoch + grav, "leap.toml"), perilune::io::DataPath());
   };
   const auto warned = models_of("[epoch]\nutc = \"2030-01-01T00:00:00\"\n");
   ASSERT_EQ(warned.warnings.size(), 1u);
@@ -142,7 +143,7 @@ TEST(Campaign, OrbitFramesAreTheAxesTheElementsAreGivenIn) {
   using perilune::models::Vec3;
   auto models_of = [](const std::string& frame) {
     return perilune::lunar::LunarModels(
-        parse_campaign("[epoch]\nutc = \"2025-01-01T00:00:00\"\n[orbit]\nframe = \"" + frame + "\"\n[gravity]\ndegree = 4\norder = 4\n",
+        perilune::lunar::parse_lunar_campaign("[epoch]\nutc = \"2025-01-01T00:00:00\"\n[orbit]\nframe = \"" + frame + "\"\n[gravity]\ndegree = 4\norder = 4\n",
                        "frame.toml"),
         perilune::io::DataPath());
   };

@@ -5,6 +5,7 @@
 
 #include "kinds/registry.hpp"
 #include "campaigns/campaign.hpp"
+#include "kinds/lunar/lunar_kind.hpp"
 #include "kinds/lunar/lunar_models.hpp"
 #include "kinds/lunar/lunar_flight.hpp"
 #include "models/liu2022_strategy.hpp"
@@ -203,7 +204,7 @@ TEST(Thrust, TangentialThrustFollowsGaussRate) {
 // bit-for-bit the uncontrolled propagation.
 TEST(Thrust, FuelBookkeepingAndControlNoneIsUncontrolled) {
   const auto preset = perilune::testing::source_root() / "campaigns/presets/liu2022-maintained-quick.toml";
-  const campaigns::Campaign c = kinds::load_campaign(preset);
+  const lunar::LunarCampaign c = lunar::load_lunar_campaign(preset);
   const lunar::LunarModels m(c, io::DataPath());
   const auto r = lunar::fly_sample(c, m, 0);
   EXPECT_EQ(r.stop_event, "max_days");
@@ -214,9 +215,9 @@ TEST(Thrust, FuelBookkeepingAndControlNoneIsUncontrolled) {
 
   std::string text = c.text;
   text.replace(text.find("law = \"liu2022\""), 15, "law = \"none\"   ");
-  const campaigns::Campaign none = kinds::parse_campaign(text, "none.toml");
+  const lunar::LunarCampaign none = lunar::parse_lunar_campaign(text, "none.toml");
   std::string bare = text.substr(0, text.find("[spacecraft]")) + text.substr(text.find("[output]"));
-  const campaigns::Campaign unc = kinds::parse_campaign(bare, "bare.toml");
+  const lunar::LunarCampaign unc = lunar::parse_lunar_campaign(bare, "bare.toml");
   const lunar::LunarModels m2(none, io::DataPath());
   const auto a = lunar::fly_sample(none, m2, 0);
   const auto b = lunar::fly_sample(unc, m2, 0);

@@ -12,6 +12,7 @@
 
 #include "kinds/registry.hpp"
 #include "campaigns/campaign.hpp"
+#include "kinds/lunar/lunar_kind.hpp"
 #include "kinds/lunar/lunar_models.hpp"
 #include "engine/propagator.hpp"
 #include "engine/rk_tableaus.hpp"
@@ -259,7 +260,7 @@ TEST(GravitySurrogate, UnwritableCacheFallsBackWithOneWarning) {
 }
 
 TEST(GravitySurrogate, OneDayPropagationStaysWithinOneMetre) {
-  const campaigns::Campaign c = kinds::parse_campaign(
+  const lunar::LunarCampaign c = lunar::parse_lunar_campaign(
       "[campaign]\nmax_days = 1.1\n[orbit]\na_km = 1788.0\ne = 0.001\ni_deg = 27.0\nraan_deg = 240.0\n[gravity]\ndegree = 40\n",
       "surrogate-test.toml");
   const lunar::LunarModels m(c, io::DataPath());
@@ -282,12 +283,12 @@ TEST(GravitySurrogate, OneDayPropagationStaysWithinOneMetre) {
 }
 
 TEST(GravitySurrogate, CampaignKeysAndErrors) {
-  const auto c = kinds::parse_campaign(
+  const auto c = lunar::parse_lunar_campaign(
       "[gravity]\ndegree = 20\nsurrogate = \"grid\"\nsurrogate_altitude_km = [30.0, 70.0]\nsurrogate_cache = \"/tmp/x\"\n", "k.toml");
-  EXPECT_EQ(lunar::lunar_settings(c).surrogate, "grid");
-  ASSERT_TRUE(lunar::lunar_settings(c).surrogate_altitude_km.has_value());
-  EXPECT_EQ((*lunar::lunar_settings(c).surrogate_altitude_km)[1], 70.0);
-  EXPECT_EQ(lunar::lunar_settings(c).surrogate_cache, "/tmp/x");
+  EXPECT_EQ(c.settings().surrogate, "grid");
+  ASSERT_TRUE(c.settings().surrogate_altitude_km.has_value());
+  EXPECT_EQ((*c.settings().surrogate_altitude_km)[1], 70.0);
+  EXPECT_EQ(c.settings().surrogate_cache, "/tmp/x");
   try {
     kinds::parse_campaign("[gravity]\nsurrogate = \"chebyshev\"\n", "bad.toml");
     FAIL();
@@ -304,7 +305,7 @@ TEST(GravitySurrogate, CampaignKeysAndErrors) {
 
 TEST(GravitySurrogate, ValidateDescribesTheBuildWithoutBuilding) {
   const auto dir = perilune::testing::temp_dir("surrogate-plan");
-  const auto c = kinds::parse_campaign(
+  const auto c = lunar::parse_lunar_campaign(
       "[gravity]\ndegree = 165\nsurrogate = \"grid\"\nsurrogate_cache = \"" + dir.string() + "\"\n", "plan.toml");
   const lunar::LunarModels m(c, io::DataPath(), /*build_surrogates=*/false);
   ASSERT_EQ(m.notes.size(), 1u);

@@ -11,6 +11,7 @@
 #include "campaigns/campaign.hpp"
 #include "campaigns/campaign_runner.hpp"
 #include "kinds/lunar/lunar_flight.hpp"
+#include "kinds/lunar/lunar_kind.hpp"
 #include "kinds/lunar/lunar_models.hpp"
 #include "io/data_path.hpp"
 #include "io/gravity_readers.hpp"
@@ -33,7 +34,7 @@ inline lunar::LunarOutcome fly_maintained_6_days(const std::string& integrator_l
       "[campaign]\nmax_days = 6.0\n[orbit]\na_km = 1788.0\ne = 0.0005\ni_deg = 3.0\nraan_deg = 240.0\n"
       "[gravity]\ndegree = 30\n[spacecraft]\nthrust_mN = 20.0\n[control]\nlaw = \"liu2022\"\n"
       "[output]\ntrajectory_step_min = 0\n[integrator]\n" + integrator_lines;
-  const campaigns::Campaign c = kinds::parse_campaign(text, "maintained-6-days.toml");
+  const lunar::LunarCampaign c = lunar::parse_lunar_campaign(text, "maintained-6-days.toml");
   const lunar::LunarModels m(c, io::DataPath());
   return lunar::fly_sample(c, m, 0);
 }

@@ -11,6 +11,7 @@
 #include "kinds/registry.hpp"
 #include "campaigns/campaign.hpp"
 #include "io/gravity_readers.hpp"
+#include "kinds/lunar/lunar_kind.hpp"
 #include "kinds/lunar/lunar_models.hpp"
 #include "kinds/lunar/tuning_horizon.hpp"
 #include "process_support.hpp"
@@ -84,8 +85,8 @@ weights = "optimize"
 [tuning]
 budget = 4
 )";
-  const campaigns::Campaign c = kinds::parse_campaign(text, "auto.toml");
-  ASSERT_TRUE(lunar::lunar_settings(c).tuning.horizon_auto);
+  const lunar::LunarCampaign c = lunar::parse_lunar_campaign(text, "auto.toml");
+  ASSERT_TRUE(c.settings().tuning.horizon_auto);
   const lunar::LunarModels m(c, io::DataPath());
   const lunar::LunarInputs s = lunar::lunar_inputs(c.base);
   const double rule = std::ceil(1.2 * lunar::nodal_cycle_days(m.field(), s.a_km, s.e, s.i_deg * kDeg));
@@ -94,7 +95,7 @@ budget = 4
   // A number overrides the rule; anything else is refused with the key and what is valid.
   std::string fixed = text;
   fixed += "horizon_days = 12.5\n";
-  const campaigns::Campaign cf = kinds::parse_campaign(fixed, "fixed.toml");
+  const lunar::LunarCampaign cf = lunar::parse_lunar_campaign(fixed, "fixed.toml");
   const lunar::LunarModels mf(cf, io::DataPath());
   EXPECT_EQ(lunar::tuning_horizon_days(mf, s), 12.5);
   std::string bad = text;

@@ -6,6 +6,7 @@
 
 #include "kinds/registry.hpp"
 #include "campaigns/campaign.hpp"
+#include "kinds/lunar/lunar_kind.hpp"
 #include "kinds/lunar/lunar_models.hpp"
 #include "kinds/lunar/tuned_campaign.hpp"
 #include "kinds/lunar/tuning.hpp"
@@ -41,7 +42,7 @@ trajectory_step_min = 0.0
 }  // namespace
 
 TEST(Tuning, NeverWorseThanStartAndReproducible) {
-  const campaigns::Campaign c = kinds::parse_campaign(kCheap, "cheap.toml");
+  const lunar::LunarCampaign c = lunar::parse_lunar_campaign(kCheap, "cheap.toml");
   const lunar::LunarModels m(c, io::DataPath());
   const auto a = lunar::tune_sample(c, m, 0, 2);
   ASSERT_GE(a.history.size(), 12u);
@@ -66,9 +67,9 @@ TEST(Tuning, RunWithOptimizeRecordsTunedWeightsAndHistory) {
     if (d.group == "tuning" && d.name == "horizon_days") horizon_recorded = d.values == std::vector<double>{1.5};
   EXPECT_TRUE(horizon_recorded);
   ASSERT_EQ(perilune::testing::run_perilune({"tune", dir / "c.toml", "--out", dir / "tuned.toml"}).exit_status, 0);
-  const campaigns::Campaign tuned = kinds::load_campaign(dir / "tuned.toml");
-  ASSERT_TRUE(lunar::lunar_settings(tuned).weights_given);
-  EXPECT_FALSE(lunar::lunar_settings(tuned).tuning.enabled);
+  const lunar::LunarCampaign tuned = lunar::load_lunar_campaign(dir / "tuned.toml");
+  ASSERT_TRUE(tuned.settings().weights_given);
+  EXPECT_FALSE(tuned.settings().tuning.enabled);
   // The run's weights are the ones `perilune tune` writes.
   const lunar::LunarInputs w = lunar::lunar_inputs(tuned.base);
   const std::size_t cw = rows.schema.offset("control_weights");
@@ -87,8 +88,8 @@ TEST(Tuning, TunedCampaignKeepsTheUsersText) {
   EXPECT_EQ(out,
             "# my campaign\n[campaign]\nmax_days = 1.0\n\n[control]\nlaw = \"liu2022\"\nweights = { a = 0.5, e = 2, i = 300 }   # tuned below\n\n"
             "[output]\ntrajectory_step_min = 0\n");
-  const campaigns::Campaign c = kinds::parse_campaign(out, "tuned.toml");
-  EXPECT_TRUE(lunar::lunar_settings(c).weights_given);
+  const lunar::LunarCampaign c = lunar::parse_lunar_campaign(out, "tuned.toml");
+  EXPECT_TRUE(c.settings().weights_given);
   EXPECT_DOUBLE_EQ(lunar::lunar_inputs(c.base).weight_i, 300.0);
   // [tuning] last in the file: removed to the end.
   EXPECT_EQ(lunar::campaign_with_weights("[control]\nweights = \"optimize\"\n[tuning]\nbudget = 8\n", "c.toml", {1, 2, 3}),

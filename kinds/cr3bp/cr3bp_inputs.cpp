@@ -68,10 +68,4 @@ Cr3bpInputs cr3bp_inputs(const campaigns::Scenario& s) { return campaigns::input
 
 std::size_t cr3bp_key_index(const std::string& dotted) { return campaigns::key_index_of(kFields, dotted); }
 
-const Cr3bpSettings& cr3bp_settings(const campaigns::Campaign& c) {
-  const auto* k = dynamic_cast<const Cr3bpKind*>(c.kind.get());
-  if (!k) throw std::logic_error("campaign " + c.name + " is not of kind cr3bp");
-  return k->settings();
-}
-
 }  // namespace perilune::cr3bp

@@ -61,6 +61,4 @@ struct Cr3bpSettings {
   double periodic_mission_days = 1826.25;    // the mass ratio after this much thrust (5 years)
 };
 
-const Cr3bpSettings& cr3bp_settings(const campaigns::Campaign& c);
-
 }  // namespace perilune::cr3bp

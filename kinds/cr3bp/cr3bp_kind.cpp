@@ -162,7 +162,7 @@ void Cr3bpKind::finish(const Campaign& c, const std::filesystem::path& results, 
   // One line per candidate is `perilune periodic`'s report; after a run the table says it
   // all (perilune summary prints it), so only the count is logged.
   std::ostringstream per_candidate;
-  const std::vector<PeriodicOrbit> orbits = find_periodic_orbits(c, map, search, per_candidate);
+  const std::vector<PeriodicOrbit> orbits = find_periodic_orbits(c, settings_, map, search, per_candidate);
   write_periodic_orbits(results, orbits);
   log << "wrote /periodic_orbits (" << orbits.size() << " closed orbits) into " << results.string() << "\n";
 }

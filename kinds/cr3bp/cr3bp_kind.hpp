@@ -6,6 +6,7 @@
 // [thrust], [integrator], [poincare], [capture], [escape], [analysis], [coverage].
 #include "campaigns/mission_kind.hpp"
 #include "kinds/cr3bp/cr3bp_inputs.hpp"
+#include "kinds/registry.hpp"
 
 namespace perilune::cr3bp {
 

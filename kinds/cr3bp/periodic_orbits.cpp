@@ -41,9 +41,8 @@ std::string classify(double dmin_earth_km, double dmin_moon_km, double du_km) {
 
 }  // namespace
 
-std::vector<PeriodicOrbit> find_periodic_orbits(const campaigns::Campaign& c, const io::ResultsContents& map,
-                                                const PeriodicSearch& search, std::ostream& log) {
-  const Cr3bpSettings& settings = cr3bp_settings(c);
+std::vector<PeriodicOrbit> find_periodic_orbits(const campaigns::Campaign& c, const Cr3bpSettings& settings,
+                                                const io::ResultsContents& map, const PeriodicSearch& search, std::ostream& log) {
   const io::ResultSchema schema = c.kind->schema(c);
   const std::size_t n = map.n_samples, N = static_cast<std::size_t>(settings.crossings);
   // Each sample's scenario from /inputs (the key table's order, dots as underscores).

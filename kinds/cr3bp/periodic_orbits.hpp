@@ -16,6 +16,7 @@
 
 #include "campaigns/campaign.hpp"
 #include "io/results_file.hpp"
+#include "kinds/cr3bp/cr3bp_inputs.hpp"
 
 namespace perilune::cr3bp {
 
@@ -36,8 +37,9 @@ struct PeriodicSearch {
   int path_points = 2000;
 };
 
-std::vector<PeriodicOrbit> find_periodic_orbits(const campaigns::Campaign& c, const io::ResultsContents& map,
-                                                const PeriodicSearch& search, std::ostream& log);
+// `settings`: the map campaign's own (its kind's), handed over by the caller.
+std::vector<PeriodicOrbit> find_periodic_orbits(const campaigns::Campaign& c, const Cr3bpSettings& settings,
+                                                const io::ResultsContents& map, const PeriodicSearch& search, std::ostream& log);
 
 // The orbits as the /periodic_orbits table of the map's results file.
 void write_periodic_orbits(const std::filesystem::path& file, const std::vector<PeriodicOrbit>& orbits);

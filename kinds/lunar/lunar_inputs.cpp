@@ -101,10 +101,4 @@ const campaigns::Choices<models::ApsisPrediction> kApsisPredictions = {{"osculat
                                                                        {"propagate", models::ApsisPrediction::kPropagate},
                                                                        {"mean", models::ApsisPrediction::kMean}};
 
-const LunarSettings& lunar_settings(const campaigns::Campaign& c) {
-  const auto* k = dynamic_cast<const LunarKind*>(c.kind.get());
-  if (!k) throw std::logic_error("campaign " + c.name + " is not of kind lunar");
-  return k->settings();
-}
-
 }  // namespace perilune::lunar

@@ -140,7 +140,4 @@ struct LunarSettings {
   int max_maneuvers = 200;
 };
 
-// The lunar settings of a campaign of kind "lunar" (std::logic_error for another kind).
-const LunarSettings& lunar_settings(const campaigns::Campaign& c);
-
 }  // namespace perilune::lunar

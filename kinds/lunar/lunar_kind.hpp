@@ -7,6 +7,7 @@
 
 #include "campaigns/mission_kind.hpp"
 #include "kinds/lunar/lunar_inputs.hpp"
+#include "kinds/registry.hpp"
 
 namespace perilune::lunar {
 
@@ -42,5 +43,13 @@ class LunarKind final : public campaigns::MissionKind {
   LunarSettings settings_;
   std::shared_ptr<const io::ResultSchema> schema_;  // of settings_, set by parse
 };
+
+// A campaign parsed as kind "lunar" with its settings typed (kinds/registry.hpp): what callers
+// that hold no models use (perilune tune, tests, benches).
+using LunarCampaign = kinds::CampaignOf<LunarKind>;
+inline LunarCampaign parse_lunar_campaign(const std::string& text, const std::filesystem::path& name_for_errors) {
+  return kinds::parse_campaign_as<LunarKind>(text, name_for_errors);
+}
+inline LunarCampaign load_lunar_campaign(const std::filesystem::path& path) { return kinds::load_campaign_as<LunarKind>(path); }
 
 }  // namespace perilune::lunar

@@ -9,6 +9,7 @@
 #include "campaigns/progress.hpp"
 #include "io/surrogate_cache.hpp"
 #include "kinds/common/frozen_seeding.hpp"
+#include "kinds/lunar/lunar_kind.hpp"
 
 #include <sstream>
 
@@ -16,6 +17,9 @@ namespace perilune::lunar {
 
 using campaigns::Campaign;
 using campaigns::CampaignError;
+
+LunarModels::LunarModels(const kinds::CampaignOf<LunarKind>& c, const io::DataPath& data, bool build_surrogates)
+    : LunarModels(c, c.settings(), data, build_surrogates) {}
 
 LunarModels::LunarModels(const Campaign& c, const LunarSettings& settings, const io::DataPath& data, bool build_surrogates)
     : settings_(settings), field_(io::load_gravity_model(settings.gravity_model, data)) {

@@ -9,6 +9,7 @@
 #include "campaigns/mission_kind.hpp"
 #include "engine/time_scales.hpp"
 #include "kinds/lunar/lunar_inputs.hpp"
+#include "kinds/registry.hpp"
 #include "io/data_path.hpp"
 #include "models/frozen/averaged_zonal_hill.hpp"
 #include "models/gravity_field.hpp"
@@ -18,6 +19,8 @@
 
 namespace perilune::lunar {
 
+class LunarKind;
+
 class LunarModels final : public campaigns::KindModels {
  public:
   // build_surrogates = false (perilune validate): only describe what a run would build.
@@ -25,9 +28,9 @@ class LunarModels final : public campaigns::KindModels {
   // so that the code flying a sample reads them from the models it is given (settings()),
   // never by looking the kind up.
   LunarModels(const campaigns::Campaign& c, const LunarSettings& settings, const io::DataPath& data, bool build_surrogates = true);
-  // For callers that hold only the campaign (tests, benches, perilune tune): its kind's settings.
-  LunarModels(const campaigns::Campaign& c, const io::DataPath& data, bool build_surrogates = true)
-      : LunarModels(c, lunar_settings(c), data, build_surrogates) {}
+  // For callers that parsed the campaign themselves as kind lunar (tests, benches, perilune
+  // tune): its kind's settings.
+  LunarModels(const kinds::CampaignOf<LunarKind>& c, const io::DataPath& data, bool build_surrogates = true);
 
   const LunarSettings& settings() const { return settings_; }
 

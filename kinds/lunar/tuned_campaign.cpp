@@ -12,6 +12,7 @@
 #include "campaigns/progress.hpp"
 #include "io/write_error.hpp"
 #include "kinds/lunar/lunar_inputs.hpp"
+#include "kinds/lunar/lunar_kind.hpp"
 #include "kinds/lunar/lunar_models.hpp"
 #include "kinds/lunar/tuning.hpp"
 #include "kinds/registry.hpp"
@@ -63,15 +64,15 @@ std::string campaign_with_weights(const std::string& text, const std::string& na
 }
 
 int tune_campaign_file(const TuneRequest& r, std::ostream& out) {
-  const campaigns::Campaign c = kinds::load_campaign(r.campaign);
+  const LunarCampaign c = load_lunar_campaign(r.campaign);  // another kind: refused at [campaign] kind
   const std::string file = r.campaign.string();
-  if (c.kind->name() != "lunar" || !lunar_settings(c).tuning.enabled)
+  if (!c.settings().tuning.enabled)
     throw campaigns::CampaignError(file + ": key 'control.weights': set weights = \"optimize\" (and optionally [tuning]) to tune");
   if (c.grid_point_count() != 1)
     throw campaigns::CampaignError(file + ": perilune tune takes a one-orbit campaign (no [grid]); for grids use weights = \"optimize\" with perilune run");
   const LunarModels models(c, r.data);
   const int n = r.threads > 0 ? r.threads : campaigns::available_cpus();
-  const auto line = campaigns::setup_progress("weight tuning", lunar_settings(c).tuning.budget, "evaluations");
+  const auto line = campaigns::setup_progress("weight tuning", c.settings().tuning.budget, "evaluations");
   const TuningOutcome o = tune_sample(c, models, 0, n, r.cancel, line.get());
   if (line) line->finish();
   out << std::setprecision(10) << "best weights: a = " << o.best_weights[0] << ", e = " << o.best_weights[1]
