@@ -324,79 +324,69 @@ constexpr std::size_t kCheckpointRows = 16384;
 
 // Writes the reused rows, flies the rest (refinement levels after the base grid), writes the
 // statistics. Every final row goes to the journal and the file; a checkpoint syncs the journal
-// first. A WriteError stops the samples in flight (`stop`) before it leaves.
-void run_samples(const Campaign& c, const KindModels& m, const RunOptions& o, std::ostream& log, std::atomic<bool>& stop,
-                 std::chrono::steady_clock::time_point t0, const io::ResultSchema& schema,
-                 const std::function<void(const std::function<void(const io::SampleRow&)>&)>& reuse,
-                 io::RowJournal& journal, io::ResultsWriter& writer, RunSummary& sum) {
-  // Only which samples are final is kept: statistics and refinement read the rows back from
-  // the file in blocks (campaigns/row_source.hpp), so memory does not grow with the rows.
-  std::vector<char> done(sum.n_samples, 0);
-  std::size_t n_final = 0;
-  auto keep = [&](const io::SampleRow& r) {
-    if (!done[r.index]) ++n_final;
-    done[r.index] = 1;
-    if (r.status == io::SampleStatus::kFailed) ++sum.n_failed;
-  };
-  auto store = [&](const io::SampleRow& r) {
-    journal.append(r);
-    writer.write(r);
-    keep(r);
-  };
-  auto checkpoint = [&] {
-    journal.sync();
-    writer.checkpoint();
-  };
-  if (reuse) {
-    // The previous run's rows, block by block into the new journal and the new file; then the
-    // new journal replaces the old one, and the resume source can go.
-    std::size_t since = 0;
-    reuse([&](const io::SampleRow& r) {
-      store(r);
-      if (++since == kCheckpointRows) {
-        checkpoint();
-        since = 0;
-      }
-    });
-    sum.n_reused = n_final;
-    journal.commit();
+// first. A WriteError stops the samples in flight (`stop`) before it leaves. One method per
+// phase; the members are what the phases share (which samples are final, the progress state).
+class SampleRun {
+ public:
+  SampleRun(const Campaign& c, const KindModels& m, const RunOptions& o, std::ostream& log, std::atomic<bool>& stop,
+            std::chrono::steady_clock::time_point t0, const io::ResultSchema& schema, io::RowJournal& journal,
+            io::ResultsWriter& writer, RunSummary& sum)
+      : c_(c), m_(m), o_(o), log_(log), stop_(stop), t0_(t0), schema_(schema), journal_(journal), writer_(writer), sum_(sum),
+        done_(sum.n_samples, 0) {
+    const ProgressMode mode = o.progress;
+    mode_ = mode == ProgressMode::kAuto ? (isatty(STDERR_FILENO) ? ProgressMode::kBar : ProgressMode::kLog) : mode;
   }
-  writer.checkpoint();
-  if (o.resume) fs::remove(o.out.string() + ".resume-source");
 
-  std::vector<std::size_t> todo = o.shard_count > 1 ? shard_samples(c, o.shard_index, o.shard_count)
-                                                    : std::vector<std::size_t>();
-  if (o.shard_count <= 1) {
-    todo.resize(c.base_sample_count());  // refinement candidates fly level by level below
-    std::iota(todo.begin(), todo.end(), 0);
+  // The previous run's rows, block by block into the new journal and the new file; then the
+  // new journal replaces the old one, and the resume source can go.
+  void reuse(const std::function<void(const std::function<void(const io::SampleRow&)>&)>& rows) {
+    if (rows) {
+      std::size_t since = 0;
+      rows([&](const io::SampleRow& r) {
+        store(r);
+        if (++since == kCheckpointRows) {
+          checkpoint();
+          since = 0;
+        }
+      });
+      sum_.n_reused = n_final_;
+      journal_.commit();
+    }
+    writer_.checkpoint();
+    if (o_.resume) fs::remove(o_.out.string() + ".resume-source");
+    last_log_ = last_checkpoint_ = std::chrono::steady_clock::now();  // the progress clocks start with the flying
   }
-  todo.erase(std::remove_if(todo.begin(), todo.end(), [&](std::size_t k) { return done[k] != 0; }), todo.end());
-  {
-    std::vector<double> cost(sum.n_samples, 0.0);
-    for (std::size_t k : todo) cost[k] = expected_cost(c, c.sample(k));
+
+  // The base samples not final yet (this shard's), most expensive first.
+  std::vector<std::size_t> base_todo() const {
+    std::vector<std::size_t> todo =
+        o_.shard_count > 1 ? shard_samples(c_, o_.shard_index, o_.shard_count) : std::vector<std::size_t>();
+    if (o_.shard_count <= 1) {
+      todo.resize(c_.base_sample_count());  // refinement candidates fly level by level (refine)
+      std::iota(todo.begin(), todo.end(), 0);
+    }
+    todo.erase(std::remove_if(todo.begin(), todo.end(), [&](std::size_t k) { return done_[k] != 0; }), todo.end());
+    std::vector<double> cost(sum_.n_samples, 0.0);
+    for (std::size_t k : todo) cost[k] = expected_cost(c_, c_.sample(k));
     std::stable_sort(todo.begin(), todo.end(), [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
+    return todo;
   }
 
-  ThreadExecutor threaded;
-  SampleExecutor& executor = o.executor ? *o.executor : threaded;
-  const bool tty = isatty(STDERR_FILENO);
-  const ProgressMode mode = o.progress == ProgressMode::kAuto ? (tty ? ProgressMode::kBar : ProgressMode::kLog) : o.progress;
-  auto last_log = std::chrono::steady_clock::now();
-  auto last_checkpoint = last_log;
-  std::size_t since_checkpoint = 0, finished = 0;
   // Flies `list` through the executor while this thread writes the rows as they come. A write
   // failure stops the samples in flight, drains what they still deliver and leaves once every
   // thread has joined; so does a failure of the executor itself (the queue is aborted).
-  auto fly_all = [&](const std::vector<std::size_t>& list) {
+  void fly_all(const std::vector<std::size_t>& list) {
+    ThreadExecutor threaded;
+    SampleExecutor& executor = o_.executor ? *o_.executor : threaded;
     tbb::concurrent_bounded_queue<io::SampleRow> queue;
-    queue.set_capacity(4 * sum.threads + 4);
+    queue.set_capacity(4 * sum_.threads + 4);
     std::exception_ptr worker_error, write_error;
     std::thread workers([&] {
       try {
-        executor.run(c, m, list, sum.threads, &stop, [&](io::SampleRow&& r) { queue.push(std::move(r)); });
+        executor.run(c_, m_, list, sum_.threads, &stop_, [&](io::SampleRow&& r) { queue.push(std::move(r)); });
       } catch (...) {
         worker_error = std::current_exception();
-        stop.store(true);
+        stop_.store(true);
         queue.abort();
       }
     });
@@ -410,83 +400,138 @@ void run_samples(const Campaign& c, const KindModels& m, const RunOptions& o, st
       if (write_error) continue;  // draining: the workers see `stop`
       const auto now = std::chrono::steady_clock::now();
       try {
-        if (r.status != io::SampleStatus::kPending) {
-          store(r);
-          ++finished;
-          ++since_checkpoint;
-        }
-        // Every 2 s, or sooner once the rows waiting fill a block: each checkpoint syncs the
-        // journal to the device and flushes the file twice, which costs about a millisecond.
-        if (since_checkpoint >= kCheckpointRows ||
-            std::chrono::duration<double>(now - last_checkpoint).count() >= o.checkpoint_seconds) {
-          checkpoint();
-          last_checkpoint = now;
-          since_checkpoint = 0;
-        }
+        receive(r, now);
       } catch (const io::WriteError&) {
         write_error = std::current_exception();
-        stop.store(true);
-        if (mode == ProgressMode::kBar) log << "\n";
+        stop_.store(true);
+        if (mode_ == ProgressMode::kBar) log_ << "\n";
         continue;
       }
-      sum.writer_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - now).count();
-      const double elapsed = std::chrono::duration<double>(now - t0).count();
-      const double per_min = elapsed > 0 ? 60.0 * static_cast<double>(finished) / elapsed : 0.0;
-      const double eta = per_min > 0 ? 60.0 * static_cast<double>(list.size() - received - 1) / per_min : 0.0;
-      const bool last = received + 1 == list.size();
-      std::ostringstream line;
-      line << finished + sum.n_reused + sum.n_skipped << "/" << sum.n_samples << " done, " << sum.n_failed << " failed, " << std::fixed
-           << std::setprecision(1) << per_min << " samples/min, elapsed " << format_duration(elapsed) << ", ETA "
-           << format_duration(eta);
-      if (mode == ProgressMode::kBar) {
-        log << "\r" << line.str() << "   " << std::flush;
-        if (last) log << "\n";
-      } else if (mode == ProgressMode::kLog && (now - last_log > std::chrono::seconds(30) || last)) {
-        log << line.str() << "\n" << std::flush;
-        last_log = now;
-      }
+      sum_.writer_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - now).count();
+      report_progress(now, list.size() - received - 1);
     }
     workers.join();
     if (write_error) std::rethrow_exception(write_error);
     if (worker_error) std::rethrow_exception(worker_error);
-  };
-  fly_all(todo);
+  }
+
   // Grid refinement: level L's candidates once level L - 1 is final (not in a shard, which
   // lacks the other shards' rows; a --resume of the merged file flies them).
-  const StoredRowSource stored(writer, schema);
-  for (int level = 1; level <= c.refine.levels && o.shard_count <= 1; ++level) {
-    if (stop.load()) break;
-    // The rows so far, read back (a refined grid is a map of thousands of samples, not 10^7).
-    checkpoint();
-    const std::vector<io::SampleRow> so_far = stored.rows(0, sum.n_samples);
-    std::vector<const io::SampleRow*> by_index(sum.n_samples, nullptr);
-    for (const io::SampleRow& r : so_far)
-      if (done[r.index]) by_index[r.index] = &r;
-    const LevelPlan plan = plan_refinement_level(c, level, by_index, schema);
-    std::vector<std::size_t> fly_now;
-    for (std::size_t k : plan.fly)
-      if (!done[k]) fly_now.push_back(k);
-    for (std::size_t k : plan.skip) {
-      if (done[k]) continue;
-      io::SampleRow r;
-      r.index = k;
-      r.status = io::SampleStatus::kSkipped;
-      r.stop_event = "skipped";
-      r.values = schema.blank_values();
-      store(r);
-      ++sum.n_skipped;
+  void refine(const StoredRowSource& stored) {
+    for (int level = 1; level <= c_.refine.levels && o_.shard_count <= 1; ++level) {
+      if (stop_.load()) break;
+      // The rows so far, read back (a refined grid is a map of thousands of samples, not 10^7).
+      checkpoint();
+      const std::vector<io::SampleRow> so_far = stored.rows(0, sum_.n_samples);
+      std::vector<const io::SampleRow*> by_index(sum_.n_samples, nullptr);
+      for (const io::SampleRow& r : so_far)
+        if (done_[r.index]) by_index[r.index] = &r;
+      const LevelPlan plan = plan_refinement_level(c_, level, by_index, schema_);
+      std::vector<std::size_t> fly_now;
+      for (std::size_t k : plan.fly)
+        if (!done_[k]) fly_now.push_back(k);
+      for (std::size_t k : plan.skip) {
+        if (done_[k]) continue;
+        io::SampleRow r;
+        r.index = k;
+        r.status = io::SampleStatus::kSkipped;
+        r.stop_event = "skipped";
+        r.values = schema_.blank_values();
+        store(r);
+        ++sum_.n_skipped;
+      }
+      checkpoint();
+      if (mode_ != ProgressMode::kNone)
+        log_ << "refinement level " << level << ": " << plan.fly.size() << " candidate(s) to fly, " << plan.skip.size()
+             << " skipped (neighbours agree)\n" << std::flush;
+      fly_all(fly_now);
     }
-    checkpoint();
-    if (mode != ProgressMode::kNone)
-      log << "refinement level " << level << ": " << plan.fly.size() << " candidate(s) to fly, " << plan.skip.size()
-          << " skipped (neighbours agree)\n" << std::flush;
-    fly_all(fly_now);
   }
-  sum.n_run = finished;
-  sum.interrupted = stop.load();
-  sum.n_pending = sum.n_samples - n_final;
-  checkpoint();
-  writer.write_statistics(compute_statistics(c, schema, stored));
+
+  void finish(const StoredRowSource& stored) {
+    sum_.n_run = finished_;
+    sum_.interrupted = stop_.load();
+    sum_.n_pending = sum_.n_samples - n_final_;
+    checkpoint();
+    writer_.write_statistics(compute_statistics(c_, schema_, stored));
+  }
+
+ private:
+  // Only which samples are final is kept: statistics and refinement read the rows back from
+  // the file in blocks (campaigns/row_source.hpp), so memory does not grow with the rows.
+  void store(const io::SampleRow& r) {
+    journal_.append(r);
+    writer_.write(r);
+    if (!done_[r.index]) ++n_final_;
+    done_[r.index] = 1;
+    if (r.status == io::SampleStatus::kFailed) ++sum_.n_failed;
+  }
+  void checkpoint() {
+    journal_.sync();
+    writer_.checkpoint();
+  }
+
+  // One row from the executor: stored when final; a checkpoint every 2 s, or sooner once the
+  // rows waiting fill a block (each syncs the journal to the device and flushes the file
+  // twice, which costs about a millisecond).
+  void receive(const io::SampleRow& r, std::chrono::steady_clock::time_point now) {
+    if (r.status != io::SampleStatus::kPending) {
+      store(r);
+      ++finished_;
+      ++since_checkpoint_;
+    }
+    if (since_checkpoint_ >= kCheckpointRows ||
+        std::chrono::duration<double>(now - last_checkpoint_).count() >= o_.checkpoint_seconds) {
+      checkpoint();
+      last_checkpoint_ = now;
+      since_checkpoint_ = 0;
+    }
+  }
+
+  void report_progress(std::chrono::steady_clock::time_point now, std::size_t still_to_receive) {
+    const double elapsed = std::chrono::duration<double>(now - t0_).count();
+    const double per_min = elapsed > 0 ? 60.0 * static_cast<double>(finished_) / elapsed : 0.0;
+    const double eta = per_min > 0 ? 60.0 * static_cast<double>(still_to_receive) / per_min : 0.0;
+    const bool last = still_to_receive == 0;
+    std::ostringstream line;
+    line << finished_ + sum_.n_reused + sum_.n_skipped << "/" << sum_.n_samples << " done, " << sum_.n_failed << " failed, "
+         << std::fixed << std::setprecision(1) << per_min << " samples/min, elapsed " << format_duration(elapsed) << ", ETA "
+         << format_duration(eta);
+    if (mode_ == ProgressMode::kBar) {
+      log_ << "\r" << line.str() << "   " << std::flush;
+      if (last) log_ << "\n";
+    } else if (mode_ == ProgressMode::kLog && (now - last_log_ > std::chrono::seconds(30) || last)) {
+      log_ << line.str() << "\n" << std::flush;
+      last_log_ = now;
+    }
+  }
+
+  const Campaign& c_;
+  const KindModels& m_;
+  const RunOptions& o_;
+  std::ostream& log_;
+  std::atomic<bool>& stop_;
+  const std::chrono::steady_clock::time_point t0_;
+  const io::ResultSchema& schema_;
+  io::RowJournal& journal_;
+  io::ResultsWriter& writer_;
+  RunSummary& sum_;
+  std::vector<char> done_;
+  std::size_t n_final_ = 0, finished_ = 0, since_checkpoint_ = 0;
+  ProgressMode mode_;
+  std::chrono::steady_clock::time_point last_log_, last_checkpoint_;
+};
+
+void run_samples(const Campaign& c, const KindModels& m, const RunOptions& o, std::ostream& log, std::atomic<bool>& stop,
+                 std::chrono::steady_clock::time_point t0, const io::ResultSchema& schema,
+                 const std::function<void(const std::function<void(const io::SampleRow&)>&)>& reuse,
+                 io::RowJournal& journal, io::ResultsWriter& writer, RunSummary& sum) {
+  SampleRun run(c, m, o, log, stop, t0, schema, journal, writer, sum);
+  run.reuse(reuse);
+  run.fly_all(run.base_todo());
+  const StoredRowSource stored(writer, schema);
+  run.refine(stored);
+  run.finish(stored);
 }
 
 }  // namespace

@@ -126,16 +126,29 @@ MpiCampaignMessage mpi_receive_campaign(const std::atomic<bool>* cancel) {
   return m;
 }
 
+// One sample per worker thread, or more when samples are short: enough for ~50 ms of work per
+// batch (so that message latency does not dominate), but at most a quarter of each worker's
+// share of what is left (so that the last batches still balance).
+std::size_t MpiDispatcher::next_batch_length(int to, std::size_t left) {
+  const int workers = size_ - 1;
+  const double threads_w = static_cast<double>(batch_size_[to]);
+  std::size_t n = static_cast<std::size_t>(batch_size_[to]);
+  if (mean_wall_.count(to) && mean_wall_[to] > 0) {
+    const double want = threads_w * std::ceil(0.05 / mean_wall_[to]);
+    const double cap = static_cast<double>(left) / (4.0 * workers);
+    n = std::max(n, static_cast<std::size_t>(std::min(want, cap)));
+  }
+  return std::min(n, left);
+}
+
 void MpiDispatcher::run(const Campaign& c, const KindModels&, const std::vector<std::size_t>& todo, int,
                         const std::atomic<bool>* cancel, const std::function<void(io::SampleRow&&)>& deliver) {
   if (stopped_) throw std::logic_error("MpiDispatcher::run after the workers were stopped");
   if (!announced_) mpi_announce_campaign(c, size_);
   announced_ = true;
-  const int workers = size_ - 1;
   std::size_t next = 0, delivered = 0;
   std::map<int, std::vector<std::size_t>> in_flight;
   // Workers idle since the last run (refinement levels call run again) get work first.
-  std::map<int, int>& batch_size = batch_size_;
   std::map<int, double>& mean_wall = mean_wall_;  // seconds per sample of each worker's last batch
   std::deque<int>& idle = idle_;
   bool cancelling = false;
@@ -164,18 +177,7 @@ void MpiDispatcher::run(const Campaign& c, const KindModels&, const std::vector<
     while (!cancelling && !idle.empty() && next < todo.size()) {
       const int to = idle.front();
       idle.pop_front();
-      // One sample per worker thread, or more when samples are short: enough for ~50 ms of work
-      // per batch (so that message latency does not dominate), but at most a quarter of each
-      // worker's share of what is left (so that the last batches still balance).
-      const double threads_w = static_cast<double>(batch_size[to]);
-      const std::size_t left = todo.size() - next;
-      std::size_t n = static_cast<std::size_t>(batch_size[to]);
-      if (mean_wall.count(to) && mean_wall[to] > 0) {
-        const double want = threads_w * std::ceil(0.05 / mean_wall[to]);
-        const double cap = static_cast<double>(left) / (4.0 * workers);
-        n = std::max(n, static_cast<std::size_t>(std::min(want, cap)));
-      }
-      n = std::min(n, left);
+      const std::size_t n = next_batch_length(to, todo.size() - next);
       std::vector<std::uint64_t> batch(todo.begin() + static_cast<std::ptrdiff_t>(next),
                                        todo.begin() + static_cast<std::ptrdiff_t>(next + n));
       next += n;
@@ -204,7 +206,7 @@ void MpiDispatcher::run(const Campaign& c, const KindModels&, const std::vector<
     const int w = st.MPI_SOURCE;
     if (st.MPI_TAG == kReady) {
       io::ByteReader u(b);
-      batch_size[w] = std::max(1, static_cast<int>(u.get<std::int32_t>()));
+      batch_size_[w] = std::max(1, static_cast<int>(u.get<std::int32_t>()));
     } else if (st.MPI_TAG == kRows) {
       double wall = 0.0;
       std::size_t n_rows = 0;

@@ -90,6 +90,7 @@ class MpiDispatcher final : public SampleExecutor {
   double busy_seconds() const { return busy_; }
 
  private:
+  std::size_t next_batch_length(int worker, std::size_t left);
   int size_;
   bool announced_ = false, stopped_ = false;
   std::map<int, int> batch_size_;   // threads of each worker (its ready message)

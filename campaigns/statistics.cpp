@@ -208,17 +208,14 @@ std::map<std::string, std::vector<double>> compute_statistics(const Campaign& c,
   return compute_statistics(c, schema, MemoryRowSource(rows, c.sample_count(), schema));
 }
 
-std::map<std::string, std::vector<double>> compute_statistics(const Campaign& c, const io::ResultSchema& schema,
-                                                              const RowSource& src, std::size_t block) {
-  block = std::max<std::size_t>(block, 1);
-  const StatisticsSpec spec = c.kind->statistics();
-  std::map<std::string, std::vector<double>> out = compute_sensitivity(c, src);
-  const std::size_t points = c.grid_point_count(), N = c.dispersion.samples_per_point;
-  const bool dispersed = N > 1;
-  // Over the base grid's samples (refinement candidates are not on the grid the maps are
-  // over), grid point by grid point (its N samples are consecutive), read in blocks of
-  // whole grid points of at most block samples - or one grid point when it has more.
-  const std::size_t per_block = std::max<std::size_t>(1, block / std::max<std::size_t>(N, 1));
+namespace {
+
+using Maps = std::map<std::string, std::vector<double>>;
+
+bool flown(io::SampleStatus s) { return s == io::SampleStatus::kImpact || s == io::SampleStatus::kMaxDuration; }
+
+// The per-grid-point datasets, NaN until computed (a grid point without a flown sample stays NaN).
+void allocate_point_maps(const StatisticsSpec& spec, std::size_t points, bool dispersed, Maps& out) {
   for (const std::string& name : spec.metrics) {
     out[name].assign(points, kNaN);
     if (dispersed)
@@ -231,57 +228,62 @@ std::map<std::string, std::vector<double>> compute_statistics(const Campaign& c,
       out[prop.name + "_wilson_high"].assign(points, kNaN);
     }
   }
-  for (std::size_t g0 = 0; g0 < points; g0 += per_block) {
-    const std::size_t g1 = std::min(points, g0 + per_block), begin = g0 * N, end = g1 * N;
-    const std::vector<io::SampleStatus> st = src.statuses(begin, end);
-    auto ok = [&](std::size_t k) { return st[k - begin] == io::SampleStatus::kImpact || st[k - begin] == io::SampleStatus::kMaxDuration; };
-    for (const std::string& name : spec.metrics) {
-      const std::vector<double> col = src.column(name, begin, end);
-      for (std::size_t g = g0; g < g1; ++g) {
-        std::vector<double> x;  // in sample order: the mean's sum is the same as before
-        for (std::size_t k = g * N; k < (g + 1) * N; ++k)
-          if (ok(k)) x.push_back(col[k - begin]);
-        const Interval mi = mean_interval(x);
-        out[name][g] = mi.estimate;
-        if (!dispersed) continue;
-        out[name + "_std"][g] = standard_deviation(x);
-        std::sort(x.begin(), x.end());
-        out[name + "_q05"][g] = quantile_interval_sorted(x, 0.05).estimate;
-        const Interval q50 = quantile_interval_sorted(x, 0.5);
-        out[name + "_q50"][g] = q50.estimate;
-        out[name + "_q95"][g] = quantile_interval_sorted(x, 0.95).estimate;
-        out[name + "_mean_ci_low"][g] = mi.low;
-        out[name + "_mean_ci_high"][g] = mi.high;
-        out[name + "_q50_ci_low"][g] = q50.low;
-        out[name + "_q50_ci_high"][g] = q50.high;
-      }
-    }
-    if (spec.proportions.empty()) continue;
-    // Proportions test whole rows: counted in sub-blocks, so one huge grid point fits too.
-    for (std::size_t g = g0; g < g1; ++g) {
-      std::vector<std::size_t> n(spec.proportions.size(), 0), k(spec.proportions.size(), 0);
-      for (std::size_t b = g * N; b < (g + 1) * N; b += block) {
-        for (const io::SampleRow& r : src.rows(b, std::min((g + 1) * N, b + block))) {
-          if (!ok(r.index)) continue;
-          for (std::size_t p = 0; p < spec.proportions.size(); ++p) {
-            ++n[p];
-            if (spec.proportions[p].test(r, schema)) ++k[p];
-          }
-        }
-      }
+}
+
+// One metric over the grid points g0 .. g1 - 1 (their samples begin .. end, N per point):
+// mean, and when dispersed the spread, quantiles and their intervals.
+void metric_of_points(const std::string& name, const std::vector<double>& col, const std::vector<io::SampleStatus>& st,
+                      std::size_t g0, std::size_t g1, std::size_t N, bool dispersed, Maps& out) {
+  const std::size_t begin = g0 * N;
+  for (std::size_t g = g0; g < g1; ++g) {
+    std::vector<double> x;  // in sample order: the mean's sum is the same as before
+    for (std::size_t k = g * N; k < (g + 1) * N; ++k)
+      if (flown(st[k - begin])) x.push_back(col[k - begin]);
+    const Interval mi = mean_interval(x);
+    out[name][g] = mi.estimate;
+    if (!dispersed) continue;
+    out[name + "_std"][g] = standard_deviation(x);
+    std::sort(x.begin(), x.end());
+    out[name + "_q05"][g] = quantile_interval_sorted(x, 0.05).estimate;
+    const Interval q50 = quantile_interval_sorted(x, 0.5);
+    out[name + "_q50"][g] = q50.estimate;
+    out[name + "_q95"][g] = quantile_interval_sorted(x, 0.95).estimate;
+    out[name + "_mean_ci_low"][g] = mi.low;
+    out[name + "_mean_ci_high"][g] = mi.high;
+    out[name + "_q50_ci_low"][g] = q50.low;
+    out[name + "_q50_ci_high"][g] = q50.high;
+  }
+}
+
+// The proportions of grid point g with their Wilson intervals. Proportions test whole rows:
+// counted in sub-blocks, so one huge grid point fits too.
+void proportions_of_point(const StatisticsSpec& spec, const io::ResultSchema& schema, const RowSource& src, std::size_t g,
+                          std::size_t N, std::size_t block, const std::vector<io::SampleStatus>& st, std::size_t begin,
+                          bool dispersed, Maps& out) {
+  std::vector<std::size_t> n(spec.proportions.size(), 0), k(spec.proportions.size(), 0);
+  for (std::size_t b = g * N; b < (g + 1) * N; b += block) {
+    for (const io::SampleRow& r : src.rows(b, std::min((g + 1) * N, b + block))) {
+      if (!flown(st[r.index - begin])) continue;
       for (std::size_t p = 0; p < spec.proportions.size(); ++p) {
-        const auto& prop = spec.proportions[p];
-        const Interval w = wilson_interval(k[p], n[p]);
-        out[prop.name][g] = w.estimate;
-        if (dispersed) {
-          out[prop.name + "_wilson_low"][g] = w.low;
-          out[prop.name + "_wilson_high"][g] = w.high;
-        }
+        ++n[p];
+        if (spec.proportions[p].test(r, schema)) ++k[p];
       }
     }
   }
-  if (spec.survival_column.empty()) return out;
-  // Kaplan-Meier needs every lifetime at once (it sorts them): 9 bytes per base sample.
+  for (std::size_t p = 0; p < spec.proportions.size(); ++p) {
+    const auto& prop = spec.proportions[p];
+    const Interval w = wilson_interval(k[p], n[p]);
+    out[prop.name][g] = w.estimate;
+    if (dispersed) {
+      out[prop.name + "_wilson_low"][g] = w.low;
+      out[prop.name + "_wilson_high"][g] = w.high;
+    }
+  }
+}
+
+// Kaplan-Meier over the base samples' lifetimes (and per group level when the kind groups).
+// It needs every lifetime at once (it sorts them): 9 bytes per base sample.
+void survival_of(const Campaign& c, const StatisticsSpec& spec, const RowSource& src, std::size_t block, Maps& out) {
   const std::size_t base = c.base_sample_count();
   const std::vector<double> grid = survival_grid(c);
   const std::vector<double> levels = group_levels(c, spec);
@@ -295,7 +297,7 @@ std::map<std::string, std::vector<double>> compute_statistics(const Campaign& c,
     const std::vector<double> t = src.column(spec.survival_column, b, e);
     for (std::size_t k = b; k < e; ++k) {
       const io::SampleStatus s = st[k - b];
-      if (s != io::SampleStatus::kImpact && s != io::SampleStatus::kMaxDuration) continue;
+      if (!flown(s)) continue;
       times.push_back(t[k - b]);
       events.push_back(s == io::SampleStatus::kImpact);
       if (grouped) level_of.push_back(c.sample(k)[key]);
@@ -305,20 +307,43 @@ std::map<std::string, std::vector<double>> compute_statistics(const Campaign& c,
   out["survival"] = km.survival;
   out["survival_ci_low"] = km.low;
   out["survival_ci_high"] = km.high;
-  if (grouped) {
-    auto& by = out[spec.group_dataset];
-    for (double level : levels) {
-      std::vector<double> t;
-      std::vector<bool> e;
-      for (std::size_t j = 0; j < times.size(); ++j) {
-        if (level_of[j] != level) continue;
-        t.push_back(times[j]);
-        e.push_back(events[j]);
-      }
-      const SurvivalCurve s = kaplan_meier(t, e, grid);
-      by.insert(by.end(), s.survival.begin(), s.survival.end());
+  if (!grouped) return;
+  auto& by = out[spec.group_dataset];
+  for (double level : levels) {
+    std::vector<double> t;
+    std::vector<bool> e;
+    for (std::size_t j = 0; j < times.size(); ++j) {
+      if (level_of[j] != level) continue;
+      t.push_back(times[j]);
+      e.push_back(events[j]);
     }
+    const SurvivalCurve sc = kaplan_meier(t, e, grid);
+    by.insert(by.end(), sc.survival.begin(), sc.survival.end());
   }
+}
+
+}  // namespace
+
+std::map<std::string, std::vector<double>> compute_statistics(const Campaign& c, const io::ResultSchema& schema,
+                                                              const RowSource& src, std::size_t block) {
+  block = std::max<std::size_t>(block, 1);
+  const StatisticsSpec spec = c.kind->statistics();
+  Maps out = compute_sensitivity(c, src);
+  const std::size_t points = c.grid_point_count(), N = c.dispersion.samples_per_point;
+  const bool dispersed = N > 1;
+  // Over the base grid's samples (refinement candidates are not on the grid the maps are
+  // over), grid point by grid point (its N samples are consecutive), read in blocks of
+  // whole grid points of at most block samples - or one grid point when it has more.
+  const std::size_t per_block = std::max<std::size_t>(1, block / std::max<std::size_t>(N, 1));
+  allocate_point_maps(spec, points, dispersed, out);
+  for (std::size_t g0 = 0; g0 < points; g0 += per_block) {
+    const std::size_t g1 = std::min(points, g0 + per_block), begin = g0 * N, end = g1 * N;
+    const std::vector<io::SampleStatus> st = src.statuses(begin, end);
+    for (const std::string& name : spec.metrics) metric_of_points(name, src.column(name, begin, end), st, g0, g1, N, dispersed, out);
+    if (spec.proportions.empty()) continue;
+    for (std::size_t g = g0; g < g1; ++g) proportions_of_point(spec, schema, src, g, N, block, st, begin, dispersed, out);
+  }
+  if (!spec.survival_column.empty()) survival_of(c, spec, src, block, out);
   return out;
 }
 

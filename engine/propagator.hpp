@@ -110,6 +110,9 @@ class Propagator {
 
   explicit Propagator(PropagatorSettings s) : settings_(s) {}
 
+  // The loop: attempt a step, scan the detectors over its Hermite segment, accept it or re-take
+  // it to the earliest event, act on the event (stop, reset, mode change) and go on. One
+  // member function per part below; all state between them is in the members (signs_, g_*).
   PropagationOutcome<N> run(System& sys, double t0, const State& y0, double t_end,
                             std::span<Detector* const> detectors,
                             std::span<Handler* const> handlers) {
@@ -123,17 +126,7 @@ class Propagator {
     };
     eval(t, y, f0);
     stepper_.reset();
-    signs_.assign(detectors.size(), 0);
-    // g at the current step's start and end, so each is evaluated once per step (a switching
-    // function may cost an orbital-element conversion).
-    g_start_.assign(detectors.size(), 0.0);
-    g_end_.assign(detectors.size(), 0.0);
-    start_known_.assign(detectors.size(), 0);
-    end_known_.assign(detectors.size(), 0);
-    for (std::size_t k = 0; k < detectors.size(); ++k) {
-      const double g = detectors[k]->g(t, y);
-      signs_[k] = detectors[k]->is_guard() ? (g < 0.0 ? -1 : 1) : sign_of(g);
-    }
+    start_detectors(detectors, t, y);
 
     double h = std::min(settings_.initial_step, settings_.max_step);
     const double dir = t_end >= t0 ? 1.0 : -1.0;
@@ -175,57 +168,13 @@ class Propagator {
       ++st.n_steps;
       seg = {t, t1, y, y1, f0, f1};
 
-      // Earliest sign change among the detectors.
-      int hit = -1;
       double t_hit = t1;
-      for (std::size_t k = 0; k < detectors.size(); ++k) {
-        end_known_[k] = 0;
-        if (signs_[k] == 0) continue;
-        auto gk = [&](double tt) { return detectors[k]->g(tt, seg(tt)); };
-        // Scan the step at most max_check apart for the first sign change (the end point
-        // always counts), so a double crossing inside a long step is not missed.
-        const double span = t1 - t;
-        const double mc = detectors[k]->max_check();
-        const int pieces = std::isfinite(mc) && mc > 0 ? std::max(1, static_cast<int>(std::ceil(std::abs(span) / mc))) : 1;
-        double ta = t, ga = start_known_[k] ? g_start_[k] : detectors[k]->g(t, y);
-        // g at the start may carry the wrong sign by round-off just after this detector's
-        // last event; the stored sign is authoritative, so bracket from it.
-        if (sign_of(ga) != signs_[k]) ga = signs_[k] * 1e-300;
-        for (int p = 1; p <= pieces; ++p) {
-          const double tb = p == pieces ? t1 : t + span * p / pieces;
-          const double gb = p == pieces ? detectors[k]->g(t1, y1) : gk(tb);
-          if (p == pieces) {
-            g_end_[k] = gb;
-            end_known_[k] = 1;
-          }
-          const int sb = sign_of(gb);
-          if (sb != 0 && sb != signs_[k] && !(detectors[k]->is_guard() && sb > 0)) {
-            const double root = locate_root(gk, ta, tb, ga, gb, settings_.event_time_tol);
-            if (hit < 0 || dir * (root - t_hit) < 0.0) {
-              hit = static_cast<int>(k);
-              t_hit = root;
-            }
-            break;
-          }
-          ta = tb;
-          ga = gb;
-        }
-      }
-
+      const int hit = earliest_event(detectors, seg, dir, t_hit);
       if (hit < 0) {
         // Accepted only now: a step cut short by an event is re-taken to the event first.
         stepper_.on_accept(t1, t1 - t, f0, f1);
         for (Handler* hd : handlers) hd->on_step(seg);
-        for (std::size_t k = 0; k < detectors.size(); ++k) {
-          if (!end_known_[k]) {
-            g_end_[k] = detectors[k]->g(t1, y1);
-            end_known_[k] = 1;
-          }
-          g_start_[k] = g_end_[k];
-          start_known_[k] = 1;
-          const int s1 = sign_of(g_end_[k]);
-          if (s1 != 0) signs_[k] = s1;
-        }
+        advance_detectors(detectors, t1, y1);
         t = t1;
         y = y1;
         f0 = f1;
@@ -256,41 +205,11 @@ class Propagator {
       y = action == EventAction::kResetState ? detectors[hit]->reset_state(t_hit, y_event) : y_event;
       bool state_reset = action == EventAction::kResetState;
       if (state_reset) ++st.n_resets;
-      if (action == EventAction::kStop) {
-        out.status = PropagationStatus::kStoppedByEvent;
-        out.stopped_by = hit;
-        out.t = t;
-        out.y = y;
-        return out;
-      }
+      if (action == EventAction::kStop) return stopped(out, hit, t, y);
+      // A guard already violated here (its dip fell between two step ends) fires now.
+      if (const int stop = fire_violated_guards(detectors, hit, t, y, st, state_reset); stop >= 0) return stopped(out, stop, t, y);
       // The mode may have changed: fresh derivative, fresh signs for the other detectors, and
       // no history across the discontinuity.
-      // A guard already violated here (its dip fell between two step ends) fires now; each
-      // firing may change the mode, so the sweep repeats, at most once per detector.
-      for (std::size_t pass = 0; pass < detectors.size(); ++pass) {
-        bool fired = false;
-        for (std::size_t k = 0; k < detectors.size(); ++k) {
-          if (static_cast<int>(k) == hit || !detectors[k]->is_guard()) continue;
-          if (detectors[k]->g(t, y) < 0.0) {
-            ++st.n_events;
-            const EventAction a = detectors[k]->on_event(t, y);
-            if (a == EventAction::kStop) {
-              out.status = PropagationStatus::kStoppedByEvent;
-              out.stopped_by = static_cast<int>(k);
-              out.t = t;
-              out.y = y;
-              return out;
-            }
-            if (a == EventAction::kResetState) {
-              y = detectors[k]->reset_state(t, y);
-              ++st.n_resets;
-              state_reset = true;
-            }
-            fired = true;
-          }
-        }
-        if (!fired) break;
-      }
       eval(t, y, f0);
       // A stepper whose history survives a mode change (engine/split_stormer.hpp) continues;
       // the others start afresh.
@@ -299,13 +218,7 @@ class Propagator {
       } else {
         stepper_.reset();
       }
-      std::fill(start_known_.begin(), start_known_.end(), 0);
-      for (std::size_t k = 0; k < detectors.size(); ++k) {
-        if (static_cast<int>(k) == hit && !detectors[k]->is_guard()) continue;
-        const double g = detectors[k]->g(t, y);
-        const int s = detectors[k]->is_guard() ? (g < 0.0 ? -1 : 1) : sign_of(g);
-        if (s != 0) signs_[k] = s;
-      }
+      resign_after_event(detectors, hit, t, y);
       // h stays: the step that was working is still the right scale after an interruption.
     }
     out.status = PropagationStatus::kReachedEnd;
@@ -315,6 +228,121 @@ class Propagator {
   }
 
  private:
+  // Each detector's sign at the start; g at the step ends not known yet.
+  void start_detectors(std::span<Detector* const> detectors, double t, const State& y) {
+    signs_.assign(detectors.size(), 0);
+    // g at the current step's start and end, so each is evaluated once per step (a switching
+    // function may cost an orbital-element conversion).
+    g_start_.assign(detectors.size(), 0.0);
+    g_end_.assign(detectors.size(), 0.0);
+    start_known_.assign(detectors.size(), 0);
+    end_known_.assign(detectors.size(), 0);
+    for (std::size_t k = 0; k < detectors.size(); ++k) {
+      const double g = detectors[k]->g(t, y);
+      signs_[k] = detectors[k]->is_guard() ? (g < 0.0 ? -1 : 1) : sign_of(g);
+    }
+  }
+
+  // The earliest sign change among the detectors over the step `seg` (its index, the time in
+  // t_hit), or -1. g at the step's end is kept for advance_detectors.
+  int earliest_event(std::span<Detector* const> detectors, const HermiteSegment<N, K>& seg, double dir, double& t_hit) {
+    const double t = seg.t0, t1 = seg.t1;
+    int hit = -1;
+    for (std::size_t k = 0; k < detectors.size(); ++k) {
+      end_known_[k] = 0;
+      if (signs_[k] == 0) continue;
+      auto gk = [&](double tt) { return detectors[k]->g(tt, seg(tt)); };
+      // Scan the step at most max_check apart for the first sign change (the end point
+      // always counts), so a double crossing inside a long step is not missed.
+      const double span = t1 - t;
+      const double mc = detectors[k]->max_check();
+      const int pieces = std::isfinite(mc) && mc > 0 ? std::max(1, static_cast<int>(std::ceil(std::abs(span) / mc))) : 1;
+      double ta = t, ga = start_known_[k] ? g_start_[k] : detectors[k]->g(t, seg.y0);
+      // g at the start may carry the wrong sign by round-off just after this detector's
+      // last event; the stored sign is authoritative, so bracket from it.
+      if (sign_of(ga) != signs_[k]) ga = signs_[k] * 1e-300;
+      for (int p = 1; p <= pieces; ++p) {
+        const double tb = p == pieces ? t1 : t + span * p / pieces;
+        const double gb = p == pieces ? detectors[k]->g(t1, seg.y1) : gk(tb);
+        if (p == pieces) {
+          g_end_[k] = gb;
+          end_known_[k] = 1;
+        }
+        const int sb = sign_of(gb);
+        if (sb != 0 && sb != signs_[k] && !(detectors[k]->is_guard() && sb > 0)) {
+          const double root = locate_root(gk, ta, tb, ga, gb, settings_.event_time_tol);
+          if (hit < 0 || dir * (root - t_hit) < 0.0) {
+            hit = static_cast<int>(k);
+            t_hit = root;
+          }
+          break;
+        }
+        ta = tb;
+        ga = gb;
+      }
+    }
+    return hit;
+  }
+
+  // An accepted step without event: g at its end becomes g at the next step's start.
+  void advance_detectors(std::span<Detector* const> detectors, double t1, const State& y1) {
+    for (std::size_t k = 0; k < detectors.size(); ++k) {
+      if (!end_known_[k]) {
+        g_end_[k] = detectors[k]->g(t1, y1);
+        end_known_[k] = 1;
+      }
+      g_start_[k] = g_end_[k];
+      start_known_[k] = 1;
+      const int s1 = sign_of(g_end_[k]);
+      if (s1 != 0) signs_[k] = s1;
+    }
+  }
+
+  // Guards (other than `hit`) already violated at (t, y) fire now; each firing may change the
+  // mode, so the sweep repeats, at most once per detector. The index of a guard that stopped
+  // the propagation, or -1.
+  int fire_violated_guards(std::span<Detector* const> detectors, int hit, double t, State& y, PropagationStats& st,
+                           bool& state_reset) {
+    for (std::size_t pass = 0; pass < detectors.size(); ++pass) {
+      bool fired = false;
+      for (std::size_t k = 0; k < detectors.size(); ++k) {
+        if (static_cast<int>(k) == hit || !detectors[k]->is_guard()) continue;
+        if (detectors[k]->g(t, y) < 0.0) {
+          ++st.n_events;
+          const EventAction a = detectors[k]->on_event(t, y);
+          if (a == EventAction::kStop) return static_cast<int>(k);
+          if (a == EventAction::kResetState) {
+            y = detectors[k]->reset_state(t, y);
+            ++st.n_resets;
+            state_reset = true;
+          }
+          fired = true;
+        }
+      }
+      if (!fired) break;
+    }
+    return -1;
+  }
+
+  // After an event: fresh signs for every detector but the one that fired (a guard's is re-read).
+  void resign_after_event(std::span<Detector* const> detectors, int hit, double t, const State& y) {
+    std::fill(start_known_.begin(), start_known_.end(), 0);
+    for (std::size_t k = 0; k < detectors.size(); ++k) {
+      if (static_cast<int>(k) == hit && !detectors[k]->is_guard()) continue;
+      const double g = detectors[k]->g(t, y);
+      const int s = detectors[k]->is_guard() ? (g < 0.0 ? -1 : 1) : sign_of(g);
+      if (s != 0) signs_[k] = s;
+    }
+  }
+
+  static PropagationOutcome<N>& stopped(PropagationOutcome<N>& out, int by, double t, const State& y) {
+    out.status = PropagationStatus::kStoppedByEvent;
+    out.stopped_by = by;
+    out.t = t;
+    out.y = y;
+    return out;
+  }
+
   static constexpr double kMinRelStep = 1e-13;
   static int sign_of(double g) { return g > 0.0 ? 1 : (g < 0.0 ? -1 : 0); }
   ErrorControl error_control() const {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <iomanip>
 #include <map>
+#include <optional>
 #include <ostream>
 #include <stdexcept>
 
@@ -39,32 +40,112 @@ std::string classify(double dmin_earth_km, double dmin_moon_km, double du_km) {
   return "other";
 }
 
+// Each sample's scenario from /inputs (the key table's order, dots as underscores).
+class MapInputs {
+ public:
+  MapInputs(const campaigns::Campaign& c, const io::ResultsContents& map) : keys_(c.keys()), column_(keys_.size(), nullptr) {
+    for (std::size_t k = 0; k < keys_.size(); ++k) {
+      std::string name = keys_[k].name;
+      std::replace(name.begin(), name.end(), '.', '_');
+      for (const auto& in : map.inputs)
+        if (in.name == name) column_[k] = &in.values;
+      if (!column_[k]) throw std::runtime_error("map file lacks /inputs/" + name);
+    }
+  }
+  campaigns::Scenario scenario(std::size_t s) const {
+    campaigns::Scenario sc;
+    for (std::size_t k = 0; k < keys_.size(); ++k) sc.values.push_back((*column_[k])[s]);
+    return sc;
+  }
+  double value(std::size_t key, std::size_t s) const { return (*column_[key])[s]; }
+
+ private:
+  const std::vector<campaigns::NumericKey>& keys_;
+  std::vector<const std::vector<double>*> column_;
+};
+
+struct Root {
+  double x0, residual;
+};
+
+// x'_k = 0 between lo and hi (TOMS 748 to 4e-16 relative); nullopt when the branch breaks
+// inside the bracket (an impact, a missing crossing).
+std::optional<Root> refine_root(const Cr3bpSettings& settings, const Cr3bpInputs& in, int k, double lo, double hi, double fa,
+                                double fb) {
+  try {
+    boost::uintmax_t iters = 200;
+    auto f = [&](double x) { return xdot_at(settings, in, x, k); };
+    const auto r = boost::math::tools::toms748_solve(
+        f, lo, hi, fa, fb, [](double l, double u) { return std::abs(u - l) <= 4e-16 * std::max(1.0, std::abs(l)); }, iters);
+    const double fl = f(r.first), fu = f(r.second);
+    return Root{std::abs(fl) < std::abs(fu) ? r.first : r.second, std::min(std::abs(fl), std::abs(fu))};
+  } catch (const NotOnBranch&) {
+    return std::nullopt;
+  }
+}
+
+// The orbit from x0 over one full period (2k crossings under the mirror rule); nullopt when it
+// does not close (x'_k = 0 without a perpendicular return: a grazing crossing, a branch jump).
+std::optional<PeriodicOrbit> close_orbit(const Cr3bpSettings& settings, const Cr3bpInputs& in, std::size_t k, Root root,
+                                         const PeriodicSearch& search, std::ostream& log) {
+  Cr3bpInputs pin = in;
+  pin.x0 = root.x0;
+  if (settings.rule == models::ThrustRule::kFlipOnce) pin.flip_crossing = static_cast<double>(k);
+  FlightOptions to_half;
+  to_half.stop_after_crossings = static_cast<int>(k);
+  const double t_half = fly_cr3bp(settings, pin, to_half, nullptr).crossings.at(k - 1).t;
+  FlightOptions o;
+  o.stop_after_crossings = static_cast<int>(2 * k);
+  o.t_end_tu = 2.0 * t_half * 1.01 + 1e-6;
+  o.n_out = static_cast<std::size_t>(search.path_points);
+  o.out_step_tu = 2.0 * t_half / (search.path_points - 1);
+  o.trajectory = {"x", "y"};
+  const Cr3bpOutcome full = fly_cr3bp(settings, pin, o, nullptr);
+  const double closure = full.crossings.size() >= 2 * k ? (full.y_end - full.y0).norm() : std::nan("");
+  if (!(closure < 1e-6)) {
+    log << "candidate x0 = " << std::setprecision(10) << root.x0 << std::setprecision(6) << " (k = " << k
+        << ") does not close after 2k crossings (|y(T) - y(0)| = " << closure << "): not periodic\n";
+    return std::nullopt;
+  }
+  PeriodicOrbit p;
+  p.c0 = in.c0;
+  p.alpha_deg = in.alpha_deg;
+  p.x0 = root.x0;
+  p.ydot0_sign = in.ydot_sign;
+  p.crossing = static_cast<int>(k);
+  p.residual = root.residual;
+  p.period_tu = full.crossings.size() >= 2 * k ? full.crossings[2 * k - 1].t : 2.0 * t_half;
+  p.period_days = p.period_tu * in.tu_s() / 86400.0;
+  p.closure_error = closure;
+  p.dmin_moon_km = full.dmin_moon_km;
+  p.dmin_earth_km = full.dmin_earth_km;
+  p.orbit_class = classify(p.dmin_earth_km, p.dmin_moon_km, in.du_km);
+  const double tu = in.tu_s();
+  const double a_phys = in.mass_accel_mps2 > 0 ? in.mass_accel_mps2 : in.a_lt * in.du_km * 1e3 / (tu * tu);
+  p.mass_ratio_mission = std::exp(-a_phys * search.mission_days * 86400.0 / (in.exhaust_kms * 1e3));
+  for (std::size_t s = 0; s < full.trajectory.at(0).size(); ++s) {
+    p.path_x.push_back(full.trajectory[0][s]);
+    p.path_y.push_back(full.trajectory[1][s]);
+  }
+  log << "orbit: C0 " << p.c0 << ", alpha " << p.alpha_deg << " deg, x0 " << std::setprecision(10) << p.x0 << std::setprecision(6)
+      << ", k " << k << ", T " << p.period_tu << " TU = " << p.period_days << " d, D_M " << p.dmin_moon_km << " km, D_E "
+      << p.dmin_earth_km << " km, " << p.orbit_class << ", closure " << p.closure_error << "\n";
+  return p;
+}
+
 }  // namespace
 
 std::vector<PeriodicOrbit> find_periodic_orbits(const campaigns::Campaign& c, const Cr3bpSettings& settings,
                                                 const io::ResultsContents& map, const PeriodicSearch& search, std::ostream& log) {
   const io::ResultSchema schema = c.kind->schema(c);
   const std::size_t n = map.n_samples, N = static_cast<std::size_t>(settings.crossings);
-  // Each sample's scenario from /inputs (the key table's order, dots as underscores).
-  const auto& keys = c.keys();
-  std::vector<const std::vector<double>*> column(keys.size(), nullptr);
-  for (std::size_t k = 0; k < keys.size(); ++k) {
-    std::string name = keys[k].name;
-    std::replace(name.begin(), name.end(), '.', '_');
-    for (const auto& in : map.inputs)
-      if (in.name == name) column[k] = &in.values;
-    if (!column[k]) throw std::runtime_error("map file lacks /inputs/" + name);
-  }
-  auto scenario = [&](std::size_t s) {
-    campaigns::Scenario sc;
-    for (std::size_t k = 0; k < keys.size(); ++k) sc.values.push_back((*column[k])[s]);
-    return sc;
-  };
+  const MapInputs inputs(c, map);
+  // The samples in groups that differ in x0 alone.
   const std::size_t ix0 = cr3bp_key_index("initial.x0");
   std::map<std::vector<double>, std::vector<std::size_t>> groups;
   for (std::size_t s = 0; s < n; ++s) {
     if (map.rows[s].status == io::SampleStatus::kPending || map.rows[s].status == io::SampleStatus::kFailed) continue;
-    campaigns::Scenario sc = scenario(s);
+    campaigns::Scenario sc = inputs.scenario(s);
     sc[ix0] = 0.0;
     groups[sc.values].push_back(s);
   }
@@ -72,7 +153,7 @@ std::vector<PeriodicOrbit> find_periodic_orbits(const campaigns::Campaign& c, co
   std::vector<PeriodicOrbit> found;
   std::size_t candidates = 0;
   for (auto& [key, members] : groups) {
-    std::sort(members.begin(), members.end(), [&](std::size_t a, std::size_t b) { return (*column[ix0])[a] < (*column[ix0])[b]; });
+    std::sort(members.begin(), members.end(), [&](std::size_t a, std::size_t b) { return inputs.value(ix0, a) < inputs.value(ix0, b); });
     for (std::size_t k = 1; k <= N; ++k) {
       for (std::size_t q = 0; q + 1 < members.size(); ++q) {
         const auto &A = map.rows[members[q]].values, &B = map.rows[members[q + 1]].values;
@@ -84,75 +165,20 @@ std::vector<PeriodicOrbit> find_periodic_orbits(const campaigns::Campaign& c, co
             std::abs(xa - xb) > 0.1 + 0.1 * std::max(std::abs(xa), std::abs(xb)))
           continue;
         ++candidates;
-        const Cr3bpInputs in = cr3bp_inputs(scenario(members[q]));
-        double lo = (*column[ix0])[members[q]], hi = (*column[ix0])[members[q + 1]];
-        double x0 = 0.0, residual = 0.0;
-        try {
-          boost::uintmax_t iters = 200;
-          auto f = [&](double x) { return xdot_at(settings, in, x, static_cast<int>(k)); };
-          const auto r = boost::math::tools::toms748_solve(
-              f, lo, hi, fa, fb, [](double l, double u) { return std::abs(u - l) <= 4e-16 * std::max(1.0, std::abs(l)); }, iters);
-          const double fl = f(r.first), fu = f(r.second);
-          x0 = std::abs(fl) < std::abs(fu) ? r.first : r.second;
-          residual = std::min(std::abs(fl), std::abs(fu));
-        } catch (const NotOnBranch&) {
-          continue;  // the branch breaks inside the bracket (an impact, a missing crossing)
-        }
-        if (!(residual < search.tolerance)) {
-          log << "candidate near x0 = " << x0 << " (k = " << k << ") did not converge: |x'_k| = " << residual << "\n";
+        const Cr3bpInputs in = cr3bp_inputs(inputs.scenario(members[q]));
+        const std::optional<Root> root =
+            refine_root(settings, in, static_cast<int>(k), inputs.value(ix0, members[q]), inputs.value(ix0, members[q + 1]), fa, fb);
+        if (!root) continue;
+        if (!(root->residual < search.tolerance)) {
+          log << "candidate near x0 = " << root->x0 << " (k = " << k << ") did not converge: |x'_k| = " << root->residual << "\n";
           continue;
         }
         bool repeat = false;
         for (const PeriodicOrbit& p : found)
-          repeat |= p.c0 == in.c0 && p.alpha_deg == in.alpha_deg && p.ydot0_sign == in.ydot_sign && std::abs(p.x0 - x0) < 1e-7 &&
+          repeat |= p.c0 == in.c0 && p.alpha_deg == in.alpha_deg && p.ydot0_sign == in.ydot_sign && std::abs(p.x0 - root->x0) < 1e-7 &&
                     static_cast<int>(k) % p.crossing == 0;
         if (repeat) continue;
-        // One full period: 2k crossings under the mirror rule.
-        Cr3bpInputs pin = in;
-        pin.x0 = x0;
-        if (settings.rule == models::ThrustRule::kFlipOnce) pin.flip_crossing = static_cast<double>(k);
-        FlightOptions o;
-        o.stop_after_crossings = static_cast<int>(2 * k);
-        FlightOptions to_half;
-        to_half.stop_after_crossings = static_cast<int>(k);
-        const Cr3bpOutcome half = fly_cr3bp(settings, pin, to_half, nullptr);
-        const double t_half = half.crossings.at(k - 1).t;
-        o.t_end_tu = 2.0 * t_half * 1.01 + 1e-6;
-        o.n_out = static_cast<std::size_t>(search.path_points);
-        o.out_step_tu = 2.0 * t_half / (search.path_points - 1);
-        o.trajectory = {"x", "y"};
-        const Cr3bpOutcome full = fly_cr3bp(settings, pin, o, nullptr);
-        const double closure = full.crossings.size() >= 2 * k ? (full.y_end - full.y0).norm() : std::nan("");
-        if (!(closure < 1e-6)) {
-          // x'_k = 0 without a perpendicular return (a grazing crossing, a branch jump).
-          log << "candidate x0 = " << std::setprecision(10) << x0 << std::setprecision(6) << " (k = " << k
-              << ") does not close after 2k crossings (|y(T) - y(0)| = " << closure << "): not periodic\n";
-          continue;
-        }
-        PeriodicOrbit p;
-        p.c0 = in.c0;
-        p.alpha_deg = in.alpha_deg;
-        p.x0 = x0;
-        p.ydot0_sign = in.ydot_sign;
-        p.crossing = static_cast<int>(k);
-        p.residual = residual;
-        p.period_tu = full.crossings.size() >= 2 * k ? full.crossings[2 * k - 1].t : 2.0 * t_half;
-        p.period_days = p.period_tu * in.tu_s() / 86400.0;
-        p.closure_error = closure;
-        p.dmin_moon_km = full.dmin_moon_km;
-        p.dmin_earth_km = full.dmin_earth_km;
-        p.orbit_class = classify(p.dmin_earth_km, p.dmin_moon_km, in.du_km);
-        const double tu = in.tu_s();
-        const double a_phys = in.mass_accel_mps2 > 0 ? in.mass_accel_mps2 : in.a_lt * in.du_km * 1e3 / (tu * tu);
-        p.mass_ratio_mission = std::exp(-a_phys * search.mission_days * 86400.0 / (in.exhaust_kms * 1e3));
-        for (std::size_t s = 0; s < full.trajectory.at(0).size(); ++s) {
-          p.path_x.push_back(full.trajectory[0][s]);
-          p.path_y.push_back(full.trajectory[1][s]);
-        }
-        log << "orbit: C0 " << p.c0 << ", alpha " << p.alpha_deg << " deg, x0 " << std::setprecision(10) << p.x0
-            << std::setprecision(6) << ", k " << k << ", T " << p.period_tu << " TU = " << p.period_days << " d, D_M "
-            << p.dmin_moon_km << " km, D_E " << p.dmin_earth_km << " km, " << p.orbit_class << ", closure " << p.closure_error << "\n";
-        found.push_back(std::move(p));
+        if (std::optional<PeriodicOrbit> p = close_orbit(settings, in, k, *root, search, log)) found.push_back(std::move(*p));
       }
     }
   }
