@@ -1,3 +1,4 @@
+#include "campaigns/sensitivity.hpp"
 #include "campaigns/results_summary.hpp"
 
 #include <algorithm>
@@ -174,7 +175,7 @@ void print_rows(const std::filesystem::path& file, const Campaign& c, std::ostre
 // /sensitivity: per analysed column, first and total Sobol' indices of each input with their
 // bootstrap intervals (the first grid point's; the file holds every point's).
 void print_sensitivity(const std::filesystem::path& file, std::ostream& out) {
-  const io::SensitivityContents s = io::read_sensitivity(file);
+  const campaigns::SensitivityContents s = campaigns::read_sensitivity(file);
   if (s.inputs.empty()) return;
   const std::size_t d = s.inputs.size();
   std::size_t name_width = 10;

@@ -12,6 +12,8 @@ namespace perilune::campaigns {
 namespace {
 
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr const char* kGroup = "sensitivity";   // the results file's group
+constexpr const char* kInputScale = "input";    // its string scale: the dispersed inputs
 const char* const kPerInput[] = {"first_order",          "first_order_ci_low", "first_order_ci_high",
                                  "total_order",          "total_order_ci_low", "total_order_ci_high"};
 
@@ -86,22 +88,26 @@ std::pair<int, std::size_t> saltelli_role(const Campaign& c, std::size_t k) {
 
 void plan_sensitivity(const Campaign& c, io::ResultsLayout& L) {
   if (!c.sensitivity.enabled()) return;
-  L.has_sensitivity = true;
-  io::SensitivityLayout& S = L.sensitivity;
-  for (const DispersionSpec& k : c.dispersion.keys) S.inputs.push_back(k.key);
-  S.columns = c.sensitivity.columns;
-  for (const std::string& col : S.columns) S.column_units.push_back(L.schema.column(col).units);
-  S.datasets.assign(std::begin(kPerInput), std::end(kPerInput));
+  io::AnalysisGroupLayout& S = L.analysis_groups.emplace_back();
+  S.name = kGroup;
+  S.label_scale = kInputScale;
+  S.label_description = "the dispersed inputs, in the order of [dispersion]";
+  for (const DispersionSpec& k : c.dispersion.keys) S.labels.push_back(k.key);
+  for (const std::string& col : c.sensitivity.columns) S.subgroups.push_back({col, L.schema.column(col).units});
+  S.labelled_datasets.assign(std::begin(kPerInput), std::end(kPerInput));
   S.grid_datasets = {{"rows_used", false}, {"std", true}};
   S.grid_dims = grid_scale_names(c);
   const std::size_t n = c.sample_count();
-  S.matrix.resize(n);
-  S.row.resize(n);
+  io::AnalysisGroupLayout::PerSample matrix{"saltelli_matrix", "Saltelli design matrix of the sample: 0 = A, 1 = B, 2 + i = A_B^(i) (input i from B)", {}};
+  io::AnalysisGroupLayout::PerSample row{"saltelli_row", "row of the sample within its design matrix", {}};
+  matrix.values.resize(n);
+  row.values.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     const auto [m, r] = saltelli_role(c, k);
-    S.matrix[k] = m;
-    S.row[k] = static_cast<std::int32_t>(r);
+    matrix.values[k] = m;
+    row.values[k] = static_cast<std::int32_t>(r);
   }
+  S.per_sample = {std::move(matrix), std::move(row)};
   S.string_attrs["method"] = "sobol";
   S.string_attrs["first_order_estimator"] = "Saltelli et al. 2010, table 2 (b)";
   S.string_attrs["total_order_estimator"] = "Jansen 1999 (Saltelli et al. 2010, table 2 (f))";
@@ -118,7 +124,7 @@ std::map<std::string, std::vector<double>> compute_sensitivity(const Campaign& c
   const engine::RandomStream rs(c.seed, engine::stream_id("sensitivity.bootstrap"));
 
   for (const std::string& col : c.sensitivity.columns) {
-    const std::string prefix = "sensitivity/" + col + "/";
+    const std::string prefix = std::string(kGroup) + "/" + col + "/";
     for (const char* ds : kPerInput) out[prefix + ds].assign(points * d, kNaN);
     out[prefix + "rows_used"].assign(points, 0.0);
     out[prefix + "std"].assign(points, kNaN);
@@ -176,6 +182,11 @@ std::map<std::string, std::vector<double>> compute_sensitivity(const Campaign& c
     }
   }
   return out;
+}
+
+SensitivityContents read_sensitivity(const std::filesystem::path& path) {
+  io::AnalysisGroupContents g = io::read_analysis_group(path, kGroup, kInputScale);
+  return {std::move(g.labels), std::move(g.subgroups), std::move(g.values)};
 }
 
 }  // namespace perilune::campaigns

@@ -49,9 +49,20 @@ void draw_saltelli_design(Campaign& c);
 // Matrix (0 = A, 1 = B, 2 + i = A_B^(i)) and row of sample k.
 std::pair<int, std::size_t> saltelli_role(const Campaign& c, std::size_t k);
 
-// The /sensitivity layout (nothing when sensitivity is off).
+// The /sensitivity analysis group (io::AnalysisGroupLayout; nothing when sensitivity is off):
+// saltelli_matrix and saltelli_row per sample, one subgroup per analysed column with the
+// indices over [grid..., input] and rows_used, std over the grid.
 void plan_sensitivity(const Campaign& c, io::ResultsLayout& layout);
 // Its values, keyed "sensitivity/<column>/<dataset>", from the final rows.
 std::map<std::string, std::vector<double>> compute_sensitivity(const Campaign& c, const RowSource& src);
+
+// /sensitivity of a results file (empty `inputs` when the campaign had none): the input
+// names and every index dataset keyed "<column>/<dataset>", row-major [grid..., input].
+struct SensitivityContents {
+  std::vector<std::string> inputs;
+  std::vector<std::string> columns;
+  std::map<std::string, std::vector<double>> values;
+};
+SensitivityContents read_sensitivity(const std::filesystem::path& path);
 
 }  // namespace perilune::campaigns

@@ -57,20 +57,32 @@ struct FixedDataset {
   std::vector<std::string> dim_names = {};
 };
 
-// /sensitivity (variance-based sensitivity, campaigns/sensitivity.hpp): the Saltelli design's
-// role of every sample, and per analysed column datasets over the /statistics grid scales
-// (none without a grid) and the string dimension scale /sensitivity/input.
-struct SensitivityLayout {
-  std::vector<std::string> inputs;             // scale /sensitivity/input (dotted key names)
-  std::vector<std::string> columns;            // one group /sensitivity/<column> each
-  std::vector<std::string> column_units;       // their units
-  std::vector<std::string> datasets;           // per column, over [grid dims..., input], unit 1
-  // Per column, over [grid dims...]: (name, true when it has the column's unit, else unit 1).
-  std::vector<std::pair<std::string, bool>> grid_datasets;
-  std::vector<std::string> grid_dims;          // /statistics scale names, outermost first
-  std::vector<std::int32_t> matrix, row;       // per sample: 0 = A, 1 = B, 2 + i = A_B^(i); row in it
-  std::map<std::string, std::string> string_attrs;  // on /sensitivity
+// A group an analysis of the campaign owns (e.g. /sensitivity, campaigns/sensitivity.cpp):
+// attributes, int32 datasets over /sample written at creation, and one subgroup per analysed
+// column with datasets over the /statistics grid scales (none without a grid), some of them
+// also over a string dimension scale of its own (`labels`). Each subgroup holds its own copies
+// of the scales, so xarray.open_dataset(group="<group>/<subgroup>") shows them as coordinates.
+// The subgroups' datasets are NaN until write_statistics fills them, by the key
+// "<group>/<subgroup>/<dataset>". A merge or resume remakes the group from its layout.
+struct AnalysisGroupLayout {
+  struct PerSample {
+    std::string name, description;
+    std::vector<std::int32_t> values;  // one per sample
+  };
+  struct Subgroup {
+    std::string name, unit;  // unit: of the analysed column (for the grid datasets that have it)
+  };
+  std::string name;
+  std::map<std::string, std::string> string_attrs;
   std::map<std::string, double> number_attrs;
+  std::vector<PerSample> per_sample;
+  std::string label_scale, label_description;  // the string scale in each subgroup
+  std::vector<std::string> labels;
+  std::vector<Subgroup> subgroups;
+  std::vector<std::string> grid_dims;           // /statistics scale names, outermost first
+  std::vector<std::string> labelled_datasets;   // per subgroup, over [grid dims..., label], unit 1
+  // Per subgroup, over [grid dims...]: (name, true when it has the subgroup's unit, else unit 1).
+  std::vector<std::pair<std::string, bool>> grid_datasets;
 };
 
 struct ResultsLayout {
@@ -93,8 +105,7 @@ struct ResultsLayout {
   std::vector<StatSpec> stat_specs;
   std::vector<FixedDataset> fixed;
   bool status_skipped = false;  // the status enum has "skipped" (grid refinement)
-  bool has_sensitivity = false;
-  SensitivityLayout sensitivity;
+  std::vector<AnalysisGroupLayout> analysis_groups;
 };
 
 class ResultsWriter {
@@ -119,8 +130,8 @@ class ResultsWriter {
   std::vector<std::int8_t> read_statuses(std::size_t begin, std::size_t end);
   std::vector<double> read_values(std::size_t begin, std::size_t end);
   std::vector<double> read_column(const std::string& name, std::size_t begin, std::size_t end);  // [row][width]
-  // Fills /statistics datasets by name (values row-major over their dims), and /sensitivity
-  // datasets by their path below it ("<column>/<dataset>").
+  // Fills /statistics datasets by name (values row-major over their dims), and the analysis
+  // groups' datasets by their path ("<group>/<subgroup>/<dataset>").
   void write_statistics(const std::map<std::string, std::vector<double>>& values);
   // Checkpoints and closes.
   void close();
@@ -188,14 +199,15 @@ class ResultsReader {
   std::unique_ptr<Impl> impl_;
 };
 
-// /sensitivity of a results file (empty `inputs` when the campaign had none): the input
-// names and every index dataset keyed "<column>/<dataset>", row-major [grid..., input].
-struct SensitivityContents {
-  std::vector<std::string> inputs;
-  std::vector<std::string> columns;
+// An analysis group of a results file (empty when the file has none of that name): the labels
+// of its string scale `label_scale`, its subgroups and every float dataset keyed
+// "<subgroup>/<dataset>", row-major over its dimensions.
+struct AnalysisGroupContents {
+  std::vector<std::string> labels;
+  std::vector<std::string> subgroups;
   std::map<std::string, std::vector<double>> values;
 };
-SensitivityContents read_sensitivity(const std::filesystem::path& path);
+AnalysisGroupContents read_analysis_group(const std::filesystem::path& path, const std::string& group, const std::string& label_scale);
 
 // An analysis table added to a finished results file (e.g. /periodic_orbits from a
 // Poincare map): 1-D columns of one length, numbers or strings, plus optional arrays (orbit

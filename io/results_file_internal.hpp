@@ -26,7 +26,7 @@ constexpr std::size_t kStopEventLength = 32;
 constexpr const char* kTableAttribute = "perilune_table";  // marks a group written by write_table
 // Groups and root datasets of the standard layout; any other group (e.g. /tuning) holds
 // fixed datasets that a merge carries over.
-inline const std::set<std::string> kStandardGroups = {"inputs", "results", "trajectories", "statistics", "sensitivity"};
+inline const std::set<std::string> kStandardGroups = {"inputs", "results", "trajectories", "statistics"};
 
 void check(herr_t st, const std::string& what);
 

@@ -146,32 +146,33 @@ std::vector<SampleRow> ResultsReader::rows(std::size_t begin, std::size_t end, b
   return out;
 }
 
-SensitivityContents read_sensitivity(const std::filesystem::path& path) {
+AnalysisGroupContents read_analysis_group(const std::filesystem::path& path, const std::string& group, const std::string& label_scale) {
   const H5Handle f = open_for_reading(path);
-  SensitivityContents out;
-  if (!exists(f, "sensitivity")) return out;
-  H5Handle g = checked_handle(H5Gopen2(f, "sensitivity", H5P_DEFAULT), H5Gclose, "open /sensitivity");
-  for (const std::string& col : link_names(g, H5_INDEX_NAME)) {
-    H5Handle gc(H5Gopen2(g, col.c_str(), H5P_DEFAULT), H5Gclose);
-    if (!gc.valid()) continue;  // a dataset of /sensitivity itself
-    out.columns.push_back(col);
-    if (out.inputs.empty()) {
-      H5Handle d = checked_handle(H5Dopen2(gc, "input", H5P_DEFAULT), H5Dclose, "open /sensitivity/" + col + "/input");
+  AnalysisGroupContents out;
+  if (!exists(f, group)) return out;
+  H5Handle g = checked_handle(H5Gopen2(f, group.c_str(), H5P_DEFAULT), H5Gclose, "open /" + group);
+  for (const std::string& sub : link_names(g, H5_INDEX_NAME)) {
+    H5Handle gc(H5Gopen2(g, sub.c_str(), H5P_DEFAULT), H5Gclose);
+    if (!gc.valid()) continue;  // a dataset of the group itself
+    const std::string at = "/" + group + "/" + sub + "/";
+    out.subgroups.push_back(sub);
+    if (out.labels.empty()) {
+      H5Handle d = checked_handle(H5Dopen2(gc, label_scale.c_str(), H5P_DEFAULT), H5Dclose, "open " + at + label_scale);
       const std::size_t n = static_cast<std::size_t>(dims_of(d).at(0));
       H5Handle t = variable_string_type();
       std::vector<char*> ptrs(n, nullptr);
-      check(H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()), "read /sensitivity/" + col + "/input");
-      for (char* p : ptrs) out.inputs.emplace_back(p ? p : "");
+      check(H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()), "read " + at + label_scale);
+      for (char* p : ptrs) out.labels.emplace_back(p ? p : "");
       H5Handle sp = checked_handle(H5Dget_space(d), H5Sclose, "dataspace");
       H5Dvlen_reclaim(t, sp, H5P_DEFAULT, ptrs.data());
     }
     for (const std::string& name : link_names(gc, H5_INDEX_NAME)) {
-      H5Handle d = checked_handle(H5Dopen2(gc, name.c_str(), H5P_DEFAULT), H5Dclose, "open /sensitivity/" + col + "/" + name);
+      H5Handle d = checked_handle(H5Dopen2(gc, name.c_str(), H5P_DEFAULT), H5Dclose, "open " + at + name);
       H5Handle type(H5Dget_type(d), H5Tclose);
       if (H5Tget_class(type) != H5T_FLOAT || H5DSis_scale(d) > 0) continue;  // the scales
       std::size_t count = 1;
       for (hsize_t x : dims_of(d)) count *= static_cast<std::size_t>(x);
-      out.values[col + "/" + name] = read_all<double>(gc, name, H5T_NATIVE_DOUBLE, count);
+      out.values[sub + "/" + name] = read_all<double>(gc, name, H5T_NATIVE_DOUBLE, count);
     }
   }
   return out;

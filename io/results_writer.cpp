@@ -6,58 +6,53 @@ using namespace detail;
 
 namespace {
 
-// /sensitivity: the per-sample design datasets (written now) and every index dataset (NaN
-// until write_statistics), keyed "sensitivity/<column>/<dataset>". Each column's group holds
-// its own copies of the scales (the input names and the grid axes), so
-// xarray.open_dataset(group="sensitivity/<column>") shows them as coordinates.
-std::map<std::string, H5Handle> create_sensitivity(hid_t file, const SensitivityLayout& S, std::size_t n, hid_t sample,
-                                                   const std::vector<StatScale>& stat_scales) {
+// An analysis group (AnalysisGroupLayout): its per-sample datasets written now and every
+// subgroup dataset (NaN until write_statistics), keyed "<group>/<subgroup>/<dataset>".
+std::map<std::string, H5Handle> create_analysis_group(hid_t file, const AnalysisGroupLayout& G, std::size_t n, hid_t sample,
+                                                      const std::vector<StatScale>& stat_scales) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  H5Handle g = checked_handle(H5Gcreate2(file, "sensitivity", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group sensitivity");
-  for (const auto& [k, v] : S.string_attrs) attr_string(g, k, v);
-  for (const auto& [k, v] : S.number_attrs) attr_double(g, k, v);
+  H5Handle g = checked_handle(H5Gcreate2(file, G.name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group " + G.name);
+  for (const auto& [k, v] : G.string_attrs) attr_string(g, k, v);
+  for (const auto& [k, v] : G.number_attrs) attr_double(g, k, v);
 
   const std::int32_t zero = 0;
   const hsize_t chunk = std::min<std::size_t>(std::max<std::size_t>(n, 1), 65536);
-  for (const auto& [name, values, what] :
-       {std::tuple{"saltelli_matrix", &S.matrix, "Saltelli design matrix of the sample: 0 = A, 1 = B, 2 + i = A_B^(i) (input i from B)"},
-        std::tuple{"saltelli_row", &S.row, "row of the sample within its design matrix"}}) {
-    H5Handle d = make_dataset(g, name, H5T_NATIVE_INT32, {n}, {chunk}, &zero, n > 4096, "1");
-    if (n) write_all(d, H5T_NATIVE_INT32, values->data());
-    attr_string(d, "description", what);
+  for (const AnalysisGroupLayout::PerSample& ps : G.per_sample) {
+    H5Handle d = make_dataset(g, ps.name, H5T_NATIVE_INT32, {n}, {chunk}, &zero, n > 4096, "1");
+    if (n) write_all(d, H5T_NATIVE_INT32, ps.values.data());
+    attr_string(d, "description", ps.description);
     H5DSattach_scale(d, sample, 0);
   }
 
   std::map<std::string, H5Handle> out;
-  const hsize_t ni = S.inputs.size();
-  for (std::size_t c = 0; c < S.columns.size(); ++c) {
-    const std::string& col = S.columns[c];
-    H5Handle gc = checked_handle(H5Gcreate2(g, col.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group sensitivity/" + col);
-    H5Handle input = string_scale(gc, "input", S.inputs);
-    attr_string(input, "description", "the dispersed inputs, in the order of [dispersion]");
+  const hsize_t nl = G.labels.size();
+  for (const AnalysisGroupLayout::Subgroup& sub : G.subgroups) {
+    const std::string path = G.name + "/" + sub.name;
+    H5Handle gc = checked_handle(H5Gcreate2(g, sub.name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group " + path);
+    H5Handle label = string_scale(gc, G.label_scale, G.labels);
+    attr_string(label, "description", G.label_description);
     std::vector<H5Handle> grid;
     std::vector<hsize_t> shape;
-    for (const std::string& dim : S.grid_dims)
+    for (const std::string& dim : G.grid_dims)
       for (const StatScale& sc : stat_scales)
         if (sc.name == dim) {
           grid.push_back(make_scale(gc, sc.name, sc.values, sc.unit));
           shape.push_back(sc.values.size());
         }
-    auto add = [&](const std::string& ds, bool per_input, const std::string& unit) {
+    auto add = [&](const std::string& ds, bool labelled, const std::string& unit) {
       std::vector<hsize_t> sh = shape;
-      if (per_input) sh.push_back(ni);
+      if (labelled) sh.push_back(nl);
       if (sh.empty()) sh.push_back(1);  // a campaign without a grid: one value
       H5Handle d = make_dataset(gc, ds, H5T_NATIVE_DOUBLE, sh, sh, &nan, false, unit);
       for (std::size_t a = 0; a < grid.size(); ++a) H5DSattach_scale(d, grid[a], static_cast<unsigned>(a));
-      if (per_input) H5DSattach_scale(d, input, static_cast<unsigned>(grid.size()));
-      out.emplace("sensitivity/" + col + "/" + ds, std::move(d));
+      if (labelled) H5DSattach_scale(d, label, static_cast<unsigned>(grid.size()));
+      out.emplace(path + "/" + ds, std::move(d));
     };
-    for (const std::string& ds : S.datasets) add(ds, true, "1");
-    for (const auto& [ds, own_unit] : S.grid_datasets) add(ds, false, own_unit ? S.column_units[c] : "1");
+    for (const std::string& ds : G.labelled_datasets) add(ds, true, "1");
+    for (const auto& [ds, own_unit] : G.grid_datasets) add(ds, false, own_unit ? sub.unit : "1");
   }
   return out;
 }
-
 
 // Rows buffered between checkpoints, column by column, so that a checkpoint stores each
 // dataset with one HDF5 call (a selection of every run of consecutive indices) rather than one
@@ -349,10 +344,14 @@ void ResultsWriter::Impl::create_statistics(const ResultsLayout& L) {
 }
 
 // Groups outside the standard layout (e.g. /tuning): datasets written now, with index scales.
+// A dataset read back from an analysis group of the layout (a merge carries every group it
+// does not know) is not one: the group is remade from its layout.
 void ResultsWriter::Impl::create_fixed(const ResultsLayout& L) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   std::map<std::string, H5Handle> fixed_groups;
   for (const FixedDataset& fx : L.fixed) {
+    if (std::any_of(L.analysis_groups.begin(), L.analysis_groups.end(), [&](const AnalysisGroupLayout& G) { return G.name == fx.group; }))
+      continue;
     if (!fixed_groups.count(fx.group))
       fixed_groups.emplace(fx.group, checked_handle(H5Gcreate2(file, fx.group.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group " + fx.group));
     std::vector<hsize_t> dims(fx.dims.begin(), fx.dims.end());
@@ -381,8 +380,8 @@ void ResultsWriter::Impl::create(const ResultsLayout& L, bool overwrite) {
   create_results(L, sample, col_scales);
   create_trajectories(L, sample);
   create_statistics(L);
-  if (L.has_sensitivity)
-    for (auto& [name, d] : create_sensitivity(file, L.sensitivity, n, sample, L.stat_scales)) stats.emplace(name, std::move(d));
+  for (const AnalysisGroupLayout& G : L.analysis_groups)
+    for (auto& [name, d] : create_analysis_group(file, G, n, sample, L.stat_scales)) stats.emplace(name, std::move(d));
   create_fixed(L);
   pending.columns.resize(L.schema.columns.size());
   pending.traj.resize(traj.size());

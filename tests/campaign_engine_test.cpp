@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "kinds/registry.hpp"
+#include "campaigns/sensitivity.hpp"
 #include "campaigns/campaign.hpp"
 #include "campaigns/statistics.hpp"
 #include "io/results_file.hpp"
@@ -241,7 +242,7 @@ TEST(CampaignEngine, SensitivityCampaignIsIdenticalAcrossThreadsShardsAndResume)
   ASSERT_EQ(run_perilune({"run", c, "--out", dir / "t1.h5", "--threads", "1"}).exit_status, 0);
   ASSERT_EQ(run_perilune({"run", c, "--out", dir / "t2.h5", "--threads", "2"}).exit_status, 0);
   expect_same_rows(dir / "t1.h5", dir / "t2.h5");
-  const io::SensitivityContents s1 = io::read_sensitivity(dir / "t1.h5");
+  const campaigns::SensitivityContents s1 = campaigns::read_sensitivity(dir / "t1.h5");
   ASSERT_EQ(s1.inputs, (std::vector<std::string>{"orbit.a_km", "orbit.e", "spacecraft.thrust_mN"}));
   ASSERT_EQ(s1.columns, (std::vector<std::string>{"max_altitude_km", "min_altitude_km"}));
   const std::vector<double>& st = s1.values.at("min_altitude_km/total_order");
@@ -252,22 +253,22 @@ TEST(CampaignEngine, SensitivityCampaignIsIdenticalAcrossThreadsShardsAndResume)
     EXPECT_LT(st[3 * g + 2], 0.1) << g;
   }
   EXPECT_EQ(s1.values.at("min_altitude_km/rows_used"), (std::vector<double>{16.0, 16.0}));
-  auto same = [](const io::SensitivityContents& a, const io::SensitivityContents& b) {
+  auto same = [](const campaigns::SensitivityContents& a, const campaigns::SensitivityContents& b) {
     ASSERT_EQ(a.values.size(), b.values.size());
     for (const auto& [k, v] : a.values) {
       ASSERT_EQ(v.size(), b.values.at(k).size()) << k;
       for (std::size_t i = 0; i < v.size(); ++i) EXPECT_TRUE(perilune::testing::same_value(v[i], b.values.at(k)[i])) << k << " " << i;
     }
   };
-  same(s1, io::read_sensitivity(dir / "t2.h5"));
+  same(s1, campaigns::read_sensitivity(dir / "t2.h5"));
   for (const char* k : {"1", "2", "3"})
     ASSERT_EQ(run_perilune({"run", c, "--out", dir / (std::string("s") + k + ".h5"), "--shard", std::string(k) + "/3"}).exit_status, 0);
   ASSERT_EQ(run_perilune({"merge", dir / "m.h5", dir / "s1.h5", dir / "s2.h5", dir / "s3.h5"}).exit_status, 0);
   expect_same_rows(dir / "t1.h5", dir / "m.h5");
-  same(s1, io::read_sensitivity(dir / "m.h5"));
+  same(s1, campaigns::read_sensitivity(dir / "m.h5"));
   ASSERT_EQ(run_perilune({"run", c, "--out", dir / "s1.h5", "--resume"}).exit_status, 0);
   expect_same_rows(dir / "t1.h5", dir / "s1.h5");
-  same(s1, io::read_sensitivity(dir / "s1.h5"));
+  same(s1, campaigns::read_sensitivity(dir / "s1.h5"));
 }
 
 // Grid refinement: candidates fly exactly where their two neighbours along the refined axis

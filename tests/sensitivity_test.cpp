@@ -86,7 +86,7 @@ std::string ishigami_campaign(const std::string& sampler, int n) {
   return o.str();
 }
 
-io::SensitivityContents run_ishigami(const std::string& sampler, int n, const std::string& tag) {
+campaigns::SensitivityContents run_ishigami(const std::string& sampler, int n, const std::string& tag) {
   const fs::path dir = perilune::testing::temp_dir("sobol-" + tag);
   const campaigns::Campaign c = kinds::parse_campaign(ishigami_campaign(sampler, n), dir / "ishigami.toml");
   const auto models = c.kind->build_models(c, io::DataPath(), true);
@@ -97,7 +97,7 @@ io::SensitivityContents run_ishigami(const std::string& sampler, int n, const st
   std::ostringstream log;
   const campaigns::RunSummary sum = campaigns::run_campaign(c, *models, o, log);
   EXPECT_EQ(sum.n_run, static_cast<std::size_t>(n) * 5);
-  return io::read_sensitivity(o.out);
+  return campaigns::read_sensitivity(o.out);
 }
 
 }  // namespace
@@ -141,7 +141,7 @@ TEST(Sensitivity, RefusesWithoutDispersedInputs) {
 // 2010, fig. 3 at this N), so 0.02 on every index.
 TEST(Sensitivity, IshigamiIndicesWithSobolPoints) {
   ASSERT_TRUE(kRegistered);
-  const io::SensitivityContents s = run_ishigami("sobol", 4096, "qmc");
+  const campaigns::SensitivityContents s = run_ishigami("sobol", 4096, "qmc");
   ASSERT_EQ(s.inputs, (std::vector<std::string>{"x.x1", "x.x2", "x.x3"}));
   const Truth t = ishigami_truth();
   const auto& S = s.values.at("y/first_order");
@@ -158,7 +158,7 @@ TEST(Sensitivity, IshigamiIndicesWithSobolPoints) {
 // (half-widths between 0.002 and 0.06) and hold the analytic value within two half-widths.
 TEST(Sensitivity, IshigamiBootstrapIntervalsWithRandomPoints) {
   ASSERT_TRUE(kRegistered);
-  const io::SensitivityContents s = run_ishigami("random", 4096, "mc");
+  const campaigns::SensitivityContents s = run_ishigami("random", 4096, "mc");
   const Truth t = ishigami_truth();
   for (const char* which : {"first_order", "total_order"}) {
     const std::string w = which;

@@ -11,6 +11,7 @@
 #include <cstring>
 
 #include "kinds/registry.hpp"
+#include "campaigns/sensitivity.hpp"
 #include "campaigns/campaign_runner.hpp"
 #include "campaigns/row_source.hpp"
 #include "campaigns/statistics.hpp"
@@ -63,7 +64,7 @@ TEST(StreamedStatistics, EqualTheInMemoryOnesBitForBit) {
     ASSERT_EQ(streamed.size(), in_memory.size());
     for (const auto& [name, v] : in_memory) EXPECT_TRUE(same_bits(streamed.at(name), v)) << name << ", blocks of " << block;
   }
-  const io::SensitivityContents sens = io::read_sensitivity(file);
+  const campaigns::SensitivityContents sens = campaigns::read_sensitivity(file);
   for (const auto& [name, v] : in_memory) {
     if (name.rfind("sensitivity/", 0) == 0) {
       EXPECT_TRUE(same_bits(sens.values.at(name.substr(12)), v)) << name << " as stored by the run";
