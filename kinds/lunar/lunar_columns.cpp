@@ -20,7 +20,9 @@ struct LunarColumn {
 
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-
+// The kind's one column table, in file order. Longer than the ~80 lines a function is kept to
+// because it is a table (two lines per column): split, the file order would be spread over
+// several functions.
 std::vector<LunarColumn> build_table() {
   const ColumnType F = ColumnType::kFloat64, I32 = ColumnType::kInt32, I64 = ColumnType::kInt64;
   std::vector<LunarColumn> t = {
