@@ -99,7 +99,7 @@ void LunarDynamics::derivative(double t, const State& y, State& dy) {
 
   double mdot = 0.0;
   Vec3 thrust_acc = Vec3::Zero();
-  thrust_term(r, velocity_kms(y), mass_kg(y), env.sun_km, thrust_acc, mdot);
+  thrust_term(r, velocity_kms(y), mass_kg(y), env.sun_km, thrust_acc, mdot, direction_estimate_);
   acc += thrust_acc;
   dy.segment<3>(0) = y.segment<3>(3);
   dy.segment<3>(3) = acc / units_.accel_kms2();

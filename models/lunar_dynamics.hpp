@@ -100,6 +100,11 @@ class LunarDynamics {
   void use_thrust(const ThrustDirection* t) { thrust_ = t; }
   bool thrust_attached() const { return thrust_ != nullptr; }
 
+  // Every derivative takes the thrust direction by ThrustDirection::direction_estimate (for
+  // liu2022 the state route, equal to the angle route to 1e-12 and ~4x cheaper) instead of
+  // direction(). For the fixed-step methods, whose quadrature nodes already do; RKF7(8) keeps
+  // direction(), so its trajectories stay bit-identical.
+  void set_direction_estimate(bool on) { direction_estimate_ = on; }
   // Evaluate the field through this surrogate of the same kernel (nullptr: the exact kernel).
   void use_surrogate(const GravitySurrogate* s) { surrogate_ = s; }
   // Or through another implementation of the same field (body-fixed km -> km/s^2): the
@@ -145,6 +150,7 @@ class LunarDynamics {
  private:
   const SphericalHarmonicGravity& gravity_;
   const GravitySurrogate* surrogate_ = nullptr;
+  bool direction_estimate_ = false;
   const GravityFunction* external_ = nullptr;
   const LunarEnvironment& env_;
   SphericalHarmonicGravity::Workspace ws_;

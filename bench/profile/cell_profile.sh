@@ -24,4 +24,4 @@ done
 perf record -D "${PERF_DELAY_MS:-4000}" -F 499 -o "$dir/perf.data" "$bin" run "$dir/cell.toml" --out "$dir/cell.h5" \
   --threads 1 --progress none > "$dir/run.log" 2>&1 || { cat "$dir/run.log" >&2; exit 1; }
 grep -A1 "^sample " "$dir/run.log"
-perf report -i "$dir/perf.data" --sort symbol --stdio 2> /dev/null | grep -v '^#' | grep -v '^$' | head -20 | cut -c1-110
+perf report -i "$dir/perf.data" --sort symbol --stdio 2> /dev/null | grep -v '^#' | grep -v '^$' | head -${PERF_LINES:-20} | cut -c1-110

@@ -5,6 +5,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <memory>
 #include <vector>
 
@@ -341,6 +342,7 @@ engine::PropagationOutcome<LunarDynamics::kDim> propagate(
     IntegratorMethod method, engine::PropagatorSettings ps, double fixed_step, LunarDynamics& dyn,
     const State& y0, double t_end, std::span<models::LunarDetector* const> detectors,
     std::span<engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>* const> handlers) {
+  dyn.set_direction_estimate(method != IntegratorMethod::kRkf78);
   if (method == IntegratorMethod::kStormer) {
     ps.initial_step = fixed_step;
     engine::Propagator<engine::Rkf78Tableau, LunarDynamics, StormerStepper> prop(ps);

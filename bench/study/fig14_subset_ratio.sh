@@ -1,0 +1,74 @@
+#!/usr/bin/env bash
+# Issue 25's acceptance measurement: the Fig. 14 subset (i = 3 ... 89 deg x Omega = 0, 240 deg,
+# 14 samples, 365 days; campaigns/presets/liu2022-fig14-subset-fast.toml) through the shipped
+# fast preset and through the same file with [integrator] method = "rkf78" (its reference),
+# in interleaved pairs so a neighbour's burst hits one pair, not one side.
+#
+# Usage: bench/study/fig14_subset_ratio.sh [--bin PERILUNE] [--pairs N] [--threads N] [--keep DIR]
+# Prints per pair the core-seconds of each side (sum of /results/wall_seconds) and their ratio,
+# then the median and range of the ratios, and for the last pair the agreement the issue asks
+# for: median relative difference of maintenance_days and the samples with the same status.
+# The surrogate table comes from the cache (PERILUNE_CACHE or the default); a first run builds
+# it (about 70 s) before the first pair. Run it alone for figures worth quoting.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/../.." && pwd)
+bin="$root/build/bin/perilune"
+py=/usr/bin/python3
+pairs=2 threads=$(nproc) keep=""
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --bin) bin="$2"; shift 2 ;;
+    --pairs) pairs="$2"; shift 2 ;;
+    --threads) threads="$2"; shift 2 ;;
+    --keep) keep="$2"; shift 2 ;;
+    *) echo "error: unknown option '$1' (valid: --bin PERILUNE, --pairs N, --threads N, --keep DIR)" >&2; exit 2 ;;
+  esac
+done
+[ -x "$bin" ] || { echo "error: $bin not found; run scripts/build first" >&2; exit 2; }
+work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
+out="${keep:-$work}"; mkdir -p "$out"
+fast="$root/campaigns/presets/liu2022-fig14-subset-fast.toml"
+ref="$work/liu2022-fig14-subset-rkf78.toml"
+# The reference: the same file with the method line set to rkf78 and the step line dropped.
+sed -e 's/^method = .*/method = "rkf78"/' -e '/^step_s = /d' "$fast" > "$ref"
+"$bin" validate "$fast" > /dev/null   # refuses a bad preset before anything runs
+
+core_seconds() {
+  "$py" - "$1" <<'EOF'
+import sys, h5py
+with h5py.File(sys.argv[1], "r") as f:
+    print(f"{float(f['results/wall_seconds'][:].sum()):.2f}")
+EOF
+}
+run() {  # run FILE OUT
+  "$bin" run "$1" --out "$2" --threads "$threads" --progress none --overwrite > "$work/run.log" 2>&1 \
+    || { echo "error: $1 failed:" >&2; tail -5 "$work/run.log" >&2; exit 1; }
+}
+
+ratios=()
+printf '%-6s %14s %14s %8s\n' pair "fast core-s" "rkf78 core-s" ratio
+for p in $(seq 1 "$pairs"); do
+  # Alternate which side goes first, so a warm-up or a slow start is not always one side's.
+  if [ $((p % 2)) = 1 ]; then run "$fast" "$out/fast.h5"; run "$ref" "$out/rkf78.h5"
+  else run "$ref" "$out/rkf78.h5"; run "$fast" "$out/fast.h5"; fi
+  cf=$(core_seconds "$out/fast.h5"); cr=$(core_seconds "$out/rkf78.h5")
+  r=$("$py" -c "print(f'{$cr / $cf:.3f}')")
+  ratios+=("$r")
+  printf '%-6s %14s %14s %8s\n' "$p" "$cf" "$cr" "$r"
+done
+"$py" - "$out/fast.h5" "$out/rkf78.h5" "${ratios[@]}" <<'EOF'
+import sys, statistics, h5py, numpy as np
+fast, ref, ratios = sys.argv[1], sys.argv[2], [float(x) for x in sys.argv[3:]]
+print(f"ratio rkf78 / fast: median {statistics.median(ratios):.3f} (range {min(ratios):.3f}-{max(ratios):.3f}, {len(ratios)} pairs)")
+with h5py.File(fast, "r") as a, h5py.File(ref, "r") as b:
+    da, db = a["results/maintenance_days"][:], b["results/maintenance_days"][:]
+    sa, sb = a["results/status"][:], b["results/status"][:]
+    ok = np.isfinite(da) & np.isfinite(db) & (np.abs(db) > 0)
+    rel = np.abs(da[ok] - db[ok]) / np.abs(db[ok])
+    print(f"maintenance_days: median relative difference {np.median(rel):.4f} over {ok.sum()} samples "
+          f"(max {rel.max():.4f})")
+    print(f"same status: {int((sa == sb).sum())} of {len(sa)}")
+    ea, eb = a["results/n_force_evals"][:], b["results/n_force_evals"][:]
+    la, lb = a["results/lifetime_days"][:], b["results/lifetime_days"][:]
+    print(f"force evaluations per simulated day: fast {np.median(ea / la):.0f}, rkf78 {np.median(eb / lb):.0f} (medians)")
+EOF
