@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
-# Issue 25's acceptance measurement: the Fig. 14 subset (i = 3 ... 89 deg x Omega = 0, 240 deg,
-# 14 samples, 365 days; campaigns/presets/liu2022-fig14-subset-fast.toml) through the shipped
-# fast preset and through the same file with [integrator] method = "rkf78" (its reference),
-# in interleaved pairs so a neighbour's burst hits one pair, not one side.
+# A preset as shipped against the same file with [integrator] method = "rkf78" (its reference:
+# the method line replaced, the step line dropped), in interleaved pairs so a neighbour's burst
+# hits one pair, not one side. The default preset is issue 25's acceptance measurement: the
+# Fig. 14 subset (i = 3 ... 89 deg x Omega = 0, 240 deg, 14 samples, 365 days;
+# campaigns/presets/liu2022-fig14-subset-fast.toml). Any other preset whose results have
+# maintenance_days works (e.g. liu2022-fig13-subset-fast.toml, or a whole map with --pairs 1).
 #
-# Usage: bench/study/fig14_subset_ratio.sh [--bin PERILUNE] [--pairs N] [--threads N] [--keep DIR]
+# Usage: bench/study/method_ratio.sh [--bin PERILUNE] [--preset FILE] [--pairs N] [--threads N] [--keep DIR]
 # Prints per pair the core-seconds of each side (sum of /results/wall_seconds) and their ratio,
 # then the median and range of the ratios, and for the last pair the agreement the issue asks
 # for: median relative difference of maintenance_days and the samples with the same status.
@@ -15,20 +17,23 @@ root=$(cd "$(dirname "$0")/../.." && pwd)
 bin="$root/build/bin/perilune"
 py=/usr/bin/python3
 pairs=2 threads=$(nproc) keep=""
+fast="$root/campaigns/presets/liu2022-fig14-subset-fast.toml"
 while [ $# -gt 0 ]; do
   case "$1" in
     --bin) bin="$2"; shift 2 ;;
+    --preset) fast="$2"; shift 2 ;;
     --pairs) pairs="$2"; shift 2 ;;
     --threads) threads="$2"; shift 2 ;;
     --keep) keep="$2"; shift 2 ;;
-    *) echo "error: unknown option '$1' (valid: --bin PERILUNE, --pairs N, --threads N, --keep DIR)" >&2; exit 2 ;;
+    *) echo "error: unknown option '$1' (valid: --bin PERILUNE, --preset FILE, --pairs N, --threads N, --keep DIR)" >&2; exit 2 ;;
   esac
 done
 [ -x "$bin" ] || { echo "error: $bin not found; run scripts/build first" >&2; exit 2; }
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
 out="${keep:-$work}"; mkdir -p "$out"
-fast="$root/campaigns/presets/liu2022-fig14-subset-fast.toml"
-ref="$work/liu2022-fig14-subset-rkf78.toml"
+[ -f "$fast" ] || { echo "error: preset $fast not found" >&2; exit 2; }
+grep -q '^method = "rkf78"' "$fast" && { echo "error: $fast already flies rkf78: nothing to compare" >&2; exit 2; }
+ref="$work/reference-rkf78.toml"
 # The reference: the same file with the method line set to rkf78 and the step line dropped.
 sed -e 's/^method = .*/method = "rkf78"/' -e '/^step_s = /d' "$fast" > "$ref"
 "$bin" validate "$fast" > /dev/null   # refuses a bad preset before anything runs
@@ -46,6 +51,7 @@ run() {  # run FILE OUT
 }
 
 ratios=()
+echo "$(basename "$fast") as shipped against its rkf78 copy, $threads thread(s)"
 printf '%-6s %14s %14s %8s\n' pair "fast core-s" "rkf78 core-s" ratio
 for p in $(seq 1 "$pairs"); do
   # Alternate which side goes first, so a warm-up or a slow start is not always one side's.
