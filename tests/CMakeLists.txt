@@ -63,6 +63,12 @@ add_test(NAME bench_whole_study_quick
   COMMAND bash ${PERILUNE_SOURCE_ROOT}/bench/study/whole_study.sh --bin $<TARGET_FILE:perilune> --quick
           --method stormer_thrust --step 15.0 --threads 2)
 set_tests_properties(bench_whole_study_quick PROPERTIES PASS_REGULAR_EXPRESSION "total .*method stormer_thrust 15.0 s")
+# The method-ratio bench (issue 25's acceptance measurement) on the maintained quick preset
+# flown with stormer_thrust: the pair table, the ratio line and the agreement lines (timings are
+# printed, never checked).
+add_test(NAME bench_method_ratio_quick
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/method_ratio_quick.sh $<TARGET_FILE:perilune>)
+set_tests_properties(bench_method_ratio_quick PROPERTIES PASS_REGULAR_EXPRESSION "ratio rkf78 / fast: median [0-9.]+ .*same status: 1 of 1")
 
 # Write failures (disk full in a size-limited tmpfs, ulimit -f, a read-only cache): exit status
 # 4, one message, and --resume gives the uninterrupted file; MPI through the same mpirun.

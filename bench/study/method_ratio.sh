@@ -42,7 +42,7 @@ core_seconds() {
   "$py" - "$1" <<'EOF'
 import sys, h5py
 with h5py.File(sys.argv[1], "r") as f:
-    print(f"{float(f['results/wall_seconds'][:].sum()):.2f}")
+    print(f"{float(f['results/wall_seconds'][:].sum()):.3f}")
 EOF
 }
 run() {  # run FILE OUT

@@ -3,19 +3,21 @@
 # fast preset run in turn on this machine, one table (map, samples, wall, core-seconds) and the
 # total wall time, surrogate builds included (they happen inside the first run of each band).
 #
-# Usage: bench/study/whole_study.sh [--bin PERILUNE] [--quick] [--method M] [--step S] [--threads N] [--keep DIR]
+# Usage: bench/study/whole_study.sh [--bin PERILUNE] [--quick] [--method M] [--step S] [--threads N] [--keep DIR] [--only LABELS]
 #   --quick      the -quick companions (coarse grids, degree 8, 3 days: seconds; what CI runs)
 #   --method M   fly the maintained maps with [integrator] method = M instead of the presets'
 #                (e.g. rkf78, the reference, or stormer_thrust); --step S sets its step_s
 #   --threads N  default: every core
 #   --keep DIR   keep the results files there (default: a temporary directory, removed)
+#   --only LABELS  only the maps whose label is in the comma-separated list (e.g. "Fig. 11,Fig. 14");
+#                the total is then of those maps (their surrogate builds included), not the study
 # Core-seconds are the sum of the files' per-sample wall_seconds; wall includes set-up and
 # surrogate builds. Run it alone on the machine for figures worth quoting.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 bin="$root/build/bin/perilune"
 py=/usr/bin/python3
-quick=0 method="" step="" threads=$(nproc) keep=""
+quick=0 method="" step="" threads=$(nproc) keep="" only=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --bin) bin="$2"; shift 2 ;;
@@ -24,7 +26,8 @@ while [ $# -gt 0 ]; do
     --step) step="$2"; shift 2 ;;
     --threads) threads="$2"; shift 2 ;;
     --keep) keep="$2"; shift 2 ;;
-    *) echo "error: unknown option '$1' (valid: --bin PERILUNE, --quick, --method M, --step S, --threads N, --keep DIR)" >&2; exit 2 ;;
+    --only) only="$2"; shift 2 ;;
+    *) echo "error: unknown option '$1' (valid: --bin PERILUNE, --quick, --method M, --step S, --threads N, --keep DIR, --only LABELS)" >&2; exit 2 ;;
   esac
 done
 [ -x "$bin" ] || { echo "error: $bin not found; run scripts/build first" >&2; exit 2; }
@@ -44,6 +47,7 @@ printf '%-12s %-44s %8s %10s %10s\n' map preset samples "wall [s]" "core-s"
 total_wall=0 total_core=0
 for entry in "${maps[@]}"; do
   label="${entry%%:*}" name="${entry#*:}"
+  if [ -n "$only" ] && [[ ",$only," != *",$label,"* ]]; then continue; fi
   preset="$p/$name.toml"
   # The uncontrolled map keeps its own method ("stormer"): the override is for thrust arcs.
   if [ -n "$method" ] && grep -q '^law = "liu2022"' "$preset"; then
