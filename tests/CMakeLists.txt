@@ -66,6 +66,10 @@ set_tests_properties(bench_whole_study_quick PROPERTIES PASS_REGULAR_EXPRESSION 
 # The method-ratio bench (issue 25's acceptance measurement) on the maintained quick preset
 # flown with stormer_thrust: the pair table, the ratio line and the agreement lines (timings are
 # printed, never checked).
+# stormer_thrust (what the maintained fast presets fly) bit-identical across thread counts and
+# shards + merge, like RKF7(8).
+add_test(NAME stormer_thrust_identical
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/stormer_thrust_identical.sh $<TARGET_FILE:perilune> ${PERILUNE_PYTHON})
 add_test(NAME bench_method_ratio_quick
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/method_ratio_quick.sh $<TARGET_FILE:perilune>)
 set_tests_properties(bench_method_ratio_quick PROPERTIES PASS_REGULAR_EXPRESSION "ratio rkf78 / fast: median [0-9.]+ .*same status: 1 of 1")
