@@ -8,6 +8,7 @@
 // tests call (the engine's own functions, campaigns/campaign.hpp, take any registry).
 #include <filesystem>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <utility>
 
@@ -54,6 +55,8 @@ CampaignOf<Kind> parse_as(Parse&& parse) {
   });
   only.set_default(registry().default_name());
   campaigns::Campaign c = parse(only);
+  // The parser makes one kind per campaign and keeps it; anything else would leave `made` dangling.
+  if (!made || c.kind.get() != made) throw std::logic_error("parse_as: the campaign does not own the kind the parser made");
   return CampaignOf<Kind>(std::move(c), *made);
 }
 
