@@ -31,7 +31,7 @@ std::size_t linear(const std::vector<int>& fine, const std::vector<int>& sizes) 
 }
 
 bool flown(const io::SampleRow* r) {
-  return r && (r->status == io::SampleStatus::kImpact || r->status == io::SampleStatus::kMaxDuration);
+  return r && io::flown_to_end(r->status);
 }
 
 }  // namespace

@@ -23,7 +23,6 @@ void print_survival(const std::vector<double>& times, const std::vector<bool>& e
 using Status = io::SampleStatus;
 const char* const kStatus[] = {"pending", "impact", "max_duration", "failed", "skipped"};
 int status_of(Status st) { return std::clamp(static_cast<int>(st), 0, 4); }
-bool usable(Status st) { return st == Status::kImpact || st == Status::kMaxDuration; }
 
 // The header: file, campaign, field and the samples by status.
 void print_header(const std::filesystem::path& file, const io::RootAttributes& attrs, const Campaign& c,
@@ -108,7 +107,7 @@ std::vector<double> finished_column(const FileRowSource& src, std::size_t base, 
     const std::vector<Status> st = src.statuses(b, e);
     const std::vector<double> v = src.column(column, b, e);
     for (std::size_t k = 0; k < e - b; ++k) {
-      if (!usable(st[k])) continue;
+      if (!io::flown_to_end(st[k])) continue;
       x.push_back(v[k]);
       if (events) events->push_back(st[k] == Status::kImpact);
     }
@@ -121,7 +120,7 @@ void print_proportions(const StatisticsSpec& spec, const FileRowSource& src, con
   std::vector<std::size_t> k(spec.proportions.size(), 0);
   for (std::size_t b = 0; b < base; b += kRowBlock)
     for (const io::SampleRow& r : src.rows(b, std::min(base, b + kRowBlock)))
-      if (usable(r.status))
+      if (io::flown_to_end(r.status))
         for (std::size_t p = 0; p < spec.proportions.size(); ++p) k[p] += spec.proportions[p].test(r, schema) ? 1 : 0;
   for (std::size_t p = 0; p < spec.proportions.size(); ++p) {
     const auto w = wilson_interval(k[p], n_ok);
@@ -138,7 +137,7 @@ void print_statistics(const Campaign& c, const FileRowSource& src, const io::Res
                       std::ostream& out) {
   std::size_t n_ok = 0;
   for (std::size_t b = 0; b < base; b += kRowBlock)
-    for (Status st : src.statuses(b, std::min(base, b + kRowBlock))) n_ok += usable(st) ? 1 : 0;
+    for (Status st : src.statuses(b, std::min(base, b + kRowBlock))) n_ok += io::flown_to_end(st) ? 1 : 0;
   if (n_ok < 2) return;
   const StatisticsSpec spec = c.kind->statistics();
   out << "\nstatistics over " << n_ok << " finished samples (95% intervals):\n";

@@ -140,7 +140,7 @@ std::map<std::string, std::vector<double>> compute_sensitivity(const Campaign& c
         bool ok = true;
         for (std::size_t m = 0; m < d + 2 && ok; ++m) {
           const io::SampleStatus s = st[m * N + r];
-          ok = (s == io::SampleStatus::kImpact || s == io::SampleStatus::kMaxDuration) && std::isfinite(value(m, r));
+          ok = io::flown_to_end(s) && std::isfinite(value(m, r));
         }
         if (!ok) continue;
         fA.push_back(value(0, r));

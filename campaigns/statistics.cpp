@@ -212,7 +212,7 @@ namespace {
 
 using Maps = std::map<std::string, std::vector<double>>;
 
-bool flown(io::SampleStatus s) { return s == io::SampleStatus::kImpact || s == io::SampleStatus::kMaxDuration; }
+using io::flown_to_end;
 
 // The per-grid-point datasets, NaN until computed (a grid point without a flown sample stays NaN).
 void allocate_point_maps(const StatisticsSpec& spec, std::size_t points, bool dispersed, Maps& out) {
@@ -238,7 +238,7 @@ void metric_of_points(const std::string& name, const std::vector<double>& col, c
   for (std::size_t g = g0; g < g1; ++g) {
     std::vector<double> x;  // in sample order: the mean's sum is the same as before
     for (std::size_t k = g * N; k < (g + 1) * N; ++k)
-      if (flown(st[k - begin])) x.push_back(col[k - begin]);
+      if (flown_to_end(st[k - begin])) x.push_back(col[k - begin]);
     const Interval mi = mean_interval(x);
     out[name][g] = mi.estimate;
     if (!dispersed) continue;
@@ -263,7 +263,7 @@ void proportions_of_point(const StatisticsSpec& spec, const io::ResultSchema& sc
   std::vector<std::size_t> n(spec.proportions.size(), 0), k(spec.proportions.size(), 0);
   for (std::size_t b = g * N; b < (g + 1) * N; b += block) {
     for (const io::SampleRow& r : src.rows(b, std::min((g + 1) * N, b + block))) {
-      if (!flown(st[r.index - begin])) continue;
+      if (!flown_to_end(st[r.index - begin])) continue;
       for (std::size_t p = 0; p < spec.proportions.size(); ++p) {
         ++n[p];
         if (spec.proportions[p].test(r, schema)) ++k[p];
@@ -297,7 +297,7 @@ void survival_of(const Campaign& c, const StatisticsSpec& spec, const RowSource&
     const std::vector<double> t = src.column(spec.survival_column, b, e);
     for (std::size_t k = b; k < e; ++k) {
       const io::SampleStatus s = st[k - b];
-      if (!flown(s)) continue;
+      if (!flown_to_end(s)) continue;
       times.push_back(t[k - b]);
       events.push_back(s == io::SampleStatus::kImpact);
       if (grouped) level_of.push_back(c.sample(k)[key]);

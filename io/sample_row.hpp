@@ -14,6 +14,9 @@ namespace perilune::io {
 // "max_duration" is a sample that reached the campaign horizon; "skipped" is a candidate of
 // grid refinement ([grid] refine) whose neighbours agreed, so it was never flown (final).
 enum class SampleStatus : std::int8_t { kPending = 0, kImpact = 1, kMaxDuration = 2, kFailed = 3, kSkipped = 4 };
+// A sample flown to its end (impact or the horizon): the rows statistics, sensitivity,
+// refinement and the summary use.
+inline bool flown_to_end(SampleStatus s) { return s == SampleStatus::kImpact || s == SampleStatus::kMaxDuration; }
 
 struct SampleRow {
   std::size_t index = 0;
