@@ -121,6 +121,17 @@ inline void accumulate_rows(const float* base, std::size_t stride, const double*
 }
 #endif
 
+// The kS rows of a level's stencil, kS nodes x 3 floats (96 bytes: two or three cache lines,
+// so the first, a middle and the last float).
+inline void prefetch_rows(const float* base, std::size_t stride) {
+  for (int b = 0; b < kS; ++b) {
+    const float* q = base + static_cast<std::size_t>(b) * stride;
+    __builtin_prefetch(q);
+    __builtin_prefetch(q + 16);
+    __builtin_prefetch(q + 3 * kS - 1);
+  }
+}
+
 }  // namespace
 
 std::string SurrogateSpec::describe() const {
@@ -305,10 +316,7 @@ Eigen::Vector3d GravitySurrogate::interpolate(const Eigen::Vector3d& r, double r
   for (int a = 0; a < kS; ++a) {
     base[a] = level_stencil(ir - (kHalf - 1) + a, lat, lon, wl[a], wo[a]);
     const std::size_t stride = static_cast<std::size_t>(levels_[ir - (kHalf - 1) + a].nlon) * 3;
-    for (int b = 0; b < kS; ++b) {
-      __builtin_prefetch(base[a] + b * stride);
-      __builtin_prefetch(base[a] + b * stride + 3 * kS - 1);
-    }
+    prefetch_rows(base[a], stride);
   }
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (int a = 0; a < kS; ++a) {

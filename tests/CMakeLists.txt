@@ -72,7 +72,14 @@ add_test(NAME stormer_thrust_identical
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/stormer_thrust_identical.sh $<TARGET_FILE:perilune> ${PERILUNE_PYTHON})
 add_test(NAME bench_method_ratio_quick
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/method_ratio_quick.sh $<TARGET_FILE:perilune>)
-set_tests_properties(bench_method_ratio_quick PROPERTIES PASS_REGULAR_EXPRESSION "ratio rkf78 / fast: median [0-9.]+ .*same status: 1 of 1")
+set_tests_properties(bench_method_ratio_quick PROPERTIES PASS_REGULAR_EXPRESSION
+  "at step_s = 20.0 against.*ratio rkf78 / fast: median [0-9.]+ .*same status: 1 of 1.*microseconds per step: fast [0-9.]+")
+# bench/study/build_ab.sh with the same build on both sides: the A/B table runs, and two runs of
+# one build give identical results (what the script reports for a change meant to move time only).
+add_test(NAME bench_build_ab_quick
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/../bench/study/build_ab.sh $<TARGET_FILE:perilune> $<TARGET_FILE:perilune>
+          ${CMAKE_CURRENT_SOURCE_DIR}/../campaigns/presets/liu2022-maintained-quick.toml --pairs 2 --threads 1)
+set_tests_properties(bench_build_ab_quick PROPERTIES PASS_REGULAR_EXPRESSION "A / B: median [0-9.]+ .*maintenance_days: identical")
 
 # Write failures (disk full in a size-limited tmpfs, ulimit -f, a read-only cache): exit status
 # 4, one message, and --resume gives the uninterrupted file; MPI through the same mpirun.

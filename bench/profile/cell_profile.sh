@@ -7,7 +7,7 @@
 #        bench/profile/cell_profile.sh campaigns/presets/liu2022-fig15-18-lower-orbits-fast.toml a_km=1748.0 i_deg=50.0
 # KEY matches the first line "KEY = ..." of the preset (e.g. a_km, i_deg, raan_deg, thrust_mN,
 # surrogate_altitude_km); the set-up (a surrogate read or build) is skipped by starting perf
-# after its delay, PERF_DELAY_MS (default 4000).
+# after its delay, PERF_DELAY_MS (default 4000); PERF_FREQ sets the sampling rate (default 499 Hz).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 bin="$root/build/bin/perilune"
@@ -21,7 +21,7 @@ for kv in "$@"; do
   sed -i "0,/^$key = .*/s//$key = $value/" "$dir/cell.toml"
 done
 # The run's own output kept whole, so that a failing run shows its error instead of a profile.
-perf record -D "${PERF_DELAY_MS:-4000}" -F 499 -o "$dir/perf.data" "$bin" run "$dir/cell.toml" --out "$dir/cell.h5" \
+perf record -D "${PERF_DELAY_MS:-4000}" -F "${PERF_FREQ:-499}" -o "$dir/perf.data" "$bin" run "$dir/cell.toml" --out "$dir/cell.h5" \
   --threads 1 --progress none > "$dir/run.log" 2>&1 || { cat "$dir/run.log" >&2; exit 1; }
 grep -A1 "^sample " "$dir/run.log"
 perf report -i "$dir/perf.data" --sort symbol --stdio 2> /dev/null | grep -v '^#' | grep -v '^$' | head -${PERF_LINES:-20} | cut -c1-110

@@ -6,7 +6,9 @@
 # campaigns/presets/liu2022-fig14-subset-fast.toml). Any other preset whose results have
 # maintenance_days works (e.g. liu2022-fig13-subset-fast.toml, or a whole map with --pairs 1).
 #
-# Usage: bench/study/method_ratio.sh [--bin PERILUNE] [--preset FILE] [--pairs N] [--threads N] [--keep DIR]
+# Usage: bench/study/method_ratio.sh [--bin PERILUNE] [--preset FILE] [--step S] [--pairs N] [--threads N] [--keep DIR]
+#   --step S   fly the preset's fixed-step method at step_s = S instead of its own (a step scan:
+#              the reference is the same rkf78 copy whatever S is)
 # Prints per pair the core-seconds of each side (sum of /results/wall_seconds) and their ratio,
 # then the median and range of the ratios, and for the last pair the agreement the issue asks
 # for: median relative difference of maintenance_days and the samples with the same status.
@@ -16,16 +18,17 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 bin="$root/build/bin/perilune"
 py=/usr/bin/python3
-pairs=2 threads=$(nproc) keep=""
+pairs=2 threads=$(nproc) keep="" step=""
 fast="$root/campaigns/presets/liu2022-fig14-subset-fast.toml"
 while [ $# -gt 0 ]; do
   case "$1" in
     --bin) bin="$2"; shift 2 ;;
     --preset) fast="$2"; shift 2 ;;
+    --step) step="$2"; shift 2 ;;
     --pairs) pairs="$2"; shift 2 ;;
     --threads) threads="$2"; shift 2 ;;
     --keep) keep="$2"; shift 2 ;;
-    *) echo "error: unknown option '$1' (valid: --bin PERILUNE, --preset FILE, --pairs N, --threads N, --keep DIR)" >&2; exit 2 ;;
+    *) echo "error: unknown option '$1' (valid: --bin PERILUNE, --preset FILE, --step S, --pairs N, --threads N, --keep DIR)" >&2; exit 2 ;;
   esac
 done
 [ -x "$bin" ] || { echo "error: $bin not found; run scripts/build first" >&2; exit 2; }
@@ -33,6 +36,12 @@ work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
 out="${keep:-$work}"; mkdir -p "$out"
 [ -f "$fast" ] || { echo "error: preset $fast not found" >&2; exit 2; }
 grep -q '^method = "rkf78"' "$fast" && { echo "error: $fast already flies rkf78: nothing to compare" >&2; exit 2; }
+name=$(basename "$fast")
+if [ -n "$step" ]; then
+  grep -q '^step_s = ' "$fast" || { echo "error: $fast has no step_s line for --step to set" >&2; exit 2; }
+  sed "s/^step_s = .*/step_s = $step/" "$fast" > "$work/stepped.toml"
+  fast="$work/stepped.toml"
+fi
 ref="$work/reference-rkf78.toml"
 # The reference: the same file with the method line set to rkf78 and the step line dropped.
 sed -e 's/^method = .*/method = "rkf78"/' -e '/^step_s = /d' "$fast" > "$ref"
@@ -51,7 +60,7 @@ run() {  # run FILE OUT
 }
 
 ratios=()
-echo "$(basename "$fast") as shipped against its rkf78 copy, $threads thread(s)"
+echo "$name as shipped${step:+ at step_s = $step} against its rkf78 copy, $threads thread(s)"
 printf '%-6s %14s %14s %8s\n' pair "fast core-s" "rkf78 core-s" ratio
 for p in $(seq 1 "$pairs"); do
   # Alternate which side goes first, so a warm-up or a slow start is not always one side's.
@@ -77,4 +86,9 @@ with h5py.File(fast, "r") as a, h5py.File(ref, "r") as b:
     ea, eb = a["results/n_force_evals"][:], b["results/n_force_evals"][:]
     la, lb = a["results/lifetime_days"][:], b["results/lifetime_days"][:]
     print(f"force evaluations per simulated day: fast {np.median(ea / la):.0f}, rkf78 {np.median(eb / lb):.0f} (medians)")
+    # What a step and an evaluation cost, everything included (the step's own work too).
+    wa, wb = a["results/wall_seconds"][:], b["results/wall_seconds"][:]
+    na, nb = a["results/n_steps"][:], b["results/n_steps"][:]
+    print(f"microseconds per step: fast {np.median(wa / na * 1e6):.2f}, rkf78 {np.median(wb / nb * 1e6):.2f}; "
+          f"per force evaluation: fast {np.median(wa / ea * 1e6):.2f}, rkf78 {np.median(wb / eb * 1e6):.2f} (medians)")
 EOF

@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# Two builds of perilune on one campaign, in interleaved pairs (alternating which goes first, so
+# a neighbour's burst or a warm-up hits one pair, not one build): the A/B measurement for a change
+# that should leave the results alone and move only the time. Prints per pair the core-seconds
+# (sum of /results/wall_seconds) of each build and B's speed-up, then their median and range, and
+# whether the two builds' /results/maintenance_days (or lifetime_days) agree to the bit.
+#
+# Usage: bench/study/build_ab.sh BIN_A BIN_B PRESET [--pairs N] [--threads N]
+#   e.g. cp build/bin/perilune /tmp/perilune.before; (change, rebuild);
+#        bench/study/build_ab.sh /tmp/perilune.before build/bin/perilune campaigns/presets/liu2022-fig14-subset-fast.toml --pairs 4
+# Run it alone on the machine for figures worth quoting.
+set -euo pipefail
+py=/usr/bin/python3
+[ $# -ge 3 ] || { echo "usage: build_ab.sh BIN_A BIN_B PRESET [--pairs N] [--threads N]" >&2; exit 2; }
+a="$1" b="$2" preset="$3"; shift 3
+pairs=3 threads=$(nproc)
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --pairs) pairs="$2"; shift 2 ;;
+    --threads) threads="$2"; shift 2 ;;
+    *) echo "error: unknown option '$1' (valid: --pairs N, --threads N)" >&2; exit 2 ;;
+  esac
+done
+for x in "$a" "$b"; do [ -x "$x" ] || { echo "error: $x is not an executable" >&2; exit 2; }; done
+[ -f "$preset" ] || { echo "error: preset $preset not found" >&2; exit 2; }
+"$b" validate "$preset" > /dev/null
+work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
+run() {  # run BIN OUT
+  "$1" run "$preset" --out "$2" --threads "$threads" --progress none --overwrite > "$work/run.log" 2>&1 \
+    || { echo "error: $1 failed:" >&2; tail -5 "$work/run.log" >&2; exit 1; }
+}
+core_seconds() {
+  "$py" -c "import h5py,sys; print(f\"{float(h5py.File(sys.argv[1],'r')['results/wall_seconds'][:].sum()):.3f}\")" "$1"
+}
+speedups=()
+printf '%-6s %12s %12s %10s\n' pair "A core-s" "B core-s" "A / B"
+for p in $(seq 1 "$pairs"); do
+  if [ $((p % 2)) = 1 ]; then run "$a" "$work/a.h5"; run "$b" "$work/b.h5"
+  else run "$b" "$work/b.h5"; run "$a" "$work/a.h5"; fi
+  ca=$(core_seconds "$work/a.h5"); cb=$(core_seconds "$work/b.h5")
+  r=$("$py" -c "print(f'{$ca / $cb:.3f}')")
+  speedups+=("$r")
+  printf '%-6s %12s %12s %10s\n' "$p" "$ca" "$cb" "$r"
+done
+"$py" - "$work/a.h5" "$work/b.h5" "${speedups[@]}" <<'PY'
+import sys, statistics, h5py, numpy as np
+fa, fb, s = sys.argv[1], sys.argv[2], [float(x) for x in sys.argv[3:]]
+print(f"A / B: median {statistics.median(s):.3f} (range {min(s):.3f}-{max(s):.3f}, {len(s)} pairs)")
+with h5py.File(fa, "r") as a, h5py.File(fb, "r") as b:
+    col = "maintenance_days" if "maintenance_days" in a["results"] else "lifetime_days"
+    va, vb = a["results"][col][:], b["results"][col][:]
+    same = np.array_equal(va, vb, equal_nan=True)
+    print(f"{col}: {'identical' if same else 'different'} in the two builds' last runs")
+PY
