@@ -25,24 +25,15 @@ for x in "$a" "$b"; do [ -x "$x" ] || { echo "error: $x is not an executable" >&
 [ -f "$preset" ] || { echo "error: preset $preset not found" >&2; exit 2; }
 "$b" validate "$preset" > /dev/null
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
-run() {  # run BIN OUT
-  "$1" run "$preset" --out "$2" --threads "$threads" --progress none --overwrite > "$work/run.log" 2>&1 \
-    || { echo "error: $1 failed:" >&2; tail -5 "$work/run.log" >&2; exit 1; }
-}
-core_seconds() {
-  "$py" -c "import h5py,sys; print(f\"{float(h5py.File(sys.argv[1],'r')['results/wall_seconds'][:].sum()):.3f}\")" "$1"
-}
-speedups=()
-printf '%-6s %12s %12s %10s\n' pair "A core-s" "B core-s" "A / B"
-for p in $(seq 1 "$pairs"); do
-  if [ $((p % 2)) = 1 ]; then run "$a" "$work/a.h5"; run "$b" "$work/b.h5"
-  else run "$b" "$work/b.h5"; run "$a" "$work/a.h5"; fi
-  ca=$(core_seconds "$work/a.h5"); cb=$(core_seconds "$work/b.h5")
-  r=$("$py" -c "print(f'{$ca / $cb:.3f}')")
-  speedups+=("$r")
-  printf '%-6s %12s %12s %10s\n' "$p" "$ca" "$cb" "$r"
-done
-"$py" - "$work/a.h5" "$work/b.h5" "${speedups[@]}" <<'PY'
+root=$(cd "$(dirname "$0")/../.." && pwd)
+. "$root/bench/study/pairs.sh"
+run_a() { run_campaign "$a" "$preset" "$work/a.h5" "$threads" "$work/run.log"; }
+run_b() { run_campaign "$b" "$preset" "$work/b.h5" "$threads" "$work/run.log"; }
+after_pair() { pair_row "$1" "$work/a.h5" "$work/b.h5"; }
+ratios=()
+printf '%-6s %14s %14s %8s\n' pair "A core-s" "B core-s" "A / B"
+interleaved_pairs "$pairs" run_a run_b after_pair
+"$py" - "$work/a.h5" "$work/b.h5" "${ratios[@]}" <<'PY'
 import sys, statistics, h5py, numpy as np
 fa, fb, s = sys.argv[1], sys.argv[2], [float(x) for x in sys.argv[3:]]
 print(f"A / B: median {statistics.median(s):.3f} (range {min(s):.3f}-{max(s):.3f}, {len(s)} pairs)")

@@ -9,7 +9,7 @@
 # Usage: bench/study/method_ratio.sh [--bin PERILUNE] [--preset FILE] [--step S] [--pairs N] [--threads N] [--keep DIR]
 #   --step S   fly the preset's fixed-step method at step_s = S instead of its own (a step scan:
 #              the reference is the same rkf78 copy whatever S is)
-# Prints per pair the core-seconds of each side (sum of /results/wall_seconds) and their ratio,
+# Prints per pair the core-seconds of each side (sum of /results/wall_seconds, rkf78 first) and their ratio,
 # then the median and range of the ratios, and for the last pair the agreement the issue asks
 # for: median relative difference of maintenance_days and the samples with the same status.
 # The surrogate table comes from the cache (PERILUNE_CACHE or the default); a first run builds
@@ -47,30 +47,15 @@ ref="$work/reference-rkf78.toml"
 sed -e 's/^method = .*/method = "rkf78"/' -e '/^step_s = /d' "$fast" > "$ref"
 "$bin" validate "$fast" > /dev/null   # refuses a bad preset before anything runs
 
-core_seconds() {
-  "$py" - "$1" <<'EOF'
-import sys, h5py
-with h5py.File(sys.argv[1], "r") as f:
-    print(f"{float(f['results/wall_seconds'][:].sum()):.3f}")
-EOF
-}
-run() {  # run FILE OUT
-  "$bin" run "$1" --out "$2" --threads "$threads" --progress none --overwrite > "$work/run.log" 2>&1 \
-    || { echo "error: $1 failed:" >&2; tail -5 "$work/run.log" >&2; exit 1; }
-}
+. "$root/bench/study/pairs.sh"
+run_fast() { run_campaign "$bin" "$fast" "$out/fast.h5" "$threads" "$work/run.log"; }
+run_ref() { run_campaign "$bin" "$ref" "$out/rkf78.h5" "$threads" "$work/run.log"; }
+after_pair() { pair_row "$1" "$out/rkf78.h5" "$out/fast.h5"; }
 
 ratios=()
 echo "$name as shipped${step:+ at step_s = $step} against its rkf78 copy, $threads thread(s)"
-printf '%-6s %14s %14s %8s\n' pair "fast core-s" "rkf78 core-s" ratio
-for p in $(seq 1 "$pairs"); do
-  # Alternate which side goes first, so a warm-up or a slow start is not always one side's.
-  if [ $((p % 2)) = 1 ]; then run "$fast" "$out/fast.h5"; run "$ref" "$out/rkf78.h5"
-  else run "$ref" "$out/rkf78.h5"; run "$fast" "$out/fast.h5"; fi
-  cf=$(core_seconds "$out/fast.h5"); cr=$(core_seconds "$out/rkf78.h5")
-  r=$("$py" -c "print(f'{$cr / $cf:.3f}')")
-  ratios+=("$r")
-  printf '%-6s %14s %14s %8s\n' "$p" "$cf" "$cr" "$r"
-done
+printf '%-6s %14s %14s %8s\n' pair "rkf78 core-s" "fast core-s" ratio
+interleaved_pairs "$pairs" run_fast run_ref after_pair
 "$py" - "$out/fast.h5" "$out/rkf78.h5" "${ratios[@]}" <<'EOF'
 import sys, statistics, h5py, numpy as np
 fast, ref, ratios = sys.argv[1], sys.argv[2], [float(x) for x in sys.argv[3:]]
