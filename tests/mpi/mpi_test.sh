@@ -64,7 +64,7 @@ same "$dir/m2.h5" "$dir/t2.h5"
 # 3. SIGINT to mpirun: non-zero status, the file closed with pending samples, --resume under MPI
 #    completes it identically.
 long="$here/interruptible.toml"
-"$bin" run "$long" --out "$dir/t3.h5" --threads 1 --progress none > "$dir/run05.log" 2>&1 || fail "threaded long run"
+"$bin" run "$long" --out "$dir/t3.h5" --threads 2 --progress none > "$dir/run05.log" 2>&1 || fail "threaded long run"
 "${mpi[@]}" "$bin" run "$long" --out "$dir/m3.h5" --threads 1 --progress none > "$dir/m3.log" 2>&1 &
 pid=$!; wait_for_rows "$dir/m3.h5" 4; kill -INT $pid; wait $pid; rc=$?
 [ $rc -ne 0 ] || fail "an interrupted MPI run exited 0"
