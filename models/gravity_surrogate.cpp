@@ -122,12 +122,15 @@ inline void accumulate_rows(const float* base, std::size_t stride, const double*
 #endif
 
 // The kS rows of a level's stencil, kS nodes x 3 floats (96 bytes: two or three cache lines,
-// so the first, a middle and the last float).
+// so the first float, the one a line further and the last; floats are 4-byte aligned, so these
+// three land in every line a row touches).
 inline void prefetch_rows(const float* base, std::size_t stride) {
+  constexpr int kLineFloats = 64 / static_cast<int>(sizeof(float));
+  static_assert(3 * kS <= 2 * kLineFloats, "a row must span at most three lines");
   for (int b = 0; b < kS; ++b) {
     const float* q = base + static_cast<std::size_t>(b) * stride;
     __builtin_prefetch(q);
-    __builtin_prefetch(q + 16);
+    __builtin_prefetch(q + kLineFloats);
     __builtin_prefetch(q + 3 * kS - 1);
   }
 }

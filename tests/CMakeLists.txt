@@ -79,7 +79,7 @@ set_tests_properties(bench_method_ratio_quick PROPERTIES PASS_REGULAR_EXPRESSION
 add_test(NAME bench_build_ab_quick
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/../bench/study/build_ab.sh $<TARGET_FILE:perilune> $<TARGET_FILE:perilune>
           ${CMAKE_CURRENT_SOURCE_DIR}/../campaigns/presets/liu2022-maintained-quick.toml --pairs 2 --threads 1)
-set_tests_properties(bench_build_ab_quick PROPERTIES PASS_REGULAR_EXPRESSION "A / B: median [0-9.]+ .*maintenance_days: identical")
+set_tests_properties(bench_build_ab_quick PROPERTIES PASS_REGULAR_EXPRESSION "A / B: median [0-9.]+ .*results: identical")
 
 # Write failures (disk full in a size-limited tmpfs, ulimit -f, a read-only cache): exit status
 # 4, one message, and --resume gives the uninterrupted file; MPI through the same mpirun.

@@ -3,13 +3,15 @@
 # a neighbour's burst or a warm-up hits one pair, not one build): the A/B measurement for a change
 # that should leave the results alone and move only the time. Prints per pair the core-seconds
 # (sum of /results/wall_seconds) of each build and B's speed-up, then their median and range, and
-# whether the two builds' /results/maintenance_days (or lifetime_days) agree to the bit.
+# whether the two builds' last files agree to the bit (tests/python/results_digest.py: every
+# dataset but the timing columns).
 #
 # Usage: bench/study/build_ab.sh BIN_A BIN_B PRESET [--pairs N] [--threads N]
 #   e.g. cp build/bin/perilune /tmp/perilune.before; (change, rebuild);
 #        bench/study/build_ab.sh /tmp/perilune.before build/bin/perilune campaigns/presets/liu2022-fig14-subset-fast.toml --pairs 4
 # Run it alone on the machine for figures worth quoting.
 set -euo pipefail
+root=$(cd "$(dirname "$0")/../.." && pwd)
 py=/usr/bin/python3
 [ $# -ge 3 ] || { echo "usage: build_ab.sh BIN_A BIN_B PRESET [--pairs N] [--threads N]" >&2; exit 2; }
 a="$1" b="$2" preset="$3"; shift 3
@@ -25,21 +27,21 @@ for x in "$a" "$b"; do [ -x "$x" ] || { echo "error: $x is not an executable" >&
 [ -f "$preset" ] || { echo "error: preset $preset not found" >&2; exit 2; }
 "$b" validate "$preset" > /dev/null
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
-root=$(cd "$(dirname "$0")/../.." && pwd)
 . "$root/bench/study/pairs.sh"
 run_a() { run_campaign "$a" "$preset" "$work/a.h5" "$threads" "$work/run.log"; }
 run_b() { run_campaign "$b" "$preset" "$work/b.h5" "$threads" "$work/run.log"; }
 after_pair() { pair_row "$1" "$work/a.h5" "$work/b.h5"; }
 ratios=()
-printf '%-6s %14s %14s %8s\n' pair "A core-s" "B core-s" "A / B"
+pair_header "A core-s" "B core-s" "A / B"
 interleaved_pairs "$pairs" run_a run_b after_pair
-"$py" - "$work/a.h5" "$work/b.h5" "${ratios[@]}" <<'PY'
-import sys, statistics, h5py, numpy as np
-fa, fb, s = sys.argv[1], sys.argv[2], [float(x) for x in sys.argv[3:]]
+"$py" - "$root/tests/python" "$work/a.h5" "$work/b.h5" "${ratios[@]}" <<'PY'
+import sys, statistics
+sys.path.insert(0, sys.argv[1])
+from results_digest import digest
+fa, fb, s = sys.argv[2], sys.argv[3], [float(x) for x in sys.argv[4:]]
 print(f"A / B: median {statistics.median(s):.3f} (range {min(s):.3f}-{max(s):.3f}, {len(s)} pairs)")
-with h5py.File(fa, "r") as a, h5py.File(fb, "r") as b:
-    col = "maintenance_days" if "maintenance_days" in a["results"] else "lifetime_days"
-    va, vb = a["results"][col][:], b["results"][col][:]
-    same = np.array_equal(va, vb, equal_nan=True)
-    print(f"{col}: {'identical' if same else 'different'} in the two builds' last runs")
+da, db = digest(fa), digest(fb)
+bad = sorted(k for k in set(da) | set(db) if da.get(k) != db.get(k))
+print(f"results: {'identical' if not bad else 'different (' + ', '.join(bad) + ')'} in the two builds' last runs "
+      f"({len(da)} datasets, timing columns left out)")
 PY

@@ -54,7 +54,7 @@ after_pair() { pair_row "$1" "$out/rkf78.h5" "$out/fast.h5"; }
 
 ratios=()
 echo "$name as shipped${step:+ at step_s = $step} against its rkf78 copy, $threads thread(s)"
-printf '%-6s %14s %14s %8s\n' pair "rkf78 core-s" "fast core-s" ratio
+pair_header "rkf78 core-s" "fast core-s" ratio
 interleaved_pairs "$pairs" run_fast run_ref after_pair
 "$py" - "$out/fast.h5" "$out/rkf78.h5" "${ratios[@]}" <<'EOF'
 import sys, statistics, h5py, numpy as np

@@ -23,6 +23,9 @@ interleaved_pairs() {
   done
 }
 
+# pair_header LABEL_1 LABEL_2 RATIO: the header of the rows pair_row prints.
+pair_header() { printf '%-6s %14s %14s %8s\n' pair "$1" "$2" "$3"; }
+
 # pair_row P FILE_1 FILE_2: one table row (the pair's number, each file's core-seconds, their
 # ratio 1 / 2: the second side's speed-up), the ratio also appended to the caller's array `ratios`.
 pair_row() {

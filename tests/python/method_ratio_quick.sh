@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # bench/study/method_ratio.sh on the maintained quick preset (2 days, degree 20) flown with
-# stormer_thrust (15 s, flown at 20 s through --step) against its rkf78 copy: one pair, so the script's table, ratio and
-# agreement lines are exercised in CI (the timings are printed, never checked).
+# stormer_thrust (15 s, flown at 20 s through --step) against its rkf78 copy: one pair, so the
+# script's table, ratio and agreement lines are exercised in CI (the timings are printed, never
+# checked).
 set -euo pipefail
 bin="$1"; root=$(cd "$(dirname "$0")/../.." && pwd)
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
