@@ -59,7 +59,7 @@ class MpiSession {
 // What rank 0 tells the workers before any sample is flown.
 struct MpiCampaignMessage {
   bool go = false;
-  int exit_code = 0;  // when !go: the code rank 0 exits with
+  int exit_code = 0;  // when !go: the code rank 0 exits with (130: this worker was interrupted)
   std::string text, path;
   std::vector<std::vector<std::pair<std::size_t, double>>> overrides;
 };
