@@ -43,6 +43,7 @@
 #include <cmath>
 #include <concepts>
 #include <limits>
+#include <vector>
 
 #include "engine/dense_output.hpp"
 #include "engine/embedded_rk.hpp"
@@ -130,7 +131,12 @@ class SplitStormer {
   static constexpr int N = System::kDim;
   static constexpr int K = System::kSecondOrderDim;
   static constexpr int kHistory = Order + 1;
-  static constexpr double kMaxTurn = 0.2;      // rad between adjacent quadrature nodes
+  // rad between adjacent quadrature nodes. The rule's relative error on a direction turning at
+  // a steady rate is 1.4e-7 (int F) and 3.6e-6 (int s F) at 0.2 rad, 1.1e-6 and 1.8e-5 at 0.3:
+  // with |F| ~ 1e-4 of gravity, micrometres a swing. 0.3 halves the splits of 20 s steps on the
+  // maintained orbits (the liu2022 direction swings by ~0.02 rad/s twice an orbit) and holds the
+  // steered-swing test (tests/split_stormer_test.cpp: 2.1e-9 against 1.8e-9 at 0.2, bound 5e-9).
+  static constexpr double kMaxTurn = 0.3;
   static constexpr double kMaxGrowth = 0.05;   // relative change of |F| between nodes
   static constexpr int kMaxSplitDepth = 6;     // pieces down to 1/64 of a step
   using State = Vec<N>;
@@ -181,7 +187,7 @@ class SplitStormer {
       State yq, a0, a1, f_end;
       predict(theta_try_, theta_a, fs_, theta_try_ == 1.0 ? unit_weights() : Weights(theta_try_), yq, a0, a1);
       sys.switched_derivative(t_n_ + theta_try_ * h_fixed_, yq, f_end);
-      integrate_switched(sys, theta_a, theta_try_, fs_, f_end, 0);
+      integrate_switched(sys, theta_a, theta_try_, fs_, f_end, 0, theta_a == 0.0 && theta_try_ == 1.0 ? 0 : -1);
     }
     const Weights& w = theta_try_ == 1.0 ? unit_weights() : (partial_ = Weights(theta_try_));
     state_at(theta_try_, w, a0_try_, a1_try_, y1);
@@ -305,31 +311,36 @@ class SplitStormer {
   // Adds int F ds and int s F ds over [lo, hi] to a0_try_, a1_try_, F(lo) = f_lo known and
   // F(hi) ~ f_hi predicted (only to see a turn after the last node);
   // pieces are integrated left to right, so the prediction at a node uses the integrals up
-  // to the piece's start and holds F at f_lo across the rest.
-  void integrate_switched(System& sys, double lo, double hi, const State& f_lo, const State& f_hi, int depth) {
+  // to the piece's start and holds F at f_lo across the rest. A piece of a whole step
+  // (piece >= 0: [piece, piece + 1] / 2^depth) takes its nodes' weights from the dyadic table;
+  // a piece of a partial step (piece < 0) builds them.
+  void integrate_switched(System& sys, double lo, double hi, const State& f_lo, const State& f_hi, int depth,
+                          int piece) {
     const double len = hi - lo;
     std::array<State, 3> fq;
     std::array<double, 3> sq;
     State yq, a0, a1;
-    const bool whole = lo == 0.0 && hi == 1.0;  // the usual case: the nodes' weights are fixed
+    const DyadicWeights* table = piece >= 0 ? &dyadic_weights()[dyadic_index(depth, piece)] : nullptr;
     sq[0] = lo;
     fq[0] = f_lo;
     for (int q = 1; q < 3; ++q) {
       sq[q] = lo + len * kNode[q];
-      predict(sq[q], lo, f_lo, whole ? node_weights()[q] : Weights(sq[q]), yq, a0, a1);
+      predict(sq[q], lo, f_lo, table ? table->node[q - 1] : Weights(sq[q]), yq, a0, a1);
       sys.switched_derivative(t_n_ + sq[q] * h_fixed_, yq, fq[q]);
     }
     if (depth < kMaxSplitDepth &&
         (turns(fq[0], fq[1]) || turns(fq[1], fq[2]) || turns(fq[2], f_hi))) {
       const double mid = lo + 0.5 * len;
+      const Weights built = table ? Weights() : Weights(mid);
+      const Weights& w_mid = table ? table->mid : built;
       State f_mid;
-      predict(mid, lo, f_lo, Weights(mid), yq, a0, a1);
+      predict(mid, lo, f_lo, w_mid, yq, a0, a1);
       sys.switched_derivative(t_n_ + mid * h_fixed_, yq, f_mid);
-      integrate_switched(sys, lo, mid, f_lo, f_mid, depth + 1);
+      integrate_switched(sys, lo, mid, f_lo, f_mid, depth + 1, piece >= 0 ? 2 * piece : -1);
       // F at mid again, from the better prediction the left half now allows.
-      predict(mid, mid, f_mid, Weights(mid), yq, a0, a1);
+      predict(mid, mid, f_mid, w_mid, yq, a0, a1);
       sys.switched_derivative(t_n_ + mid * h_fixed_, yq, f_mid);
-      integrate_switched(sys, mid, hi, f_mid, f_hi, depth + 1);
+      integrate_switched(sys, mid, hi, f_mid, f_hi, depth + 1, piece >= 0 ? 2 * piece + 1 : -1);
       return;
     }
     for (int q = 0; q < 3; ++q) {
@@ -359,9 +370,32 @@ class SplitStormer {
     static const Weights w(1.0);
     return w;
   }
-  static const std::array<Weights, 3>& node_weights() {
-    static const std::array<Weights, 3> w{Weights(kNode[0]), Weights(kNode[1]), Weights(kNode[2])};
-    return w;
+  // The weights at the two interior nodes and the midpoint of every piece a whole step can be
+  // split into, [k, k + 1] / 2^d for d <= kMaxSplitDepth: built once (127 pieces, ~0.2 ms)
+  // by the same expressions integrate_switched would evaluate (lo = k 2^-d and len = 2^-d are
+  // exact), so the same bits. A split piece otherwise rebuilt three sets of weights (~0.4 us
+  // each: 12 quadrature points x Order + 1 terms), most of a split's cost; at 20 s steps a
+  // maintained orbit splits about a third of its steps where the liu2022 direction swings
+  // (docs/performance.md).
+  struct DyadicWeights {
+    std::array<Weights, 2> node;  // at lo + len kNode[1], lo + len kNode[2]
+    Weights mid;                  // at lo + len / 2
+  };
+  static constexpr int dyadic_index(int depth, int piece) { return (1 << depth) - 1 + piece; }
+  static const std::vector<DyadicWeights>& dyadic_weights() {
+    static const std::vector<DyadicWeights> table = [] {
+      std::vector<DyadicWeights> t(static_cast<std::size_t>(dyadic_index(kMaxSplitDepth + 1, 0)));
+      for (int d = 0; d <= kMaxSplitDepth; ++d) {
+        for (int k = 0; k < (1 << d); ++k) {
+          const double len = std::ldexp(1.0, -d), lo = k * len;
+          DyadicWeights& w = t[static_cast<std::size_t>(dyadic_index(d, k))];
+          for (int q = 1; q < 3; ++q) w.node[q - 1] = Weights(lo + len * kNode[q]);
+          w.mid = Weights(lo + 0.5 * len);
+        }
+      }
+      return t;
+    }();
+    return table;
   }
 
   EmbeddedRk<Rkf78Tableau, System> rk_;

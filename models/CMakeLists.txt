@@ -6,6 +6,7 @@ add_library(perilune_models
   lunar_orientation.cpp
   ephemeris.cpp
   lunar_environment.cpp
+  environment_interpolant.cpp
   orbital_elements.cpp
   shadow.cpp
   solar_radiation_pressure.cpp

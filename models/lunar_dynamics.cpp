@@ -57,9 +57,16 @@ const OsculatingDetail& LunarDynamics::osculating_equatorial_km(const Vec3& r_ic
 const EnvironmentState& LunarDynamics::environment_at(double t_sec) const {
   if (t_sec != env_memo_.t) {
     env_memo_.t = t_sec;
-    env_memo_.state = env_.at(t_sec);
+    env_memo_.state = env_interp_ ? env_interp_->at(t_sec) : env_.at(t_sec);
   }
   return env_memo_.state;
+}
+
+void LunarDynamics::set_environment_interpolation(bool on) {
+  if (on == env_interp_.has_value()) return;
+  if (on) env_interp_.emplace(env_);
+  else env_interp_.reset();
+  env_memo_.t = std::numeric_limits<double>::quiet_NaN();
 }
 
 double LunarDynamics::lit_fraction(const Vec3& r_km, const Vec3& sun_km) const {

@@ -15,11 +15,13 @@
 // fuel left, light) changes only at events, so within a step the right-hand side is smooth.
 #include <functional>
 #include <limits>
+#include <optional>
 
 #include "engine/ode_types.hpp"
 #include "models/constants.hpp"
 #include "models/orbital_elements.hpp"
 #include "models/gravity_surrogate.hpp"
+#include "models/environment_interpolant.hpp"
 #include "models/lunar_environment.hpp"
 #include "models/shadow.hpp"
 #include "models/spacecraft.hpp"
@@ -105,6 +107,11 @@ class LunarDynamics {
   // direction(). For the fixed-step methods, whose quadrature nodes already do; RKF7(8) keeps
   // direction(), so its trajectories stay bit-identical.
   void set_direction_estimate(bool on) { direction_estimate_ = on; }
+  // Every environment lookup by cubic interpolation between exact lookups 300 s apart
+  // (models/environment_interpolant.hpp: 3e-6 km, 8e-12 rad off the table) instead of the table
+  // at each time. For the maintained fixed-step method ("stormer_thrust"), one force
+  // evaluation a step; RKF7(8), the reference, keeps the table, so it stays bit-identical.
+  void set_environment_interpolation(bool on);
   // Evaluate the field through this surrogate of the same kernel (nullptr: the exact kernel).
   void use_surrogate(const GravitySurrogate* s) { surrogate_ = s; }
   // Or through another implementation of the same field (body-fixed km -> km/s^2): the
@@ -178,6 +185,7 @@ class LunarDynamics {
     double t = std::numeric_limits<double>::quiet_NaN();
     EnvironmentState state;
   } env_memo_;
+  mutable std::optional<EnvironmentInterpolant> env_interp_;
   // The thrust term at (r, m) with the Sun at sun_km in the current mode, km/s^2 and kg/s.
   // estimate: the direction by ThrustDirection::direction_estimate.
   void thrust_term(const Vec3& r_km, const Vec3& v_kms, double mass_kg, const Vec3& sun_km, Vec3& acc,

@@ -1,11 +1,14 @@
 // Time scales, lunar frames and ephemerides against published values and each other.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "engine/time_scales.hpp"
 #include "io/chebyshev_file.hpp"
 #include "models/constants.hpp"
+#include "models/environment_interpolant.hpp"
 #include "models/ephemeris.hpp"
 #include "models/lunar_environment.hpp"
 #include "models/lunar_orientation.hpp"
@@ -122,4 +125,38 @@ TEST(Ephemerides, TabulatedEnvironmentMatchesSources) {
     EXPECT_LT((s.earth_pole - models::earth_pole_of_date(t)).norm(), 1e-10);
     EXPECT_LT(models::rotation_angle_between(s.icrf_to_body, models::icrf_to_body_iau2009(t)), 1e-10);
   }
+}
+
+// The maintained fixed-step method's environment between exact lookups 300 s apart
+// (models/environment_interpolant.hpp) against the lookup itself at times off the grid.
+// Measured: 3.3e-6 km (the Sun; the Earth 7e-8 km) and 7.8e-12 rad, set by the Chebyshev
+// table's own high-order terms, not by the motions (those give 4e-9 km, 1e-14 rad). Bounds:
+// 1e-5 km and 1e-10 rad, a hundredth of and equal to the table's fit to its sources (1e-3 km,
+// 1e-10 rad, TabulatedEnvironmentMatchesSources); a linear interpolation (3e-2 km, 8e-8 rad)
+// or a node one interval off fails them. At a node the lookup's own bits.
+TEST(Ephemerides, EnvironmentInterpolantMatchesLookup) {
+  models::ErfaEphemeris erfa;
+  const double t0 = month(60);
+  const models::LunarEnvironment env(erfa, models::OrientationModel::kIau2009, nullptr, t0, t0 + 5 * 86400.0);
+  models::EnvironmentInterpolant interp(env);
+  double worst_km = 0.0, worst_rad = 0.0, worst_pole = 0.0;
+  // Forward in 17 s steps (the usual path: one node a new interval), then jumps back and far.
+  std::vector<double> times;
+  for (double t = t0 + 3600.0; t < t0 + 2 * 86400.0; t += 17.0) times.push_back(t);
+  for (int k = 0; k < 200; ++k) times.push_back(t0 + 86400.0 * (0.5 + 0.0173 * ((k * 37) % 200)));
+  for (const double t : times) {
+    const models::EnvironmentState a = interp.at(t), b = env.at(t);
+    worst_km = std::max({worst_km, (a.earth_km - b.earth_km).norm(), (a.sun_km - b.sun_km).norm()});
+    worst_rad = std::max(worst_rad, (a.icrf_to_body - b.icrf_to_body).cwiseAbs().maxCoeff());
+    worst_pole = std::max(worst_pole, (a.earth_pole - b.earth_pole).norm());
+  }
+  RecordProperty("worst_km", std::to_string(worst_km));
+  RecordProperty("worst_rad", std::to_string(worst_rad));
+  EXPECT_LT(worst_km, 1e-5);
+  EXPECT_LT(worst_rad, 1e-10);
+  EXPECT_LT(worst_pole, 1e-10);
+  const double node = std::ceil(t0 / models::EnvironmentInterpolant::kSpacing + 10.0) * models::EnvironmentInterpolant::kSpacing;
+  const models::EnvironmentState a = interp.at(node), b = env.at(node);
+  EXPECT_EQ(a.earth_km, b.earth_km);
+  EXPECT_EQ(a.icrf_to_body, b.icrf_to_body);
 }

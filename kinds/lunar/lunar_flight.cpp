@@ -343,6 +343,7 @@ engine::PropagationOutcome<LunarDynamics::kDim> propagate(
     const State& y0, double t_end, std::span<models::LunarDetector* const> detectors,
     std::span<engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>* const> handlers) {
   dyn.set_direction_estimate(method != IntegratorMethod::kRkf78);
+  dyn.set_environment_interpolation(method == IntegratorMethod::kStormerThrust);
   if (method == IntegratorMethod::kStormer) {
     ps.initial_step = fixed_step;
     engine::Propagator<engine::Rkf78Tableau, LunarDynamics, StormerStepper> prop(ps);
@@ -408,9 +409,9 @@ LunarOutcome fly_scenario(const Campaign& c, const LunarModels& m, const LunarIn
   const LunarSettings& L = m.settings();
   SampleRecorder recorder(c, L, dyn, *setup.strategy, t_end, trajectories ? c.trajectory_length() : 0);
   recorder.set_e_bound(s.e_fraction_bound);
-  // "stormer_thrust" steps are ~5x shorter than RKF7(8)'s: fewer samples each, at most
-  // 7.5 s apart (RKF7(8): 6-9 s).
-  if (L.method == IntegratorMethod::kStormerThrust) recorder.set_sub_samples(std::max(1, static_cast<int>(std::ceil(s.step_s / 7.5))));
+  // "stormer_thrust" steps are 3-6x shorter than RKF7(8)'s: fewer samples each, at most
+  // 10 s apart (RKF7(8): 8 per step of 50-90 s, 6-11 s apart). Two a step at 12-20 s.
+  if (L.method == IntegratorMethod::kStormerThrust) recorder.set_sub_samples(std::max(1, static_cast<int>(std::ceil(s.step_s / 10.0))));
   std::optional<LunarCoverageSampler> coverage;
   if (L.coverage.enabled) coverage.emplace(L.coverage, s, dyn);
   std::vector<engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>*> handler_list = {&recorder};
