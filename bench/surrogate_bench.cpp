@@ -168,6 +168,37 @@ int main(int argc, char** argv) {
               exact_walk, sur_walk, exact_walk / sur_walk, exact_scat, sur_scat, exact_scat / sur_scat);
   std::printf("worst error %.3e m/s^2 (goal < 1e-9)\n", worst * 1e3);
 
+  // What an evaluation's cost is made of: the same circular orbit sampled dt apart (the body
+  // turning under it as the Moon does), against each point asked for four times in a row (its
+  // rows in L1 after the first: the arithmetic alone). The difference is the rows' reads; a
+  // fixed-step method's consecutive evaluations are 12-20 s apart, RKF7(8)'s stages a few s.
+  {
+    const double r = 0.5 * (shell_lo + shell_hi), w = std::sqrt(field.mu_km3s2 / (r * r * r));
+    const double spin = 2.0 * M_PI / (27.32 * 86400.0), inc = 75.0 * M_PI / 180.0;
+    const int n = quick ? 2000 : 20000;
+    std::printf("ns per surrogate evaluation along an orbit (i = 75 deg, rotating body), by spacing:");
+    for (const double dt : {1.0, 15.0, 30.0}) {
+      std::vector<Eigen::Vector3d> pts(static_cast<std::size_t>(n));
+      for (int k = 0; k < n; ++k) {
+        const double t = k * dt, u = w * t, th = -spin * t;
+        const Eigen::Vector3d p(r * std::cos(u), r * std::sin(u) * std::cos(inc), r * std::sin(u) * std::sin(inc));
+        pts[static_cast<std::size_t>(k)] = Eigen::Vector3d(std::cos(th) * p.x() - std::sin(th) * p.y(),
+                                                           std::sin(th) * p.x() + std::cos(th) * p.y(), p.z());
+      }
+      Eigen::Vector3d sink = Eigen::Vector3d::Zero();
+      double t0 = cpu_seconds();
+      for (const auto& p : pts) sink += sur.acceleration(p, ws);
+      const double once = (cpu_seconds() - t0) / n * 1e9;
+      t0 = cpu_seconds();
+      for (const auto& p : pts)
+        for (int rep = 0; rep < 4; ++rep) sink += sur.acceleration(p * (1.0 + 1e-12 * rep), ws);
+      const double warm = (cpu_seconds() - t0) / (4.0 * n) * 1e9;
+      if (sink.norm() < 0) std::printf("impossible\n");
+      std::printf(" %.0f s: %.0f (%.0f warm)", dt, once, warm);
+    }
+    std::printf("\n");
+  }
+
   // One day of an uncontrolled orbit in the middle of the shell (Earth + J2, Sun), exact and
   // through the surrogate, RKF7(8) at 1e-12 so integration error stays far below the metre.
   const double a_mid = 0.5 * (shell_lo + shell_hi);

@@ -1,7 +1,8 @@
 #pragma once
 // The environment (Earth, Sun, Earth's pole, the Moon's orientation) between exact lookups of
-// LunarEnvironment on a fixed time grid, for the fixed-step methods, whose single force
-// evaluation a step made the table lookup ~8 % of a step.
+// LunarEnvironment on a fixed time grid, for the maintained fixed-step method (stormer_thrust:
+// LunarDynamics::set_environment_interpolation), whose single force evaluation a step made the
+// table lookup ~8 % of a step. RKF7(8), the reference, keeps the table at every stage.
 //
 // Formula: on t in [t_k, t_k+1), t_k = k kSpacing (TDB seconds since J2000), u = (t - t_k) /
 // kSpacing, cubic Lagrange through the exact states at t_k-1 .. t_k+2 of every component

@@ -81,6 +81,21 @@ add_test(NAME bench_build_ab_quick
           ${CMAKE_CURRENT_SOURCE_DIR}/../campaigns/presets/liu2022-maintained-quick.toml --pairs 2 --threads 1)
 set_tests_properties(bench_build_ab_quick PROPERTIES PASS_REGULAR_EXPRESSION "A / B: median [0-9.]+ .*results: identical")
 
+# bench/study/cell_runs.sh on one cell of a quick map (degree 8, 3 days): a row per integrator
+# setting (the reference and the fixed-step method), so the cell extraction, the [integrator]
+# replacement and the table are exercised in CI; a key the preset lacks is one error.
+add_test(NAME bench_cell_runs_quick
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/../bench/study/cell_runs.sh --bin $<TARGET_FILE:perilune>
+          ${CMAKE_CURRENT_SOURCE_DIR}/../campaigns/presets/liu2022-fig13-14-lifetime-maps-quick.toml i_deg=60.0 --
+          "method = \"rkf78\"; tolerance = 1e-10" "method = \"stormer_thrust\"; step_s = 15.0")
+set_tests_properties(bench_cell_runs_quick PROPERTIES PASS_REGULAR_EXPRESSION
+  "method = .rkf78.; tolerance = 1e-10 +max_duration +3.0000 .*method = .stormer_thrust.; step_s = 15.0 +max_duration +3.0000")
+add_test(NAME bench_cell_runs_bad_key
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/../bench/study/cell_runs.sh --bin $<TARGET_FILE:perilune>
+          ${CMAKE_CURRENT_SOURCE_DIR}/../campaigns/presets/liu2022-fig13-14-lifetime-maps-quick.toml no_such_key=1 -- "method = \"rkf78\"")
+set_tests_properties(bench_cell_runs_bad_key PROPERTIES PASS_REGULAR_EXPRESSION
+  "error: .*quick.toml has no line 'no_such_key = [.][.][.]' to override")
+
 # Write failures (disk full in a size-limited tmpfs, ulimit -f, a read-only cache): exit status
 # 4, one message, and --resume gives the uninterrupted file; MPI through the same mpirun.
 add_test(NAME write_failures COMMAND ${CMAKE_COMMAND} -E env MPIEXEC=${MPIEXEC_EXECUTABLE}

@@ -14,12 +14,8 @@ bin="$root/build/bin/perilune"
 if [ "${1:-}" = "--bin" ]; then bin="$2"; shift 2; fi
 preset="${1:?usage: cell_profile.sh [--bin PERILUNE] PRESET [KEY=VALUE ...]}"; shift
 dir=$(mktemp -d); trap 'rm -rf "$dir"' EXIT
-sed -n '/^\[grid\]/q;p' "$preset" > "$dir/cell.toml"
-for kv in "$@"; do
-  key="${kv%%=*}"; value="${kv#*=}"
-  grep -q "^$key = " "$dir/cell.toml" || { echo "error: $preset has no line '$key = ...' to override" >&2; exit 2; }
-  sed -i "0,/^$key = .*/s//$key = $value/" "$dir/cell.toml"
-done
+source "$root/bench/profile/cell_toml.sh"
+cell_toml "$preset" "$dir/cell.toml" "$@" || exit 2
 # The run's own output kept whole, so that a failing run shows its error instead of a profile.
 perf record -D "${PERF_DELAY_MS:-4000}" -F "${PERF_FREQ:-499}" -o "$dir/perf.data" "$bin" run "$dir/cell.toml" --out "$dir/cell.h5" \
   --threads 1 --progress none > "$dir/run.log" 2>&1 || { cat "$dir/run.log" >&2; exit 1; }
