@@ -133,9 +133,10 @@ class SplitStormer {
   static constexpr int kHistory = Order + 1;
   // rad between adjacent quadrature nodes. The rule's relative error on a direction turning at
   // a steady rate is 1.4e-7 (int F) and 3.6e-6 (int s F) at 0.2 rad, 1.1e-6 and 1.8e-5 at 0.3:
-  // with |F| ~ 1e-4 of gravity, micrometres a swing. 0.3 halves the splits of 20 s steps on the
-  // maintained orbits (the liu2022 direction swings by ~0.02 rad/s twice an orbit) and holds the
-  // steered-swing test (tests/split_stormer_test.cpp: 2.1e-9 against 1.8e-9 at 0.2, bound 5e-9).
+  // with |F| ~ 1e-4 of gravity, micrometres a swing. 0.3 halves the splits on the maintained
+  // orbits (where the liu2022 direction swings, it turns by more than 0.2 rad between nodes 5-10 s
+  // apart) and holds the steered-swing test (tests/split_stormer_test.cpp: 2.1e-9 against 1.8e-9
+  // at 0.2, bound 5e-9).
   static constexpr double kMaxTurn = 0.3;
   static constexpr double kMaxGrowth = 0.05;   // relative change of |F| between nodes
   static constexpr int kMaxSplitDepth = 6;     // pieces down to 1/64 of a step
@@ -375,8 +376,7 @@ class SplitStormer {
   // by the same expressions integrate_switched would evaluate (lo = k 2^-d and len = 2^-d are
   // exact), so the same bits. A split piece otherwise rebuilt three sets of weights (~0.4 us
   // each: 12 quadrature points x Order + 1 terms), most of a split's cost; at 20 s steps a
-  // maintained orbit splits about a third of its steps where the liu2022 direction swings
-  // (docs/performance.md).
+  // maintained orbit splits about one thrusting step in five (docs/performance.md).
   struct DyadicWeights {
     std::array<Weights, 2> node;  // at lo + len kNode[1], lo + len kNode[2]
     Weights mid;                  // at lo + len / 2
