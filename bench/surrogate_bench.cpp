@@ -137,19 +137,28 @@ int main(int argc, char** argv) {
     worst = std::max(worst, band_err[b]);
   }
 
+  // A circular orbit in the middle of the shell, inclined inc (rad), sampled dt apart in the
+  // body frame, which turns under it at spin rad/s (the Moon's rotation, or 0).
+  const auto orbit_walk = [&](double dt, int n, double inc, double spin) {
+    const double r = 0.5 * (shell_lo + shell_hi), w = std::sqrt(field.mu_km3s2 / (r * r * r));
+    std::vector<Eigen::Vector3d> pts(static_cast<std::size_t>(n));
+    for (int k = 0; k < n; ++k) {
+      const double t = k * dt, u = w * t, th = -spin * t;
+      const Eigen::Vector3d p(r * std::cos(u), r * std::sin(u) * std::cos(inc), r * std::sin(u) * std::sin(inc));
+      pts[static_cast<std::size_t>(k)] = Eigen::Vector3d(std::cos(th) * p.x() - std::sin(th) * p.y(),
+                                                         std::sin(th) * p.x() + std::cos(th) * p.y(), p.z());
+    }
+    return pts;
+  };
+
   // Timing: the same points through both, in this run.
-  std::vector<Eigen::Vector3d> walk, scattered;
+  const std::vector<Eigen::Vector3d> walk = orbit_walk(10.0, 4000, 0.25 * M_PI, 0.0);
+  std::vector<Eigen::Vector3d> scattered;
   {
     std::mt19937_64 rng(5);
     std::normal_distribution<double> n(0.0, 1.0);
     std::uniform_real_distribution<double> u(shell_lo, shell_hi);
-    const double r = 0.5 * (shell_lo + shell_hi);
-    const double w = std::sqrt(field.mu_km3s2 / (r * r * r));  // circular orbit, 10 s steps
-    const Eigen::Vector3d e1(1, 0, 0), e2 = Eigen::Vector3d(0, 1, 1).normalized();
-    for (int k = 0; k < 4000; ++k) {
-      walk.push_back(r * (std::cos(w * 10.0 * k) * e1 + std::sin(w * 10.0 * k) * e2));
-      scattered.push_back(Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized() * u(rng));
-    }
+    for (int k = 0; k < 4000; ++k) scattered.push_back(Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized() * u(rng));
   }
   auto ws = exact.make_workspace();
   auto time_it = [&](const std::vector<Eigen::Vector3d>& pts, bool use_sur) {
@@ -173,18 +182,10 @@ int main(int argc, char** argv) {
   // rows in L1 after the first: the arithmetic alone). The difference is the rows' reads; a
   // fixed-step method's consecutive evaluations are 12-20 s apart, RKF7(8)'s stages a few s.
   {
-    const double r = 0.5 * (shell_lo + shell_hi), w = std::sqrt(field.mu_km3s2 / (r * r * r));
-    const double spin = 2.0 * M_PI / (27.32 * 86400.0), inc = 75.0 * M_PI / 180.0;
     const int n = quick ? 2000 : 20000;
     std::printf("ns per surrogate evaluation along an orbit (i = 75 deg, rotating body), by spacing:");
     for (const double dt : {1.0, 15.0, 30.0}) {
-      std::vector<Eigen::Vector3d> pts(static_cast<std::size_t>(n));
-      for (int k = 0; k < n; ++k) {
-        const double t = k * dt, u = w * t, th = -spin * t;
-        const Eigen::Vector3d p(r * std::cos(u), r * std::sin(u) * std::cos(inc), r * std::sin(u) * std::sin(inc));
-        pts[static_cast<std::size_t>(k)] = Eigen::Vector3d(std::cos(th) * p.x() - std::sin(th) * p.y(),
-                                                           std::sin(th) * p.x() + std::cos(th) * p.y(), p.z());
-      }
+      const std::vector<Eigen::Vector3d> pts = orbit_walk(dt, n, 75.0 * M_PI / 180.0, 2.0 * M_PI / (27.32 * 86400.0));
       Eigen::Vector3d sink = Eigen::Vector3d::Zero();
       double t0 = cpu_seconds();
       for (const auto& p : pts) sink += sur.acceleration(p, ws);

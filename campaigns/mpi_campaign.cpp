@@ -80,7 +80,6 @@ MpiSession::~MpiSession() { MPI_Finalize(); }
 void mpi_announce_campaign(const Campaign& c, int size) {
   io::ByteWriter p;
   p.put(std::int32_t{1});
-  p.put(std::int32_t{0});
   p.put_string(c.text);
   p.put_string(c.path.string());
   p.put(static_cast<std::uint64_t>(c.overrides.size()));
@@ -94,10 +93,9 @@ void mpi_announce_campaign(const Campaign& c, int size) {
   for (int w = 1; w < size; ++w) send_bytes(p.data(), w, kCampaign);
 }
 
-void mpi_announce_failure(int exit_code, int size) {
+void mpi_announce_refusal(int size) {
   io::ByteWriter p;
   p.put(std::int32_t{0});
-  p.put(static_cast<std::int32_t>(exit_code));
   for (int w = 1; w < size; ++w) send_bytes(p.data(), w, kCampaign);
 }
 
@@ -111,8 +109,7 @@ MpiCampaignMessage mpi_receive_campaign(const std::atomic<bool>* cancel) {
   const std::vector<char> b = receive_bytes(st);
   io::ByteReader u(b);
   m.go = u.get<std::int32_t>() != 0;
-  m.exit_code = u.get<std::int32_t>();
-  if (!m.go) return m;
+  if (!m.go) return m;  // refused: exit_code 0
   m.text = u.get_string();
   m.path = u.get_string();
   m.overrides.resize(u.get<std::uint64_t>());

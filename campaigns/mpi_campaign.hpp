@@ -59,13 +59,16 @@ class MpiSession {
 // What rank 0 tells the workers before any sample is flown.
 struct MpiCampaignMessage {
   bool go = false;
-  int exit_code = 0;  // when !go: the code rank 0 exits with (130: this worker was interrupted)
+  // When !go, this worker's status: 0 when rank 0 refused the run (rank 0 reports it and sets the
+  // job's status: a worker's non-zero exit would make mpirun abort rank 0 before its message is
+  // out), 130 when the worker was interrupted while waiting.
+  int exit_code = 0;
   std::string text, path;
   std::vector<std::vector<std::pair<std::size_t, double>>> overrides;
 };
-// Rank 0: start the workers on c (as prepared), or stop them with exit_code.
+// Rank 0: start the workers on c (as prepared), or release them from a run it refused.
 void mpi_announce_campaign(const Campaign& c, int size);
-void mpi_announce_failure(int exit_code, int size);
+void mpi_announce_refusal(int size);
 // Ranks > 0: wait for rank 0's announcement (polling; a cancel returns !go with code 130).
 MpiCampaignMessage mpi_receive_campaign(const std::atomic<bool>* cancel);
 

@@ -23,14 +23,13 @@ namespace {
 #ifdef PERILUNE_MPI
 // Rank 0: unless the dispatcher announced the campaign (it does when run_campaign starts it),
 // the workers are told to leave (a campaign error, an existing output file, a held lock, ...),
-// so that no worker waits forever. They leave with status 0 (run_mpi_worker): rank 0's error
-// and status are the job's, and a worker's non-zero exit would make mpirun kill rank 0 before
-// it prints the error (this guard runs while the exception unwinds; seen in CI).
+// so that no worker waits forever. They leave with status 0 (MpiCampaignMessage::exit_code):
+// this guard runs while the exception unwinds, before rank 0 prints the error (seen in CI).
 class MpiStartGuard {
  public:
   explicit MpiStartGuard(const MpiSession* s) : s_(s) {}
   ~MpiStartGuard() {
-    if (s_ && s_->size() > 1 && !(d_ && d_->announced())) mpi_announce_failure(2, s_->size());
+    if (s_ && s_->size() > 1 && !(d_ && d_->announced())) mpi_announce_refusal(s_->size());
   }
   MpiStartGuard(const MpiStartGuard&) = delete;
   MpiStartGuard& operator=(const MpiStartGuard&) = delete;
@@ -128,9 +127,7 @@ int validate_campaign(const fs::path& campaign, const KindRegistry& kinds, const
 int run_mpi_worker(const io::DataPath& data, int threads, const std::atomic<bool>* cancel, const KindRegistry& kinds) {
 #ifdef PERILUNE_MPI
   const MpiCampaignMessage msg = mpi_receive_campaign(cancel);
-  // Refused by rank 0 (it prints the one error and exits non-zero): leave quietly with 0, so
-  // that mpirun does not abort rank 0 before its message is out. Interrupted: 130.
-  if (!msg.go) return msg.exit_code == 130 ? 130 : 0;
+  if (!msg.go) return msg.exit_code;  // refused by rank 0 (0) or interrupted (130)
   Campaign c = parse_campaign(msg.text, msg.path, kinds);
   c.overrides = msg.overrides;  // what rank 0's prepare (tuning, frozen seeding) decided
   const auto models = c.kind->build_models(c, data, true);

@@ -37,11 +37,10 @@ interleaved_pairs "$pairs" run_a run_b after_pair
 "$py" - "$root/tests/python" "$work/a.h5" "$work/b.h5" "${ratios[@]}" <<'PY'
 import sys, statistics
 sys.path.insert(0, sys.argv[1])
-from results_digest import digest
+from results_digest import differing
 fa, fb, s = sys.argv[2], sys.argv[3], [float(x) for x in sys.argv[4:]]
 print(f"A / B: median {statistics.median(s):.3f} (range {min(s):.3f}-{max(s):.3f}, {len(s)} pairs)")
-da, db = digest(fa), digest(fb)
-bad = sorted(k for k in set(da) | set(db) if da.get(k) != db.get(k))
+bad, n = differing(fa, fb)
 print(f"results: {'identical' if not bad else 'different (' + ', '.join(bad) + ')'} in the two builds' last runs "
-      f"({len(da)} datasets, timing columns left out)")
+      f"({n} datasets, timing columns left out)")
 PY

@@ -39,7 +39,8 @@ for setting in "$@"; do
   "$py" - "$dir/run.h5" "$setting" <<'PY'
 import sys, h5py
 f = h5py.File(sys.argv[1], "r"); r = f["results"]
-status = {0: "pending", 1: "impact", 2: "max_duration", 3: "failed"}.get(int(r["status"][0]), str(int(r["status"][0])))
+names = {v: k for k, v in h5py.check_enum_dtype(r["status"].dtype).items()}  # the file's own enum
+status = names.get(int(r["status"][0]), str(int(r["status"][0])))
 burns = int(r["burn_count"][0]) if "burn_count" in r else -1
 print(f'{sys.argv[2]:<64} {status:<13} {r["maintenance_days"][0]:16.4f} {r["lifetime_days"][0]:14.4f} {burns:10d} {r["wall_seconds"][0]:8.3f}')
 PY

@@ -21,10 +21,9 @@ fail() {
 same() {  # same FILE_A FILE_B: every dataset's digest equal
   "$py" -c "
 import sys; sys.path.insert(0, '$root/tests/python')
-from results_digest import digest
-a, b = digest('$1'), digest('$2')
-bad = sorted(k for k in set(a) | set(b) if a.get(k) != b.get(k))
-print('$(basename "$1")', len(a), 'datasets', 'identical' if not bad else 'DIFFERENT: ' + ', '.join(bad))
+from results_digest import differing
+bad, n = differing('$1', '$2')
+print('$(basename "$1")', n, 'datasets', 'identical' if not bad else 'DIFFERENT: ' + ', '.join(bad))
 sys.exit(1 if bad else 0)" || fail "$1 differs from $2"
 }
 wait_for_rows() {  # wait_for_rows FILE N: until N samples are final in the live file (SWMR read), 60 s at most

@@ -48,6 +48,13 @@ def digest(path, attributes=False):
     return out
 
 
+def differing(path_a, path_b):
+    """The datasets (and digested attributes) whose digests differ between two files, sorted;
+    empty when the two agree bit for bit. Also the size of the first file's digest."""
+    a, b = digest(path_a), digest(path_b)
+    return sorted(k for k in set(a) | set(b) if a.get(k) != b.get(k)), len(a)
+
+
 if __name__ == "__main__":
     args = sys.argv[1:]
     with_attributes = "--attributes" in args
