@@ -40,9 +40,10 @@ class MpiStartGuard {
   const MpiDispatcher* d_ = nullptr;
 };
 
-// One line on the coordinator's work (for docs/performance.md's measurements), composed first
-// and written at once: mpirun forwards stdout and stderr on their own, so stdout could land
-// inside the line otherwise (seen in CI).
+// One line on the coordinator's work (for docs/performance.md's measurements). It goes on the
+// summary's stream, after the wall time: mpirun forwards stdout and stderr through separate pipes
+// and interleaves them at its chunk boundaries, so a line on stderr landed inside stdout's
+// "wall time" line in CI ("wall ti" + this line + "me: ...").
 void print_dispatcher_stats(const MpiDispatcher& d, const RunSummary& s, int size, std::ostream& out) {
   const double n = s.n_run > 0 ? static_cast<double>(s.n_run) : 1.0;
   std::ostringstream line;
@@ -92,15 +93,16 @@ int run_pipeline(PipelineOptions o, std::ostream& out, std::ostream& log) {
 #endif
   const RunSummary s = run_campaign(c, *models, opt, log);
 #ifdef PERILUNE_MPI
-  if (dispatcher) {
-    dispatcher->stop();
-    print_dispatcher_stats(*dispatcher, s, o.mpi->size(), log);
-  }
+  if (dispatcher) dispatcher->stop();
 #endif
   out << "\n";
   print_summary(opt.out, c, out, 20);
   out << "\nwall time: " << std::fixed << std::setprecision(2) << s.wall_seconds + setup << " s (" << setup << " s set-up) on "
-      << s.threads << " thread(s), " << s.writer_seconds << " s of it writing\nresults: " << fs::absolute(opt.out).string() << "\n";
+      << s.threads << " thread(s), " << s.writer_seconds << " s of it writing\n";
+#ifdef PERILUNE_MPI
+  if (dispatcher) print_dispatcher_stats(*dispatcher, s, o.mpi->size(), out);
+#endif
+  out << "results: " << fs::absolute(opt.out).string() << "\n";
   if (s.interrupted) {
     log << "interrupted: " << s.n_pending << " sample(s) left pending; continue with --resume\n";
     return 130;

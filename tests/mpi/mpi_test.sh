@@ -15,7 +15,7 @@ mpi=("${MPIEXEC:-mpirun}" --oversubscribe -n 3)
 # On any failure every log of the runs so far is printed (each run writes one: $dir/<step>.log).
 fail() {
   echo "FAIL: $*"
-  for f in "$dir"/*.log; do [ -f "$f" ] && { echo "----- $(basename "$f")"; cat "$f"; }; done
+  for f in "$dir"/*.log "$dir"/*.err; do [ -f "$f" ] && { echo "----- $(basename "$f")"; cat "$f"; }; done
   exit 1
 }
 same() {  # same FILE_A FILE_B: every dataset's digest equal
@@ -41,10 +41,10 @@ count_status() {  # count_status FILE STATUS
 # 1. Equality with the threaded run: a maintained preset (liu2022 law, trajectories, histograms).
 preset="$root/campaigns/presets/liu2022-fig13-14-lifetime-maps-quick.toml"
 "$bin" run "$preset" --out "$dir/t1.h5" --threads 1 --progress none > "$dir/run01.log" 2>&1 || fail "threaded run"
-"${mpi[@]}" "$bin" run "$preset" --out "$dir/m1.h5" --threads 1 --progress none > "$dir/m1.log" 2>&1 || fail "mpirun run"
-# The coordinator's line, whole (it is written in one piece: mpirun forwards stdout and stderr
-# separately, and a line written piecewise once had stdout's newline inside it).
-grep -q "^mpi: 2 worker rank(s); coordinator received" "$dir/m1.log" || fail "no coordinator line in m1.log: the run did not go through MPI"
+"${mpi[@]}" "$bin" run "$preset" --out "$dir/m1.h5" --threads 1 --progress none > "$dir/m1.log" 2> "$dir/m1.err" || fail "mpirun run (stderr in m1.err)"
+# The coordinator's line, whole and on stdout after the wall time (mpirun forwards stdout and
+# stderr through separate pipes; on stderr the line once landed inside stdout's wall-time line).
+grep -A1 "^wall time: " "$dir/m1.log" | grep -q "^mpi: 2 worker rank(s); coordinator received" || fail "no coordinator line in m1.log: the run did not go through MPI"
 same "$dir/m1.h5" "$dir/t1.h5"
 
 # 1b. A refined grid: the dispatcher serves one run per refinement level; same file as threads.
