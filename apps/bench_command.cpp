@@ -287,7 +287,7 @@ void bench_propagation(bool quick, const io::DataPath& data, std::ostream& out, 
 }
 
 // Core-seconds per maintained simulated day, one cell (20 mN, a = 1788 km, i = 0) flown with
-// RKF7(8) at 1e-10 and with stormer_thrust at 15 s, interleaved (each repeat times both, so
+// RKF7(8) at 1e-10 and with stormer_thrust as the 50 km fast presets fly it (20 s, order 6), interleaved (each repeat times both, so
 // a neighbour's burst hits one ratio, not one side); exact kernel at the bench's degree.
 void bench_maintained(bool quick, const io::DataPath& data, std::ostream& out, nlohmann::json& j) {
   const int mdeg = quick ? 20 : 165, mrep = quick ? 3 : 5;
@@ -297,7 +297,7 @@ void bench_maintained(bool quick, const io::DataPath& data, std::ostream& out, n
     double per_day[2] = {0.0, 0.0};
     for (int k = 0; k < 2; ++k) {
       const std::string integ = k == 0 ? "[integrator]\nmethod = \"rkf78\"\ntolerance = 1e-10\n"
-                                       : "[integrator]\nmethod = \"stormer_thrust\"\nstep_s = 15.0\n";
+                                       : "[integrator]\nmethod = \"stormer_thrust\"\nstep_s = 20.0\norder = 6\n";
       const lunar::LunarCampaign c = lunar::parse_lunar_campaign(campaign_text(mdays, mdeg, "liu2022", 1) + integ, "bench.toml");
       const lunar::LunarModels m(c, data);
       const double c0 = cpu_seconds();
@@ -310,7 +310,7 @@ void bench_maintained(bool quick, const io::DataPath& data, std::ostream& out, n
   }
   const Spread maint_st = spread_of(per_day_st), maint_rk = spread_of(per_day_rk), maint_speedup = spread_of(speedups);
   out << "\nmaintained propagation, 20 mN, degree " << mdeg << ", " << mdays << " day(s), core-seconds per simulated day:\n"
-      << std::setprecision(4) << "  stormer_thrust (15 s): " << maint_st.median << " (" << maint_st.min << "-" << maint_st.max
+      << std::setprecision(4) << "  stormer_thrust (20 s, order 6): " << maint_st.median << " (" << maint_st.min << "-" << maint_st.max
       << ")\n  rkf78 (1e-10): " << maint_rk.median << " (" << maint_rk.min << "-" << maint_rk.max
       << ")\n  speed-up: " << spread_text(maint_speedup) << "\n" << std::setprecision(2);
 

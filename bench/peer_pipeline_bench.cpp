@@ -51,7 +51,7 @@ struct Outcome {
 Outcome fly_perilune(const campaigns::Campaign& c, const lunar::LunarModels& m) {
   lunar::ScenarioSetup s(c, m, lunar::lunar_inputs(c.base));
   const double t0 = cpu_seconds();
-  const auto out = lunar::propagate(m.settings().method, s.settings, s.fixed_step, s.dyn, s.y0, s.t_end, s.detectors, {});
+  const auto out = lunar::propagate(m.settings().method, m.settings().stormer_order, s.settings, s.fixed_step, s.dyn, s.y0, s.t_end, s.detectors, {});
   return {cpu_seconds() - t0, out.stats.n_evals, out.y, s.log.engine_on_switches + s.log.engine_off_switches};
 }
 

@@ -179,19 +179,16 @@ class SplitStormer {
     theta_try_ = std::abs(theta_b - 1.0) <= 1e-9 ? 1.0 : theta_b;
     a0_try_ = a0_;
     a1_try_ = a1_;
+    const Weights& w = theta_try_ == 1.0 ? unit_weights() : (partial_ = Weights(theta_try_));
     if (switched_active(sys)) {
       if (!fs_known_) {
         sys.switched_derivative(t, y, fs_);
         fs_known_ = true;
       }
-      // F at the end, from the prediction: a swing after the last node must be seen too.
-      State yq, a0, a1, f_end;
-      predict(theta_try_, theta_a, fs_, theta_try_ == 1.0 ? unit_weights() : Weights(theta_try_), yq, a0, a1);
-      sys.switched_derivative(t_n_ + theta_try_ * h_fixed_, yq, f_end);
-      integrate_switched(sys, theta_a, theta_try_, fs_, f_end, 0, theta_a == 0.0 && theta_try_ == 1.0 ? 0 : -1);
+      integrate_step(sys, theta_a, theta_try_, w, y1);
+    } else {
+      state_at(theta_try_, w, a0_try_, a1_try_, y1);
     }
-    const Weights& w = theta_try_ == 1.0 ? unit_weights() : (partial_ = Weights(theta_try_));
-    state_at(theta_try_, w, a0_try_, a1_try_, y1);
     y_try1_ = y1;
     return y1.allFinite() ? 0.0 : std::numeric_limits<double>::infinity();
   }
@@ -309,26 +306,75 @@ class SplitStormer {
     }
   }
 
-  // Adds int F ds and int s F ds over [lo, hi] to a0_try_, a1_try_, F(lo) = f_lo known and
-  // F(hi) ~ f_hi predicted (only to see a turn after the last node);
-  // pieces are integrated left to right, so the prediction at a node uses the integrals up
-  // to the piece's start and holds F at f_lo across the rest. A piece of a whole step
-  // (piece >= 0: [piece, piece + 1] / 2^depth) takes its nodes' weights from the dyadic table;
-  // a piece of a partial step (piece < 0) builds them.
-  void integrate_switched(System& sys, double lo, double hi, const State& f_lo, const State& f_hi, int depth,
-                          int piece) {
+  // The switched part of the step [lo, hi] (from fs_) and the state y1 at hi (weights w_hi).
+  // The unsplit rule first: F at its end, needed for the turn check after the last node, is
+  // then taken at the step's end state itself, which the propagator's derivative there reuses
+  // (the system keeps it), so a step without a split costs two evaluations of F besides that
+  // one. A turn anywhere: the integrals start again, split (the end's F, from the unsplit end or
+  // a prediction, only decides further splits).
+  void integrate_step(System& sys, double lo, double hi, const Weights& w_hi, State& y1) {
+    const int piece = lo == 0.0 && hi == 1.0 ? 0 : -1;
+    const State a0_lo = a0_try_, a1_lo = a1_try_;
+    Nodes n;
+    nodes(sys, lo, hi, fs_, 0, piece, n);
+    State f_hi;
+    if (!turns(n.f[0], n.f[1]) && !turns(n.f[1], n.f[2])) {
+      accumulate(lo, hi, n);
+      state_at(hi, w_hi, a0_try_, a1_try_, y1);
+      sys.switched_derivative(t_n_ + hi * h_fixed_, y1, f_hi);
+      if (!turns(n.f[2], f_hi)) return;
+      a0_try_ = a0_lo;
+      a1_try_ = a1_lo;
+    } else {
+      State yq, a0, a1;
+      predict(hi, lo, fs_, w_hi, yq, a0, a1);
+      sys.switched_derivative(t_n_ + hi * h_fixed_, yq, f_hi);
+    }
+    integrate_switched(sys, lo, hi, fs_, f_hi, 0, piece, &n);
+    state_at(hi, w_hi, a0_try_, a1_try_, y1);
+  }
+
+  // F at a piece's interior nodes, predicted from the integrals up to its start with F held at
+  // f_lo (the start's) across the rest.
+  struct Nodes {
+    std::array<State, 3> f;
+    std::array<double, 3> s;
+  };
+  void nodes(System& sys, double lo, double hi, const State& f_lo, int depth, int piece, Nodes& n) const {
     const double len = hi - lo;
-    std::array<State, 3> fq;
-    std::array<double, 3> sq;
     State yq, a0, a1;
     const DyadicWeights* table = piece >= 0 ? &dyadic_weights()[dyadic_index(depth, piece)] : nullptr;
-    sq[0] = lo;
-    fq[0] = f_lo;
+    n.s[0] = lo;
+    n.f[0] = f_lo;
     for (int q = 1; q < 3; ++q) {
-      sq[q] = lo + len * kNode[q];
-      predict(sq[q], lo, f_lo, table ? table->node[q - 1] : Weights(sq[q]), yq, a0, a1);
-      sys.switched_derivative(t_n_ + sq[q] * h_fixed_, yq, fq[q]);
+      n.s[q] = lo + len * kNode[q];
+      predict(n.s[q], lo, f_lo, table ? table->node[q - 1] : Weights(n.s[q]), yq, a0, a1);
+      sys.switched_derivative(t_n_ + n.s[q] * h_fixed_, yq, n.f[q]);
     }
+  }
+  void accumulate(double lo, double hi, const Nodes& n) {
+    const double len = hi - lo;
+    for (int q = 0; q < 3; ++q) {
+      a0_try_.noalias() += (len * kNodeWeight[q]) * n.f[q];
+      a1_try_.noalias() += (len * kNodeWeight[q] * n.s[q]) * n.f[q];
+    }
+  }
+
+  // Adds int F ds and int s F ds over [lo, hi] to a0_try_, a1_try_, F(lo) = f_lo known and
+  // F(hi) ~ f_hi predicted (only to see a turn after the last node); `known`: the nodes, when
+  // integrate_step has them already. Pieces are integrated left to right, so the prediction at
+  // a node uses the integrals up to the piece's start and holds F at f_lo across the rest. A
+  // piece of a whole step (piece >= 0: [piece, piece + 1] / 2^depth) takes its nodes' weights
+  // from the dyadic table; a piece of a partial step (piece < 0) builds them.
+  void integrate_switched(System& sys, double lo, double hi, const State& f_lo, const State& f_hi, int depth,
+                          int piece, const Nodes* known = nullptr) {
+    const double len = hi - lo;
+    Nodes computed;
+    if (!known) nodes(sys, lo, hi, f_lo, depth, piece, computed);
+    const Nodes& n = known ? *known : computed;
+    const std::array<State, 3>& fq = n.f;
+    State yq, a0, a1;
+    const DyadicWeights* table = piece >= 0 ? &dyadic_weights()[dyadic_index(depth, piece)] : nullptr;
     if (depth < kMaxSplitDepth &&
         (turns(fq[0], fq[1]) || turns(fq[1], fq[2]) || turns(fq[2], f_hi))) {
       const double mid = lo + 0.5 * len;
@@ -344,10 +390,7 @@ class SplitStormer {
       integrate_switched(sys, mid, hi, f_mid, f_hi, depth + 1, piece >= 0 ? 2 * piece + 1 : -1);
       return;
     }
-    for (int q = 0; q < 3; ++q) {
-      a0_try_.noalias() += (len * kNodeWeight[q]) * fq[q];
-      a1_try_.noalias() += (len * kNodeWeight[q] * sq[q]) * fq[q];
-    }
+    accumulate(lo, hi, n);
   }
 
   // The state at theta predicted from a0_try_, a1_try_ (integrated up to lo) with F held at

@@ -32,7 +32,11 @@ Eigen::Vector3d Liu2022Law::gradient_unw(const OsculatingDetail& osc, double cos
 }
 
 Eigen::Vector3d Liu2022Law::direction_from_state(const Eigen::Vector3d& r, const Eigen::Vector3d& v, double mu) const {
-  const ShapeWithVectors sv = cartesian_to_shape_with_vectors(r, v, mu);
+  return direction_from_shape(cartesian_to_shape_with_vectors(r, v, mu), r, v);
+}
+
+Eigen::Vector3d Liu2022Law::direction_from_shape(const ShapeWithVectors& sv, const Eigen::Vector3d& r,
+                                                 const Eigen::Vector3d& v) const {
   const OsculatingDetail& shape = sv.shape;
   const double rn = shape.radius, e = shape.el.e;
   const Eigen::Vector3d& h = sv.h;

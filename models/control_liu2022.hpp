@@ -55,6 +55,8 @@ struct Liu2022Law {
   // the bit: the quadrature nodes of engine/split_stormer.hpp use it, the force evaluations
   // (and so RKF7(8)'s reference trajectories) keep direction().
   Eigen::Vector3d direction_from_state(const Eigen::Vector3d& r, const Eigen::Vector3d& v, double mu) const;
+  // The same from the shape of (r, v) already converted (cartesian_to_shape_with_vectors).
+  Eigen::Vector3d direction_from_shape(const ShapeWithVectors& sv, const Eigen::Vector3d& r, const Eigen::Vector3d& v) const;
 
   // The study's angle form: yaw alpha and pitch beta with
   // T = |T| (cos a cos b e_U + sin a cos b e_N + sin b e_W).

@@ -39,7 +39,8 @@ Vec3 Liu2022Strategy::direction(const Vec3& r, const Vec3& v) const {
 
 Vec3 Liu2022Strategy::direction_estimate(const Vec3& r, const Vec3& v) const {
   const Mat3& eq = d_->equator_to_icrf();
-  return eq * law_.direction_from_state(eq.transpose() * r, eq.transpose() * v, d_->mu());
+  // The shape through the dynamics' memo: at a step's end the switching function reads it too.
+  return eq * law_.direction_from_shape(d_->shape_equatorial_km(r, v), eq.transpose() * r, eq.transpose() * v);
 }
 
 }  // namespace perilune::models

@@ -41,7 +41,18 @@ OsculatingDetail LunarDynamics::osculating_equatorial(const State& y) const {
 OsculatingDetail LunarDynamics::osculating_shape_equatorial(const State& y) const {
   const Vec3 r = position_km(y), v = velocity_kms(y);
   if (r == osc_memo_.r && v == osc_memo_.v) return osc_memo_.osc;
-  return cartesian_to_shape(eq_to_icrf_.transpose() * r, eq_to_icrf_.transpose() * v, gravity_.mu());
+  return shape_equatorial_km(r, v).shape;  // cartesian_to_shape's bits
+}
+
+const ShapeWithVectors& LunarDynamics::shape_equatorial_km(const Vec3& r_icrf, const Vec3& v_icrf) const {
+  if (r_icrf != shape_memo_.r || v_icrf != shape_memo_.v) {
+    shape_memo_.r = r_icrf;
+    shape_memo_.v = v_icrf;
+    const Vec3 r = eq_to_icrf_.transpose() * r_icrf, v = eq_to_icrf_.transpose() * v_icrf;
+    shape_memo_.sv = direction_estimate_ ? cartesian_to_shape_with_vectors_estimate(r, v, gravity_.mu())
+                                         : cartesian_to_shape_with_vectors(r, v, gravity_.mu());
+  }
+  return shape_memo_.sv;
 }
 
 const OsculatingDetail& LunarDynamics::osculating_equatorial_km(const Vec3& r_icrf, const Vec3& v_icrf) const {
@@ -106,16 +117,28 @@ void LunarDynamics::derivative(double t, const State& y, State& dy) {
 
   double mdot = 0.0;
   Vec3 thrust_acc = Vec3::Zero();
-  thrust_term(r, velocity_kms(y), mass_kg(y), env.sun_km, thrust_acc, mdot, direction_estimate_);
+  if (memo_.holds(t, y, mode_) && memo_.estimate == direction_estimate_) {  // switched_derivative's, same bits
+    thrust_acc = memo_.acc_kms2;
+    mdot = memo_.mdot_kgs;
+  } else {
+    thrust_term(r, velocity_kms(y), mass_kg(y), env.sun_km, thrust_acc, mdot, direction_estimate_);
+    remember_thrust(t, y, direction_estimate_, thrust_acc, mdot);
+  }
   acc += thrust_acc;
   dy.segment<3>(0) = y.segment<3>(3);
   dy.segment<3>(3) = acc / units_.accel_kms2();
-  dy[6] = mdot * units_.time_s / units_.mass_kg;
+  dy[6] = memo_.mdot;
+}
+
+void LunarDynamics::remember_thrust(double t, const State& y, bool estimate, const Vec3& acc_kms2, double mdot_kgs) {
   memo_.t = t;
   memo_.y = y;
   memo_.mode = mode_;
-  memo_.acc = thrust_acc / units_.accel_kms2();
-  memo_.mdot = dy[6];
+  memo_.estimate = estimate;
+  memo_.acc_kms2 = acc_kms2;
+  memo_.mdot_kgs = mdot_kgs;
+  memo_.acc = acc_kms2 / units_.accel_kms2();
+  memo_.mdot = mdot_kgs * units_.time_s / units_.mass_kg;
 }
 
 void LunarDynamics::thrust_term(const Vec3& r, const Vec3& v, double m, const Vec3& sun_km, Vec3& acc,
@@ -131,9 +154,7 @@ void LunarDynamics::thrust_term(const Vec3& r, const Vec3& v, double m, const Ve
 
 void LunarDynamics::switched_derivative(double t, const State& y, State& fs) {
   fs.setZero();
-  const DynamicsMode& mm = memo_.mode;
-  if (t == memo_.t && y == memo_.y && mm.engine_commanded == mode_.engine_commanded &&
-      mm.fuel_left == mode_.fuel_left && mm.light == mode_.light) {
+  if (memo_.holds(t, y, mode_)) {  // either route: a direction at a predicted state suffices
     fs.segment<3>(3) = memo_.acc;
     fs[6] = memo_.mdot;
     return;
@@ -145,8 +166,9 @@ void LunarDynamics::switched_derivative(double t, const State& y, State& fs) {
   Vec3 acc = Vec3::Zero();
   double mdot = 0.0;
   thrust_term(r, velocity_kms(y), mass_kg(y), sun, acc, mdot, /*estimate=*/true);
-  fs.segment<3>(3) = acc / units_.accel_kms2();
-  fs[6] = mdot * units_.time_s / units_.mass_kg;
+  remember_thrust(t, y, true, acc, mdot);
+  fs.segment<3>(3) = memo_.acc;
+  fs[6] = memo_.mdot;
 }
 
 }  // namespace perilune::models

@@ -106,7 +106,11 @@ class LunarDynamics {
   // liu2022 the state route, equal to the angle route to 1e-12 and ~4x cheaper) instead of
   // direction(). For the fixed-step methods, whose quadrature nodes already do; RKF7(8) keeps
   // direction(), so its trajectories stay bit-identical.
-  void set_direction_estimate(bool on) { direction_estimate_ = on; }
+  // The shapes (osculating_shape_equatorial, shape_equatorial_km) then take the estimate route too.
+  void set_direction_estimate(bool on) {
+    direction_estimate_ = on;
+    shape_memo_.r = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+  }
   // Every environment lookup by cubic interpolation between exact lookups 300 s apart
   // (models/environment_interpolant.hpp: 3e-6 km, 8e-12 rad off the table) instead of the table
   // at each time. For the maintained fixed-step method ("stormer_thrust"), one force
@@ -138,10 +142,16 @@ class LunarDynamics {
   // conversion is kept: the law's direction, its switching function and the recorder ask
   // for the same step-end state in turn.
   OsculatingDetail osculating_equatorial(const State& y) const;
-  // a, e, i (and radius, mean motion) alone, equal to the bit to osculating_equatorial's.
+  // a, e, i (and radius, mean motion) alone, equal to the bit to osculating_equatorial's (under
+  // set_direction_estimate: by the estimate route, within 2 ulp).
   OsculatingDetail osculating_shape_equatorial(const State& y) const;
   // The same from an ICRF position (km) and velocity (km/s).
   const OsculatingDetail& osculating_equatorial_km(const Vec3& r_icrf_km, const Vec3& v_icrf_kms) const;
+  // The shape with h and the eccentricity vector (cartesian_to_shape_with_vectors, equator of
+  // epoch) from an ICRF position (km) and velocity (km/s); the last one is kept: at a step's end
+  // the thrust direction (direction_estimate) and the switching function read the same state.
+  // Under set_direction_estimate by cartesian_to_shape_with_vectors_estimate.
+  const ShapeWithVectors& shape_equatorial_km(const Vec3& r_icrf_km, const Vec3& v_icrf_kms) const;
   // Physical position (km) and velocity (km/s), ICRF.
   Vec3 position_km(const State& y) const { return y.segment<3>(0) * units_.length_km; }
   Vec3 velocity_kms(const State& y) const { return y.segment<3>(3) * units_.velocity_kms(); }
@@ -169,18 +179,33 @@ class LunarDynamics {
   Mat3 eq_to_icrf_;
   NormalizedUnits units_;
   DynamicsMode mode_;
-  // The last derivative() call's thrust term, normalized (acceleration, mass rate), and where.
+  // The last thrust term computed (by derivative() or switched_derivative()), where, and how:
+  // normalized (acceleration, mass rate) and physical (km/s^2, kg/s). Each call reuses the
+  // other's at the same (t, y, mode): the fixed-step method asks for F at a step's end before
+  // the propagator evaluates the derivative there.
   struct ThrustMemo {
     double t = 0.0;
     State y = State::Constant(std::numeric_limits<double>::quiet_NaN());
     DynamicsMode mode;
+    bool estimate = false;  // the direction by direction_estimate
     Vec3 acc = Vec3::Zero();
     double mdot = 0.0;
+    Vec3 acc_kms2 = Vec3::Zero();
+    double mdot_kgs = 0.0;
+    bool holds(double t_, const State& y_, const DynamicsMode& m) const {
+      return t_ == t && y_ == y && m.engine_commanded == mode.engine_commanded && m.fuel_left == mode.fuel_left &&
+             m.light == mode.light;
+    }
   } memo_;
+  void remember_thrust(double t, const State& y, bool estimate, const Vec3& acc_kms2, double mdot_kgs);
   mutable struct {
     Vec3 r = Vec3::Constant(std::numeric_limits<double>::quiet_NaN()), v;
     OsculatingDetail osc;
   } osc_memo_;
+  mutable struct {
+    Vec3 r = Vec3::Constant(std::numeric_limits<double>::quiet_NaN()), v;
+    ShapeWithVectors sv;
+  } shape_memo_;
   mutable struct {
     double t = std::numeric_limits<double>::quiet_NaN();
     EnvironmentState state;

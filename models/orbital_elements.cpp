@@ -47,24 +47,29 @@ struct Shape {
   Vec3 h, hhat, evec;
 };
 
+// kEstimate: the inclination from h itself by sqrt (the estimate route), hhat left unset.
+template <bool kEstimate = false>
 Shape shape_of(const Vec3& r, const Vec3& v, double mu) {
   Shape s;
   s.rn = r.norm();
   s.v2 = v.squaredNorm();
   s.h = r.cross(v);
   s.hn = s.h.norm();
-  s.hhat = s.h / s.hn;
   s.evec = ((s.v2 - mu / s.rn) * r - r.dot(v) * v) / mu;
   s.e = s.evec.norm();
   s.a = 1.0 / (2.0 / s.rn - s.v2 / mu);
-  s.i = std::atan2(std::hypot(s.hhat.x(), s.hhat.y()), s.hhat.z());
+  if constexpr (kEstimate) {
+    s.i = std::atan2(std::sqrt(s.h.x() * s.h.x() + s.h.y() * s.h.y()), s.h.z());
+  } else {
+    s.hhat = s.h / s.hn;
+    s.i = std::atan2(std::hypot(s.hhat.x(), s.hhat.y()), s.hhat.z());
+  }
   return s;
 }
 
-}  // namespace
-
-ShapeWithVectors cartesian_to_shape_with_vectors(const Vec3& r, const Vec3& v, double mu) {
-  const Shape s = shape_of(r, v, mu);
+template <bool kEstimate>
+ShapeWithVectors shape_with_vectors(const Vec3& r, const Vec3& v, double mu) {
+  const Shape s = shape_of<kEstimate>(r, v, mu);
   ShapeWithVectors out;
   OsculatingDetail& d = out.shape;
   d.el.a = s.a;
@@ -75,6 +80,16 @@ ShapeWithVectors cartesian_to_shape_with_vectors(const Vec3& r, const Vec3& v, d
   out.h = s.h;
   out.evec = s.evec;
   return out;
+}
+
+}  // namespace
+
+ShapeWithVectors cartesian_to_shape_with_vectors(const Vec3& r, const Vec3& v, double mu) {
+  return shape_with_vectors<false>(r, v, mu);
+}
+
+ShapeWithVectors cartesian_to_shape_with_vectors_estimate(const Vec3& r, const Vec3& v, double mu) {
+  return shape_with_vectors<true>(r, v, mu);
 }
 
 OsculatingDetail cartesian_to_shape(const Vec3& r, const Vec3& v, double mu) {

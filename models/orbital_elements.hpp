@@ -45,6 +45,11 @@ struct ShapeWithVectors {
   Vec3 h, evec;  // angular momentum r x v, eccentricity vector
 };
 ShapeWithVectors cartesian_to_shape_with_vectors(const Vec3& r, const Vec3& v, double mu);
+// The same by a cheaper route that may differ in the last bits: i = atan2(sqrt(h_x^2 + h_y^2), h_z)
+// on h itself (no hypot, no unit vector; h ~ 1e4 km^2/s cannot overflow), within 2 ulp of the
+// above (tests/orbital_elements_test.cpp). For the fixed-step methods' estimates
+// (LunarDynamics::set_direction_estimate); RKF7(8) keeps the route above.
+ShapeWithVectors cartesian_to_shape_with_vectors_estimate(const Vec3& r, const Vec3& v, double mu);
 inline KeplerElements cartesian_to_kepler(const Vec3& r, const Vec3& v, double mu) {
   return cartesian_to_osculating(r, v, mu).el;
 }

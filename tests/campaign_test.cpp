@@ -57,6 +57,19 @@ TEST(Campaign, UnknownKeysAndImpossibleValuesNameFileLineKey) {
             std::string::npos);
 }
 
+// [integrator] order: the orders stormer_thrust is built for, named in the error; recorded as
+// the file attribute integrator_order (the default 6 included).
+TEST(Campaign, StormerThrustOrderIsOneOfTheBuiltOnes) {
+  const std::string e = error_of("[integrator]\nmethod = \"stormer_thrust\"\norder = 7\n");
+  EXPECT_NE(e.find("bad.toml:3"), std::string::npos) << e;
+  EXPECT_NE(e.find("integrator.order"), std::string::npos) << e;
+  EXPECT_NE(e.find("6, 8 or 10"), std::string::npos) << e;
+  EXPECT_NE(error_of("[integrator]\norder = 6.5\n").find("integrator.order"), std::string::npos);
+  const auto c8 = perilune::lunar::parse_lunar_campaign("[integrator]\nmethod = \"stormer_thrust\"\norder = 8\n", "o8.toml");
+  EXPECT_EQ(c8.settings().stormer_order, 8);
+  EXPECT_EQ(perilune::lunar::parse_lunar_campaign("[integrator]\nmethod = \"stormer_thrust\"\n", "o.toml").settings().stormer_order, 6);
+}
+
 TEST(Campaign, DegreeAboveTheModelIsRejectedWithKey) {
   const auto c = perilune::lunar::parse_lunar_campaign("[gravity]\nmodel = \"LP165P\"\ndegree = 200\n", "deg.toml");
   try {

@@ -1,6 +1,8 @@
 // The Liu 2022 control law, hysteresis switching, shadow events and thrust physics.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <random>
 
 #include "kinds/registry.hpp"
@@ -76,6 +78,34 @@ TEST(Liu2022Law, DirectionFromStateEqualsDirectionThroughTheAngles) {
     models::kepler_to_cartesian(el, kMu, r, v);
     const auto osc = models::cartesian_to_osculating(r, v, kMu);
     EXPECT_LT((law.direction_from_state(r, v, kMu) - law.direction(osc, r, v)).norm(), 1e-12) << el.e << " " << el.i;
+  }
+}
+
+// The shape's estimate route (sqrt on h instead of hypot on its unit vector) gives the same a,
+// e, h and eccentricity vector to the bit and the inclination within 2 ulp of pi, on random
+// maintained orbits and at i = 0, polar and retrograde. A route that lost the orientation of h
+// (e.g. acos(h_z / |h|) near i = 0) fails the equatorial case by orders of magnitude.
+TEST(OrbitalElements, ShapeEstimateRouteMatchesTheExactOne) {
+  std::mt19937_64 rng(7);
+  auto check = [](const Vec3& r, const Vec3& v) {
+    const auto a = models::cartesian_to_shape_with_vectors(r, v, kMu);
+    const auto b = models::cartesian_to_shape_with_vectors_estimate(r, v, kMu);
+    EXPECT_EQ(a.shape.el.a, b.shape.el.a);
+    EXPECT_EQ(a.shape.el.e, b.shape.el.e);
+    EXPECT_EQ(a.shape.radius, b.shape.radius);
+    EXPECT_EQ(a.h, b.h);
+    EXPECT_EQ(a.evec, b.evec);
+    EXPECT_LE(std::abs(a.shape.el.i - b.shape.el.i), 2 * std::numeric_limits<double>::epsilon() * M_PI) << a.shape.el.i;
+  };
+  for (int k = 0; k < 2000; ++k) {
+    Vec3 r, v;
+    random_state(rng, r, v);
+    check(r, v);
+  }
+  for (const double i : {0.0, 1e-9, 0.05, 1.5707963, M_PI / 2, 2.8, M_PI - 1e-9}) {
+    Vec3 r, v;
+    models::kepler_to_cartesian(models::KeplerElements{1788.0, 0.002, i, 1.0, 0.5, 2.0}, kMu, r, v);
+    check(r, v);
   }
 }
 

@@ -52,7 +52,7 @@ AveragedElements averaged_elements(const campaigns::Campaign& c, const LunarMode
   const double T = setup.dyn.units().time_s;
   ElementAverager avg(setup.dyn, 60.0 / T);
   engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>* handlers[] = {&avg};
-  const auto out = propagate(m.settings().method, setup.settings, setup.fixed_step, setup.dyn, setup.y0, setup.t_end,
+  const auto out = propagate(m.settings().method, m.settings().stormer_order, setup.settings, setup.fixed_step, setup.dyn, setup.y0, setup.t_end,
                              setup.detectors, handlers);
   if (out.status != engine::PropagationStatus::kReachedEnd) {
     const double nan = std::numeric_limits<double>::quiet_NaN();

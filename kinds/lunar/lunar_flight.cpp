@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <memory>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "engine/propagator.hpp"
@@ -338,8 +340,19 @@ std::unique_ptr<models::MaintenanceStrategy> make_strategy(const Campaign& c, co
   return std::make_unique<models::NoMaintenance>();
 }
 
+namespace {
+template <int Order>
+engine::PropagationOutcome<LunarDynamics::kDim> propagate_split_stormer(
+    const engine::PropagatorSettings& ps, LunarDynamics& dyn, const State& y0, double t_end,
+    std::span<models::LunarDetector* const> detectors,
+    std::span<engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>* const> handlers) {
+  engine::Propagator<engine::Rkf78Tableau, LunarDynamics, SplitStormerStepper<Order>> prop(ps);
+  return prop.run(dyn, 0.0, y0, t_end, detectors, handlers);
+}
+}  // namespace
+
 engine::PropagationOutcome<LunarDynamics::kDim> propagate(
-    IntegratorMethod method, engine::PropagatorSettings ps, double fixed_step, LunarDynamics& dyn,
+    IntegratorMethod method, int order, engine::PropagatorSettings ps, double fixed_step, LunarDynamics& dyn,
     const State& y0, double t_end, std::span<models::LunarDetector* const> detectors,
     std::span<engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>* const> handlers) {
   dyn.set_direction_estimate(method != IntegratorMethod::kRkf78);
@@ -351,8 +364,10 @@ engine::PropagationOutcome<LunarDynamics::kDim> propagate(
   }
   if (method == IntegratorMethod::kStormerThrust) {
     ps.initial_step = fixed_step;
-    engine::Propagator<engine::Rkf78Tableau, LunarDynamics, SplitStormerStepper> prop(ps);
-    return prop.run(dyn, 0.0, y0, t_end, detectors, handlers);
+    if (order == 6) return propagate_split_stormer<6>(ps, dyn, y0, t_end, detectors, handlers);
+    if (order == 8) return propagate_split_stormer<8>(ps, dyn, y0, t_end, detectors, handlers);
+    if (order == 10) return propagate_split_stormer<10>(ps, dyn, y0, t_end, detectors, handlers);
+    throw std::invalid_argument("stormer_thrust: order " + std::to_string(order) + " is not built (6, 8 or 10)");
   }
   engine::Propagator<engine::Rkf78Tableau, LunarDynamics> prop(ps);
   return prop.run(dyn, 0.0, y0, t_end, detectors, handlers);
@@ -420,7 +435,7 @@ LunarOutcome fly_scenario(const Campaign& c, const LunarModels& m, const LunarIn
 
   engine::PropagatorSettings ps = setup.settings;
   ps.cancel = cancel;
-  const auto out = propagate(L.method, ps, setup.fixed_step, dyn, y0, t_end, detectors, handlers);
+  const auto out = propagate(L.method, L.stormer_order, ps, setup.fixed_step, dyn, y0, t_end, detectors, handlers);
 
   const double days = T / 86400.0;
   r.n_steps = out.stats.n_steps;

@@ -108,16 +108,21 @@ std::unique_ptr<models::MaintenanceStrategy> make_strategy(const campaigns::Camp
 // mode had the fewest evaluations for 1 m after a day in bench/integrator_bench.
 using StormerStepper = engine::StormerCowell<models::LunarDynamics, 10, false>;
 
-// [integrator] method = "stormer_thrust": the same explicit order-10 formulas on gravity and
-// third bodies, the thrust by quadrature along each step, so thrust arcs are flown at the
-// fixed step too and thrust switches and shadow crossings keep the history
-// (engine/split_stormer.hpp); only impulsive burns restart it.
-using SplitStormerStepper = engine::SplitStormer<models::LunarDynamics, 10>;
+// [integrator] method = "stormer_thrust": explicit Stormer / Adams formulas of the order
+// `[integrator] order` (6, 8 or 10; kStormerThrustOrders) on gravity and third bodies, the
+// thrust by quadrature along each step, so thrust arcs are flown at the fixed step too and
+// thrust switches and shadow crossings keep the history (engine/split_stormer.hpp); only
+// impulsive burns restart it. Order 6 is the default: at 15-20 s steps the field's high degrees
+// vary within a few steps, and a lower-order extrapolation amplifies what it cannot resolve
+// less (docs/validation.md, "The order of stormer_thrust").
+template <int Order>
+using SplitStormerStepper = engine::SplitStormer<models::LunarDynamics, Order>;
 
-// Flies y0 from t = 0 to t_end with the method (rkf78, stormer or stormer_thrust; fixed_step in
-// normalized time for the multistep ones). Events are located and re-stepped exactly by either.
+// Flies y0 from t = 0 to t_end with the method (rkf78, stormer or stormer_thrust of order
+// `order`; fixed_step in normalized time for the multistep ones). Events are located and
+// re-stepped exactly by either.
 engine::PropagationOutcome<models::LunarDynamics::kDim> propagate(
-    IntegratorMethod method, engine::PropagatorSettings ps, double fixed_step, models::LunarDynamics& dyn,
+    IntegratorMethod method, int order, engine::PropagatorSettings ps, double fixed_step, models::LunarDynamics& dyn,
     const models::LunarDynamics::State& y0, double t_end, std::span<models::LunarDetector* const> detectors,
     std::span<engine::StepHandler<models::LunarDynamics::kDim, models::LunarDynamics::kSecondOrderDim>* const> handlers);
 

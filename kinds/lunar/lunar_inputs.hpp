@@ -89,6 +89,8 @@ enum class IntegratorMethod { kRkf78, kStormer, kStormerThrust };
 enum class ElementsFrame { kMoonEquatorEpoch, kIcrf, kMoonEquatorJ2000, kMoonFixedEpoch };
 extern const campaigns::Choices<ControlLaw> kControlLaws;
 extern const campaigns::Choices<IntegratorMethod> kIntegratorMethods;
+// The orders "stormer_thrust" is built for (kinds/lunar/lunar_flight.hpp).
+inline constexpr int kStormerThrustOrders[] = {6, 8, 10};
 extern const campaigns::Choices<ElementsFrame> kElementsFrames;
 extern const campaigns::Choices<engine::ErrorNorm> kErrorNorms;
 extern const campaigns::Choices<models::ShadowModel> kShadowModels;
@@ -115,6 +117,9 @@ struct LunarSettings {
   std::string ephemeris = "erfa";
   std::string orientation = "iau2009";
   IntegratorMethod method = IntegratorMethod::kRkf78;
+  // [integrator] order of "stormer_thrust": the backward differences of its explicit Stormer /
+  // Adams formulas (kStormerThrustOrders; ignored by the other methods, like step_s).
+  int stormer_order = 6;
   engine::ErrorNorm error_control = engine::ErrorNorm::kMixed;  // "mixed" or "relative_state"
   ControlLaw law = ControlLaw::kNone;
   bool weights_given = false;

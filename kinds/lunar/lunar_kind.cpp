@@ -101,8 +101,13 @@ void parse_perturbations_section(const toml::table& tb, CampaignParser& p, Lunar
 // [integrator]: method, tolerances and steps.
 void parse_integrator_section(const toml::table& tb, CampaignParser& p, LunarSettings& c, Scenario& s) {
   p.check_keys(tb, "integrator", {"method", "tolerance", "max_steps", "step_s", "error_control", "absolute_tolerance",
-                                  "initial_step_s", "max_step_s"});
+                                  "initial_step_s", "max_step_s", "order"});
   if (auto* n = tb.get("method")) c.method = p.choice(*n, "integrator.method", kIntegratorMethods);
+  if (auto* n = tb.get("order")) {
+    c.stormer_order = static_cast<int>(p.integer(*n, "integrator.order", 6, 10));
+    if (std::find(std::begin(kStormerThrustOrders), std::end(kStormerThrustOrders), c.stormer_order) == std::end(kStormerThrustOrders))
+      p.fail(n->source(), "integrator.order", "must be 6, 8 or 10 (the orders \"stormer_thrust\" is built for)");
+  }
   if (auto* n = tb.get("error_control")) c.error_control = p.choice(*n, "integrator.error_control", kErrorNorms);
   p.read_numerics(tb, "integrator", {"tolerance", "max_steps", "step_s", "absolute_tolerance", "initial_step_s", "max_step_s"}, s);
 }

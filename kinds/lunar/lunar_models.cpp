@@ -173,6 +173,7 @@ LunarModels::LunarModels(const Campaign& c, const LunarSettings& settings, const
                   {"ephemeris", L.ephemeris},
                   {"orientation", L.orientation},
                   {"control_law", campaigns::choice_name(L.law, kControlLaws)},
+                  {"integrator_method", campaigns::choice_name(L.method, kIntegratorMethods)},
                   {"integrator_error_control", campaigns::choice_name(L.error_control, kErrorNorms)},
                   {"srp", L.srp ? "cannonball, conical shadow of the Moon and the Earth, geometric Sun, L = 3.839e26 W" : "off"},
                   {"solid_tide", L.solid_tide ? "degree 2, Earth and Sun, elastic, full tide (permanent part not removed)" : "off"}};
@@ -183,6 +184,7 @@ LunarModels::LunarModels(const Campaign& c, const LunarSettings& settings, const
   number_attrs = {{"gravity_degree", base.degree},
                   {"gravity_order", base.order},
                   {"epoch_tai_minus_utc_s", engine::scale_offsets_at_utc(L.epoch_utc).tai_minus_utc_s}};
+  if (L.method == IntegratorMethod::kStormerThrust) number_attrs["integrator_order"] = L.stormer_order;  // the default included
 }
 
 const models::GravitySurrogate* LunarModels::surrogate(int degree, int order) const {
