@@ -425,8 +425,11 @@ LunarOutcome fly_scenario(const Campaign& c, const LunarModels& m, const LunarIn
   SampleRecorder recorder(c, L, dyn, *setup.strategy, t_end, trajectories ? c.trajectory_length() : 0);
   recorder.set_e_bound(s.e_fraction_bound);
   // "stormer_thrust" steps are 3-6x shorter than RKF7(8)'s: fewer samples each, at most
-  // 10 s apart (RKF7(8): 8 per step of 50-90 s, 6-11 s apart). Two a step at 12-20 s.
-  if (L.method == IntegratorMethod::kStormerThrust) recorder.set_sub_samples(std::max(1, static_cast<int>(std::ceil(s.step_s / 10.0))));
+  // 20 s apart (RKF7(8): 8 per step of 50-90 s, 6-11 s apart): one a step at 12-20 s. Against
+  // two a step the Fig. 14 subset's fractions move by at most 7e-5 (out of band), 1e-5 (e below
+  // the bound), 1.2e-4 (altitude bins) and its minimum altitudes by 0.4 m, the trajectories
+  // unchanged, for 4 % of the time (docs/performance.md).
+  if (L.method == IntegratorMethod::kStormerThrust) recorder.set_sub_samples(std::max(1, static_cast<int>(std::ceil(s.step_s / 20.0))));
   std::optional<LunarCoverageSampler> coverage;
   if (L.coverage.enabled) coverage.emplace(L.coverage, s, dyn);
   std::vector<engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>*> handler_list = {&recorder};
