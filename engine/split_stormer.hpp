@@ -29,7 +29,10 @@
 // Runge-Kutta-Fehlberg 7(8) start-up steps of the fixed size, as at the start.
 //
 // Accuracy: the S part's truncation error is that of the explicit order-Order method at the
-// fixed step (bench/integrator_bench); the F part's quadrature error is below 1e-7 of |F| h
+// fixed step (bench/integrator_bench), while the step resolves S's fastest content; where it
+// does so only coarsely (the lunar field's top degrees, a ~40 s scale, at 15-20 s steps) a
+// lower order is the more accurate, the extrapolation amplifying what it cannot resolve by
+// its Lebesgue constant, ~2^Order (docs/validation.md, "The order of stormer_thrust"); the F part's quadrature error is below 1e-7 of |F| h
 // per step on smooth arcs (degree-4 rule, F turning ~5e-3 rad per node spacing); the
 // predicted states at the nodes carry the S extrapolation's error and hold F constant over
 // the partial step, which moves F by ~1e-9 of itself (it depends on osculating elements).
@@ -247,7 +250,8 @@ class SplitStormer {
  private:
   enum class Mode { kStartup, kMultistep };
   // 3-point Gauss-Radau on [0, 1] with the left end a node (exact to degree 4): F there is
-  // the previous step's end value, so a step costs two evaluations of F.
+  // the previous step's end value, so a step costs two evaluations of F at the interior nodes
+  // and one at its end (integrate_step), which the force evaluation there reuses.
   static constexpr double kNode[3] = {0.0, (6.0 - 2.449489742783178) / 10.0, (6.0 + 2.449489742783178) / 10.0};
   static constexpr double kNodeWeight[3] = {1.0 / 9.0, (16.0 + 2.449489742783178) / 36.0, (16.0 - 2.449489742783178) / 36.0};
 

@@ -1,11 +1,14 @@
 // The split multistep method (engine/split_stormer.hpp): its generalized weights against
 // Stormer's and Adams' and against exact polynomial motion, a thrusted Kepler orbit whose
 // engine is switched many times (against RKF7(8) at 1e-13, with no restart at the switches),
-// a steering law that swings within a fraction of a step, an impulsive burn, and a maintained
-// campaign flown with [integrator] method = "stormer_thrust" against RKF7(8).
+// a steering law that swings within a fraction of a step, an impulsive burn, an oscillator
+// forced on the step's own scale (orders 6 and 10), and a maintained campaign flown with
+// [integrator] method = "stormer_thrust" against RKF7(8).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "campaigns/campaign.hpp"
 #include "engine/propagator.hpp"
@@ -91,6 +94,47 @@ State circular_inclined() {
   return y;
 }
 
+// x'' = -x + eps ramp(t) cos(w t), no switched part: a smooth motion plus forcing that varies on
+// the step's own scale (the lunar field's top degrees against a 15-20 s step). The ramp (0 until
+// t = 1, sin^2 up to 1 at t = 3) keeps the start-up's RKF7(8) steps on the unforced motion, so
+// they take the fixed step and the multistep formulas fly the forcing.
+struct ForcedOscillator {
+  static constexpr int kDim = 2;
+  static constexpr int kSecondOrderDim = 1;
+  double eps = 0.0, w = 0.0;
+  void switched_derivative(double, const Vec<2>&, Vec<2>& fs) const { fs.setZero(); }
+  bool switched_active() const { return false; }
+  void derivative(double t, const Vec<2>& y, Vec<2>& dy) const {
+    const double u = std::clamp((t - 1.0) / 2.0, 0.0, 1.0), ramp = std::pow(std::sin(0.5 * M_PI * u), 2);
+    dy[0] = y[1];
+    dy[1] = -y[0] + eps * ramp * std::cos(w * t);
+  }
+};
+
+// |x(t_end)| error of the order-Order split method at step h against RKF7(8) with steps of
+// 1/20 of the forcing's period; the evaluations show that the fixed step flew it (one a step
+// after the start-up).
+template <int Order>
+double forced_error(double eps, double w, double h, double t_end) {
+  ForcedOscillator sys;
+  sys.eps = eps;
+  sys.w = w;
+  Vec<2> y0;
+  y0 << 1.0, 0.0;
+  engine::PropagatorSettings fine;
+  fine.tolerance = 1e-15;
+  fine.initial_step = fine.max_step = w > 0.0 ? 0.1 * M_PI / w : 1e-3;
+  engine::Propagator<engine::Rkf78Tableau, ForcedOscillator> ref(fine);
+  const double x_ref = ref.run(sys, 0.0, y0, t_end, {}, {}).y[0];
+  engine::PropagatorSettings ps;
+  ps.tolerance = 1e-13;
+  ps.initial_step = h;
+  engine::Propagator<engine::Rkf78Tableau, ForcedOscillator, engine::SplitStormer<ForcedOscillator, Order>> prop(ps);
+  const auto out = prop.run(sys, 0.0, y0, t_end, {}, {});
+  EXPECT_LE(out.stats.n_evals, out.stats.n_steps + 13 * (Order + 2)) << "the fixed step did not fly it";
+  return std::abs(out.y[0] - x_ref);
+}
+
 template <class Stepper>
 engine::PropagationOutcome<7> fly(ThrustedKepler& sys, double t_end, double step, std::span<engine::EventDetector<7>* const> d) {
   engine::PropagatorSettings ps;
@@ -106,6 +150,27 @@ using Rk = engine::EmbeddedRk<engine::Rkf78Tableau, ThrustedKepler>;
 constexpr double kStep = 2.0 * M_PI / 300.0;  // 300 steps per orbit (~24 s on a 2 h lunar orbit)
 
 }  // namespace
+
+// Why "stormer_thrust" defaults to order 6 (docs/validation.md, "The order of stormer_thrust"):
+// forcing at 2-5 steps a period (w h = 1.2-3.0, the band a 15-20 s step puts the lunar field's
+// top degrees in) is amplified less by the order-6 extrapolation than by the order-10 one; on
+// the smooth motion alone order 10 is the better. Single frequencies scatter with the phase at
+// t_end (measured: order 6 1.4-370x smaller across the band, order 10 smaller below w h ~ 1.1),
+// so the band's summed error is compared, with a margin of 3 (measured: ~10).
+TEST(SplitStormer, ForcingAtTheStepsScaleFavoursTheLowerOrder) {
+  const double h = kStep, t_end = 10.0 * M_PI;
+  const double smooth6 = forced_error<6>(0.0, 0.0, h, t_end), smooth10 = forced_error<10>(0.0, 0.0, h, t_end);
+  EXPECT_LT(smooth10, smooth6);
+  double band6 = 0.0, band10 = 0.0;
+  for (int k = 0; k <= 9; ++k) {
+    const double w = (1.2 + 0.2 * k) / h, eps = 1e-7 * w * w;  // forced amplitude ~1e-7
+    band6 += forced_error<6>(eps, w, h, t_end);
+    band10 += forced_error<10>(eps, w, h, t_end);
+  }
+  std::printf("smooth: order 6 %.3e, order 10 %.3e; forced band (sum): order 6 %.3e, order 10 %.3e\n", smooth6, smooth10,
+              band6, band10);
+  EXPECT_LT(3.0 * band6, band10);
+}
 
 TEST(SplitStormer, WeightsAtAWholeStepAreStormerAndAdams) {
   const engine::GeneralizedStormerWeights<10> g(1.0);
