@@ -127,7 +127,7 @@ void LunarDynamics::derivative(double t, const State& y, State& dy) {
   acc += thrust_acc;
   dy.segment<3>(0) = y.segment<3>(3);
   dy.segment<3>(3) = acc / units_.accel_kms2();
-  dy[6] = memo_.mdot;
+  dy[6] = memo_.mdot;  // this (t, y)'s in either branch: mdot_kgs normalized
 }
 
 void LunarDynamics::remember_thrust(double t, const State& y, bool estimate, const Vec3& acc_kms2, double mdot_kgs) {

@@ -143,7 +143,8 @@ class LunarDynamics {
   // for the same step-end state in turn.
   OsculatingDetail osculating_equatorial(const State& y) const;
   // a, e, i (and radius, mean motion) alone, equal to the bit to osculating_equatorial's (under
-  // set_direction_estimate: by the estimate route, within 2 ulp).
+  // set_direction_estimate by the estimate route, within 2 ulp, unless the full conversion of
+  // the same state is at hand).
   OsculatingDetail osculating_shape_equatorial(const State& y) const;
   // The same from an ICRF position (km) and velocity (km/s).
   const OsculatingDetail& osculating_equatorial_km(const Vec3& r_icrf_km, const Vec3& v_icrf_kms) const;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <iterator>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -341,6 +342,10 @@ std::unique_ptr<models::MaintenanceStrategy> make_strategy(const Campaign& c, co
 }
 
 namespace {
+// The dispatch in propagate() below builds exactly the orders the parser accepts.
+static_assert(std::size(kStormerThrustOrders) == 3 && kStormerThrustOrders[0] == 6 && kStormerThrustOrders[1] == 8 &&
+                  kStormerThrustOrders[2] == 10,
+              "propagate() dispatches orders 6, 8 and 10: keep it and kStormerThrustOrders together");
 template <int Order>
 engine::PropagationOutcome<LunarDynamics::kDim> propagate_split_stormer(
     const engine::PropagatorSettings& ps, LunarDynamics& dyn, const State& y0, double t_end,
