@@ -52,10 +52,11 @@ struct Liu2022Law {
   // angles: e cos f = e.r / r, e sin f = h.(e x r) / (h r), sin E = sqrt(1 - e^2) sin f /
   // (1 + e cos f), cos u = n.r / r with n the node vector (the conventions of
   // cartesian_to_osculating at e -> 0 and i -> 0). Equal to direction() to ~1e-15 but not to
-  // the bit: the quadrature nodes of engine/split_stormer.hpp use it, the force evaluations
-  // (and so RKF7(8)'s reference trajectories) keep direction().
+  // the bit: the fixed-step methods use it (through direction_from_shape, on the shape the
+  // dynamics keep), RKF7(8)'s force evaluations keep direction().
   Eigen::Vector3d direction_from_state(const Eigen::Vector3d& r, const Eigen::Vector3d& v, double mu) const;
-  // The same from the shape of (r, v) already converted (cartesian_to_shape_with_vectors).
+  // The same from the shape of (r, v) already converted (cartesian_to_shape_with_vectors or its
+  // estimate route).
   Eigen::Vector3d direction_from_shape(const ShapeWithVectors& sv, const Eigen::Vector3d& r, const Eigen::Vector3d& v) const;
 
   // The study's angle form: yaw alpha and pitch beta with

@@ -41,7 +41,7 @@ OsculatingDetail LunarDynamics::osculating_equatorial(const State& y) const {
 OsculatingDetail LunarDynamics::osculating_shape_equatorial(const State& y) const {
   const Vec3 r = position_km(y), v = velocity_kms(y);
   if (r == osc_memo_.r && v == osc_memo_.v) return osc_memo_.osc;
-  return shape_equatorial_km(r, v).shape;  // cartesian_to_shape's bits
+  return shape_equatorial_km(r, v).shape;  // the full conversion's bits on the exact route
 }
 
 const ShapeWithVectors& LunarDynamics::shape_equatorial_km(const Vec3& r_icrf, const Vec3& v_icrf) const {
@@ -127,7 +127,7 @@ void LunarDynamics::derivative(double t, const State& y, State& dy) {
   acc += thrust_acc;
   dy.segment<3>(0) = y.segment<3>(3);
   dy.segment<3>(3) = acc / units_.accel_kms2();
-  dy[6] = memo_.mdot;  // this (t, y)'s in either branch: mdot_kgs normalized
+  dy[6] = mdot * units_.time_s / units_.mass_kg;
 }
 
 void LunarDynamics::remember_thrust(double t, const State& y, bool estimate, const Vec3& acc_kms2, double mdot_kgs) {
@@ -137,8 +137,6 @@ void LunarDynamics::remember_thrust(double t, const State& y, bool estimate, con
   memo_.estimate = estimate;
   memo_.acc_kms2 = acc_kms2;
   memo_.mdot_kgs = mdot_kgs;
-  memo_.acc = acc_kms2 / units_.accel_kms2();
-  memo_.mdot = mdot_kgs * units_.time_s / units_.mass_kg;
 }
 
 void LunarDynamics::thrust_term(const Vec3& r, const Vec3& v, double m, const Vec3& sun_km, Vec3& acc,
@@ -155,8 +153,8 @@ void LunarDynamics::thrust_term(const Vec3& r, const Vec3& v, double m, const Ve
 void LunarDynamics::switched_derivative(double t, const State& y, State& fs) {
   fs.setZero();
   if (memo_.holds(t, y, mode_)) {  // either route: a direction at a predicted state suffices
-    fs.segment<3>(3) = memo_.acc;
-    fs[6] = memo_.mdot;
+    fs.segment<3>(3) = memo_.acc_kms2 / units_.accel_kms2();
+    fs[6] = memo_.mdot_kgs * units_.time_s / units_.mass_kg;
     return;
   }
   if (!switched_active()) return;
@@ -167,8 +165,8 @@ void LunarDynamics::switched_derivative(double t, const State& y, State& fs) {
   double mdot = 0.0;
   thrust_term(r, velocity_kms(y), mass_kg(y), sun, acc, mdot, /*estimate=*/true);
   remember_thrust(t, y, true, acc, mdot);
-  fs.segment<3>(3) = memo_.acc;
-  fs[6] = memo_.mdot;
+  fs.segment<3>(3) = acc / units_.accel_kms2();
+  fs[6] = mdot * units_.time_s / units_.mass_kg;
 }
 
 }  // namespace perilune::models

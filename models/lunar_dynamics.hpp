@@ -180,17 +180,14 @@ class LunarDynamics {
   Mat3 eq_to_icrf_;
   NormalizedUnits units_;
   DynamicsMode mode_;
-  // The last thrust term computed (by derivative() or switched_derivative()), where, and how:
-  // normalized (acceleration, mass rate) and physical (km/s^2, kg/s). Each call reuses the
-  // other's at the same (t, y, mode): the fixed-step method asks for F at a step's end before
-  // the propagator evaluates the derivative there.
+  // The last thrust term computed (by derivative() or switched_derivative()), where, and how
+  // (km/s^2, kg/s). Each call reuses the other's at the same (t, y, mode): the fixed-step method
+  // asks for F at a step's end before the propagator evaluates the derivative there.
   struct ThrustMemo {
     double t = 0.0;
     State y = State::Constant(std::numeric_limits<double>::quiet_NaN());
     DynamicsMode mode;
     bool estimate = false;  // the direction by direction_estimate
-    Vec3 acc = Vec3::Zero();
-    double mdot = 0.0;
     Vec3 acc_kms2 = Vec3::Zero();
     double mdot_kgs = 0.0;
     bool holds(double t_, const State& y_, const DynamicsMode& m) const {

@@ -47,7 +47,7 @@ class MaintenanceStrategy {
   // True when the sample is maintained at all (false: uncontrolled).
   virtual bool maintains() const = 0;
   // Outside the band the strategy keeps (its time fraction is out_of_band_fraction). Reads
-  // a, e, i, radius and mean motion only: callers may pass cartesian_to_shape's result.
+  // a, e, i, radius and mean motion only: callers may pass cartesian_to_shape_with_vectors' shape.
   virtual bool out_of_band(const OsculatingDetail& /*osc*/) const { return false; }
   // Fills what this strategy reports (nothing, by default).
   virtual void report(StrategyReport& /*r*/) const {}

@@ -92,10 +92,6 @@ ShapeWithVectors cartesian_to_shape_with_vectors_estimate(const Vec3& r, const V
   return shape_with_vectors<true>(r, v, mu);
 }
 
-OsculatingDetail cartesian_to_shape(const Vec3& r, const Vec3& v, double mu) {
-  return cartesian_to_shape_with_vectors(r, v, mu).shape;
-}
-
 OsculatingDetail cartesian_to_osculating(const Vec3& r, const Vec3& v, double mu) {
   OsculatingDetail d;
   const Shape s = shape_of(r, v, mu);

@@ -33,13 +33,11 @@ struct OsculatingDetail {
 };
 
 OsculatingDetail cartesian_to_osculating(const Vec3& r, const Vec3& v, double mu);
-// The orbit's shape alone: a, e, i, the radius and the mean motion, by the same operations
-// as cartesian_to_osculating (equal to the bit); the node, periapsis and anomalies are left
-// zero. One atan2 instead of five, for the callers that need no angle in the plane (a
-// switching function on a, e, i, time fractions of the recorder).
-OsculatingDetail cartesian_to_shape(const Vec3& r, const Vec3& v, double mu);
-// The same with the two vectors it is built from, for callers that go on to angles in the
-// plane without arctangents (models/control_liu2022.cpp).
+// The orbit's shape alone (`shape`: a, e, i, the radius and the mean motion, by the same
+// operations as cartesian_to_osculating, equal to the bit; the node, periapsis and anomalies
+// left zero), with the two vectors it is built from. One atan2 instead of five, for the callers
+// that need no angle in the plane (a switching function on a, e, i, time fractions of the
+// recorder) or go on to angles without arctangents (models/control_liu2022.cpp).
 struct ShapeWithVectors {
   OsculatingDetail shape;
   Vec3 h, evec;  // angular momentum r x v, eccentricity vector
@@ -47,7 +45,7 @@ struct ShapeWithVectors {
 ShapeWithVectors cartesian_to_shape_with_vectors(const Vec3& r, const Vec3& v, double mu);
 // The same by a cheaper route that may differ in the last bits: i = atan2(sqrt(h_x^2 + h_y^2), h_z)
 // on h itself (no hypot, no unit vector; h ~ 1e4 km^2/s cannot overflow), within 2 ulp of the
-// above (tests/orbital_elements_test.cpp). For the fixed-step methods' estimates
+// above (tests/control_test.cpp, OrbitalElements.ShapeEstimateRouteMatchesTheExactOne). For the fixed-step methods' estimates
 // (LunarDynamics::set_direction_estimate); RKF7(8) keeps the route above.
 ShapeWithVectors cartesian_to_shape_with_vectors_estimate(const Vec3& r, const Vec3& v, double mu);
 inline KeplerElements cartesian_to_kepler(const Vec3& r, const Vec3& v, double mu) {
