@@ -3,6 +3,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -19,6 +20,47 @@
 namespace perilune::campaigns {
 
 // --- CampaignParser
+
+namespace {
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) == std::tolower(static_cast<unsigned char>(b[j - 1]));
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (same ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
+
+std::vector<std::string> closest_names(const std::string& given, const std::vector<std::string>& valid) {
+  const std::size_t limit = std::max<std::size_t>(2, given.size() / 3);
+  std::vector<std::pair<std::size_t, std::string>> scored;
+  for (const std::string& v : valid) {
+    const std::size_t d = edit_distance(given, v);
+    if (d <= limit) scored.push_back({d, v});
+  }
+  std::stable_sort(scored.begin(), scored.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  std::vector<std::string> out;
+  for (std::size_t k = 0; k < scored.size() && k < 3; ++k) out.push_back(scored[k].second);
+  return out;
+}
+
+std::string did_you_mean(const std::string& given, const std::vector<std::string>& valid) {
+  const std::vector<std::string> best = closest_names(given, valid);
+  if (best.empty()) return "";
+  std::string s = " (did you mean ";
+  for (std::size_t k = 0; k < best.size(); ++k) s += (k == 0 ? "'" : k + 1 == best.size() ? " or '" : ", '") + best[k] + "'";
+  return s + "?)";
+}
 
 void CampaignParser::fail(const toml::source_region& loc, const std::string& key, const std::string& msg) const {
   std::ostringstream o;
@@ -41,8 +83,9 @@ void CampaignParser::check_keys(const toml::table& t, const std::string& section
     if (!allowed.count(std::string(k.str()))) {
       std::string valid;
       for (const auto& a : allowed) valid += (valid.empty() ? "" : ", ") + a;
+      const std::string hint = did_you_mean(std::string(k.str()), std::vector<std::string>(allowed.begin(), allowed.end()));
       fail(k.source(), section.empty() ? std::string(k.str()) : section + "." + std::string(k.str()),
-           "unknown key" + std::string(section.empty() ? " (unknown section)" : "") + "; valid " +
+           "unknown key" + std::string(section.empty() ? " (unknown section)" : "") + hint + "; valid " +
                (section.empty() ? "sections" : "keys") + ": " + valid);
     }
     (void)v;
@@ -60,7 +103,7 @@ std::string CampaignParser::string(const toml::node& n, const std::string& key, 
   if (!valid.empty() && !valid.count(s)) {
     std::string v;
     for (const auto& a : valid) v += (v.empty() ? "'" : ", '") + a + "'";
-    fail(n.source(), key, "'" + s + "' is not valid; expected one of " + v);
+    fail(n.source(), key, "'" + s + "' is not valid" + did_you_mean(s, std::vector<std::string>(valid.begin(), valid.end())) + "; expected one of " + v);
   }
   return s;
 }
@@ -153,9 +196,43 @@ Scenario Campaign::sample(std::size_t k) const {
   Scenario s = grid_point(k / dispersion.samples_per_point);
   const std::size_t nk = dispersion.keys.size();
   for (std::size_t d = 0; d < nk; ++d) s[key_index(dispersion.keys[d].key)] = dispersed[k * nk + d];
+  if (complete_after_dispersion) kind->complete(s);
   if (!overrides.empty())
     for (const auto& [key, v] : overrides[k]) s[key] = v;
   return s;
+}
+
+bool Campaign::is_dispersed(const std::string& dotted) const {
+  for (const DispersionSpec& d : dispersion.keys)
+    if (d.key == dotted) return true;
+  return false;
+}
+
+std::string number_text(double x) {
+  std::ostringstream o;
+  o.precision(8);
+  o << x;
+  return o.str();
+}
+
+std::string Campaign::value_origin(const Scenario& s, const std::string& dotted) const {
+  const NumericKey* k = find_key(dotted);
+  const std::string unit = k && k->unit != "1" ? " " + k->unit : "";
+  const std::string v = number_text(s[key_index(dotted)]) + unit;
+  return is_dispersed(dotted) ? "the dispersion of " + dotted + " drew " + v : dotted + " = " + v;
+}
+
+std::string invalid_sample(const Campaign& c, const Scenario& s) {
+  // The kind's own reason first: it names the physical state ("initial altitude -43.3 km").
+  std::string why = c.kind->invalid_start(c, s);
+  if (!why.empty()) return why;
+  for (const DispersionSpec& d : c.dispersion.keys) {
+    const NumericKey& key = *c.find_key(d.key);
+    const double x = s[c.key_index(d.key)];
+    if (!key.range.contains(x))
+      return c.value_origin(s, d.key) + ", outside its valid range " + key.range.describe() + (key.unit != "1" ? " " + key.unit : "");
+  }
+  return "";
 }
 
 Scenario Campaign::grid_point(std::size_t g) const {
@@ -201,6 +278,12 @@ std::string joined(const std::vector<std::string>& v) {
   std::string s;
   for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
   return s;
+}
+
+// An unknown numeric key: the closest valid keys when some are close, else the full list.
+std::string valid_key_hint(const std::string& key, const std::vector<std::string>& key_names) {
+  const std::string hint = did_you_mean(key, key_names);
+  return hint.empty() ? "; valid: " + joined(key_names) : hint;
 }
 
 // Reads [campaign] kind before anything else: the kind decides which sections are valid.
@@ -329,7 +412,7 @@ const toml::node* read_grid_section(CampaignParser& p, const toml::table& tb, co
       refine_node = &v;
       continue;
     }
-    if (!c.find_key(key)) p.fail(k.source(), "grid." + key, "not a numeric campaign key (nor refine); valid: " + joined(key_names));
+    if (!c.find_key(key)) p.fail(k.source(), "grid." + key, "not a numeric campaign key (nor refine)" + valid_key_hint(key, key_names));
     for (const GridAxis& ax : c.grid)
       if (ax.key == key) p.fail(k.source(), "grid." + key, "given twice");
     c.grid.push_back({key, range_values(p, v, "grid." + key)});
@@ -338,30 +421,122 @@ const toml::node* read_grid_section(CampaignParser& p, const toml::table& tb, co
   return refine_node;
 }
 
-// One dispersed key: { normal = sigma }, { normal_pct = p } or { uniform = [lo, hi] }.
-DispersionSpec read_dispersion_spec(CampaignParser& p, const std::string& key, const toml::node& v) {
+// The text of a node as the file gave it (toml++ regions: 1-based lines and columns, the end
+// one past the last character).
+std::string source_text(const std::string& text, const toml::source_region& r) {
+  if (r.begin.line == 0 || r.end.line < r.begin.line) return "";
+  auto offset_of = [&](const toml::source_position& pos) {
+    std::size_t off = 0;
+    for (toml::source_index line = 1; line < pos.line && off != std::string::npos; ++line) {
+      off = text.find('\n', off);
+      if (off != std::string::npos) ++off;
+    }
+    return off == std::string::npos ? text.size() : std::min(text.size(), off + pos.column - 1);
+  };
+  const std::size_t a = offset_of(r.begin), b = offset_of(r.end);
+  return b > a ? text.substr(a, b - a) : "";
+}
+
+const char* const kDistributionNames = "normal, normal_pct, uniform, truncated_normal, lognormal, rayleigh, discrete";
+
+double finite_number(CampaignParser& p, const toml::node& n, const std::string& key, const std::string& what) {
+  const double x = p.number(n, key);
+  if (!std::isfinite(x)) p.fail(n.source(), key, what + " must be finite");
+  return x;
+}
+
+double non_negative(CampaignParser& p, const toml::node& n, const std::string& key, const std::string& what) {
+  const double x = finite_number(p, n, key, what);
+  if (!(x >= 0)) p.fail(n.source(), key, what + " must be finite and >= 0");
+  return x;
+}
+
+// { truncated_normal = { sigma = S, min = LO, max = HI } } (either bound optional, absolute values).
+void read_truncated_normal(CampaignParser& p, const toml::node& n, const std::string& key, DispersionSpec& d) {
+  const toml::table& t = p.table(n, key);
+  p.check_keys(t, key, {"sigma", "min", "max"});
+  if (!t.get("sigma")) p.fail(n.source(), key, "needs sigma (and min, max or both: absolute bounds in the key's unit)");
+  d.dist = Distribution::kTruncatedNormal;
+  d.a = non_negative(p, *t.get("sigma"), key + ".sigma", "sigma");
+  if (auto* x = t.get("min")) d.min = finite_number(p, *x, key + ".min", "min");
+  if (auto* x = t.get("max")) d.max = finite_number(p, *x, key + ".max", "max");
+  if (!t.get("min") && !t.get("max")) p.fail(n.source(), key, "give min, max or both (without bounds it is { normal = sigma })");
+  if (!(d.max > d.min)) p.fail(n.source(), key, "needs min < max");
+}
+
+// { lognormal = { median = M, sigma_ln = S } } (median optional: the nominal value).
+void read_lognormal(CampaignParser& p, const toml::node& n, const std::string& key, DispersionSpec& d) {
+  const toml::table& t = p.table(n, key);
+  p.check_keys(t, key, {"median", "sigma_ln"});
+  if (!t.get("sigma_ln")) p.fail(n.source(), key, "needs sigma_ln (the standard deviation of ln x) and optionally median (default: the nominal value)");
+  d.dist = Distribution::kLognormal;
+  d.a = non_negative(p, *t.get("sigma_ln"), key + ".sigma_ln", "sigma_ln");
+  d.b = std::numeric_limits<double>::quiet_NaN();
+  if (auto* x = t.get("median")) {
+    d.b = finite_number(p, *x, key + ".median", "median");
+    if (!(d.b > 0)) p.fail(x->source(), key + ".median", "must be positive (a lognormal value is positive)");
+  }
+}
+
+// { discrete = { values = [...], weights = [...] } } (weights optional: equal).
+void read_discrete(CampaignParser& p, const toml::node& n, const std::string& key, DispersionSpec& d) {
+  const toml::table& t = p.table(n, key);
+  p.check_keys(t, key, {"values", "weights"});
+  const toml::array* values = t.get("values") ? t.get("values")->as_array() : nullptr;
+  if (!values || values->empty()) p.fail(n.source(), key, "needs values = [v1, v2, ...] (and optionally weights of the same length)");
+  d.dist = Distribution::kDiscrete;
+  for (const toml::node& v : *values) d.values.push_back(finite_number(p, v, key + ".values", "each value"));
+  if (auto* w = t.get("weights")) {
+    const toml::array* arr = w->as_array();
+    if (!arr || arr->size() != values->size())
+      p.fail(w->source(), key + ".weights", "expected a list of " + std::to_string(values->size()) + " weights, one per value");
+    for (const toml::node& x : *arr) d.weights.push_back(non_negative(p, x, key + ".weights", "each weight"));
+  } else {
+    d.weights.assign(d.values.size(), 1.0);
+  }
+  double total = 0.0;
+  for (double w : d.weights) total += w;
+  if (!(total > 0) || !std::isfinite(total)) p.fail(n.source(), key + ".weights", "the weights must have a positive finite sum");
+  for (double& w : d.weights) w /= total;
+}
+
+// One dispersed key: exactly one distribution (dispersion.hpp).
+DispersionSpec read_dispersion_spec(CampaignParser& p, const std::string& key, const toml::node& v, const std::string& text) {
   const std::string dotted = "dispersion." + key;
   const auto& spec = p.table(v, dotted);
-  if (spec.size() != 1) p.fail(v.source(), dotted, "give exactly one of normal, normal_pct, uniform");
+  if (spec.size() != 1) p.fail(v.source(), dotted, std::string("give exactly one of ") + kDistributionNames);
   DispersionSpec d;
   d.key = key;
-  if (auto* n = spec.get("normal")) {
+  d.text = source_text(text, v.source());
+  const auto first = spec.begin();  // toml++'s iterator owns the (key, node) pair it yields
+  const toml::key& name_key = first->first;
+  const toml::node& n = first->second;
+  const std::string name(name_key.str()), sub = dotted + "." + name;
+  if (name == "normal") {
     d.dist = Distribution::kNormal;
-    d.a = p.number(*n, dotted + ".normal");
-    if (!(d.a >= 0) || !std::isfinite(d.a)) p.fail(n->source(), dotted + ".normal", "sigma must be finite and >= 0");
-  } else if (auto* n2 = spec.get("normal_pct")) {
+    d.a = non_negative(p, n, sub, "sigma");
+  } else if (name == "normal_pct") {
     d.dist = Distribution::kNormalPct;
-    d.a = p.number(*n2, dotted + ".normal_pct");
-    if (!(d.a >= 0) || !std::isfinite(d.a)) p.fail(n2->source(), dotted + ".normal_pct", "percentage must be finite and >= 0");
-  } else if (auto* n3 = spec.get("uniform")) {
-    const toml::array* arr = n3->as_array();
-    if (!arr || arr->size() != 2) p.fail(n3->source(), dotted + ".uniform", "expected [low, high] offsets");
+    d.a = non_negative(p, n, sub, "the percentage");
+  } else if (name == "uniform") {
+    const toml::array* arr = n.as_array();
+    if (!arr || arr->size() != 2) p.fail(n.source(), sub, "expected [low, high] offsets");
     d.dist = Distribution::kUniform;
-    d.a = p.number(*arr->get(0), dotted + ".uniform");
-    d.b = p.number(*arr->get(1), dotted + ".uniform");
-    if (!(d.b >= d.a) || !std::isfinite(d.a) || !std::isfinite(d.b)) p.fail(n3->source(), dotted + ".uniform", "needs finite offsets with high >= low");
+    d.a = p.number(*arr->get(0), sub);
+    d.b = p.number(*arr->get(1), sub);
+    if (!(d.b >= d.a) || !std::isfinite(d.a) || !std::isfinite(d.b)) p.fail(n.source(), sub, "needs finite offsets with high >= low");
+  } else if (name == "truncated_normal") {
+    read_truncated_normal(p, n, sub, d);
+  } else if (name == "lognormal") {
+    read_lognormal(p, n, sub, d);
+  } else if (name == "rayleigh") {
+    d.dist = Distribution::kRayleigh;
+    d.a = non_negative(p, n, sub, "the scale S");
+  } else if (name == "discrete") {
+    read_discrete(p, n, sub, d);
   } else {
-    p.fail(v.source(), dotted, "expected { normal = sigma }, { normal_pct = p } or { uniform = [lo, hi] }");
+    p.fail(name_key.source(), sub, std::string("unknown distribution") + did_you_mean(name, {"normal", "normal_pct", "uniform", "truncated_normal", "lognormal", "rayleigh", "discrete"}) +
+                                       "; valid: " + kDistributionNames);
   }
   return d;
 }
@@ -380,8 +555,15 @@ void read_dispersion_section(CampaignParser& p, const toml::table& tb, const std
       c.dispersion.sampler = sm == "lhs" ? Sampler::kLhs : sm == "sobol" ? Sampler::kSobol : Sampler::kRandom;
       continue;
     }
-    if (!c.find_key(key)) p.fail(k.source(), dotted, "not a numeric campaign key (nor samples_per_point or sampler); valid: " + joined(key_names));
-    const DispersionSpec d = read_dispersion_spec(p, key, v);
+    if (!c.find_key(key))
+      p.fail(k.source(), dotted, "not a dispersible campaign key (nor samples_per_point or sampler)" + valid_key_hint(key, key_names));
+    const DispersionSpec d = read_dispersion_spec(p, key, v, c.text);
+    const bool uses_nominal = d.dist != Distribution::kRayleigh && d.dist != Distribution::kDiscrete &&
+                              !(d.dist == Distribution::kLognormal && !std::isnan(d.b));
+    bool on_grid = false;
+    for (const GridAxis& ax : c.grid) on_grid |= ax.key == key;
+    if (uses_nominal && std::isnan(c.base[c.key_index(key)]) && !on_grid)
+      p.fail(k.source(), dotted, "disperses around the key's value, which is not given: set " + key + " (or put it in [grid])");
     for (const DispersionSpec& other : c.dispersion.keys)
       if (other.key == key) p.fail(k.source(), dotted, "given twice");
     c.dispersion.keys.push_back(d);
@@ -390,16 +572,29 @@ void read_dispersion_section(CampaignParser& p, const toml::table& tb, const std
 
 // Physical checks on the base and on every grid value, then the kind's campaign-wide ones
 // and the sample-count bound.
+// Every key's value against its table range (an optional key only once given), then the
+// kind's own checks across keys.
+void check_scenario(const CampaignParser& p, const Campaign& c, const Scenario& x) {
+  const std::vector<NumericKey>& keys = c.keys();
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    if (keys[k].optional() && std::isnan(x[k])) continue;
+    if (!keys[k].range.contains(x[k]))
+      p.fail_at(keys[k].name, "must be " + std::string(keys[k].range.bounded() && keys[k].range.bounded_above() && keys[k].range.bounded_below() ? "in " : "") +
+                                  keys[k].range.describe() + (keys[k].unit != "1" ? " " + keys[k].unit : "") + "; got " + number_text(x[k]));
+  }
+  c.kind->check(x, p);
+}
+
 void check_samples(CampaignParser& p, const Campaign& c) {
   const MissionKind& K = *c.kind;
-  K.check(c.base, p);
+  check_scenario(p, c, c.base);
   for (const GridAxis& ax : c.grid) {
     for (double v : ax.values) {
       Scenario x = c.base;
       x[c.key_index(ax.key)] = v;
       K.complete(x);
       try {
-        K.check(x, p);
+        check_scenario(p, c, x);
       } catch (const CampaignError& e) {
         p.fail_at(ax.key, "grid." + ax.key, "value " + std::to_string(v) + " is invalid: " + e.what());
       }
@@ -418,7 +613,7 @@ void read_refine(CampaignParser& p, const toml::node& refine_node, Campaign& c) 
   c.refine_slots = refinement_slots(c);
   for (std::size_t slot = 0; slot < c.refine_slots.size(); ++slot) {
     try {
-      c.kind->check(c.sample(c.base_sample_count() + slot), p);
+      check_scenario(p, c, c.sample(c.base_sample_count() + slot));
     } catch (const CampaignError& e) {
       p.fail(refine_node.source(), "grid.refine", std::string("a refined grid point is invalid: ") + e.what());
     }
@@ -507,6 +702,7 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& na
   check_samples(p, c);
   if (auto* t = root.get("statistics")) read_statistics_section(p, p.table(*t, "statistics"), c);
   if (refine_node) read_refine(p, *refine_node, c);
+  for (const std::string& k : c.kind->linked_keys()) c.complete_after_dispersion |= c.is_dispersed(k);
   draw_dispersions(c);
   find_horizon(p, c);
   return c;

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "campaigns/dispersion.hpp"
+#include "campaigns/valid_range.hpp"
 
 namespace perilune::campaigns {
 
@@ -27,11 +28,18 @@ class CampaignError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// One numeric input of a kind: dotted key, unit, value when the campaign file omits it.
+// One numeric input of a kind: dotted key, unit, value when the campaign file omits it, and
+// the values it may take. A key whose default is NaN is optional: NaN means "not given" (the
+// lunar kind's orbit.altitude_km, an alternative to orbit.a_km), and its range applies only
+// once it is given.
 struct NumericKey {
+  NumericKey(std::string n, std::string u, double d, ValidRange r = ValidRange::any())
+      : name(std::move(n)), unit(std::move(u)), default_value(d), range(r) {}
   std::string name;
   std::string unit;
   double default_value = 0.0;
+  ValidRange range;
+  bool optional() const { return default_value != default_value; }
 };
 
 // The numeric inputs of one sample, in the order of the kind's key table. Non-numeric
@@ -95,6 +103,9 @@ struct Campaign {
   GridRefinement refine;
   std::vector<RefineSlot> refine_slots;  // samples base_sample_count() ... sample_count() - 1
   std::vector<double> dispersed;   // [sample][dispersion key] values, built at parse time
+  // A dispersed key is one the kind's complete() reads (MissionKind::linked_keys): each sample
+  // is completed after its draws.
+  bool complete_after_dispersion = false;
   // Per-sample values set before the run by the kind (MissionKind::prepare: the lunar kind's
   // tuned weights), applied after grid and dispersion: (key index, value) pairs.
   std::vector<std::vector<std::pair<std::size_t, double>>> overrides;
@@ -116,12 +127,23 @@ struct Campaign {
   // then that point's dispersion draw k % samples_per_point, then any overrides. A refinement
   // candidate takes its axes' values between the base grid's (linear in the fine index).
   Scenario sample(std::size_t k) const;
+  bool is_dispersed(const std::string& dotted) const;
+  // "the dispersion of orbit.a_km drew 1694.7 km" (or "orbit.a_km = 1768 km" when not
+  // dispersed): where a sample's value of a key came from, for failure messages.
+  std::string value_origin(const Scenario& s, const std::string& dotted) const;
   Scenario grid_point(std::size_t g) const;
   // Base-grid index of sample k on every axis (-1 on every axis for refinement candidates).
   std::vector<int> grid_index(std::size_t k) const;
   // Number of trajectory output times (0 when trajectories are off).
   std::size_t trajectory_length() const;
 };
+
+// Why sample `s` must not fly, or "" when it may: the kind's reason (MissionKind::invalid_start:
+// an initial state inside a body, say), else a dispersed value outside its key's valid range.
+// The runner records such a sample as failed with this reason and never flies it.
+std::string invalid_sample(const Campaign& c, const Scenario& s);
+// A number as messages print it (up to 8 significant digits).
+std::string number_text(double x);
 
 class KindRegistry;  // campaigns/kind_registry.hpp
 

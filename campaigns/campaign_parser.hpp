@@ -67,6 +67,13 @@ class CampaignParser {
   std::map<std::string, toml::source_region> where_;  // dotted key -> location
 };
 
+// " (did you mean 'i_deg'?)" naming the valid names closest to `given` by edit distance
+// (Levenshtein, case-insensitive; at most three, each within a third of the name's length, at
+// least two edits), or "" when none is close.
+std::string did_you_mean(const std::string& given, const std::vector<std::string>& valid);
+// The closest names themselves, best first.
+std::vector<std::string> closest_names(const std::string& given, const std::vector<std::string>& valid);
+
 // The values of a string key with a fixed set of names, and the name of one (for the results
 // file's attributes).
 template <class E>

@@ -294,7 +294,17 @@ io::SampleRow fly_or_fail(const Campaign& c, const KindModels& m, std::size_t k,
     return r;
   }
   try {
-    r = c.kind->fly(c, m, c.sample(k), k, cancel, true);
+    const Scenario s = c.sample(k);
+    // A drawn state that is not physical (under the surface, e < 0, ...) is a failed sample
+    // with its reason, never a flight whose outcome would enter the statistics.
+    if (std::string why = invalid_sample(c, s); !why.empty()) {
+      r.status = io::SampleStatus::kFailed;
+      r.stop_event = "invalid_input";
+      r.message = std::move(why);
+      r.values = schema.blank_values();
+      return r;
+    }
+    r = c.kind->fly(c, m, s, k, cancel, true);
   } catch (const std::exception& e) {
     // A sample that cannot be flown is recorded as failed; the campaign goes on.
     r = io::SampleRow{};

@@ -1,7 +1,7 @@
 #pragma once
 // A kind's numeric keys as one table of (dotted name, unit, member of its typed inputs
 // struct), from which the NumericKey list (defaults from a default-constructed struct), the
-// typed view of a Scenario and key lookups are derived: the same three functions every kind
+// typed view of a Scenario and key lookups are derived (each key's valid range with it): the same three functions every kind
 // needs, written once.
 #include <cstddef>
 #include <stdexcept>
@@ -17,13 +17,14 @@ struct KeyField {
   const char* name;
   const char* unit;
   double Inputs::*field;
+  ValidRange range = ValidRange::any();  // checked by the parser for every base and grid value
 };
 
 template <class Inputs, std::size_t N>
 std::vector<NumericKey> numeric_keys_of(const KeyField<Inputs> (&fields)[N]) {
   std::vector<NumericKey> keys;
   const Inputs defaults{};
-  for (const KeyField<Inputs>& f : fields) keys.push_back({f.name, f.unit, defaults.*(f.field)});
+  for (const KeyField<Inputs>& f : fields) keys.push_back({f.name, f.unit, defaults.*(f.field), f.range});
   return keys;
 }
 

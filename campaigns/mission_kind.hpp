@@ -74,6 +74,13 @@ class MissionKind {
   virtual void parse(const toml::table& root, CampaignParser& p, Scenario& base) = 0;
   // Linked keys after grid or dispersion values were set (lunar: order follows degree).
   virtual void complete(Scenario& /*s*/) const {}
+  // The keys complete() reads: when one is dispersed, every sample is completed after its draws.
+  virtual std::vector<std::string> linked_keys() const { return {}; }
+  // Why the state sample `s` starts from is not a physical one (lunar: below the surface, e
+  // outside [0, 1); cr3bp: inside a primary), or "" when it can fly. Worded for a user: what
+  // the state is and which input (dispersion) made it (Campaign::value_origin). Such a sample
+  // ends failed with this reason without flying (campaigns::invalid_sample).
+  virtual std::string invalid_start(const Campaign& /*c*/, const Scenario& /*s*/) const { return ""; }
   // Physical checks of one scenario's values: p.require(ok, key, message).
   virtual void check(const Scenario& s, const CampaignParser& p) const = 0;
   // Checks across settings once the whole file is read.

@@ -6,60 +6,70 @@
 
 #include "campaigns/key_table.hpp"
 #include "kinds/lunar/lunar_kind.hpp"
+#include "models/constants.hpp"
 
 namespace perilune::lunar {
 namespace {
 
 using KeyField = campaigns::KeyField<LunarInputs>;
 
-#define KEY(sec, k, unit, field) {sec "." k, unit, &LunarInputs::field}
+using campaigns::ValidRange;
+const double kR = models::constants::kRadiusMoon;
+#define KEY(sec, k, unit, field, range) {sec "." k, unit, &LunarInputs::field, range}
+// Each key's valid range, checked for the base, every grid value and every dispersed draw
+// (campaigns/valid_range.hpp); the checks across keys (order <= degree, fuel below mass, ...)
+// and the initial state are LunarKind::check's and LunarKind::invalid_start's.
 const KeyField kFields[] = {
-    KEY("campaign", "max_days", "day", max_days),
-    KEY("orbit", "a_km", "km", a_km),
-    KEY("orbit", "e", "1", e),
-    KEY("orbit", "i_deg", "degree", i_deg),
-    KEY("orbit", "raan_deg", "degree", raan_deg),
-    KEY("orbit", "argp_deg", "degree", argp_deg),
-    KEY("orbit", "mean_anomaly_deg", "degree", mean_anomaly_deg),
-    KEY("orbit", "frozen", "1", frozen),
-    KEY("gravity", "degree", "1", degree),
-    KEY("gravity", "order", "1", order),
-    KEY("integrator", "tolerance", "1", tolerance),
-    KEY("integrator", "max_steps", "1", max_steps),
-    KEY("integrator", "step_s", "s", step_s),
-    KEY("integrator", "absolute_tolerance", "1", absolute_tolerance),
-    KEY("integrator", "initial_step_s", "s", initial_step_s),
-    KEY("integrator", "max_step_s", "s", max_step_s),
-    KEY("perturbations", "love_k2", "1", love_k2),
-    KEY("spacecraft", "mass_kg", "kg", mass_kg),
-    KEY("spacecraft", "fuel_kg", "kg", fuel_kg),
-    KEY("spacecraft", "thrust_mN", "mN", thrust_mN),
-    KEY("spacecraft", "isp_s", "s", isp_s),
-    KEY("spacecraft", "area_m2", "m^2", area_m2),
-    KEY("spacecraft", "cr", "1", cr),
-    KEY("control", "start_tolerance.a_km", "km", start_a_km),
-    KEY("control", "start_tolerance.e", "1", start_e),
-    KEY("control", "start_tolerance.i_deg", "degree", start_i_deg),
-    KEY("control", "stop_tolerance.a_km", "km", stop_a_km),
-    KEY("control", "stop_tolerance.e", "1", stop_e),
-    KEY("control", "stop_tolerance.i_deg", "degree", stop_i_deg),
-    KEY("control", "weights.a", "km^-2", weight_a),
-    KEY("control", "weights.e", "1", weight_e),
-    KEY("control", "weights.i", "rad^-2", weight_i),
-    KEY("control", "h_ref_km", "km", h_ref_km),
-    KEY("control", "band_km", "km", band_km),
-    KEY("control", "altitude_radius_km", "km", altitude_radius_km),
-    KEY("control", "goal_offset_km", "km", goal_offset_km),
-    KEY("control", "corrector_tolerance_m", "m", corrector_tolerance_m),
-    KEY("control", "corrector_perturbation_mps", "m/s", corrector_perturbation_mps),
-    KEY("control", "corrector_max_iterations", "1", corrector_max_iterations),
-    KEY("control", "burn_isp_s", "s", burn_isp_s),
-    KEY("control", "burn_magnitude_sigma", "1", burn_magnitude_sigma),
-    KEY("control", "burn_pointing_sigma_deg", "degree", burn_pointing_sigma_deg),
-    KEY("output", "e_fraction_bound", "1", e_fraction_bound),
-    KEY("coverage", "half_cone_deg", "degree", coverage_half_cone_deg),
-    KEY("coverage", "radius_km", "km", coverage_radius_km),
-    KEY("coverage", "mask_deg", "degree", coverage_mask_deg),
+    KEY("campaign", "max_days", "day", max_days, ValidRange::left_open(0, 36500)),
+    KEY("orbit", "a_km", "km", a_km, ValidRange::open(kR, 1e6)),
+    KEY("orbit", "e", "1", e, ValidRange::right_open(0, 1)),
+    KEY("orbit", "i_deg", "degree", i_deg, ValidRange::closed(0, 180)),
+    KEY("orbit", "raan_deg", "degree", raan_deg, ValidRange::closed(-1e6, 1e6)),
+    KEY("orbit", "argp_deg", "degree", argp_deg, ValidRange::closed(-1e6, 1e6)),
+    KEY("orbit", "mean_anomaly_deg", "degree", mean_anomaly_deg, ValidRange::closed(-1e6, 1e6)),
+    KEY("orbit", "frozen", "1", frozen, ValidRange::closed(0, 1)),
+    KEY("gravity", "degree", "1", degree, ValidRange::closed(0, 2000)),
+    KEY("gravity", "order", "1", order, ValidRange::closed(0, 2000)),
+    KEY("integrator", "tolerance", "1", tolerance, ValidRange::left_open(0, 1e-3)),
+    KEY("integrator", "max_steps", "1", max_steps, ValidRange::closed(1, 1e12)),
+    KEY("integrator", "step_s", "s", step_s, ValidRange::left_open(0, 600)),
+    KEY("integrator", "absolute_tolerance", "1", absolute_tolerance, ValidRange::closed(0, 1e-3)),
+    KEY("integrator", "initial_step_s", "s", initial_step_s, ValidRange::left_open(0, 86400)),
+    KEY("integrator", "max_step_s", "s", max_step_s, ValidRange::closed(0, 86400)),
+    KEY("perturbations", "love_k2", "1", love_k2, ValidRange::right_open(0, 2)),
+    KEY("spacecraft", "mass_kg", "kg", mass_kg, ValidRange::above(0)),
+    KEY("spacecraft", "fuel_kg", "kg", fuel_kg, ValidRange::at_least(0)),
+    KEY("spacecraft", "thrust_mN", "mN", thrust_mN, ValidRange::at_least(0)),
+    KEY("spacecraft", "isp_s", "s", isp_s, ValidRange::above(0)),
+    KEY("spacecraft", "area_m2", "m^2", area_m2, ValidRange::at_least(0)),
+    KEY("spacecraft", "cr", "1", cr, ValidRange::closed(0, 2)),
+    KEY("control", "start_tolerance.a_km", "km", start_a_km, ValidRange::above(0)),
+    KEY("control", "start_tolerance.e", "1", start_e, ValidRange::above(0)),
+    KEY("control", "start_tolerance.i_deg", "degree", start_i_deg, ValidRange::above(0)),
+    KEY("control", "stop_tolerance.a_km", "km", stop_a_km, ValidRange::above(0)),
+    KEY("control", "stop_tolerance.e", "1", stop_e, ValidRange::above(0)),
+    KEY("control", "stop_tolerance.i_deg", "degree", stop_i_deg, ValidRange::above(0)),
+    KEY("control", "weights.a", "km^-2", weight_a, ValidRange::at_least(0)),
+    KEY("control", "weights.e", "1", weight_e, ValidRange::at_least(0)),
+    KEY("control", "weights.i", "rad^-2", weight_i, ValidRange::at_least(0)),
+    KEY("control", "h_ref_km", "km", h_ref_km, ValidRange::open(0, 1e4)),
+    KEY("control", "band_km", "km", band_km, ValidRange::above(0)),
+    KEY("control", "altitude_radius_km", "km", altitude_radius_km, ValidRange::open(0, 1e4)),
+    KEY("control", "goal_offset_km", "km", goal_offset_km, ValidRange::any()),
+    KEY("control", "corrector_tolerance_m", "m", corrector_tolerance_m, ValidRange::above(0)),
+    KEY("control", "corrector_perturbation_mps", "m/s", corrector_perturbation_mps, ValidRange::open(0, 100)),
+    KEY("control", "corrector_max_iterations", "1", corrector_max_iterations, ValidRange::closed(2, 10000)),
+    KEY("control", "burn_isp_s", "s", burn_isp_s, ValidRange::at_least(0)),
+    KEY("control", "burn_magnitude_sigma", "1", burn_magnitude_sigma, ValidRange::right_open(0, 0.5)),
+    KEY("control", "burn_pointing_sigma_deg", "degree", burn_pointing_sigma_deg, ValidRange::right_open(0, 30)),
+    KEY("output", "e_fraction_bound", "1", e_fraction_bound, ValidRange::above(0)),
+    KEY("coverage", "half_cone_deg", "degree", coverage_half_cone_deg, ValidRange::open(0, 90)),
+    KEY("coverage", "radius_km", "km", coverage_radius_km, ValidRange::open(0, 1e5)),
+    KEY("coverage", "mask_deg", "degree", coverage_mask_deg, ValidRange::right_open(-90, 90)),
+    // Alternatives to a_km and e (optional: NaN until given; LunarKind::complete derives a, e).
+    KEY("orbit", "altitude_km", "km", altitude_km, ValidRange::open(0, 1e6 - kR)),
+    KEY("orbit", "periapsis_altitude_km", "km", periapsis_altitude_km, ValidRange::open(-kR, 1e6 - kR)),
+    KEY("orbit", "apoapsis_altitude_km", "km", apoapsis_altitude_km, ValidRange::open(0, 1e6 - kR)),
 };
 #undef KEY
 

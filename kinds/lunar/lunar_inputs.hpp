@@ -3,6 +3,7 @@
 // campaign-wide settings (model names, law, frame, ...), as the kind reads them from a
 // campaign file (kinds/lunar/lunar_kind.cpp).
 #include <array>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -53,6 +54,12 @@ struct LunarInputs {
   // Execution errors of each burn (1 sigma): relative magnitude error and pointing error off
   // the velocity direction (each of the two perpendicular components), drawn per maneuver.
   double burn_magnitude_sigma = 0.0, burn_pointing_sigma_deg = 0.0;
+  // Orbit by altitude above the reference sphere (models::constants::kRadiusMoon), instead of
+  // a_km and e: a circular orbit a = R + altitude_km, or a = R + (h_p + h_a) / 2 and
+  // e = (h_a - h_p) / (2 a) from the periapsis and apoapsis altitudes. NaN: not given.
+  double altitude_km = std::numeric_limits<double>::quiet_NaN();
+  double periapsis_altitude_km = std::numeric_limits<double>::quiet_NaN();
+  double apoapsis_altitude_km = std::numeric_limits<double>::quiet_NaN();
 };
 
 // The key table (name, unit, default) in /inputs order, and the typed view of a scenario.

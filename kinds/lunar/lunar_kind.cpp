@@ -12,6 +12,7 @@
 #include "kinds/lunar/frozen_averaging.hpp"
 #include "kinds/lunar/lunar_columns.hpp"
 #include "kinds/lunar/lunar_flight.hpp"
+#include "kinds/lunar/lunar_initial_state.hpp"
 #include "kinds/lunar/lunar_models.hpp"
 #include "kinds/common/frozen_seeding.hpp"
 #include "kinds/lunar/tuning.hpp"
@@ -47,9 +48,11 @@ void parse_epoch_section(const toml::table& tb, CampaignParser& p, LunarSettings
 // [orbit]: the initial elements, their frame, and frozen seeding.
 void parse_orbit_section(const toml::table& tb, CampaignParser& p, LunarSettings& c, Scenario& s) {
   p.check_keys(tb, "orbit", {"frame", "a_km", "e", "i_deg", "raan_deg", "argp_deg", "mean_anomaly_deg", "frozen",
-                             "frozen_model", "frozen_degree", "frozen_branch", "frozen_correction", "frozen_average_days"});
+                             "frozen_model", "frozen_degree", "frozen_branch", "frozen_correction", "frozen_average_days",
+                             "altitude_km", "periapsis_altitude_km", "apoapsis_altitude_km"});
   if (auto* n = tb.get("frame")) c.frame = p.choice(*n, "orbit.frame", kElementsFrames);
-  p.read_numerics(tb, "orbit", {"a_km", "e", "i_deg", "raan_deg", "argp_deg", "mean_anomaly_deg"}, s);
+  p.read_numerics(tb, "orbit", {"a_km", "e", "i_deg", "raan_deg", "argp_deg", "mean_anomaly_deg", "altitude_km",
+                                "periapsis_altitude_km", "apoapsis_altitude_km"}, s);
   if (auto* n = tb.get("frozen")) s[lunar_key_index("orbit.frozen")] = kinds::parse_frozen_flag(*n, p);
   if (auto* n = tb.get("frozen_model")) c.frozen_model = p.string(*n, "orbit.frozen_model");
   if (auto* n = tb.get("frozen_degree")) c.frozen_degree = static_cast<int>(p.integer(*n, "orbit.frozen_degree", 2, 3000));
@@ -217,6 +220,13 @@ void LunarKind::parse(const toml::table& root, CampaignParser& p, Scenario& s) {
   LunarSettings& c = settings_;
   if (auto* t = root.get("epoch")) parse_epoch_section(p.table(*t, "epoch"), p, c, s);
   if (auto* t = root.get("orbit")) parse_orbit_section(p.table(*t, "orbit"), p, c, s);
+  // A circular orbit by altitude, given in [orbit], [grid] or [dispersion]: its base e is 0.
+  auto names_key = [&](const char* section, const char* key) {
+    const toml::node* t = root.get(section);
+    return t && t->is_table() && t->as_table()->get(key);
+  };
+  if (names_key("orbit", "altitude_km") || names_key("grid", "orbit.altitude_km") || names_key("dispersion", "orbit.altitude_km"))
+    if (!p.was_read("orbit.e")) s[lunar_key_index("orbit.e")] = 0.0;
 
   const std::size_t degree = lunar_key_index("gravity.degree"), order = lunar_key_index("gravity.order");
   if (auto* t = root.get("gravity")) parse_gravity_section(p.table(*t, "gravity"), p, c, s);
@@ -230,7 +240,8 @@ void LunarKind::parse(const toml::table& root, CampaignParser& p, Scenario& s) {
   if (c.tuning.enabled && c.law != ControlLaw::kLiu2022) p.fail({}, "control.weights", "\"optimize\" needs law = \"liu2022\"");
   // Deadband orbits start on their reference altitude: a follows h_ref (and the sphere's
   // radius) unless orbit.a_km is given, so a [grid] over control.h_ref_km moves the orbit.
-  c.a_follows_h_ref = c.law == ControlLaw::kDeadband && !p.was_read("orbit.a_km");
+  c.a_follows_h_ref = c.law == ControlLaw::kDeadband && !p.was_read("orbit.a_km") && !p.was_read("orbit.altitude_km") &&
+                      !p.was_read("orbit.periapsis_altitude_km");
 
   if (auto* t = root.get("output")) parse_output_section(p.table(*t, "output"), p, c, s);
   if (auto* t = root.get("coverage")) parse_coverage_section(p.table(*t, "coverage"), p, c, s);
@@ -246,61 +257,76 @@ void LunarKind::complete(Scenario& s) const {
   if (!settings_.order_given) s[lunar_key_index("gravity.order")] = s[lunar_key_index("gravity.degree")];
   if (settings_.a_follows_h_ref)
     s[lunar_key_index("orbit.a_km")] = s[lunar_key_index("control.altitude_radius_km")] + s[lunar_key_index("control.h_ref_km")];
+  orbit_from_altitudes(s);
 }
 
+std::vector<std::string> LunarKind::linked_keys() const {
+  std::vector<std::string> k(std::begin(kAltitudeKeys), std::end(kAltitudeKeys));
+  k.push_back("gravity.degree");
+  if (settings_.a_follows_h_ref) k.insert(k.end(), {"control.h_ref_km", "control.altitude_radius_km"});
+  return k;
+}
+
+std::string LunarKind::invalid_start(const Campaign& c, const Scenario& s) const {
+  return lunar_start_problem(
+      lunar_inputs(s), [&](const std::string& key) { return c.value_origin(s, key); },
+      [&](const std::string& key) { return c.is_dispersed(key); });
+}
+
+// The checks across keys and of integrality; each key's own range is in its table
+// (lunar_inputs.cpp) and checked by the parser before this.
 void LunarKind::check(const Scenario& sc, const CampaignParser& p) const {
   const LunarInputs x = lunar_inputs(sc);
-  const double R = models::constants::kRadiusMoon;
-  const std::string radius = std::to_string(static_cast<int>(R));
   auto req = [&](bool ok, const char* key, const std::string& msg) { p.require(ok, key, msg); };
-  req(x.max_days > 0 && x.max_days <= 36500, "campaign.max_days", "must be in (0, 36500] days");
-  req(x.a_km > R && x.a_km < 1e6, "orbit.a_km", "must be above the Moon's reference radius " + radius + " km (and below 1e6 km); got " + std::to_string(x.a_km));
-  req(x.e >= 0.0 && x.e < 1.0, "orbit.e", "must satisfy 0 <= e < 1; got " + std::to_string(x.e));
-  req(x.a_km * (1.0 - x.e) > R, "orbit.e", "periapsis a (1 - e) lies below the lunar surface (" + radius + " km)");
-  req(x.i_deg >= 0.0 && x.i_deg <= 180.0, "orbit.i_deg", "must be in [0, 180] degrees");
+  auto integral = [](double v) { return v == std::floor(v); };
+  const std::string start = lunar_start_problem(
+      x, [&](const std::string& key) { return key + " = " + campaigns::number_text(sc[lunar_key_index(key)]); },
+      [](const std::string&) { return false; });
+  req(start.empty(), std::isnan(x.altitude_km) ? (std::isnan(x.periapsis_altitude_km) ? "orbit.a_km" : "orbit.periapsis_altitude_km") : "orbit.altitude_km", start);
+  req(std::isnan(x.periapsis_altitude_km) == std::isnan(x.apoapsis_altitude_km), "orbit.periapsis_altitude_km",
+      "give orbit.periapsis_altitude_km and orbit.apoapsis_altitude_km together");
+  req(std::isnan(x.periapsis_altitude_km) || x.apoapsis_altitude_km >= x.periapsis_altitude_km, "orbit.apoapsis_altitude_km",
+      "must be at or above orbit.periapsis_altitude_km");
   req(x.frozen == 0.0 || x.frozen == 1.0, "orbit.frozen", "must be true/false (or 1/0)");
   req(x.frozen == 0.0 || (x.i_deg > 0.0 && x.i_deg < 180.0), "orbit.frozen", "frozen seeding needs 0 < i_deg < 180");
-  for (const char* k : {"orbit.raan_deg", "orbit.argp_deg", "orbit.mean_anomaly_deg"})
-    req(std::isfinite(sc[lunar_key_index(k)]) && std::abs(sc[lunar_key_index(k)]) <= 1e6, k, "must be a finite angle in degrees");
-  req(x.degree >= 0 && x.degree <= 2000 && x.degree == std::floor(x.degree), "gravity.degree", "must be an integer in [0, 2000]");
-  req(x.order >= 0 && x.order <= x.degree && x.order == std::floor(x.order), "gravity.order", "must be an integer in [0, degree]");
-  req(x.tolerance > 0 && x.tolerance <= 1e-3, "integrator.tolerance", "must be in (0, 1e-3]");
-  req(x.max_steps >= 1 && x.max_steps <= 1e12, "integrator.max_steps", "must be in [1, 1e12]");
-  req(x.step_s > 0 && x.step_s <= 600, "integrator.step_s", "must be in (0, 600] seconds");
-  req(x.absolute_tolerance >= 0 && x.absolute_tolerance <= 1e-3, "integrator.absolute_tolerance", "must be in [0, 1e-3] (0: no floor)");
-  req(x.initial_step_s > 0 && x.initial_step_s <= 86400, "integrator.initial_step_s", "must be in (0, 86400] seconds");
-  req(x.max_step_s == 0 || (x.max_step_s >= x.initial_step_s && x.max_step_s <= 86400), "integrator.max_step_s",
+  req(integral(x.degree), "gravity.degree", "must be an integer in [0, 2000]");
+  req(x.order <= x.degree && integral(x.order), "gravity.order", "must be an integer in [0, degree]");
+  req(x.max_step_s == 0 || x.max_step_s >= x.initial_step_s, "integrator.max_step_s",
       "must be 0 (no limit) or in [initial_step_s, 86400] seconds");
-  req(x.love_k2 >= 0 && x.love_k2 < 2, "perturbations.love_k2", "must be in [0, 2) (the Moon's is about 0.024)");
-  req(x.area_m2 >= 0 && std::isfinite(x.area_m2), "spacecraft.area_m2", "must be >= 0");
-  req(x.cr >= 0 && x.cr <= 2, "spacecraft.cr", "must be in [0, 2] (1: absorber, 2: mirror)");
-  req(x.mass_kg > 0 && std::isfinite(x.mass_kg), "spacecraft.mass_kg", "must be positive");
-  req(x.fuel_kg >= 0 && x.fuel_kg < x.mass_kg, "spacecraft.fuel_kg", "must be >= 0 and below mass_kg");
-  req(x.thrust_mN >= 0 && std::isfinite(x.thrust_mN), "spacecraft.thrust_mN", "must be >= 0");
-  req(x.isp_s > 0 && std::isfinite(x.isp_s), "spacecraft.isp_s", "must be positive");
-  req(x.start_a_km > 0 && x.start_e > 0 && x.start_i_deg > 0, "control.start_tolerance", "tolerances must be positive");
-  req(x.stop_a_km > 0 && x.stop_e > 0 && x.stop_i_deg > 0, "control.stop_tolerance", "tolerances must be positive");
+  req(x.fuel_kg < x.mass_kg, "spacecraft.fuel_kg", "must be >= 0 and below mass_kg");
   req(x.stop_a_km <= x.start_a_km && x.stop_e <= x.start_e && x.stop_i_deg <= x.start_i_deg, "control.stop_tolerance",
       "each stop tolerance must not exceed its start tolerance (hysteresis)");
   req(!settings_.weights_given || (x.weight_a > 0 && x.weight_e > 0 && x.weight_i > 0), "control.weights", "weights must be positive");
-  req(x.e_fraction_bound > 0, "output.e_fraction_bound", "must be positive");
-  req(x.h_ref_km > 0 && x.h_ref_km < 1e4, "control.h_ref_km", "must be in (0, 1e4) km");
-  req(x.band_km > 0 && x.band_km < x.h_ref_km + x.altitude_radius_km, "control.band_km", "must be positive");
-  req(x.altitude_radius_km > 0 && x.altitude_radius_km < 1e4, "control.altitude_radius_km", "must be in (0, 1e4) km");
+  req(x.band_km < x.h_ref_km + x.altitude_radius_km, "control.band_km", "must be positive and below h_ref_km + altitude_radius_km");
   req(std::abs(x.goal_offset_km) <= x.band_km, "control.goal_offset_km", "must be within [-band_km, band_km] (0: h_ref; -band_km: the crossed edge)");
-  req(x.corrector_tolerance_m > 0, "control.corrector_tolerance_m", "must be positive");
-  req(x.corrector_perturbation_mps > 0 && x.corrector_perturbation_mps < 100, "control.corrector_perturbation_mps", "must be in (0, 100) m/s");
-  req(x.corrector_max_iterations >= 2 && x.corrector_max_iterations <= 10000 && x.corrector_max_iterations == std::floor(x.corrector_max_iterations),
-      "control.corrector_max_iterations", "must be an integer in [2, 10000]");
-  req(x.burn_isp_s >= 0, "control.burn_isp_s", "must be >= 0 (0: no mass model)");
-  req(x.burn_magnitude_sigma >= 0 && x.burn_magnitude_sigma < 0.5, "control.burn_magnitude_sigma", "must be in [0, 0.5) (a fraction of the burn)");
-  req(x.burn_pointing_sigma_deg >= 0 && x.burn_pointing_sigma_deg < 30, "control.burn_pointing_sigma_deg", "must be in [0, 30) degrees");
-  req(x.coverage_half_cone_deg > 0 && x.coverage_half_cone_deg < 90, "coverage.half_cone_deg", "must be in (0, 90) deg");
-  req(x.coverage_radius_km > 0 && x.coverage_radius_km < 1e5, "coverage.radius_km", "must be in (0, 1e5) km");
-  req(x.coverage_mask_deg >= -90 && x.coverage_mask_deg < 90, "coverage.mask_deg", "must be in [-90, 90) deg");
+  req(integral(x.corrector_max_iterations), "control.corrector_max_iterations", "must be an integer in [2, 10000]");
 }
 
-void LunarKind::check_campaign(const Campaign&, const CampaignParser&) const {}
+// The orbit is given one way: a and e, the circular altitude, or the apsis altitudes; two
+// forms are refused naming both keys.
+void LunarKind::check_campaign(const Campaign& c, const CampaignParser& p) const {
+  // Read in [orbit] or [grid] (grid keys are noted as read), or dispersed.
+  auto given = [&](const std::string& key) { return p.was_read(key) || c.is_dispersed(key); };
+  const bool frozen = c.base[lunar_key_index("orbit.frozen")] == 1.0;
+  const char* apsis = given("orbit.periapsis_altitude_km") ? "orbit.periapsis_altitude_km"
+                      : given("orbit.apoapsis_altitude_km") ? "orbit.apoapsis_altitude_km" : nullptr;
+  const char* circular = given("orbit.altitude_km") ? "orbit.altitude_km" : nullptr;
+  auto refuse = [&](const char* a, const char* b) {
+    p.fail_at(b, std::string(a) + " and " + b + " both give the orbit: give a_km and e, or altitude_km (circular), or "
+                                                "periapsis_altitude_km and apoapsis_altitude_km");
+  };
+  if (circular && apsis) refuse(circular, apsis);
+  for (const char* by_altitude : {circular, apsis}) {
+    if (!by_altitude) continue;
+    if (given("orbit.a_km")) refuse("orbit.a_km", by_altitude);
+    // A circular altitude sets e = 0: a dispersion of e adds eccentricity around it.
+    if (by_altitude == circular ? p.was_read("orbit.e") : given("orbit.e")) refuse("orbit.e", by_altitude);
+  }
+  if (apsis && frozen) p.fail_at(apsis, "frozen seeding sets e itself: give orbit.altitude_km (or orbit.a_km) with frozen = true");
+  if (settings_.a_follows_h_ref && c.is_dispersed("orbit.a_km") && (c.is_dispersed("control.h_ref_km") || c.is_dispersed("control.altitude_radius_km")))
+    p.fail_at("orbit.a_km", "orbit.a_km follows control.h_ref_km here (law deadband without orbit.a_km): disperse one of them, not both");
+}
+
 
 io::ResultSchema LunarKind::schema(const Campaign& c) const {
   if (schema_) return *schema_;

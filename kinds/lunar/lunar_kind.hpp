@@ -21,6 +21,8 @@ class LunarKind final : public campaigns::MissionKind {
   void complete(campaigns::Scenario& s) const override;
   void check(const campaigns::Scenario& s, const campaigns::CampaignParser& p) const override;
   void check_campaign(const campaigns::Campaign& c, const campaigns::CampaignParser& p) const override;
+  std::vector<std::string> linked_keys() const override;
+  std::string invalid_start(const campaigns::Campaign& c, const campaigns::Scenario& s) const override;
 
   io::ResultSchema schema(const campaigns::Campaign& c) const override;
   std::vector<std::string> default_trajectory() const override;
