@@ -5,6 +5,7 @@
 add_library(perilune_campaigns
   campaign.cpp
   dispersion.cpp
+  dispersion_risk.cpp
   statistics.cpp
   row_source.cpp
   sensitivity.cpp

@@ -186,18 +186,34 @@ double DispersionSet::cdf(const DispersionSpec& k, double nominal, double x) {
   return 0.0;
 }
 
-double DispersionSet::probability_outside(const DispersionSpec& k, double nominal, const ValidRange& range) {
+double DispersionSet::probability_below(const DispersionSpec& k, double nominal, const ValidRange& range) {
+  if (!range.bounded_below()) return 0.0;
+  auto below = [&](double v) { return range.lo_open ? v <= range.lo : v < range.lo; };
   if (k.dist == Distribution::kDiscrete) {
     double p = 0.0;
     for (std::size_t j = 0; j < k.values.size(); ++j)
-      if (!range.contains(k.values[j])) p += k.weights[j];
+      if (below(k.values[j])) p += k.weights[j];
     return std::min(p, 1.0);
   }
-  if (is_point(k, nominal)) return range.contains(value(k, 0.5, nominal)) ? 0.0 : 1.0;
-  // A continuous distribution puts no mass on the range's ends, open or closed.
-  const double below = range.bounded_below() ? cdf(k, nominal, range.lo) : 0.0;
-  const double above = range.bounded_above() ? 1.0 - cdf(k, nominal, range.hi) : 0.0;
-  return std::clamp(below + above, 0.0, 1.0);
+  if (is_point(k, nominal)) return below(value(k, 0.5, nominal)) ? 1.0 : 0.0;
+  return cdf(k, nominal, range.lo);  // a continuous distribution puts no mass on the end itself
+}
+
+double DispersionSet::probability_above(const DispersionSpec& k, double nominal, const ValidRange& range) {
+  if (!range.bounded_above()) return 0.0;
+  auto above = [&](double v) { return range.hi_open ? v >= range.hi : v > range.hi; };
+  if (k.dist == Distribution::kDiscrete) {
+    double p = 0.0;
+    for (std::size_t j = 0; j < k.values.size(); ++j)
+      if (above(k.values[j])) p += k.weights[j];
+    return std::min(p, 1.0);
+  }
+  if (is_point(k, nominal)) return above(value(k, 0.5, nominal)) ? 1.0 : 0.0;
+  return 1.0 - cdf(k, nominal, range.hi);
+}
+
+double DispersionSet::probability_outside(const DispersionSpec& k, double nominal, const ValidRange& range) {
+  return std::clamp(probability_below(k, nominal, range) + probability_above(k, nominal, range), 0.0, 1.0);
 }
 
 double DispersionSet::mean(const DispersionSpec& k, double nominal) {

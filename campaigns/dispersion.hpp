@@ -69,7 +69,9 @@ struct DispersionSet {
   static double value(const DispersionSpec& k, double u, double nominal);
   // P(X <= x) of the dispersed value around `nominal`.
   static double cdf(const DispersionSpec& k, double nominal, double x);
-  // The probability that a draw around `nominal` falls outside `range`.
+  // The probability that a draw around `nominal` falls below / above / outside `range`.
+  static double probability_below(const DispersionSpec& k, double nominal, const ValidRange& range);
+  static double probability_above(const DispersionSpec& k, double nominal, const ValidRange& range);
   static double probability_outside(const DispersionSpec& k, double nominal, const ValidRange& range);
   // Mean and standard deviation of the dispersed value (for the moment tests and validate).
   static double mean(const DispersionSpec& k, double nominal);

@@ -45,10 +45,13 @@ struct StatisticsSpec {
   // Result columns reduced per grid point: mean, and with dispersions std, quantiles and
   // intervals (name, name_std, name_q05, ...).
   std::vector<std::string> metrics;
-  // Fractions of the finished samples per grid point, with Wilson intervals.
+  // Fractions of the finished samples per grid point (failed samples are not in the
+  // denominator), with Wilson and Clopper-Pearson intervals. `by_horizon`: the event is one
+  // that happens by the campaign's horizon (the summary says "impacted by day 60").
   struct Proportion {
     std::string name;
     std::function<bool(const io::SampleRow&, const io::ResultSchema&)> test;
+    bool by_horizon = false;
   };
   std::vector<Proportion> proportions;
   // Kaplan-Meier survival of this time column (status impact = event, max_duration = censored).
@@ -94,6 +97,12 @@ class MissionKind {
   // --- cost: relative units for longest-first scheduling and shards; CPU seconds for validate
   virtual double relative_cost(const Campaign& c, const Scenario& s) const = 0;
   virtual double core_seconds(const Campaign& c, const Scenario& s) const = 0;
+  // What core_seconds assumes, in one line for `perilune validate` ("degree 20, rkf78, no
+  // surrogate, every sample to its max_days: early impacts not predicted").
+  virtual std::string cost_assumptions(const Campaign& /*c*/) const { return "every sample flown to its max_days"; }
+  // Warnings about the campaign's fidelity for `perilune validate` (lunar: a gravity degree
+  // below the converged one for the orbit's altitude).
+  virtual std::vector<std::string> campaign_warnings(const Campaign& /*c*/) const { return {}; }
 
   // --- running
   // build = false (perilune validate): check data and describe what a run would build.

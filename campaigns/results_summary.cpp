@@ -115,7 +115,7 @@ std::vector<double> finished_column(const FileRowSource& src, std::size_t base, 
   return x;
 }
 
-void print_proportions(const StatisticsSpec& spec, const FileRowSource& src, const io::ResultSchema& schema,
+void print_proportions(const Campaign& c, const StatisticsSpec& spec, const FileRowSource& src, const io::ResultSchema& schema,
                        std::size_t base, std::size_t n_ok, std::ostream& out) {
   std::vector<std::size_t> k(spec.proportions.size(), 0);
   for (std::size_t b = 0; b < base; b += kRowBlock)
@@ -124,10 +124,12 @@ void print_proportions(const StatisticsSpec& spec, const FileRowSource& src, con
         for (std::size_t p = 0; p < spec.proportions.size(); ++p) k[p] += spec.proportions[p].test(r, schema) ? 1 : 0;
   for (std::size_t p = 0; p < spec.proportions.size(); ++p) {
     const auto w = wilson_interval(k[p], n_ok);
+    const auto cp = clopper_pearson_interval(k[p], n_ok);
     std::string label = spec.proportions[p].name;
     std::replace(label.begin(), label.end(), '_', ' ');
-    out << "  " << label << ": " << k[p] << "/" << n_ok << " = " << std::fixed << std::setprecision(3) << w.estimate << " ["
-        << w.low << ", " << w.high << "] (Wilson)\n";
+    if (spec.proportions[p].by_horizon) label += " by day " + number_text(c.horizon_days);
+    out << "  " << label << ": " << k[p] << " of " << n_ok << " = " << std::fixed << std::setprecision(3) << w.estimate << " ["
+        << w.low << ", " << w.high << "] (Wilson), [" << cp.low << ", " << cp.high << "] (Clopper-Pearson)" << std::defaultfloat << "\n";
   }
 }
 
@@ -141,6 +143,8 @@ void print_statistics(const Campaign& c, const FileRowSource& src, const io::Res
   if (n_ok < 2) return;
   const StatisticsSpec spec = c.kind->statistics();
   out << "\nstatistics over " << n_ok << " finished samples (95% intervals):\n";
+  // The proportions first: what a dispersion campaign is launched to answer.
+  if (!spec.proportions.empty()) print_proportions(c, spec, src, schema, base, n_ok, out);
   for (const std::string& m : spec.metrics) {
     std::vector<double> x = finished_column(src, base, m, nullptr);
     const auto mi = mean_interval(x);
@@ -151,7 +155,6 @@ void print_statistics(const Campaign& c, const FileRowSource& src, const io::Res
         << q50.high << "]  5% " << quantile_interval_sorted(x, 0.05).estimate << "  95% "
         << quantile_interval_sorted(x, 0.95).estimate << std::defaultfloat << "\n";
   }
-  if (!spec.proportions.empty()) print_proportions(spec, src, schema, base, n_ok, out);
   if (!spec.survival_column.empty()) {
     std::vector<bool> events;
     const std::vector<double> times = finished_column(src, base, spec.survival_column, &events);

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "campaigns/dispersion_risk.hpp"
 #include "campaigns/mission_kind.hpp"
 #include "campaigns/results_summary.hpp"
 #ifdef PERILUNE_MPI
@@ -110,19 +111,23 @@ int run_pipeline(PipelineOptions o, std::ostream& out, std::ostream& log) {
   return s.n_failed > 0 ? 3 : 0;
 }
 
-int validate_campaign(const fs::path& campaign, const KindRegistry& kinds, const io::DataPath& data, std::ostream& out) {
+int validate_campaign(const fs::path& campaign, const KindRegistry& kinds, const io::DataPath& data, std::ostream& out, int threads) {
   const Campaign c = load_campaign(campaign, kinds);
   const auto models = c.kind->build_models(c, data, false);
   for (const auto& w : models->warnings) out << "warning: " << w << "\n";
   for (const auto& w : models->notes) out << "note: " << w << "\n";
+  for (const std::string& w : c.kind->campaign_warnings(c)) out << "warning: " << w << "\n";
+  for (const DispersionRisk& r : dispersion_risks(c)) out << "warning: " << r.message << "\n";
   out << campaign.string() << ": valid\n";
   double core_seconds = 0.0;
-  for (std::size_t k = 0; k < c.sample_count(); ++k) core_seconds += c.kind->core_seconds(c, c.sample(k));
-  const int cpus = available_cpus();
+  for (std::size_t k = 0; k < c.sample_count(); ++k)
+    if (invalid_sample(c, c.sample(k)).empty()) core_seconds += c.kind->core_seconds(c, c.sample(k));
+  const int cpus = threads > 0 ? threads : available_cpus();
   out << "samples: " << c.sample_count() << "\n"
-      << "estimated cost (upper bound, every sample flown to max_days, weight tuning included): " << std::fixed << std::setprecision(0)
-      << core_seconds << " core-seconds, about " << std::setprecision(1) << core_seconds / cpus / 60.0 << " minutes on " << cpus
-      << " CPU(s)\n";
+      << "estimated cost: " << std::fixed << std::setprecision(core_seconds < 10 ? 3 : 0) << core_seconds
+      << " core-seconds, about " << std::setprecision(1) << core_seconds / cpus / 60.0 << " minutes on " << cpus << " CPU(s)"
+      << std::defaultfloat << "\n"
+      << "  assumes: " << c.kind->cost_assumptions(c) << "\n";
   return 0;
 }
 

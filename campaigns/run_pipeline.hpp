@@ -34,10 +34,13 @@ struct PipelineOptions {
 int run_pipeline(PipelineOptions o, std::ostream& out, std::ostream& log);
 
 // `perilune validate`: the campaign parsed and its models built without the expensive parts
-// (data files and degrees are checked), warnings and notes printed, then "valid" and the
-// kind's cost estimate (an upper bound: every sample to max_days) on `out`. Returns 0.
+// (data files and degrees are checked), warnings and notes printed (the kind's, and the
+// dispersions that can draw invalid values with their probability), then "valid" and the
+// kind's cost estimate in core-seconds with its assumptions, and the minutes on `threads`
+// CPUs (0: every available one) on `out`. Samples that will fail without flying cost nothing.
+// Returns 0.
 int validate_campaign(const std::filesystem::path& campaign, const KindRegistry& kinds, const io::DataPath& data,
-                      std::ostream& out);
+                      std::ostream& out, int threads = 0);
 
 // Ranks > 0 of `mpirun -n N perilune run ...`: wait for rank 0's campaign (parsed with
 // `kinds`), build the models, fly batches. Returns the exit status (rank 0's when it failed

@@ -1,5 +1,7 @@
 #include "campaigns/statistics.hpp"
 
+#include <boost/math/special_functions/beta.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -13,6 +15,8 @@ namespace {
 constexpr double kZ = 1.959963984540054;  // 97.5% standard normal quantile
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 const char* const kSuffixes[] = {"_std", "_q05", "_q50", "_q95", "_mean_ci_low", "_mean_ci_high", "_q50_ci_low", "_q50_ci_high"};
+// A proportion's interval datasets (with dispersions).
+const char* const kProportionSuffixes[] = {"_wilson_low", "_wilson_high", "_cp_low", "_cp_high"};
 
 
 std::vector<double> survival_grid(const Campaign& c) {
@@ -122,6 +126,14 @@ Interval wilson_interval(std::size_t k, std::size_t n) {
   return {p, std::max(0.0, centre - half), std::min(1.0, centre + half)};
 }
 
+Interval clopper_pearson_interval(std::size_t k, std::size_t n) {
+  if (n == 0) return {kNaN, kNaN, kNaN};
+  const double alpha = 0.05, kk = static_cast<double>(k), nn = static_cast<double>(n);
+  const double low = k == 0 ? 0.0 : boost::math::ibeta_inv(kk, nn - kk + 1.0, alpha / 2.0);
+  const double high = k == n ? 1.0 : boost::math::ibeta_inv(kk + 1.0, nn - kk, 1.0 - alpha / 2.0);
+  return {kk / nn, low, high};
+}
+
 SurvivalCurve kaplan_meier(const std::vector<double>& times, const std::vector<bool>& event,
                            const std::vector<double>& grid) {
   std::vector<std::size_t> order(times.size());
@@ -187,10 +199,8 @@ void plan_statistics(const Campaign& c, io::ResultsLayout& L) {
   }
   for (const auto& prop : spec.proportions) {
     L.stat_specs.push_back({prop.name, "1", dims});
-    if (dispersed) {
-      L.stat_specs.push_back({prop.name + "_wilson_low", "1", dims});
-      L.stat_specs.push_back({prop.name + "_wilson_high", "1", dims});
-    }
+    if (dispersed)
+      for (const char* suffix : kProportionSuffixes) L.stat_specs.push_back({prop.name + suffix, "1", dims});
   }
   if (spec.survival_column.empty()) return;
   L.stat_scales.push_back({"survival_time_days", survival_grid(c), "day"});
@@ -223,10 +233,8 @@ void allocate_point_maps(const StatisticsSpec& spec, std::size_t points, bool di
   }
   for (const auto& prop : spec.proportions) {
     out[prop.name].assign(points, kNaN);
-    if (dispersed) {
-      out[prop.name + "_wilson_low"].assign(points, kNaN);
-      out[prop.name + "_wilson_high"].assign(points, kNaN);
-    }
+    if (dispersed)
+      for (const char* suffix : kProportionSuffixes) out[prop.name + suffix].assign(points, kNaN);
   }
 }
 
@@ -255,7 +263,7 @@ void metric_of_points(const std::string& name, const std::vector<double>& col, c
   }
 }
 
-// The proportions of grid point g with their Wilson intervals. Proportions test whole rows:
+// The proportions of grid point g with their Wilson and Clopper-Pearson intervals. Proportions test whole rows:
 // counted in sub-blocks, so one huge grid point fits too.
 void proportions_of_point(const StatisticsSpec& spec, const io::ResultSchema& schema, const RowSource& src, std::size_t g,
                           std::size_t N, std::size_t block, const std::vector<io::SampleStatus>& st, std::size_t begin,
@@ -275,8 +283,11 @@ void proportions_of_point(const StatisticsSpec& spec, const io::ResultSchema& sc
     const Interval w = wilson_interval(k[p], n[p]);
     out[prop.name][g] = w.estimate;
     if (dispersed) {
+      const Interval cp = clopper_pearson_interval(k[p], n[p]);
       out[prop.name + "_wilson_low"][g] = w.low;
       out[prop.name + "_wilson_high"][g] = w.high;
+      out[prop.name + "_cp_low"][g] = cp.low;
+      out[prop.name + "_cp_high"][g] = cp.high;
     }
   }
 }

@@ -4,7 +4,9 @@
 //   - mean with a normal-theory 95% interval (mean +- 1.96 s / sqrt(n));
 //   - quantiles (type 7, linear interpolation) with the distribution-free 95% interval from
 //     order statistics (ranks n q -+ 1.96 sqrt(n q (1 - q)), Conover 1999, sec. 3.2);
-//   - proportions with the Wilson score interval (Wilson 1927);
+//   - proportions with the Wilson score interval (Wilson 1927) and the exact Clopper-Pearson
+//     interval (Clopper & Pearson 1934: the alpha/2 and 1 - alpha/2 quantiles of Beta(k, n - k + 1)
+//     and Beta(k + 1, n - k), Boost.Math's ibeta_inv; k = 0 of n = 200 gives [0, 0.018275]);
 //   - the Kaplan-Meier survival curve of lifetime (impact = event, max_duration = censored)
 //     with Greenwood's variance (95% pointwise band, clipped to [0, 1]).
 #include <map>
@@ -31,6 +33,7 @@ double standard_deviation(const std::vector<double>& x);
 Interval quantile_interval(std::vector<double> x, double q);
 Interval quantile_interval_sorted(const std::vector<double>& sorted, double q);
 Interval wilson_interval(std::size_t successes, std::size_t n);
+Interval clopper_pearson_interval(std::size_t successes, std::size_t n);
 
 struct SurvivalCurve {
   std::vector<double> survival, low, high;  // on the given time grid

@@ -229,6 +229,23 @@ campaigns::StatisticsSpec Cr3bpKind::statistics() const {
   campaigns::StatisticsSpec s;
   s.metrics = {"lifetime_days", "dmin_moon_km", "dmin_earth_km"};
   for (const std::string& m : kinds::coverage_metrics(settings_.coverage)) s.metrics.push_back(m);
+  // The outcomes by the horizon: a primary's surface reached, the escape sphere crossed, or
+  // neither (flown to max_days or to the crossing count). The terminal events share the
+  // status "impact"; a surface impact ends with its closest approach at the surface (the
+  // detector locates it to 1e-11 TU, micrometres), an escape far from both, after t = 0 (a
+  // Poincare start in the forbidden region ends at t = 0 and is neither).
+  auto at_surface = [](const io::SampleRow& r, const io::ResultSchema& sc) {
+    return r.get(sc, "dmin_moon_km") <= 1e-3 || r.get(sc, "dmin_earth_km") <= 1e-3;
+  };
+  s.proportions.push_back({"impacted", [at_surface](const io::SampleRow& r, const io::ResultSchema& sc) {
+                             return r.status == io::SampleStatus::kImpact && at_surface(r, sc);
+                           }, true});
+  s.proportions.push_back({"escaped", [at_surface](const io::SampleRow& r, const io::ResultSchema& sc) {
+                             return r.status == io::SampleStatus::kImpact && !at_surface(r, sc) && r.get(sc, "lifetime_days") > 0;
+                           }, true});
+  s.proportions.push_back({"bounded", [](const io::SampleRow& r, const io::ResultSchema&) {
+                             return r.status == io::SampleStatus::kMaxDuration;
+                           }, true});
   s.survival_column = "lifetime_days";
   return s;
 }
@@ -239,11 +256,21 @@ double Cr3bpKind::relative_cost(const Campaign&, const Scenario& s) const {
 }
 
 double Cr3bpKind::core_seconds(const Campaign&, const Scenario& s) const {
-  // About 2,000 RKF7(8) evaluations per TU at 1e-12 near the Moon and ~60 ns each
-  // (bench: cr3bp map preset); an upper bound, every sample flown to max_days.
+  // Measured on the quick map, capture and constellation presets (tests/python/cost_estimate.py):
+  // about 700 RKF7(8) evaluations per TU flown at 1e-12 (fewer far from the primaries, more near
+  // them), 0.2 us each with the recorder, ~0.05 ms of set-up a sample. A Poincare-map or state
+  // sample stops at its crossing count, about one TU a crossing (3-5 days on the quick presets);
+  // a capture sample flies its capture and escape phases (capture.days + escape.days).
   const Cr3bpInputs in = cr3bp_inputs(s);
-  const double tu = in.max_days * 86400.0 / in.tu_s();
-  return tu * 2000.0 * std::pow(1e-12 / in.tolerance, 0.125) * 60e-9;
+  double tu = in.max_days * 86400.0 / in.tu_s();
+  if (settings_.initial_mode != "capture") tu = std::min(tu, static_cast<double>(settings_.crossings));
+  else tu = std::min(tu, (in.capture_days + in.escape_days) * 86400.0 / in.tu_s());
+  return tu * 700.0 * std::pow(1e-12 / in.tolerance, 0.125) * 0.2e-6 + 0.05e-3;
+}
+
+std::string Cr3bpKind::cost_assumptions(const Campaign&) const {
+  return settings_.initial_mode == "capture" ? "RKF7(8), each sample flown through capture.days and escape.days"
+                                             : "RKF7(8), each sample flown to its crossing count, about one TU a crossing";
 }
 
 std::unique_ptr<campaigns::KindModels> Cr3bpKind::build_models(const Campaign& c, const io::DataPath&, bool) const {

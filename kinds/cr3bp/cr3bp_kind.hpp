@@ -26,6 +26,7 @@ class Cr3bpKind final : public campaigns::MissionKind {
 
   double relative_cost(const campaigns::Campaign& c, const campaigns::Scenario& s) const override;
   double core_seconds(const campaigns::Campaign& c, const campaigns::Scenario& s) const override;
+  std::string cost_assumptions(const campaigns::Campaign& c) const override;
 
   std::unique_ptr<campaigns::KindModels> build_models(const campaigns::Campaign& c, const io::DataPath& data,
                                                       bool build) const override;

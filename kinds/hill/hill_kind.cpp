@@ -230,10 +230,12 @@ double HillKind::relative_cost(const Campaign&, const Scenario& s) const {
 }
 
 double HillKind::core_seconds(const Campaign&, const Scenario& s) const {
-  // About 12 steps per revolution at 1e-12 (13 evaluations each), 50 zonals ~0.5 us each.
+  // Measured on the quick preset (tests/python/cost_estimate.py): about 10,600 RKF7(8)
+  // evaluations a day at 1e-12 for a 120 km orbit (~880 a revolution), 0.5 us + 36 ns per zonal
+  // each (degree 50: 2.3 us); every sample flown to max_days.
   const Inputs in = inputs_of(s);
   const double revs = in.max_days * 86400.0 / (2 * M_PI * std::sqrt(std::pow(in.a_km, 3) / 4902.8));
-  return revs * 160.0 * 1e-8 * in.degree;
+  return revs * 880.0 * std::pow(1e-12 / in.tolerance, 0.125) * (0.5e-6 + 36e-9 * in.degree);
 }
 
 std::unique_ptr<campaigns::KindModels> HillKind::build_models(const Campaign& c, const io::DataPath& data, bool) const {

@@ -11,6 +11,7 @@
 #include "io/results_file.hpp"
 #include "kinds/lunar/frozen_averaging.hpp"
 #include "kinds/lunar/lunar_columns.hpp"
+#include "kinds/lunar/lunar_cost.hpp"
 #include "kinds/lunar/lunar_flight.hpp"
 #include "kinds/lunar/lunar_initial_state.hpp"
 #include "kinds/lunar/lunar_models.hpp"
@@ -345,6 +346,7 @@ campaigns::StatisticsSpec LunarKind::statistics() const {
   // Impulsive maintenance: the budget is the quantity a dispersion campaign asks about.
   if (settings_.law == ControlLaw::kDeadband) s.metrics.insert(s.metrics.end(), {"total_delta_v_mps", "maneuver_count"});
   for (const std::string& m : kinds::coverage_metrics(settings_.coverage)) s.metrics.push_back(m);
+  s.proportions.push_back({"impacted", [](const io::SampleRow& r, const io::ResultSchema&) { return r.status == io::SampleStatus::kImpact; }, true});
   s.proportions.push_back({"impacted_with_fuel_left", [](const io::SampleRow& r, const io::ResultSchema& sc) {
                              return r.status == io::SampleStatus::kImpact && r.get(sc, "maintenance_days") > 0 &&
                                     std::isnan(r.get(sc, "fuel_depleted_days"));
@@ -362,21 +364,8 @@ double LunarKind::relative_cost(const Campaign&, const Scenario& sc) const {
 }
 
 double LunarKind::core_seconds(const Campaign& c, const Scenario& sc) const {
-  // Force evaluations per simulated day at 50 km: ~15,000 at tolerance 1e-10 (measured on the
-  // maintained 20 mN preset: 1.75e6 evaluations in 114 days), scaled with the tolerance like an
-  // 8th-order method. Cost per evaluation: ~0.7 ns per coefficient pair (degree 165: 9.9 us,
-  // bench/gravity_bench) plus ~3 us for the rest of the force model and the control law; the
-  // surrogate costs ~0.45 us at any degree (bench/surrogate_bench). Method "stormer" spends one
-  // evaluation per step on coast arcs: at most 86400 / step_s per day, and never more than
-  // the RKF7(8) figure (thrust arcs are flown adaptively).
   const LunarInputs s = lunar_inputs(sc);
-  double evals_per_day = 15000.0 * std::pow(1e-10 / s.tolerance, 0.125);
-  if (settings_.method == IntegratorMethod::kStormer) evals_per_day = std::min(evals_per_day, 86400.0 / s.step_s);
-  // "stormer_thrust" flies thrust arcs at the fixed step too: one evaluation per step.
-  if (settings_.method == IntegratorMethod::kStormerThrust) evals_per_day = 86400.0 / s.step_s;
-  const double exact = 0.7e-9 * (s.degree + 2.0) * (s.degree + 3.0) / 2.0;
-  const double field = settings_.surrogate == "grid" ? std::min(0.45e-6, exact) : exact;
-  const double per_day = evals_per_day * (field + 3.0e-6);
+  const double flight = flight_core_seconds(settings_, s);
   // Weight tuning: `budget` propagations of the horizon per tuned orbit, shared out over the
   // orbit's samples. The "auto" horizon (tuning_horizon.hpp) is at most 33 days for prograde
   // and polar orbits below ~130 km; retrograde ones are bounded by its 365-day cap.
@@ -384,9 +373,22 @@ double LunarKind::core_seconds(const Campaign& c, const Scenario& sc) const {
   if (settings_.tuning.enabled) {
     const double horizon = !settings_.tuning.horizon_auto ? settings_.tuning.horizon_days : s.i_deg <= 90.0 ? 33.0 : 365.0;
     const double share = settings_.tuning.per == "sample" ? 1.0 : 1.0 / static_cast<double>(c.dispersion.samples_per_point);
-    tuning = settings_.tuning.budget * horizon * per_day * share;
+    tuning = settings_.tuning.budget * horizon / s.max_days * flight * share;
   }
-  return s.max_days * per_day + tuning;
+  return flight + tuning;
+}
+
+std::string LunarKind::cost_assumptions(const Campaign& c) const {
+  const LunarInputs s = lunar_inputs(c.base);
+  std::string a = "degree " + campaigns::number_text(s.degree) + ", " + campaigns::choice_name(settings_.method, kIntegratorMethods) +
+                  (settings_.surrogate == "grid" ? ", gravity surrogate" : ", exact field") + ", law " +
+                  campaigns::choice_name(settings_.law, kControlLaws) + "; ";
+  a += settings_.law == ControlLaw::kNone
+           ? "each sample flies the median lifetime of an uncontrolled orbit at its periapsis altitude (at most max_days; "
+             "one orbit's lifetime can differ by a factor 3)"
+           : "each sample flies to its max_days (impacts before it are not predicted)";
+  if (settings_.tuning.enabled) a += "; weight tuning included";
+  return a + "; samples that fail without flying cost nothing (kinds/lunar/lunar_cost.hpp)";
 }
 
 std::unique_ptr<campaigns::KindModels> LunarKind::build_models(const Campaign& c, const io::DataPath& data, bool build) const {

@@ -1,0 +1,41 @@
+#include "kinds/lunar/lunar_cost.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "models/constants.hpp"
+
+namespace perilune::lunar {
+
+double expected_days_flown(const LunarSettings& L, const LunarInputs& s) {
+  if (L.law != ControlLaw::kNone) return s.max_days;
+  const double h = s.a_km * (1.0 - s.e) - models::constants::kRadiusMoon;
+  return std::min(s.max_days, 8.2 * std::exp((h - 20.0) / 19.0));
+}
+
+double flight_core_seconds(const LunarSettings& L, const LunarInputs& s) {
+  const double n = s.degree;
+  double evals_per_day = 5300.0 * std::max(1.0, std::pow(n / 20.0, 0.55)) * std::pow(1e-10 / s.tolerance, 0.125);
+  // The switching law's thrust arcs are shorter and more frequent the larger the thrust
+  // acceleration: each arc's two events restart the steps (measured: x1.4 at 0.15 mm/s^2,
+  // x4.5 at 2 mm/s^2).
+  if (L.law == ControlLaw::kLiu2022 && s.thrust_mN > 0) evals_per_day *= 1.0 + 1.97 * std::pow(s.thrust_mN / s.mass_kg, 0.84);
+  if (L.method != IntegratorMethod::kRkf78) evals_per_day = 86400.0 / s.step_s;
+  const double exact = 0.8e-9 * (n + 2.0) * (n + 3.0) / 2.0;
+  const double field = L.surrogate == "grid" ? (1.1 + 0.009 * n) * 1e-6 : exact;
+  double per_eval = 0.0;
+  switch (L.method) {
+    case IntegratorMethod::kRkf78: per_eval = field + 0.45e-6; break;
+    case IntegratorMethod::kStormer: per_eval = 1.1 * field + 0.9e-6; break;
+    case IntegratorMethod::kStormerThrust: per_eval = field + 0.6e-6; break;
+  }
+  if (L.law == ControlLaw::kLiu2022) per_eval += 0.15e-6;
+  if (L.law == ControlLaw::kDeadband) per_eval += 0.45e-6;
+  if (L.srp) per_eval += 0.3e-6;
+  if (L.solid_tide) per_eval += 0.5e-6;
+  if (L.coverage.enabled) per_eval += 0.3e-6;
+  constexpr double kSetUp = 0.2e-3;  // per sample: the strategy, recorder and buffers
+  return expected_days_flown(L, s) * evals_per_day * per_eval + kSetUp;
+}
+
+}  // namespace perilune::lunar

@@ -1,0 +1,111 @@
+#!/usr/bin/env python3
+"""`perilune validate`'s cost estimate against the measured cost: for every quick preset and
+for the trial campaigns (a dispersed 30 km polar orbit, LP165P at degree 8, 20 and 165, with
+and without the gravity surrogate, each integrator method), the estimated core-seconds and the
+sum of the flown samples' wall_seconds; each ratio estimate / measured must lie in [0.5, 2].
+Prints the table. Samples fly on one thread, so the sum is the core-seconds a run spends.
+Usage: cost_estimate.py PERILUNE_BINARY [--only SUBSTRING] [--no-check] [--keep DIR]"""
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+import h5py
+import numpy as np
+
+root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+binary = sys.argv[1]
+only = sys.argv[sys.argv.index("--only") + 1] if "--only" in sys.argv else ""
+check = "--no-check" not in sys.argv
+
+TRIAL = """[campaign]
+name = "{name}"
+max_days = {days}
+seed = 39
+
+[epoch]
+leap_seconds = "hold"
+
+[orbit]
+a_km = 1768.0
+e = 0.001
+i_deg = 90.0
+
+[gravity]
+model = "LP165P"
+degree = {degree}
+{surrogate}
+[integrator]
+method = "{method}"
+step_s = {step}
+
+[control]
+law = "none"
+
+[output]
+trajectory_step_min = 0.0
+
+[dispersion]
+samples_per_point = 4
+"orbit.a_km" = {{ normal = 0.5 }}
+"orbit.i_deg" = {{ normal = 0.5 }}
+"orbit.raan_deg" = {{ uniform = [0.0, 360.0] }}
+"""
+
+
+def trial_campaigns(tmp):
+    out = []
+    for degree in (8, 20, 165):
+        for method, step in (("rkf78", 12.0), ("stormer", 12.0), ("stormer_thrust", 20.0)):
+            for surrogate in ("none", "grid"):
+                name = f"trial-d{degree}-{method}-{surrogate}"
+                text = TRIAL.format(name=name, days=10.0, degree=degree, method=method, step=step,
+                                    surrogate=f'surrogate = "grid"\nsurrogate_cache = "{tmp}/cache"\n'
+                                    if surrogate == "grid" else "")
+                path = os.path.join(tmp, name + ".toml")
+                with open(path, "w") as fh:
+                    fh.write(text)
+                out.append(path)
+    return out
+
+
+def estimate(path):
+    text = subprocess.run([binary, "validate", path, "--threads", "1"], check=True, capture_output=True, text=True).stdout
+    m = re.search(r"estimated cost: ([0-9.]+) core-seconds", text)
+    assert m, text
+    return float(m.group(1))
+
+
+def measured(path, out):
+    subprocess.run([binary, "run", path, "--out", out, "--overwrite", "--threads", "1", "--progress", "none"],
+                   check=False, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    with h5py.File(out, "r") as f:
+        return float(np.nansum(f["results/wall_seconds"][...]))
+
+
+def main():
+    failures = []
+    keep = sys.argv[sys.argv.index("--keep") + 1] if "--keep" in sys.argv else None
+    with tempfile.TemporaryDirectory() as tmp_dir:
+        tmp = keep or tmp_dir
+        os.makedirs(tmp, exist_ok=True)
+        presets = sorted(os.path.join(root, "campaigns", "presets", p) for p in os.listdir(os.path.join(root, "campaigns", "presets"))
+                         if p.endswith("-quick.toml") or p == "quickstart.toml")
+        print(f"{'campaign':52s} {'estimate':>9s} {'measured':>9s} {'ratio':>6s}")
+        for path in presets + trial_campaigns(tmp):
+            name = os.path.basename(path)[:-len(".toml")]
+            if only and only not in name:
+                continue
+            e = estimate(path)
+            m = measured(path, os.path.join(tmp, name + ".h5"))
+            ratio = e / m if m > 0 else float("inf")
+            ok = 0.5 <= ratio <= 2.0
+            print(f"{name:52s} {e:9.2f} {m:9.2f} {ratio:6.2f}{'' if ok else '  OUTSIDE [0.5, 2]'}", flush=True)
+            if not ok:
+                failures.append(name)
+    if failures and check:
+        sys.exit("estimate / measured outside [0.5, 2]: " + ", ".join(failures))
+
+
+main()
