@@ -12,8 +12,8 @@
 
 namespace perilune::apps {
 
-void print_columns(const campaigns::Campaign& c, std::ostream& out) {
-  const io::ResultSchema s = c.kind->schema(c);
+void print_columns(const campaigns::Campaign& c, std::ostream& out, bool every_column) {
+  const io::ResultSchema s = every_column ? c.kind->every_column_schema(c) : c.kind->schema(c);
   auto type_name = [](io::ColumnType t) {
     return t == io::ColumnType::kInt32 ? "int32" : t == io::ColumnType::kInt64 ? "int64" : "float64";
   };
@@ -57,14 +57,14 @@ Subcommand add_columns_command(CLI::App& app, const CommandContext&) {
   CLI::App* cmd =
       app.add_subcommand("columns", "print a mission kind's result columns, trajectory variables and stop events (Markdown)");
   auto* file = cmd->add_option("campaign", a->campaign, "campaign file whose kind (and histogram) to describe");
-  cmd->add_option("--kind", a->kind, "a kind by name instead (default layout)")->excludes(file);
+  cmd->add_option("--kind", a->kind, "a kind by name instead: every column it can write, each saying which settings write it")->excludes(file);
   return {cmd, [a] {
             const campaigns::Campaign c =
                 a->campaign.empty()
                     ? kinds::parse_campaign("[campaign]\nkind = \"" + (a->kind.empty() ? kinds::registry().default_name() : a->kind) + "\"\n",
                                             "--kind")
                     : kinds::load_campaign(a->campaign);
-            print_columns(c, std::cout);
+            print_columns(c, std::cout, a->campaign.empty());
             return 0;
           }};
 }

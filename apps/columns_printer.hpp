@@ -8,6 +8,7 @@
 
 namespace perilune::apps {
 
-void print_columns(const campaigns::Campaign& c, std::ostream& out);
+// every_column: every column the kind can write (--kind), not only the campaign's.
+void print_columns(const campaigns::Campaign& c, std::ostream& out, bool every_column = false);
 
 }  // namespace perilune::apps

@@ -91,6 +91,9 @@ class MissionKind {
 
   // --- results
   virtual io::ResultSchema schema(const Campaign& c) const = 0;
+  // Every column the kind can write, whatever the settings (`perilune columns --kind`): the
+  // campaign's own schema unless the columns depend on settings (lunar: the law).
+  virtual io::ResultSchema every_column_schema(const Campaign& c) const { return schema(c); }
   virtual std::vector<std::string> default_trajectory() const = 0;
   virtual StatisticsSpec statistics() const = 0;
 

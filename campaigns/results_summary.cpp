@@ -51,7 +51,7 @@ std::vector<std::size_t> varying_inputs(const io::ResultsReader& reader, std::si
     for (std::size_t b = 0; b < n && !varies; b += kRowBlock) {
       const std::vector<double> v = reader.input(names[k], b, std::min(n, b + kRowBlock));
       if (b == 0 && !v.empty()) first = v.front();
-      for (double x : v) varies |= x != first;
+      for (double x : v) varies |= !(x == first || (std::isnan(x) && std::isnan(first)));  // an unused (NaN) key does not vary
     }
     if (varies) varying.push_back(k);
   }

@@ -58,7 +58,7 @@ void expect_same_rows(const fs::path& a, const fs::path& b) {
   }
   const auto &s = fx.contents.inputs, &t = fy.contents.inputs;
   ASSERT_EQ(s.size(), t.size());
-  for (std::size_t c = 0; c < s.size(); ++c) EXPECT_EQ(s[c].values, t[c].values) << s[c].name;
+  for (std::size_t c = 0; c < s.size(); ++c) EXPECT_TRUE(perilune::testing::same_values(s[c].values, t[c].values)) << s[c].name;
 }
 
 std::size_t final_rows(const fs::path& p) {

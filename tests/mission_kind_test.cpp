@@ -88,7 +88,8 @@ TEST(MissionKind, RegistryKnowsLunarAndEveryKindHasTheHorizonKey) {
 }
 
 TEST(MissionKind, LunarColumnTableIsConsistent) {
-  const campaigns::Campaign c = kinds::parse_campaign("[output]\naltitude_histogram_km = { start = 30.0, stop = 60.0, step = 5.0 }\n", "t.toml");
+  const campaigns::Campaign c = kinds::parse_campaign(
+      "[control]\nlaw = \"liu2022\"\n[output]\naltitude_histogram_km = { start = 30.0, stop = 60.0, step = 5.0 }\n", "t.toml");
   const io::ResultSchema s = c.kind->schema(c);
   std::set<std::string> names;
   for (const auto& col : s.columns) {
@@ -105,6 +106,33 @@ TEST(MissionKind, LunarColumnTableIsConsistent) {
   EXPECT_EQ(s.offset("fuel_depleted_days"), 1u);
   EXPECT_EQ(s.blank_values().size(), s.row_width());
   for (const std::string& v : c.trajectory) EXPECT_NE(s.trajectory_variable(v), nullptr) << v;
+}
+
+// A file carries the columns of its law: none for maintenance without a law, none of the
+// thrust law's with impulsive burns, no maneuvers without them.
+TEST(MissionKind, LunarColumnsFollowTheLaw) {
+  auto columns_of = [](const std::string& law) {
+    const campaigns::Campaign c = kinds::parse_campaign("[control]\nlaw = \"" + law + "\"\n", "t.toml");
+    std::set<std::string> names;
+    for (const auto& col : c.kind->schema(c).columns) names.insert(col.name);
+    return names;
+  };
+  const auto none = columns_of("none"), liu = columns_of("liu2022"), deadband = columns_of("deadband");
+  for (const char* k : {"maintenance_days", "fuel_used_kg", "thrust_time_days", "control_weights", "altitude_fraction", "maneuver_count"})
+    EXPECT_EQ(none.count(k), 0u) << k;
+  for (const char* k : {"lifetime_days", "min_altitude_km", "max_altitude_km", "n_steps"}) {
+    EXPECT_EQ(none.count(k), 1u) << k;
+    EXPECT_EQ(deadband.count(k), 1u) << k;
+  }
+  for (const char* k : {"thrust_time_days", "burn_count", "control_weights", "out_of_band_fraction"}) {
+    EXPECT_EQ(liu.count(k), 1u) << k;
+    EXPECT_EQ(deadband.count(k), 0u) << k;
+  }
+  for (const char* k : {"maneuver_count", "total_delta_v_mps", "maneuver_t_days"}) {
+    EXPECT_EQ(liu.count(k), 0u) << k;
+    EXPECT_EQ(deadband.count(k), 1u) << k;
+  }
+  EXPECT_EQ(deadband.count("maintenance_days"), 1u);
 }
 
 // Before: make_layout sized trajectories and the survival grid by the base and grid values
@@ -148,7 +176,7 @@ TEST(MissionKind, MergeOfTunedShardsEqualsTheUnshardedTunedRun) {
   const auto a = read_file(dir / "all.h5"), m = read_file(dir / "m.h5");
   ASSERT_EQ(a.contents.inputs.size(), m.contents.inputs.size());
   for (std::size_t k = 0; k < a.contents.inputs.size(); ++k)
-    EXPECT_EQ(a.contents.inputs[k].values, m.contents.inputs[k].values) << a.contents.inputs[k].name;
+    EXPECT_TRUE(perilune::testing::same_values(a.contents.inputs[k].values, m.contents.inputs[k].values)) << a.contents.inputs[k].name;
   const double w = a.input("control_weights_a").values[0];
   EXPECT_GT(w, 0.0);  // the tuned weight, not the 0 ("auto") of the campaign file
   ASSERT_EQ(a.contents.rows.size(), m.contents.rows.size());

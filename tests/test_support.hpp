@@ -83,5 +83,12 @@ inline FileContents read_file(const std::filesystem::path& p, bool trajectories 
 
 // Bitwise equality with NaN equal to NaN.
 inline bool same_value(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
+// Element-wise same_value: an optional input key that was not given is NaN in both.
+inline bool same_values(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    if (!same_value(a[k], b[k])) return false;
+  return true;
+}
 
 }  // namespace perilune::testing

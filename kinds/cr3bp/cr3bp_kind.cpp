@@ -167,6 +167,31 @@ void Cr3bpKind::finish(const Campaign& c, const std::filesystem::path& results, 
   log << "wrote /periodic_orbits (" << orbits.size() << " closed orbits) into " << results.string() << "\n";
 }
 
+// A state sample inside a primary, or with a non-finite component, never flies. A Poincare
+// start inside a primary or in the forbidden region is a point of the map with no trajectory:
+// it stays the map's zero-lifetime "forbidden_start" row (cr3bp_flight.cpp).
+std::string Cr3bpKind::invalid_start(const Campaign& c, const Scenario& sc) const {
+  const Cr3bpInputs in = cr3bp_inputs(sc);
+  const bool state = settings_.initial_mode == "state";
+  const std::vector<const char*> keys = state ? std::vector<const char*>{"initial.x", "initial.y", "initial.z", "initial.vx", "initial.vy", "initial.vz"}
+                                              : std::vector<const char*>{"initial.x0", "initial.c0"};
+  for (const char* k : keys)
+    if (!std::isfinite(sc[cr3bp_key_index(k)])) return "initial state " + std::string(k) + " is not finite: " + c.value_origin(sc, k);
+  if (!state) return "";
+  const Eigen::Vector3d r(in.x, in.y, in.z);
+  const double to_moon = (r - Eigen::Vector3d(1.0 - in.mu, 0, 0)).norm() * in.du_km, to_earth = (r - Eigen::Vector3d(-in.mu, 0, 0)).norm() * in.du_km;
+  auto origin = [&] {
+    std::string s;
+    for (const char* k : {"initial.x", "initial.y", "initial.z"}) s += (s.empty() ? "" : ", ") + c.value_origin(sc, k);
+    return s;
+  };
+  if (to_moon <= in.r_moon_km)
+    return "initial position " + campaigns::number_text(to_moon - in.r_moon_km) + " km from the Moon's surface, inside it: " + origin();
+  if (to_earth <= in.r_earth_km)
+    return "initial position " + campaigns::number_text(to_earth - in.r_earth_km) + " km from the Earth's surface, inside it: " + origin();
+  return "";
+}
+
 void Cr3bpKind::check(const Scenario& sc, const CampaignParser& p) const {
   const Cr3bpInputs x = cr3bp_inputs(sc);
   auto req = [&](bool ok, const char* key, const std::string& msg) { p.require(ok, key, msg); };
@@ -221,7 +246,8 @@ io::ResultSchema Cr3bpKind::schema(const Campaign&) const {
                    {"max_days", "flew to the campaign horizon"},
                    {"forbidden_start", "x0 inside a body or in the forbidden region of C0: nothing flown"},
                    {"failed", "the propagation failed (step limit, step underflow, non-finite state)"},
-                   {"error", "the sample could not be set up or flown (message says why)"}};
+                   {"error", "the sample could not be set up or flown (message says why)"},
+                   {"invalid_input", "its initial state or a drawn input is not valid (message says which); never flown"}};
   return s;
 }
 

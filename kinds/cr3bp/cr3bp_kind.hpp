@@ -19,6 +19,7 @@ class Cr3bpKind final : public campaigns::MissionKind {
   }
   void parse(const toml::table& root, campaigns::CampaignParser& p, campaigns::Scenario& base) override;
   void check(const campaigns::Scenario& s, const campaigns::CampaignParser& p) const override;
+  std::string invalid_start(const campaigns::Campaign& c, const campaigns::Scenario& s) const override;
 
   io::ResultSchema schema(const campaigns::Campaign& c) const override;
   std::vector<std::string> default_trajectory() const override { return {"x", "y", "jacobi"}; }

@@ -15,6 +15,7 @@
 #include "kinds/common/frozen_seeding.hpp"
 #include "models/frozen/averaged_zonal_hill.hpp"
 #include "models/frozen/hill_zonal_dynamics.hpp"
+#include "models/constants.hpp"
 #include "models/orbital_elements.hpp"
 
 namespace perilune::hill {
@@ -33,8 +34,10 @@ struct Inputs {
 };
 
 const campaigns::KeyField<Inputs> kFields[] = {
-    {"campaign.max_days", "day", &Inputs::max_days},    {"orbit.a_km", "km", &Inputs::a_km},
-    {"orbit.e", "1", &Inputs::e},                       {"orbit.i_deg", "degree", &Inputs::i_deg},
+    {"campaign.max_days", "day", &Inputs::max_days, campaigns::ValidRange::left_open(0, 36500)},
+    {"orbit.a_km", "km", &Inputs::a_km, campaigns::ValidRange::open(0, 1e5)},
+    {"orbit.e", "1", &Inputs::e, campaigns::ValidRange::right_open(0, 0.9)},
+    {"orbit.i_deg", "degree", &Inputs::i_deg, campaigns::ValidRange::open(0, 180)},
     {"orbit.raan_deg", "degree", &Inputs::raan_deg},    {"orbit.argp_deg", "degree", &Inputs::argp_deg},
     {"orbit.mean_anomaly_deg", "degree", &Inputs::mean_anomaly_deg}, {"orbit.frozen", "1", &Inputs::frozen},
     {"model.degree", "1", &Inputs::degree},             {"model.nu_rad_s", "rad/s", &Inputs::nu_rad_s},
@@ -189,6 +192,19 @@ void HillKind::parse(const toml::table& root, campaigns::CampaignParser& p, Scen
   }
 }
 
+std::string HillKind::invalid_start(const Campaign& c, const Scenario& sc) const {
+  const Inputs x = inputs_of(sc);
+  for (const char* key : {"orbit.a_km", "orbit.e", "orbit.i_deg", "orbit.raan_deg", "orbit.argp_deg", "orbit.mean_anomaly_deg"})
+    if (!std::isfinite(sc[index_of(key)])) return "initial element " + std::string(key) + " is not finite: " + c.value_origin(sc, key);
+  if (!(x.a_km > 0 && x.e >= 0 && x.e < 1)) return "";  // outside the keys' ranges: campaigns::invalid_sample says so
+  const double R = models::constants::kRadiusMoon;
+  const double E = models::eccentric_from_mean(std::remainder(x.mean_anomaly_deg * kDeg, 2 * M_PI), x.e);
+  const double r0 = x.a_km * (1.0 - x.e * std::cos(E));
+  if (r0 > R) return "";
+  return "initial altitude " + campaigns::number_text(r0 - R) + " km: the start lies below the " + campaigns::number_text(R) +
+         " km reference sphere (" + c.value_origin(sc, "orbit.a_km") + ", " + c.value_origin(sc, "orbit.e") + ")";
+}
+
 void HillKind::check(const Scenario& sc, const campaigns::CampaignParser& p) const {
   const Inputs x = inputs_of(sc);
   auto req = [&](bool ok, const char* key, const std::string& msg) { p.require(ok, key, msg); };
@@ -213,7 +229,8 @@ io::ResultSchema HillKind::schema(const Campaign&) const {
   for (const Column& c : table()) s.columns.push_back(c.spec);
   s.trajectory = kTrajectory;
   s.stop_events = {{"impact", "reached the reference sphere"}, {"max_days", "flew to the campaign horizon"},
-                   {"failed", "the propagation failed"}, {"error", "the sample could not be set up (message says why)"}};
+                   {"failed", "the propagation failed"}, {"error", "the sample could not be set up (message says why)"},
+                   {"invalid_input", "its initial state or a drawn input is not valid (message says which); never flown"}};
   return s;
 }
 

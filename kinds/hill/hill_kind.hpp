@@ -20,6 +20,7 @@ class HillKind final : public campaigns::MissionKind {
   std::vector<std::string> sections() const override { return {"orbit", "model", "integrator"}; }
   void parse(const toml::table& root, campaigns::CampaignParser& p, campaigns::Scenario& base) override;
   void check(const campaigns::Scenario& s, const campaigns::CampaignParser& p) const override;
+  std::string invalid_start(const campaigns::Campaign& c, const campaigns::Scenario& s) const override;
   io::ResultSchema schema(const campaigns::Campaign& c) const override;
   std::vector<std::string> default_trajectory() const override { return {"a_km", "e", "i_deg", "argp_deg", "altitude_km"}; }
   campaigns::StatisticsSpec statistics() const override;

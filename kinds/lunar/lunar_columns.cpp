@@ -1,5 +1,7 @@
 #include "kinds/lunar/lunar_columns.hpp"
 
+#include <algorithm>
+#include <set>
 #include <functional>
 #include <stdexcept>
 #include <tuple>
@@ -149,7 +151,39 @@ TrajectoryVar trajectory_var(const std::string& name) {
   throw std::out_of_range("unknown lunar trajectory variable " + name);
 }
 
-io::ResultSchema lunar_schema(const HistogramSpec& h, int max_maneuvers) {
+bool column_applies(const std::string& column, ControlLaw law) {
+  static const std::set<std::string> maintenance = {"fuel_depleted_days", "maintenance_days", "fuel_used_kg", "e_below_fraction",
+                                                    "altitude_fraction", "days_at_fuel_fraction"};
+  static const std::set<std::string> thrust_law = {"thrust_time_days", "burn_count", "out_of_band_fraction", "control_weights"};
+  static const std::set<std::string> impulsive = {"maneuver_count", "total_delta_v_mps", "mean_delta_v_mps", "min_delta_v_mps",
+                                                  "max_delta_v_mps", "first_maneuver_days", "last_maneuver_days", "cadence_days",
+                                                  "apsis_merges"};
+  if (maintenance.count(column)) return law != ControlLaw::kNone;
+  if (thrust_law.count(column)) return law == ControlLaw::kLiu2022;
+  if (impulsive.count(column)) return law == ControlLaw::kDeadband;
+  return true;
+}
+
+namespace {
+io::ResultSchema schema_of(const HistogramSpec& h, int max_maneuvers, ControlLaw law, bool every_law);
+}
+
+io::ResultSchema lunar_schema(const HistogramSpec& h, int max_maneuvers, ControlLaw law) { return schema_of(h, max_maneuvers, law, false); }
+
+io::ResultSchema lunar_schema_of_every_law(const HistogramSpec& h, int max_maneuvers) {
+  io::ResultSchema s = schema_of(h, max_maneuvers, ControlLaw::kDeadband, true);
+  for (io::ResultColumn& c : s.columns) {
+    if (c.scale == "maneuver" || (!column_applies(c.name, ControlLaw::kLiu2022) && column_applies(c.name, ControlLaw::kDeadband))) {
+      c.description += " (law deadband)";
+    } else if (!column_applies(c.name, ControlLaw::kNone)) {
+      c.description += column_applies(c.name, ControlLaw::kDeadband) ? " (laws liu2022, deadband)" : " (law liu2022)";
+    }
+  }
+  return s;
+}
+
+namespace {
+io::ResultSchema schema_of(const HistogramSpec& h, int max_maneuvers, ControlLaw law, bool every_law) {
   io::ResultSchema s;
   const std::vector<double> edges = h.edges();
   io::ColumnScale bins{"altitude_bin", {}, "", {}, {{"bin_edges_km", edges}}};
@@ -160,6 +194,7 @@ io::ResultSchema lunar_schema(const HistogramSpec& h, int max_maneuvers) {
   const std::size_t M = static_cast<std::size_t>(std::max(max_maneuvers, 0));
   for (const LunarColumn& c : table()) {
     if (c.spec.scale == "maneuver" && M == 0) continue;
+    if (!every_law && c.spec.scale != "maneuver" && !column_applies(c.spec.name, law)) continue;
     s.columns.push_back(c.spec);
     if (c.spec.name == "altitude_fraction") {
       s.columns.back().width = edges.size() - 1;
@@ -175,13 +210,19 @@ io::ResultSchema lunar_schema(const HistogramSpec& h, int max_maneuvers) {
     for (std::size_t k = 1; k <= M; ++k) burn.values.push_back(static_cast<double>(k));
     s.scales.push_back(burn);
   }
+  // A scale only beside a column that uses it.
+  std::erase_if(s.scales, [&](const io::ColumnScale& sc) {
+    return std::none_of(s.columns.begin(), s.columns.end(), [&](const io::ResultColumn& c) { return c.scale == sc.name; });
+  });
   for (const auto& v : lunar_trajectory_table()) s.trajectory.push_back({v.name, v.units, v.description});
   s.stop_events = {{"impact", "reached the 1738 km sphere"},
                    {"max_days", "flew to the campaign horizon"},
                    {"failed", "the propagation failed (step limit, step underflow, non-finite state)"},
-                   {"error", "the sample could not be set up or flown (message says why)"}};
+                   {"error", "the sample could not be set up or flown (message says why)"},
+                   {"invalid_input", "its initial state or a drawn input is not valid (message says which); never flown"}};
   return s;
 }
+}  // namespace
 
 io::SampleRow to_row(const LunarOutcome& o, const io::ResultSchema& schema) {
   io::SampleRow r;

@@ -22,8 +22,16 @@ struct LunarTrajectoryVariable {
 const std::vector<LunarTrajectoryVariable>& lunar_trajectory_table();
 TrajectoryVar trajectory_var(const std::string& name);  // std::out_of_range when unknown
 
-// max_maneuvers > 0 (law "deadband") adds the per-burn columns maneuver_* [n, max_maneuvers].
-io::ResultSchema lunar_schema(const HistogramSpec& histogram, int max_maneuvers = 0);
+// The columns that apply to a law: every law has the lifetime, the altitudes and the step
+// counts; a maintenance law ("liu2022", "deadband") adds the maintenance and fuel columns and
+// the altitude histogram; "liu2022" its thrust-arc columns (thrust time, burn count, out of
+// band, weights); "deadband" its maneuver summary. max_maneuvers > 0 (law "deadband") adds the
+// per-burn columns maneuver_* [n, max_maneuvers]. The default keeps every non-burn column.
+bool column_applies(const std::string& column, ControlLaw law);
+io::ResultSchema lunar_schema(const HistogramSpec& histogram, int max_maneuvers = 0, ControlLaw law = ControlLaw::kLiu2022);
+// Every column of every law, each description saying which laws write it (`perilune columns
+// --kind lunar`, the docs' list).
+io::ResultSchema lunar_schema_of_every_law(const HistogramSpec& histogram, int max_maneuvers);
 io::SampleRow to_row(const LunarOutcome& o, const io::ResultSchema& schema);
 
 }  // namespace perilune::lunar

@@ -113,6 +113,9 @@ struct LunarSettings {
   kinds::CoverageSettings coverage;  // [coverage]
   ElementsFrame frame = ElementsFrame::kMoonEquatorEpoch;
   std::string gravity_model = "LP165P";
+  // [gravity] degree_check: "warn" (validate warns when the degree is below the converged one for
+  // the orbit's altitude, kinds/lunar/degree_guidance.hpp) or "accept" (the campaign means it).
+  std::string degree_check = "warn";
   // [gravity] surrogate = "grid": models/gravity_surrogate.hpp over the altitude band
   // (default: 20 km to the highest initial apoapsis + 30 km), cached in surrogate_cache
   // (default io::default_surrogate_cache_dir()).

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <ostream>
+#include <sstream>
 
 #include "campaigns/campaign_parser.hpp"
 #include "engine/time_scales.hpp"
@@ -12,6 +14,7 @@
 #include "kinds/lunar/frozen_averaging.hpp"
 #include "kinds/lunar/lunar_columns.hpp"
 #include "kinds/lunar/lunar_cost.hpp"
+#include "kinds/lunar/degree_guidance.hpp"
 #include "kinds/lunar/lunar_flight.hpp"
 #include "kinds/lunar/lunar_initial_state.hpp"
 #include "kinds/lunar/lunar_models.hpp"
@@ -68,8 +71,9 @@ void parse_orbit_section(const toml::table& tb, CampaignParser& p, LunarSettings
 
 // [gravity]: the field, its truncation, and the surrogate.
 void parse_gravity_section(const toml::table& tb, CampaignParser& p, LunarSettings& c, Scenario& s) {
-  p.check_keys(tb, "gravity", {"model", "degree", "order", "surrogate", "surrogate_altitude_km", "surrogate_cache"});
+  p.check_keys(tb, "gravity", {"model", "degree", "order", "surrogate", "surrogate_altitude_km", "surrogate_cache", "degree_check"});
   if (auto* n = tb.get("model")) c.gravity_model = p.string(*n, "gravity.model");
+  if (auto* n = tb.get("degree_check")) c.degree_check = p.string(*n, "gravity.degree_check", {"warn", "accept"});
   if (auto* n = tb.get("surrogate")) c.surrogate = p.string(*n, "gravity.surrogate", {"none", "grid"});
   if (auto* n = tb.get("surrogate_cache")) c.surrogate_cache = p.string(*n, "gravity.surrogate_cache");
   if (auto* n = tb.get("surrogate_altitude_km")) {
@@ -249,7 +253,7 @@ void LunarKind::parse(const toml::table& root, CampaignParser& p, Scenario& s) {
   complete(s);
   // Built once: every sample's row is laid out by it (building it per sample cost more than
   // flying a short sample).
-  io::ResultSchema schema = lunar_schema(settings_.histogram, settings_.law == ControlLaw::kDeadband ? settings_.max_maneuvers : 0);
+  io::ResultSchema schema = lunar_schema(settings_.histogram, settings_.law == ControlLaw::kDeadband ? settings_.max_maneuvers : 0, settings_.law);
   kinds::add_coverage_columns(c.coverage, schema, s[lunar_key_index("campaign.max_days")]);
   schema_ = std::make_shared<const io::ResultSchema>(std::move(schema));
 }
@@ -331,7 +335,13 @@ void LunarKind::check_campaign(const Campaign& c, const CampaignParser& p) const
 
 io::ResultSchema LunarKind::schema(const Campaign& c) const {
   if (schema_) return *schema_;
-  io::ResultSchema s = lunar_schema(settings_.histogram, settings_.law == ControlLaw::kDeadband ? settings_.max_maneuvers : 0);
+  io::ResultSchema s = lunar_schema(settings_.histogram, settings_.law == ControlLaw::kDeadband ? settings_.max_maneuvers : 0, settings_.law);
+  kinds::add_coverage_columns(settings_.coverage, s, c.horizon_days);
+  return s;
+}
+
+io::ResultSchema LunarKind::every_column_schema(const Campaign& c) const {
+  io::ResultSchema s = lunar_schema_of_every_law(settings_.histogram, settings_.max_maneuvers);
   kinds::add_coverage_columns(settings_.coverage, s, c.horizon_days);
   return s;
 }
@@ -342,15 +352,17 @@ std::vector<std::string> LunarKind::default_trajectory() const {
 
 campaigns::StatisticsSpec LunarKind::statistics() const {
   campaigns::StatisticsSpec s;
-  s.metrics = {"lifetime_days", "maintenance_days", "fuel_used_kg"};
+  s.metrics = {"lifetime_days"};
+  if (settings_.law != ControlLaw::kNone) s.metrics.insert(s.metrics.end(), {"maintenance_days", "fuel_used_kg"});
   // Impulsive maintenance: the budget is the quantity a dispersion campaign asks about.
   if (settings_.law == ControlLaw::kDeadband) s.metrics.insert(s.metrics.end(), {"total_delta_v_mps", "maneuver_count"});
   for (const std::string& m : kinds::coverage_metrics(settings_.coverage)) s.metrics.push_back(m);
   s.proportions.push_back({"impacted", [](const io::SampleRow& r, const io::ResultSchema&) { return r.status == io::SampleStatus::kImpact; }, true});
-  s.proportions.push_back({"impacted_with_fuel_left", [](const io::SampleRow& r, const io::ResultSchema& sc) {
-                             return r.status == io::SampleStatus::kImpact && r.get(sc, "maintenance_days") > 0 &&
-                                    std::isnan(r.get(sc, "fuel_depleted_days"));
-                           }});
+  if (settings_.law != ControlLaw::kNone)
+    s.proportions.push_back({"impacted_with_fuel_left", [](const io::SampleRow& r, const io::ResultSchema& sc) {
+                               return r.status == io::SampleStatus::kImpact && r.get(sc, "maintenance_days") > 0 &&
+                                      std::isnan(r.get(sc, "fuel_depleted_days"));
+                             }});
   s.survival_column = "lifetime_days";
   s.group_key = "spacecraft.thrust_mN";
   s.group_scale = "thrust_level_mN";
@@ -376,6 +388,31 @@ double LunarKind::core_seconds(const Campaign& c, const Scenario& sc) const {
     tuning = settings_.tuning.budget * horizon / s.max_days * flight * share;
   }
   return flight + tuning;
+}
+
+std::vector<std::string> LunarKind::campaign_warnings(const Campaign& c) const {
+  // The lowest initial periapsis altitude of the campaign's grid points (a dispersion moves
+  // samples around it).
+  double lowest = std::numeric_limits<double>::infinity();
+  int degree = 0;
+  for (std::size_t g = 0; g < c.grid_point_count(); ++g) {
+    const LunarInputs x = lunar_inputs(c.grid_point(g));
+    lowest = std::min(lowest, x.a_km * (1.0 - x.e) - models::constants::kRadiusMoon);
+    degree = std::max(degree, static_cast<int>(x.degree));
+  }
+  if (!std::isfinite(lowest) || settings_.degree_check == "accept") return {};
+  const DegreeGuidance& g = degree_guidance_for(lowest);
+  const bool maintained = settings_.law != ControlLaw::kNone;
+  const int needed = maintained ? g.maintained : g.uncontrolled;
+  if (degree >= needed) return {};
+  std::ostringstream o;
+  o.precision(3);
+  o << "gravity degree " << degree << " is below " << needed << ", the degree from which the "
+    << (maintained ? "maintained time" : "uncontrolled lifetime") << " of orbits at " << g.altitude_km
+    << " km changes by at most 5 % against degree 165 (docs/models.md, \"Which degree an altitude needs\"); this campaign starts as low as "
+    << lowest << " km" << (lowest < kDegreeGuidance[0].altitude_km ? ", below the table's lowest altitude" : "")
+    << " (state [gravity] degree_check = \"accept\" when the lower degree is meant)";
+  return {o.str()};
 }
 
 std::string LunarKind::cost_assumptions(const Campaign& c) const {

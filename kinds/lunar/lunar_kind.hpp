@@ -25,12 +25,14 @@ class LunarKind final : public campaigns::MissionKind {
   std::string invalid_start(const campaigns::Campaign& c, const campaigns::Scenario& s) const override;
 
   io::ResultSchema schema(const campaigns::Campaign& c) const override;
+  io::ResultSchema every_column_schema(const campaigns::Campaign& c) const override;
   std::vector<std::string> default_trajectory() const override;
   campaigns::StatisticsSpec statistics() const override;
 
   double relative_cost(const campaigns::Campaign& c, const campaigns::Scenario& s) const override;
   double core_seconds(const campaigns::Campaign& c, const campaigns::Scenario& s) const override;
   std::string cost_assumptions(const campaigns::Campaign& c) const override;
+  std::vector<std::string> campaign_warnings(const campaigns::Campaign& c) const override;
 
   std::unique_ptr<campaigns::KindModels> build_models(const campaigns::Campaign& c, const io::DataPath& data,
                                                       bool build) const override;

@@ -9,7 +9,9 @@ preset and to the attributes before the architecture round (issue 28), so a refa
 held to bit-identical files. A deliberate change of the physics regenerates them:
     for p in ...; do perilune run campaigns/presets/$p.toml --out /tmp/$p.h5 --overwrite
                      tests/python/results_digest.py /tmp/$p.h5 --attributes --json tests/golden/$p.json; done
-A quick preset without a golden digest fails the test (a new preset adds its digest).
+A quick preset without a golden digest fails the test (a new preset adds its digest). Every
+impact row of these files has min_altitude_km >= -0.001 km: no flight continues below the
+surface.
 Usage: presets_bit_identical.py PERILUNE_BINARY"""
 import json
 import os
@@ -41,6 +43,14 @@ with tempfile.TemporaryDirectory() as tmp:
               + (f" (new: {', '.join(added)})" if added else ""))
         if diff:
             failures.append(preset)
+        # No flight continues below the surface: an impact row ends at the first crossing.
+        import h5py  # noqa: E402
+        with h5py.File(out, "r") as f:
+            if "min_altitude_km" in f["results"]:
+                impact = f["results/status"][...] == 1
+                low = f["results/min_altitude_km"][...][impact]
+                if low.size and low.min() < -0.001:
+                    failures.append(f"{preset}: an impact row has min_altitude_km {low.min():.4f} km, below -0.001 km")
 missing = sorted(p[:-len(".toml")] for p in os.listdir(os.path.join(root, "campaigns", "presets"))
                  if p.endswith("-quick.toml") and not os.path.exists(os.path.join(golden, p[:-len(".toml")] + ".json")))
 if missing:
