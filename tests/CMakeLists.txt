@@ -47,6 +47,13 @@ add_test(NAME docs_column_list
 add_test(NAME presets_bit_identical
   COMMAND ${PERILUNE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/presets_bit_identical.py $<TARGET_FILE:perilune>)
 add_test(NAME presets_without_warnings COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/presets_quiet.sh $<TARGET_FILE:perilune>)
+add_test(NAME dispersed_inputs
+  COMMAND ${PERILUNE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/dispersed_inputs.py $<TARGET_FILE:perilune>)
+# perilune validate's cost estimate against the measured core-seconds of every quick preset and
+# of the trial campaigns (within a factor 2): alone on the machine, so the times are its own.
+add_test(NAME cost_estimate
+  COMMAND ${PERILUNE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/cost_estimate.py $<TARGET_FILE:perilune>)
+set_tests_properties(cost_estimate PROPERTIES RUN_SERIAL TRUE TIMEOUT 900)
 add_test(NAME results_package
   COMMAND ${PERILUNE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/results_package.py $<TARGET_FILE:perilune>)
 # cmake --install into a temporary prefix and the .deb (cpack), each run from outside the checkout.

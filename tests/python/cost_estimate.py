@@ -61,7 +61,7 @@ def trial_campaigns(tmp):
             for surrogate in ("none", "grid"):
                 name = f"trial-d{degree}-{method}-{surrogate}"
                 text = TRIAL.format(name=name, days=10.0, degree=degree, method=method, step=step,
-                                    surrogate=f'surrogate = "grid"\nsurrogate_cache = "{tmp}/cache"\n'
+                                    surrogate=f'surrogate = "grid"\nsurrogate_altitude_km = [20.0, 45.0]\nsurrogate_cache = "{tmp}/cache"\n'
                                     if surrogate == "grid" else "")
                 path = os.path.join(tmp, name + ".toml")
                 with open(path, "w") as fh:
