@@ -208,13 +208,6 @@ bool Campaign::is_dispersed(const std::string& dotted) const {
   return false;
 }
 
-std::string number_text(double x) {
-  std::ostringstream o;
-  o.precision(8);
-  o << x;
-  return o.str();
-}
-
 std::string Campaign::value_origin(const Scenario& s, const std::string& dotted) const {
   const NumericKey* k = find_key(dotted);
   const std::string unit = k && k->unit != "1" ? " " + k->unit : "";

@@ -142,8 +142,6 @@ struct Campaign {
 // an initial state inside a body, say), else a dispersed value outside its key's valid range.
 // The runner records such a sample as failed with this reason and never flies it.
 std::string invalid_sample(const Campaign& c, const Scenario& s);
-// A number as messages print it (up to 8 significant digits).
-std::string number_text(double x);
 
 class KindRegistry;  // campaigns/kind_registry.hpp
 

@@ -94,12 +94,14 @@ io::ResultsLayout make_layout(const Campaign& c, const KindModels* models) {
     col.name = keys[k].name;
     std::replace(col.name.begin(), col.name.end(), '.', '_');
     col.unit = keys[k].unit;
+    for (const DispersionSpec& d : c.dispersion.keys)
+      if (d.key == keys[k].name) col.dispersion = d.text;
     L.inputs.push_back(std::move(col));
   }
   L.status_skipped = c.refine.enabled();
   if (c.refine.enabled()) {
     // Which level each sample belongs to (0: the base grid), and the rule that chose them.
-    L.inputs.push_back(io::InputColumn{"refine_level", "1", {}});
+    L.inputs.push_back(io::InputColumn{"refine_level", "1", {}, ""});
     std::string axes;
     for (std::size_t a : c.refine.axes) axes += (axes.empty() ? "" : ",") + c.grid[a].key;
     L.string_attrs["refine_value"] = c.refine.value;

@@ -123,13 +123,6 @@ bool is_point(const DispersionSpec& k, double nominal) {
   return false;
 }
 
-std::string number_text(double x) {
-  std::ostringstream o;
-  o.precision(8);
-  o << x;
-  return o.str();
-}
-
 }  // namespace
 
 double DispersionSet::value(const DispersionSpec& k, double u, double nominal) {
@@ -186,30 +179,32 @@ double DispersionSet::cdf(const DispersionSpec& k, double nominal, double x) {
   return 0.0;
 }
 
-double DispersionSet::probability_below(const DispersionSpec& k, double nominal, const ValidRange& range) {
-  if (!range.bounded_below()) return 0.0;
-  auto below = [&](double v) { return range.lo_open ? v <= range.lo : v < range.lo; };
+namespace {
+
+// The probability of the values `outside` holds for: summed weights of a discrete law, all or
+// nothing for a point, `continuous` (a CDF expression) otherwise.
+template <class Outside>
+double mass_outside(const DispersionSpec& k, double nominal, Outside outside, double continuous) {
   if (k.dist == Distribution::kDiscrete) {
     double p = 0.0;
     for (std::size_t j = 0; j < k.values.size(); ++j)
-      if (below(k.values[j])) p += k.weights[j];
+      if (outside(k.values[j])) p += k.weights[j];
     return std::min(p, 1.0);
   }
-  if (is_point(k, nominal)) return below(value(k, 0.5, nominal)) ? 1.0 : 0.0;
-  return cdf(k, nominal, range.lo);  // a continuous distribution puts no mass on the end itself
+  if (is_point(k, nominal)) return outside(DispersionSet::value(k, 0.5, nominal)) ? 1.0 : 0.0;
+  return continuous;  // a continuous distribution puts no mass on the range's end itself
+}
+
+}  // namespace
+
+double DispersionSet::probability_below(const DispersionSpec& k, double nominal, const ValidRange& range) {
+  if (!range.bounded_below()) return 0.0;
+  return mass_outside(k, nominal, [&](double v) { return range.lo_open ? v <= range.lo : v < range.lo; }, cdf(k, nominal, range.lo));
 }
 
 double DispersionSet::probability_above(const DispersionSpec& k, double nominal, const ValidRange& range) {
   if (!range.bounded_above()) return 0.0;
-  auto above = [&](double v) { return range.hi_open ? v >= range.hi : v > range.hi; };
-  if (k.dist == Distribution::kDiscrete) {
-    double p = 0.0;
-    for (std::size_t j = 0; j < k.values.size(); ++j)
-      if (above(k.values[j])) p += k.weights[j];
-    return std::min(p, 1.0);
-  }
-  if (is_point(k, nominal)) return above(value(k, 0.5, nominal)) ? 1.0 : 0.0;
-  return 1.0 - cdf(k, nominal, range.hi);
+  return mass_outside(k, nominal, [&](double v) { return range.hi_open ? v >= range.hi : v > range.hi; }, 1.0 - cdf(k, nominal, range.hi));
 }
 
 double DispersionSet::probability_outside(const DispersionSpec& k, double nominal, const ValidRange& range) {

@@ -11,6 +11,14 @@
 
 namespace perilune::campaigns {
 
+// A number as messages print it (up to 8 significant digits).
+inline std::string number_text(double x) {
+  std::ostringstream o;
+  o.precision(8);
+  o << x;
+  return o.str();
+}
+
 struct ValidRange {
   double lo = -std::numeric_limits<double>::infinity();
   double hi = std::numeric_limits<double>::infinity();

@@ -30,6 +30,7 @@ struct InputColumn {
   std::string name;  // e.g. "orbit_i_deg"
   std::string unit;
   std::vector<double> values;  // one per sample
+  std::string dispersion;      // the key's [dispersion] distribution as the campaign gave it ("" when not dispersed)
 };
 
 // A dimension scale of /statistics and a dataset over such scales.

@@ -213,6 +213,7 @@ void ResultsWriter::Impl::create_inputs(const ResultsLayout& L, hid_t sample) {
   for (const InputColumn& col : L.inputs) {
     H5Handle dsx = make_dataset(gin, col.name, H5T_NATIVE_DOUBLE, {n}, {std::min<std::size_t>(n, 65536)}, &nan, n > 4096, col.unit);
     if (!col.values.empty()) write_all(dsx, H5T_NATIVE_DOUBLE, col.values.data());
+    if (!col.dispersion.empty()) attr_string(dsx, "dispersion", col.dispersion);
     H5DSattach_scale(dsx, sample, 0);
     cols.push_back(std::move(dsx));
   }

@@ -18,14 +18,7 @@ using perilune::kinds::parse_campaign;
 
 namespace {
 
-std::string error_of(const std::string& text) {
-  try {
-    parse_campaign(text, "bad.toml");
-  } catch (const CampaignError& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string error_of(const std::string& text) { return perilune::testing::campaign_error_of(text); }
 
 }  // namespace
 

@@ -17,20 +17,14 @@
 #include "campaigns/statistics.hpp"
 #include "kinds/registry.hpp"
 #include "models/constants.hpp"
+#include "test_support.hpp"
 
 using namespace perilune::campaigns;
 using perilune::kinds::parse_campaign;
 
 namespace {
 
-std::string error_of(const std::string& text) {
-  try {
-    parse_campaign(text, "bad.toml");
-  } catch (const CampaignError& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string error_of(const std::string& text) { return perilune::testing::campaign_error_of(text); }
 
 DispersionSpec spec_of(const std::string& key, const std::string& dist) {
   const Campaign c = parse_campaign("[dispersion]\nsamples_per_point = 2\n\"" + key + "\" = " + dist + "\n", "d.toml");

@@ -27,6 +27,16 @@ inline const models::GravityField& lp165p() {
 
 inline std::filesystem::path source_root() { return PERILUNE_SOURCE_ROOT; }
 
+// The CampaignError a campaign text raises when parsed as `name` ("" when it parses).
+inline std::string campaign_error_of(const std::string& text, const std::string& name = "bad.toml") {
+  try {
+    kinds::parse_campaign(text, name);
+  } catch (const campaigns::CampaignError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 // The 6-day maintained case the integrator tests compare methods on (20 mN, a = 1788 km,
 // i = 3 deg, LP165P 30x30, liu2022 law), flown with the given [integrator] lines.
 inline lunar::LunarOutcome fly_maintained_6_days(const std::string& integrator_lines) {

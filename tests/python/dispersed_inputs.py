@@ -100,6 +100,7 @@ with tempfile.TemporaryDirectory() as tmp:
         half = z * np.sqrt(p * (1 - p) / n_ok + z * z / (4 * n_ok * n_ok)) / (1 + z * z / n_ok)
         check(abs(st["impacted_wilson_low"][0] - (centre - half)) < 1e-12, "Wilson interval as its formula gives")
         check("maintenance_days" not in f["results"], "an uncontrolled file has no maintenance columns")
+        check(f["inputs/orbit_a_km"].attrs["dispersion"] == "{ normal = 40.0 }", "the distribution is recorded as given")
     summary = subprocess.run([binary, "summary", out], capture_output=True, text=True).stdout
     line = re.search(r"impacted by day 60: (\d+) of (\d+) = [0-9.]+ \[[0-9.]+, [0-9.]+\] \(Wilson\), \[[0-9.]+, [0-9.]+\] \(Clopper-Pearson\)",
                      summary)
