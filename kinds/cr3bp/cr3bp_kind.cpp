@@ -285,18 +285,26 @@ double Cr3bpKind::core_seconds(const Campaign&, const Scenario& s) const {
   // Measured on the quick map, capture and constellation presets (tests/python/cost_estimate.py):
   // about 700 RKF7(8) evaluations per TU flown at 1e-12 (fewer far from the primaries, more near
   // them), 0.2 us each with the recorder, ~0.05 ms of set-up a sample. A Poincare-map or state
-  // sample stops at its crossing count, about one TU a crossing (3-5 days on the quick presets);
-  // a capture sample flies its capture and escape phases (capture.days + escape.days).
+  // sample stops at its crossing count: about 1 TU a crossing from a start nearer the Moon (3-5
+  // days on the quick presets), 2.3 TU from one nearer the Earth (10 days: the Earth-side loops
+  // are larger). A capture sample flies its capture phase and about a third of its escape phase
+  // (most leave through L2 or impact before escape.days: 67 of 145 days on the quick preset).
   const Cr3bpInputs in = cr3bp_inputs(s);
-  double tu = in.max_days * 86400.0 / in.tu_s();
-  if (settings_.initial_mode != "capture") tu = std::min(tu, static_cast<double>(settings_.crossings));
-  else tu = std::min(tu, (in.capture_days + in.escape_days) * 86400.0 / in.tu_s());
+  const double to_tu = 86400.0 / in.tu_s();
+  double tu = in.max_days * to_tu;
+  if (settings_.initial_mode != "capture") {
+    const double x = settings_.initial_mode == "state" ? in.x : in.x0;
+    const bool earth_side = std::abs(x + in.mu) < std::abs(x - (1.0 - in.mu));
+    tu = std::min(tu, (earth_side ? 2.3 : 1.0) * static_cast<double>(settings_.crossings));
+  } else {
+    tu = std::min(tu, (in.capture_days + 0.35 * in.escape_days) * to_tu);
+  }
   return tu * 700.0 * std::pow(1e-12 / in.tolerance, 0.125) * 0.2e-6 + 0.05e-3;
 }
 
 std::string Cr3bpKind::cost_assumptions(const Campaign&) const {
-  return settings_.initial_mode == "capture" ? "RKF7(8), each sample flown through capture.days and escape.days"
-                                             : "RKF7(8), each sample flown to its crossing count, about one TU a crossing";
+  return settings_.initial_mode == "capture" ? "RKF7(8), each sample flown through capture.days and a third of escape.days"
+                                             : "RKF7(8), each sample flown to its crossing count (1 TU a crossing near the Moon, 2.3 near the Earth)";
 }
 
 std::unique_ptr<campaigns::KindModels> Cr3bpKind::build_models(const Campaign& c, const io::DataPath&, bool) const {

@@ -421,8 +421,8 @@ std::string LunarKind::cost_assumptions(const Campaign& c) const {
                   (settings_.surrogate == "grid" ? ", gravity surrogate" : ", exact field") + ", law " +
                   campaigns::choice_name(settings_.law, kControlLaws) + "; ";
   a += settings_.law == ControlLaw::kNone
-           ? "each sample flies the median lifetime of an uncontrolled orbit at its periapsis altitude (at most max_days; "
-             "one orbit's lifetime can differ by a factor 3)"
+           ? "each sample flies the typical lifetime of an uncontrolled orbit of its periapsis altitude and inclination (at "
+             "most max_days; one orbit's lifetime can differ by a factor 3)"
            : "each sample flies to its max_days (impacts before it are not predicted)";
   if (settings_.tuning.enabled) a += "; weight tuning included";
   return a + "; samples that fail without flying cost nothing (kinds/lunar/lunar_cost.hpp)";

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """`perilune validate`'s cost estimate against the measured cost: for every quick preset and
 for the trial campaigns (a dispersed 30 km polar orbit, LP165P at degree 8, 20 and 165, with
-and without the gravity surrogate, each integrator method), the estimated core-seconds and the
+and without the gravity surrogate, each integrator method; 8 samples of 20 days, 4 of 10 at degree 165),
+the estimated core-seconds and the
 sum of the flown samples' wall_seconds; each ratio estimate / measured must lie in [0.5, 2].
 Prints the table. Samples fly on one thread, so the sum is the core-seconds a run spends.
 Usage: cost_estimate.py PERILUNE_BINARY [--only SUBSTRING] [--no-check] [--keep DIR]"""
@@ -47,7 +48,7 @@ law = "none"
 trajectory_step_min = 0.0
 
 [dispersion]
-samples_per_point = 4
+samples_per_point = {samples}
 "orbit.a_km" = {{ normal = 0.5 }}
 "orbit.i_deg" = {{ normal = 0.5 }}
 "orbit.raan_deg" = {{ uniform = [0.0, 360.0] }}
@@ -60,7 +61,9 @@ def trial_campaigns(tmp):
         for method, step in (("rkf78", 12.0), ("stormer", 12.0), ("stormer_thrust", 20.0)):
             for surrogate in ("none", "grid"):
                 name = f"trial-d{degree}-{method}-{surrogate}"
-                text = TRIAL.format(name=name, days=10.0, degree=degree, method=method, step=step,
+                # Sums of about a second at least: shorter ones are timing noise.
+                text = TRIAL.format(name=name, days=10.0 if degree == 165 else 20.0, samples=4 if degree == 165 else 8,
+                                    degree=degree, method=method, step=step,
                                     surrogate=f'surrogate = "grid"\nsurrogate_altitude_km = [20.0, 45.0]\nsurrogate_cache = "{tmp}/cache"\n'
                                     if surrogate == "grid" else "")
                 path = os.path.join(tmp, name + ".toml")
