@@ -6,6 +6,7 @@ add_library(perilune_campaigns
   campaign.cpp
   dispersion.cpp
   dispersion_risk.cpp
+  event_expression.cpp
   statistics.cpp
   row_source.cpp
   sensitivity.cpp

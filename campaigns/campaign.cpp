@@ -333,6 +333,28 @@ void read_statistics_section(CampaignParser& p, const toml::table& t, Campaign& 
   if (total > 100'000'000) p.fail(where, "statistics.sensitivity", "the Saltelli design would fly more than 1e8 samples");
 }
 
+// [events]: name = "expression" (campaigns/event_expression.hpp). A name is a /statistics
+// dataset prefix: an identifier, not one of the kind's own proportions or metrics.
+void read_events_section(CampaignParser& p, const toml::table& t, Campaign& c) {
+  const io::ResultSchema schema = c.kind->schema(c);
+  const StatisticsSpec own = c.kind->statistics();
+  for (auto&& [k, v] : t) {
+    const std::string name(k.str()), key = "events." + name;
+    bool identifier = !name.empty() && (std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_');
+    for (char ch : name) identifier &= std::isalnum(static_cast<unsigned char>(ch)) || ch == '_';
+    if (!identifier) p.fail(k.source(), key, "an event name is a /statistics dataset name: letters, digits and _, not starting with a digit");
+    bool taken = std::find(own.metrics.begin(), own.metrics.end(), name) != own.metrics.end() || name == "survival";
+    for (const auto& prop : own.proportions) taken |= prop.name == name;
+    if (taken) p.fail(k.source(), key, "'" + name + "' is already a /statistics dataset of this kind; choose another name");
+    const std::string text = p.string(v, key);
+    try {
+      c.events.push_back({name, EventExpression(text, schema)});
+    } catch (const EventError& e) {
+      p.fail(v.source(), key, std::string("\"") + text + "\": " + e.what());
+    }
+  }
+}
+
 // [grid] refine = { value = "<column>", levels = K, threshold = t, axes = ["<grid key>", ...] }.
 void read_refinement(CampaignParser& p, const toml::node& n, Campaign& c) {
   const std::string where = "grid.refine";
@@ -669,7 +691,7 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& na
   Scenario& s = c.base;
   for (const NumericKey& k : keys) s.values.push_back(k.default_value);
 
-  std::set<std::string> sections = {"campaign", "output", "grid", "dispersion", "statistics"};
+  std::set<std::string> sections = {"campaign", "output", "grid", "dispersion", "statistics", "events"};
   for (const std::string& sec : kind->sections()) sections.insert(sec);
   p.check_keys(root, "", sections);
   auto with_kind_keys = [&](std::set<std::string> generic, const std::string& section) {
@@ -694,6 +716,7 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& na
   if (auto* t = root.get("dispersion")) read_dispersion_section(p, p.table(*t, "dispersion"), key_names, c);
   check_samples(p, c);
   if (auto* t = root.get("statistics")) read_statistics_section(p, p.table(*t, "statistics"), c);
+  if (auto* t = root.get("events")) read_events_section(p, p.table(*t, "events"), c);
   if (refine_node) read_refine(p, *refine_node, c);
   for (const std::string& k : c.kind->linked_keys()) c.complete_after_dispersion |= c.is_dispersed(k);
   draw_dispersions(c);

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "campaigns/dispersion.hpp"
+#include "campaigns/event_expression.hpp"
 #include "campaigns/valid_range.hpp"
 
 namespace perilune::campaigns {
@@ -100,6 +101,9 @@ struct Campaign {
   std::vector<GridAxis> grid;
   DispersionSet dispersion;        // samples_per_point = 1 and no keys: none (N (d + 2) with sensitivity)
   SensitivitySettings sensitivity;
+  // [events]: named predicates on the result rows; /statistics holds each one's proportion per
+  // grid point with its intervals (campaigns/event_expression.hpp).
+  std::vector<NamedEvent> events;
   GridRefinement refine;
   std::vector<RefineSlot> refine_slots;  // samples base_sample_count() ... sample_count() - 1
   std::vector<double> dispersed;   // [sample][dispersion key] values, built at parse time

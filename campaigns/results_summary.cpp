@@ -2,6 +2,7 @@
 #include "campaigns/results_summary.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <iomanip>
 #include <limits>
@@ -126,7 +127,10 @@ void print_proportions(const Campaign& c, const StatisticsSpec& spec, const File
     const auto w = wilson_interval(k[p], n_ok);
     const auto cp = clopper_pearson_interval(k[p], n_ok);
     std::string label = spec.proportions[p].name;
-    std::replace(label.begin(), label.end(), '_', ' ');
+    // A kind's proportion or a named event reads as words; an expression asked for (summary
+    // --event) is shown as written.
+    if (std::all_of(label.begin(), label.end(), [](char ch) { return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_'; }))
+      std::replace(label.begin(), label.end(), '_', ' ');
     if (spec.proportions[p].by_horizon) label += " by day " + number_text(c.horizon_days);
     out << "  " << label << ": " << k[p] << " of " << n_ok << " = " << std::fixed << std::setprecision(3) << w.estimate << " ["
         << w.low << ", " << w.high << "] (Wilson), [" << cp.low << ", " << cp.high << "] (Clopper-Pearson)" << std::defaultfloat << "\n";
@@ -141,7 +145,7 @@ void print_statistics(const Campaign& c, const FileRowSource& src, const io::Res
   for (std::size_t b = 0; b < base; b += kRowBlock)
     for (Status st : src.statuses(b, std::min(base, b + kRowBlock))) n_ok += io::flown_to_end(st) ? 1 : 0;
   if (n_ok < 2) return;
-  const StatisticsSpec spec = c.kind->statistics();
+  const StatisticsSpec spec = statistics_of(c);
   out << "\nstatistics over " << n_ok << " finished samples (95% intervals):\n";
   // The proportions first: what a dispersion campaign is launched to answer.
   if (!spec.proportions.empty()) print_proportions(c, spec, src, schema, base, n_ok, out);

@@ -119,15 +119,18 @@ int validate_campaign(const fs::path& campaign, const KindRegistry& kinds, const
   for (const std::string& w : c.kind->campaign_warnings(c)) out << "warning: " << w << "\n";
   for (const DispersionRisk& r : dispersion_risks(c)) out << "warning: " << r.message << "\n";
   out << campaign.string() << ": valid\n";
+  // Refinement candidates fly only where their neighbours disagree: half of them is assumed.
   double core_seconds = 0.0;
   for (std::size_t k = 0; k < c.sample_count(); ++k)
-    if (invalid_sample(c, c.sample(k)).empty()) core_seconds += c.kind->core_seconds(c, c.sample(k));
+    if (invalid_sample(c, c.sample(k)).empty())
+      core_seconds += (k < c.base_sample_count() ? 1.0 : 0.5) * c.kind->core_seconds(c, c.sample(k));
   const int cpus = threads > 0 ? threads : available_cpus();
   out << "samples: " << c.sample_count() << "\n"
       << "estimated cost: " << std::fixed << std::setprecision(core_seconds < 10 ? 3 : 0) << core_seconds
       << " core-seconds, about " << std::setprecision(1) << core_seconds / cpus / 60.0 << " minutes on " << cpus << " CPU(s)"
       << std::defaultfloat << "\n"
-      << "  assumes: " << c.kind->cost_assumptions(c) << "\n";
+      << "  assumes: " << c.kind->cost_assumptions(c) << (c.refine.enabled() ? "; half the refinement candidates flown" : "")
+      << "\n";
   return 0;
 }
 

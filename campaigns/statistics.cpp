@@ -86,6 +86,13 @@ double mean_of(const std::vector<double>& x) {
 
 }  // namespace
 
+StatisticsSpec statistics_of(const Campaign& c) {
+  StatisticsSpec spec = c.kind->statistics();
+  for (const NamedEvent& e : c.events)
+    spec.proportions.push_back({e.name, [expr = e.expression](const io::SampleRow& r, const io::ResultSchema&) { return expr(r); }, false});
+  return spec;
+}
+
 Interval mean_interval(const std::vector<double>& x) {
   if (x.empty()) return {kNaN, kNaN, kNaN};
   const double m = mean_of(x);
@@ -189,7 +196,7 @@ void plan_statistics(const Campaign& c, io::ResultsLayout& L) {
   } else {
     for (std::size_t a = 0; a < c.grid.size(); ++a) L.stat_scales.push_back({dims[a], c.grid[a].values, c.find_key(c.grid[a].key)->unit});
   }
-  const StatisticsSpec spec = c.kind->statistics();
+  const StatisticsSpec spec = statistics_of(c);
   const bool dispersed = c.dispersion.samples_per_point > 1;
   for (const std::string& name : spec.metrics) {
     const std::string unit = L.schema.column(name).units;
@@ -338,7 +345,7 @@ void survival_of(const Campaign& c, const StatisticsSpec& spec, const RowSource&
 std::map<std::string, std::vector<double>> compute_statistics(const Campaign& c, const io::ResultSchema& schema,
                                                               const RowSource& src, std::size_t block) {
   block = std::max<std::size_t>(block, 1);
-  const StatisticsSpec spec = c.kind->statistics();
+  const StatisticsSpec spec = statistics_of(c);
   Maps out = compute_sensitivity(c, src);
   const std::size_t points = c.grid_point_count(), N = c.dispersion.samples_per_point;
   const bool dispersed = N > 1;

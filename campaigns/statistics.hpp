@@ -24,6 +24,9 @@ struct Interval {
   double estimate, low, high;
 };
 
+// The kind's reductions plus the campaign's [events], each a proportion.
+StatisticsSpec statistics_of(const Campaign& c);
+
 Interval mean_interval(const std::vector<double>& x);
 // Type-7 quantile (linear interpolation) of sorted values; NaN when empty.
 double quantile_sorted(const std::vector<double>& sorted, double q);

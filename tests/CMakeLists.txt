@@ -16,7 +16,7 @@ include(GoogleTest)
 
 perilune_test(gravity_test gravity_vs_geographiclib_test.cpp gravity_readers_test.cpp)
 perilune_test(models_test time_frames_ephemeris_test.cpp third_body_shadow_test.cpp integrator_elements_test.cpp stormer_cowell_test.cpp split_stormer_test.cpp impulse_event_test.cpp)
-perilune_test(campaign_test campaign_test.cpp dispersed_inputs_test.cpp results_file_test.cpp control_test.cpp sample_row_codec_test.cpp row_journal_test.cpp)
+perilune_test(campaign_test campaign_test.cpp dispersed_inputs_test.cpp events_test.cpp results_file_test.cpp control_test.cpp sample_row_codec_test.cpp row_journal_test.cpp)
 perilune_test(campaign_engine_test campaign_engine_test.cpp streamed_statistics_test.cpp)
 target_include_directories(campaign_engine_test PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(campaign_engine_test PRIVATE ${HDF5_C_LIBRARIES})

@@ -283,7 +283,7 @@ double Cr3bpKind::relative_cost(const Campaign&, const Scenario& s) const {
 
 double Cr3bpKind::core_seconds(const Campaign&, const Scenario& s) const {
   // Measured on the quick map, capture and constellation presets (tests/python/cost_estimate.py):
-  // about 700 RKF7(8) evaluations per TU flown at 1e-12 (fewer far from the primaries, more near
+  // about 560 RKF7(8) evaluations per TU flown at 1e-12 (fewer far from the primaries, more near
   // them), 0.2 us each with the recorder, ~0.05 ms of set-up a sample. A Poincare-map or state
   // sample stops at its crossing count: about 1 TU a crossing from a start nearer the Moon (3-5
   // days on the quick presets), 2.3 TU from one nearer the Earth (10 days: the Earth-side loops
@@ -299,7 +299,7 @@ double Cr3bpKind::core_seconds(const Campaign&, const Scenario& s) const {
   } else {
     tu = std::min(tu, (in.capture_days + 0.35 * in.escape_days) * to_tu);
   }
-  return tu * 700.0 * std::pow(1e-12 / in.tolerance, 0.125) * 0.2e-6 + 0.05e-3;
+  return tu * 560.0 * std::pow(1e-12 / in.tolerance, 0.125) * 0.2e-6 + 0.05e-3;
 }
 
 std::string Cr3bpKind::cost_assumptions(const Campaign&) const {

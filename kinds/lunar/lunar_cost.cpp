@@ -31,7 +31,7 @@ double flight_core_seconds(const LunarSettings& L, const LunarInputs& s) {
   evals_per_day *= thrust_days_factor;
   if (L.method != IntegratorMethod::kRkf78) evals_per_day = 86400.0 / s.step_s;
   const double exact = 0.8e-9 * (n + 2.0) * (n + 3.0) / 2.0 + 15e-9 * n;
-  const double field = L.surrogate == "grid" ? (1.1 + 0.009 * n) * 1e-6 : exact;
+  const double field = L.surrogate == "grid" ? (0.9 + 0.01 * n) * 1e-6 : exact;
   double per_eval = 0.0;
   switch (L.method) {
     case IntegratorMethod::kRkf78: per_eval = field + 0.45e-6; break;
@@ -39,12 +39,17 @@ double flight_core_seconds(const LunarSettings& L, const LunarInputs& s) {
     case IntegratorMethod::kStormerThrust: per_eval = field + 0.6e-6; break;
   }
   if (L.law == ControlLaw::kLiu2022) per_eval += 0.15e-6;
-  if (L.law == ControlLaw::kDeadband) per_eval += 0.2e-6;
-  if (L.srp) per_eval += 0.3e-6;
-  if (L.solid_tide) per_eval += 0.5e-6;
-  if (L.coverage.enabled) per_eval += 0.3e-6;
+  // The deadband corrector's lookahead flights, as often as the orbit leaves its band (measured:
+  // about 0.45 us an evaluation with a 5 km half band and burn errors, 0.1 us at 10 km).
+  if (L.law == ControlLaw::kDeadband) per_eval += 11e-6 / std::pow(std::max(s.band_km, 1.0), 2.0);
+  if (L.srp) per_eval += 0.05e-6;
+  if (L.solid_tide) per_eval += 0.1e-6;
+  if (L.coverage.enabled) per_eval += 1.6e-6;
   constexpr double kSetUp = 0.2e-3;  // per sample: the strategy, recorder and buffers
-  return days * evals_per_day * per_eval + kSetUp;
+  // The per-evaluation figures were measured with the machine's other core busy; alone (as
+  // `perilune run` and the estimate test fly) an evaluation takes about 20 % less.
+  constexpr double kAlone = 0.8;
+  return kAlone * (days * evals_per_day * per_eval + kSetUp);
 }
 
 }  // namespace perilune::lunar

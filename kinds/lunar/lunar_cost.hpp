@@ -14,11 +14,15 @@
 //                         stormer, stormer_thrust: 86400 / step_s (one evaluation a step);
 //   seconds per evaluation  field + method overhead: exact field 0.8 ns (n + 2)(n + 3) / 2
 //                         + 15 ns n (the recursion over (n + 2)(n + 3) / 2 coefficients and its
-//                         per-degree set-up; degree 165: 13.7 us, degree 20: 0.5 us), surrogate (1.1 + 0.009 n) us (a cache-missing lookup in a
+//                         per-degree set-up; degree 165: 13.7 us, degree 20: 0.5 us), surrogate (0.9 + 0.01 n) us (a cache-missing lookup in a
 //                         ~400 MB table, its interpolated orders growing with n); rkf78 + 0.45 us,
 //                         stormer 1.1 x field + 0.9 us, stormer_thrust + 0.6 us; + 0.15 us for law
-//                         liu2022, + 0.2 us for law deadband (its corrector's lookahead), + 0.3 us
-//                         SRP, + 0.5 us solid tide, + 0.3 us coverage sampling;
+//                         liu2022, + 11 us km^2 / band_km^2 for law deadband (its corrector's
+//                         lookahead flights, as often as the orbit leaves its band: 0.45 us at
+//                         5 km, 0.1 us at 10 km), + 0.05 us SRP, + 0.1 us solid tide, + 1.6 us
+//                         coverage (the swath and station sampling);
+//   alone                 x 0.8: the figures above were measured with the other core busy; on a
+//                         machine left to the run, evaluations take about 20 % less;
 //   days flown            max_days, except law "none": the typical lifetime of an uncontrolled
 //                         orbit of periapsis altitude h and inclination i,
 //                         12.6 days exp((h - 20 km) / 23.4 km) (0.2 + 0.8 sin^2 i), a fit to the

@@ -9,6 +9,7 @@
   fails;
 - the Clopper-Pearson and Wilson intervals in /statistics against scipy's beta quantiles and the
   Wilson formula;
+- `perilune summary --event EXPR` on the file, and a malformed expression refused;
 - each new distribution's draws (10^4, sampler random) against scipy.stats by a Kolmogorov-Smirnov
   test (fixed seed: p > 0.001 is a deterministic check that the law is the one named).
 Usage: dispersed_inputs.py PERILUNE_BINARY"""
@@ -108,6 +109,17 @@ with tempfile.TemporaryDirectory() as tmp:
     stats_block = summary.split("statistics over", 1)[1] if "statistics over" in summary else ""
     check(stats_block.split("\n")[1].strip().startswith("impacted by day 60"), "the impacted line comes first")
     check("maintenance_days" not in summary, "the summary prints no column that does not apply")
+    # Events asked of an existing file.
+    asked = subprocess.run([binary, "summary", "--event", "lifetime_days < 30", out], capture_output=True, text=True)
+    with h5py.File(out, "r") as f:
+        st = f["results/status"][...]
+        life = f["results/lifetime_days"][...]
+        finished = (st == 1) | (st == 2)
+        k30 = int((finished & (life < 30)).sum())
+    check(f"lifetime_days < 30: {k30} of {int(finished.sum())} = " in asked.stdout, f"summary --event counts {k30} samples")
+    bad = subprocess.run([binary, "summary", "--event", "lifetime_dayz < 30", out], capture_output=True, text=True)
+    check(bad.returncode == 2 and bad.stderr.count("error:") == 1 and "position 0" in bad.stderr,
+          f"a bad --event is refused with one error naming the position (exit {bad.returncode})")
 
     v, r, out = run(tmp, "truncated", TRIAL.format(a="{ truncated_normal = { sigma = 40.0, min = 1740.0 } }"))
     check("warning: orbit.a_km" not in v.stdout, "a truncated_normal draws no invalid state: no warning")
