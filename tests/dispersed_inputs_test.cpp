@@ -91,13 +91,11 @@ TEST(Distributions, SampleMomentsWithEverySampler) {
                                             "\"\n\"orbit.a_km\" = " + dist + "\n",
                                         "m.toml");
       const DispersionSpec& d = c.dispersion.keys[0];
-      const std::size_t key = c.key_index("orbit.a_km");
       double sum = 0.0, sum2 = 0.0;
       for (std::size_t k = 0; k < N; ++k) {
-        const double x = c.dispersed[k];
+        const double x = c.dispersed[k];  // the one dispersed key's draw of sample k
         sum += x;
         sum2 += x * x;
-        (void)key;
       }
       const double mean = sum / N, sd = std::sqrt((sum2 - N * mean * mean) / (N - 1));
       const double mu = DispersionSet::mean(d, 1788.0), sigma = DispersionSet::standard_deviation(d, 1788.0);
