@@ -97,28 +97,19 @@ class Parser {
   const Token& next() { return t_[i_++]; }
   bool keyword(const char* k) const { return peek().kind == Tok::kName && peek().text == k; }
 
-  std::shared_ptr<const Node> expression() {
-    auto left = term();
-    if (!keyword("or")) return left;
-    auto n = std::make_shared<Node>();
-    n->kind = Node::Kind::kOr;
-    n->children.push_back(left);
-    while (keyword("or")) {
-      next();
-      n->children.push_back(term());
-    }
-    return n;
-  }
+  std::shared_ptr<const Node> expression() { return chain(Node::Kind::kOr, "or", &Parser::term); }
+  std::shared_ptr<const Node> term() { return chain(Node::Kind::kAnd, "and", &Parser::factor); }
 
-  std::shared_ptr<const Node> term() {
-    auto left = factor();
-    if (!keyword("and")) return left;
+  // sub (word sub)*: one operand, or a node of `kind` over all of them.
+  std::shared_ptr<const Node> chain(Node::Kind kind, const char* word, std::shared_ptr<const Node> (Parser::*sub)()) {
+    auto first = (this->*sub)();
+    if (!keyword(word)) return first;
     auto n = std::make_shared<Node>();
-    n->kind = Node::Kind::kAnd;
-    n->children.push_back(left);
-    while (keyword("and")) {
+    n->kind = kind;
+    n->children.push_back(first);
+    while (keyword(word)) {
       next();
-      n->children.push_back(factor());
+      n->children.push_back((this->*sub)());
     }
     return n;
   }
