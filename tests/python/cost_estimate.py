@@ -4,7 +4,8 @@ for the trial campaigns (a dispersed 30 km polar orbit, LP165P at degree 8, 20 a
 and without the gravity surrogate, each integrator method; 8 samples of 20 days, 4 of 10 at degree 165),
 the estimated core-seconds and the
 sum of the flown samples' wall_seconds; each ratio estimate / measured must lie in [0.5, 2].
-Prints the table. Samples fly on one thread, so the sum is the core-seconds a run spends.
+Prints the table. Samples fly on one thread, so the sum is the core-seconds a run spends; each
+campaign flies twice and the smaller sum counts.
 Usage: cost_estimate.py PERILUNE_BINARY [--only SUBSTRING] [--no-check] [--keep DIR]"""
 import os
 import re
@@ -81,10 +82,15 @@ def estimate(path):
 
 
 def measured(path, out):
-    subprocess.run([binary, "run", path, "--out", out, "--overwrite", "--threads", "1", "--progress", "none"],
-                   check=False, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    with h5py.File(out, "r") as f:
-        return float(np.nansum(f["results/wall_seconds"][...]))
+    """The smaller core-second sum of two runs: a run slowed by the machine's other work (seen: the
+    same flights 1.9x slower once in a clean-clone CI run) measures the machine, not the campaign."""
+    sums = []
+    for _ in range(2):
+        subprocess.run([binary, "run", path, "--out", out, "--overwrite", "--threads", "1", "--progress", "none"],
+                       check=False, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        with h5py.File(out, "r") as f:
+            sums.append(float(np.nansum(f["results/wall_seconds"][...])))
+    return min(sums)
 
 
 def main():
