@@ -39,45 +39,44 @@ find_program(PERILUNE_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT PERILUNE_PYTHON)
   message(FATAL_ERROR "Debian's /usr/bin/python3 is required for the results-file tests; run scripts/install-deps")
 endif()
-add_test(NAME python_reads_results
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/run_check.sh $<TARGET_FILE:perilune> ${PERILUNE_PYTHON})
-add_test(NAME python_reads_running_campaign
-  COMMAND ${PERILUNE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/live_read.py $<TARGET_FILE:perilune>)
-add_test(NAME docs_column_list
-  COMMAND ${PERILUNE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/docs_columns.py $<TARGET_FILE:perilune>)
-add_test(NAME presets_bit_identical
-  COMMAND ${PERILUNE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/presets_bit_identical.py $<TARGET_FILE:perilune>)
+# Every Python test runs under pytest (Debian python3-pytest), one ctest entry per file so that
+# ctest -j spreads them; PERILUNE_BINARY names the executable they drive.
+function(perilune_pytest name)
+  set(files)
+  foreach(f ${ARGN})
+    list(APPEND files ${CMAKE_CURRENT_SOURCE_DIR}/python/${f})
+  endforeach()
+  add_test(NAME ${name} COMMAND ${PERILUNE_PYTHON} -m pytest -q -p no:cacheprovider ${files})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "PERILUNE_BINARY=$<TARGET_FILE:perilune>")
+endfunction()
+perilune_pytest(python_reads_results check_results.py)
+perilune_pytest(python_reads_running_campaign live_read.py)
+perilune_pytest(docs_column_list docs_columns.py)
+perilune_pytest(presets_bit_identical presets_bit_identical.py)
 add_test(NAME presets_without_warnings COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/presets_quiet.sh $<TARGET_FILE:perilune>)
 # The Python API over the extension (python/CMakeLists.txt), under pytest.
 if(PERILUNE_PYTHON_MODULE)
-  add_test(NAME python_api COMMAND ${PERILUNE_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_api.py
-                                   ${CMAKE_CURRENT_SOURCE_DIR}/python/test_docstrings.py)
-  set_tests_properties(python_api PROPERTIES ENVIRONMENT "PERILUNE_BINARY=$<TARGET_FILE:perilune>" TIMEOUT 600)
+  perilune_pytest(python_api test_api.py test_docstrings.py)
+  set_tests_properties(python_api PROPERTIES TIMEOUT 600)
   # docs/examples/*.ipynb executed by nbclient (stored without outputs).
-  add_test(NAME example_notebooks COMMAND ${PERILUNE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/notebooks.py ${PERILUNE_SOURCE_ROOT})
+  perilune_pytest(example_notebooks notebooks.py)
   set_tests_properties(example_notebooks PROPERTIES TIMEOUT 600)
 endif()
-add_test(NAME precision_stop
-  COMMAND ${PERILUNE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/precision_stop.py $<TARGET_FILE:perilune>)
-add_test(NAME rare_event
-  COMMAND ${PERILUNE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/rare_event.py $<TARGET_FILE:perilune>)
-add_test(NAME dispersed_inputs
-  COMMAND ${PERILUNE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/dispersed_inputs.py $<TARGET_FILE:perilune>)
+perilune_pytest(precision_stop precision_stop.py)
+perilune_pytest(rare_event rare_event.py)
+perilune_pytest(dispersed_inputs dispersed_inputs.py)
 # perilune validate's cost estimate against the measured core-seconds of every quick preset and
 # of the trial campaigns (within a factor 2): alone on the machine, so the times are its own.
-add_test(NAME cost_estimate
-  COMMAND ${PERILUNE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/cost_estimate.py $<TARGET_FILE:perilune>)
+perilune_pytest(cost_estimate cost_estimate.py)
 set_tests_properties(cost_estimate PROPERTIES RUN_SERIAL TRUE TIMEOUT 900)
-add_test(NAME results_package
-  COMMAND ${PERILUNE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/results_package.py $<TARGET_FILE:perilune>)
+perilune_pytest(results_package results_package.py)
 # cmake --install into a temporary prefix and the .deb (cpack), each run from outside the checkout.
 add_test(NAME install_and_package
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_BINARY_DIR} ${PERILUNE_SOURCE_ROOT})
 add_test(NAME plots_from_quick_presets
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/plots_test.sh $<TARGET_FILE:perilune>)
-add_test(NAME bench_quick_json
-  COMMAND ${PERILUNE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/check_bench_json.py $<TARGET_FILE:perilune>)
-set_tests_properties(bench_quick_json PROPERTIES ENVIRONMENT "PERILUNE_CACHE=${CMAKE_BINARY_DIR}/surrogate-cache")
+perilune_pytest(bench_quick_json check_bench_json.py)
+set_tests_properties(bench_quick_json PROPERTIES ENVIRONMENT "PERILUNE_BINARY=$<TARGET_FILE:perilune>;PERILUNE_CACHE=${CMAKE_BINARY_DIR}/surrogate-cache")
 # The whole-study script on the quick companions, the maintained maps through the method
 # override: the table and its total line (timings are printed, never checked).
 add_test(NAME bench_whole_study_quick
@@ -124,8 +123,7 @@ add_test(NAME write_failures COMMAND ${CMAKE_COMMAND} -E env MPIEXEC=${MPIEXEC_E
 # 120 damaged copies of a finished file: perilune summary refuses (2) or prints the same, never
 # hangs or passes a changed file (crashes inside HDF5's global-heap reads tolerated up to 2 %:
 # the script says why).
-add_test(NAME corrupted_files
-  COMMAND ${PERILUNE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/reliability/corrupted_files.py $<TARGET_FILE:perilune> 120 --allow-crashes 0.02)
+perilune_pytest(corrupted_files ../reliability/corrupted_files.py)
 set_tests_properties(write_failures PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 
 # MPI campaigns (built when MPI is found): equality with the threaded run, failing samples,

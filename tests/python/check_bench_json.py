@@ -1,37 +1,43 @@
 """Runs `perilune bench --quick --json` and checks the JSON has the documented keys (no timing
-assertions: machines are shared and noisy). Usage: check_bench_json.py PERILUNE_BINARY"""
+assertions: machines are shared and noisy). Run: ctest -R bench_quick_json (pytest, PERILUNE_BINARY set)"""
 import json
+import os
 import subprocess
 import sys
 import tempfile
 
-with tempfile.NamedTemporaryFile(suffix=".json") as tmp:
-    subprocess.run([sys.argv[1], "bench", "--quick", "--json", tmp.name], check=True, stdout=subprocess.DEVNULL)
-    data = json.load(open(tmp.name))
-for key in ("gravity_ns_per_eval", "geographiclib_ns_per_eval"):
-    assert set(data[key]) == {"20", "50", "100", "165"}, data[key]
-    assert all(v > 0 for v in data[key].values())
-for key in ("integrator_evals_ratio_vs_odeint_rkf78", "surrogate_speedup_165", "surrogate_max_accel_error_mps2",
-            "days_per_core_second", "parallel_efficiency", "peer_pipeline_ratio", "peak_rss_mb", "machine"):
-    assert key in data, key
-# Every figure is measured now (the bench/ executables sit beside perilune in a build tree).
-for key in ("integrator_evals_ratio_vs_odeint_rkf78", "surrogate_speedup_165", "surrogate_max_accel_error_mps2",
-            "peer_pipeline_ratio"):
-    assert isinstance(data[key], (int, float)) and data[key] > 0, (key, data[key])
-assert set(data["days_per_core_second"]) == {"50", "165"}
-# Every timed ratio with the median and range of its repeats (issue 16: noise-proof figures).
-for n, s in data["gravity_ratio_vs_geographiclib"].items():
-    assert s["min"] <= s["median"] <= s["max"] and s["repeats"] >= 3, (n, s)
-for key in ("surrogate_speedup_165_spread", "peer_pipeline_ratio_spread"):
-    s = data[key]
-    assert s["min"] <= s["median"] <= s["max"] and s["repeats"] >= 3, (key, s)
-assert data["surrogate_speedup_165"] == data["surrogate_speedup_165_spread"]["median"]
-# The exact kernel against the hardware: a flop count, an achieved rate and the core's peak.
-assert data["gravity_flops_per_eval_165"] > 3e5
-assert 0 < data["gravity_gflops_165"] and data["core_peak_gflops"] > 0 and data["kernel_code_peak_gflops"] > 0
-assert "1" in data["parallel_efficiency"]
-# Maintained propagation, the same cell through both integrators in one run (issue 25).
-for key in ("maintained_core_s_per_day", "maintained_core_s_per_day_rkf78", "maintained_speedup_vs_rkf78"):
-    s = data[key]
-    assert 0 < s["min"] <= s["median"] <= s["max"] and s["repeats"] >= 3, (key, s)
-print("bench JSON OK")
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import perilune_binary  # noqa: E402
+
+
+def test_bench_quick_json():
+    with tempfile.NamedTemporaryFile(suffix=".json") as tmp:
+        subprocess.run([perilune_binary(), "bench", "--quick", "--json", tmp.name], check=True, stdout=subprocess.DEVNULL)
+        data = json.load(open(tmp.name))
+    for key in ("gravity_ns_per_eval", "geographiclib_ns_per_eval"):
+        assert set(data[key]) == {"20", "50", "100", "165"}, data[key]
+        assert all(v > 0 for v in data[key].values())
+    for key in ("integrator_evals_ratio_vs_odeint_rkf78", "surrogate_speedup_165", "surrogate_max_accel_error_mps2",
+                "days_per_core_second", "parallel_efficiency", "peer_pipeline_ratio", "peak_rss_mb", "machine"):
+        assert key in data, key
+    # Every figure is measured now (the bench/ executables sit beside perilune in a build tree).
+    for key in ("integrator_evals_ratio_vs_odeint_rkf78", "surrogate_speedup_165", "surrogate_max_accel_error_mps2",
+                "peer_pipeline_ratio"):
+        assert isinstance(data[key], (int, float)) and data[key] > 0, (key, data[key])
+    assert set(data["days_per_core_second"]) == {"50", "165"}
+    # Every timed ratio with the median and range of its repeats.
+    for n, s in data["gravity_ratio_vs_geographiclib"].items():
+        assert s["min"] <= s["median"] <= s["max"] and s["repeats"] >= 3, (n, s)
+    for key in ("surrogate_speedup_165_spread", "peer_pipeline_ratio_spread"):
+        s = data[key]
+        assert s["min"] <= s["median"] <= s["max"] and s["repeats"] >= 3, (key, s)
+    assert data["surrogate_speedup_165"] == data["surrogate_speedup_165_spread"]["median"]
+    # The exact kernel against the hardware: a flop count, an achieved rate and the core's peak.
+    assert data["gravity_flops_per_eval_165"] > 3e5
+    assert 0 < data["gravity_gflops_165"] and data["core_peak_gflops"] > 0 and data["kernel_code_peak_gflops"] > 0
+    assert "1" in data["parallel_efficiency"]
+    # Maintained propagation, the same cell through both integrators in one run.
+    for key in ("maintained_core_s_per_day", "maintained_core_s_per_day_rkf78", "maintained_speedup_vs_rkf78"):
+        s = data[key]
+        assert 0 < s["min"] <= s["median"] <= s["max"] and s["repeats"] >= 3, (key, s)
+    print("bench JSON OK")

@@ -1,8 +1,16 @@
-"""The shared shape of the script tests: each check prints ok/FAIL with what it checked, and the
-script exits non-zero when any failed (checks.finish())."""
-import sys
+"""The shared shape of the script tests, run under pytest: each check prints ok/FAIL with what it
+checked, and finish() fails the test when any failed, listing them (pytest shows the printed lines
+of a failing test). The perilune executable comes from PERILUNE_BINARY, which ctest sets."""
+import os
 
 failures = []
+
+
+def perilune_binary():
+    binary = os.environ.get("PERILUNE_BINARY")
+    if not binary:
+        raise RuntimeError("set PERILUNE_BINARY to the perilune executable (ctest sets it: ctest -R NAME)")
+    return binary
 
 
 def check(ok, what):
@@ -12,5 +20,7 @@ def check(ok, what):
 
 
 def finish():
-    print("%d failure(s)" % len(failures))
-    sys.exit(1 if failures else 0)
+    found = list(failures)
+    failures.clear()
+    print("%d failure(s)" % len(found))
+    assert not found, "%d check(s) failed:\n  " % len(found) + "\n  ".join(found)

@@ -6,7 +6,8 @@ the estimated core-seconds and the
 sum of the flown samples' wall_seconds; each ratio estimate / measured must lie in [0.5, 2].
 Prints the table. Samples fly on one thread, so the sum is the core-seconds a run spends; each
 campaign flies twice and the smaller sum counts.
-Usage: cost_estimate.py PERILUNE_BINARY [--only SUBSTRING] [--no-check] [--keep DIR]"""
+Run: ctest -R cost_estimate (pytest, PERILUNE_BINARY set), or by hand for the table alone:
+  cost_estimate.py PERILUNE_BINARY [--only SUBSTRING] [--no-check] [--keep DIR]"""
 import os
 import re
 import subprocess
@@ -16,10 +17,11 @@ import tempfile
 import h5py
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import perilune_binary  # noqa: E402
+
 root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-binary = sys.argv[1]
-only = sys.argv[sys.argv.index("--only") + 1] if "--only" in sys.argv else ""
-check = "--no-check" not in sys.argv
+binary = None  # the perilune executable: set by test_cost_estimate or the command line
 
 TRIAL = """[campaign]
 name = "{name}"
@@ -93,9 +95,9 @@ def measured(path, out):
     return min(sums)
 
 
-def main():
+def outside_bounds(only="", keep=None):
+    """Prints the table; returns the campaigns whose ratio lies outside [0.5, 2]."""
     failures = []
-    keep = sys.argv[sys.argv.index("--keep") + 1] if "--keep" in sys.argv else None
     with tempfile.TemporaryDirectory() as tmp_dir:
         tmp = keep or tmp_dir
         os.makedirs(tmp, exist_ok=True)
@@ -115,8 +117,20 @@ def main():
             print(f"{name:52s} {e:9.2f} {m:9.2f} {ratio:6.2f}{'' if ok else '  OUTSIDE [0.5, 2]'}", flush=True)
             if not ok:
                 failures.append(name)
-    if failures and check:
+    return failures
+
+
+def test_cost_estimate():
+    global binary
+    binary = perilune_binary()
+    failures = outside_bounds()
+    assert not failures, "estimate / measured outside [0.5, 2]: " + ", ".join(failures)
+
+
+if __name__ == "__main__":
+    argv = sys.argv
+    binary = argv[1]
+    failures = outside_bounds(only=argv[argv.index("--only") + 1] if "--only" in argv else "",
+                              keep=argv[argv.index("--keep") + 1] if "--keep" in argv else None)
+    if failures and "--no-check" not in argv:
         sys.exit("estimate / measured outside [0.5, 2]: " + ", ".join(failures))
-
-
-main()
