@@ -49,6 +49,7 @@ Subcommand add_tune_command(CLI::App& app, const CommandContext& ctx);
 Subcommand add_bench_command(CLI::App& app, const CommandContext& ctx);
 Subcommand add_merge_command(CLI::App& app, const CommandContext& ctx);
 Subcommand add_columns_command(CLI::App& app, const CommandContext& ctx);
+Subcommand add_keys_command(CLI::App& app, const CommandContext& ctx);
 Subcommand add_equilibria_command(CLI::App& app, const CommandContext& ctx);
 Subcommand add_periodic_command(CLI::App& app, const CommandContext& ctx);
 Subcommand add_frozen_command(CLI::App& app, const CommandContext& ctx);

@@ -1,4 +1,4 @@
-// perilune: the command line (../shared/spec/interface.md). main() only dispatches: each
+// perilune: the command line (docs/reference/command-line.md). main() only dispatches: each
 // subcommand is one file (apps/*_command.cpp, apps/command.hpp) that parses its options and
 // calls one library function; apps/exit_status.hpp maps what it throws to the exit status
 // (0 all samples ended normally; 2 usage, campaign-file or data error, nothing written; 3 at
@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
       add_run_command(app, ctx),        add_validate_command(app, ctx), add_tune_command(app, ctx),
       add_bench_command(app, ctx),      add_merge_command(app, ctx),    add_columns_command(app, ctx),
       add_equilibria_command(app, ctx), add_periodic_command(app, ctx), add_frozen_command(app, ctx),
-      add_summary_command(app, ctx)};
+      add_summary_command(app, ctx),    add_keys_command(app, ctx)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

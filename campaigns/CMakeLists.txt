@@ -20,6 +20,7 @@ add_library(perilune_campaigns
   rare_event_settings.cpp
   rare_event_run.cpp
   precision_stop.cpp
+  key_reference.cpp
 )
 target_include_directories(perilune_campaigns PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(perilune_campaigns PUBLIC perilune_io perilune_models tomlplusplus::tomlplusplus TBB::tbb)

@@ -19,6 +19,7 @@
 #include <toml++/toml.h>
 
 #include "campaigns/campaign.hpp"
+#include "campaigns/key_reference.hpp"
 #include "io/data_path.hpp"
 #include "io/result_schema.hpp"
 #include "io/results_file.hpp"
@@ -77,6 +78,9 @@ class MissionKind {
   // ("campaign", "output").
   virtual std::vector<std::string> sections() const = 0;
   virtual std::vector<std::string> keys_in_section(const std::string& /*section*/) const { return {}; }
+  // The key reference of the kind's sections and of its keys in the generic ones
+  // (campaigns/key_reference.hpp): `perilune keys` prints it, a test holds the parser to it.
+  virtual std::vector<KeyDoc> key_docs() const { return {}; }
   // Reads the kind's sections (and its keys of the generic ones) into its settings and `base`.
   virtual void parse(const toml::table& root, CampaignParser& p, Scenario& base) = 0;
   // Linked keys after grid or dispersion values were set (lunar: order follows degree).

@@ -32,6 +32,7 @@ perilune_test(sensitivity_test sensitivity_test.cpp)
 perilune_test(subset_simulation_test subset_simulation_test.cpp precision_stop_test.cpp)
 perilune_test(coverage_test coverage_test.cpp)
 perilune_test(coverage_campaign_test coverage_campaign_test.cpp)
+perilune_test(key_reference_test key_reference_test.cpp)
 
 # The results file as outside tools see it: h5py, pandas and xarray from Debian's
 # /usr/bin/python3 (the first python3 on PATH may lack them).
@@ -52,6 +53,7 @@ endfunction()
 perilune_pytest(python_reads_results check_results.py)
 perilune_pytest(python_reads_running_campaign live_read.py)
 perilune_pytest(docs_column_list docs_columns.py)
+perilune_pytest(docs_reference docs_reference.py)
 perilune_pytest(presets_bit_identical presets_bit_identical.py)
 add_test(NAME presets_without_warnings COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/presets_quiet.sh $<TARGET_FILE:perilune>)
 # The Python API over the extension (python/CMakeLists.txt), under pytest.
@@ -83,7 +85,7 @@ add_test(NAME bench_whole_study_quick
   COMMAND bash ${PERILUNE_SOURCE_ROOT}/bench/study/whole_study.sh --bin $<TARGET_FILE:perilune> --quick
           --method stormer_thrust --step 15.0 --threads 2)
 set_tests_properties(bench_whole_study_quick PROPERTIES PASS_REGULAR_EXPRESSION "total .*method stormer_thrust 15.0 s")
-# The method-ratio bench (issue 25's acceptance measurement) on the maintained quick preset
+# The method-ratio bench (the fast method's acceptance measurement) on the maintained quick preset
 # flown with stormer_thrust: the pair table, the ratio line and the agreement lines (timings are
 # printed, never checked).
 # stormer_thrust (what the maintained fast presets fly) bit-identical across thread counts and

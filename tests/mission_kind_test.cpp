@@ -485,7 +485,7 @@ TEST(MissionKind, DeadbandBurnErrorsHaveTheirSpreadAndDoNotDependOnThreads) {
   EXPECT_GT(off, 0.1);  // a 5 % error on a ~1 m/s burn misses the target by ~100s of metres
 }
 
-// The readings of the deadband trigger and goal (issue 27) on the same two-body orbit
+// The readings of the deadband trigger and goal on the same two-body orbit
 // (periapsis 40 km, apoapsis 54 km, started at periapsis, band 45-55 km), where every reading
 // has an exact answer: "predicted" burns at the first apoapsis (half a period), "reached"
 // at the second (the first located periapsis, 40 km, schedules it: one and a half periods);

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 27's observables for each reading of the station-keeping study: the first maneuver's
+# The observables for each reading of the station-keeping study: the first maneuver's
 # epoch, the month's count and total delta-V at the two published Table 3 rows (20 km +-10 km,
 # 50 km +-5 km), each reading a change of the LP165P 165x165 preset (song2019-table3-lp165p.toml)
 # through its keys, from a base frame: by default the former default frame (the preset's frame

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # A preset as shipped against the same file with [integrator] method = "rkf78" (its reference:
 # the method line replaced, the step line dropped), in interleaved pairs so a neighbour's burst
-# hits one pair, not one side. The default preset is issue 25's acceptance measurement: the
+# hits one pair, not one side. The default preset is the acceptance measurement of the fast method: the
 # Fig. 14 subset (i = 3 ... 89 deg x Omega = 0, 240 deg, 14 samples, 365 days;
 # campaigns/presets/liu2022-fig14-subset-fast.toml). Any other preset whose results have
 # maintenance_days works (e.g. liu2022-fig13-subset-fast.toml, or a whole map with --pairs 1).

@@ -60,6 +60,28 @@ void AnalyticKind::shape(const toml::table& root, const campaigns::CampaignParse
   make_keys();
 }
 
+std::vector<campaigns::KeyDoc> AnalyticKind::key_docs() const {
+  std::vector<campaigns::NumericKey> fixed;  // function.u1 ... u<n> depend on dimension: one family line
+  for (const campaigns::NumericKey& k : keys_)
+    if (k.name.rfind("function.u", 0) != 0) fixed.push_back(k);
+  std::vector<campaigns::KeyDoc> docs = campaigns::numeric_key_docs(fixed, {
+      {campaigns::kHorizonKey, "unused by the function; kept so every kind has a horizon"},
+      {"function.beta", "linear: the reliability index (P(g < 0) = Phi(-beta))"},
+      {"function.k", "four_branch: the branches' offset"},
+      {"function.b", "parabolic: the offset b"},
+      {"function.kappa", "parabolic: the curvature kappa"},
+      {"function.e", "parabolic: the shift e"},
+      {"function.replicate", "changes nothing but the draws: a grid over it replicates an estimate"},
+  });
+  docs.insert(docs.begin() + 1, {"function.name", "string", "", campaigns::choice_name(LimitState::kLinear, kFunctions),
+                                 campaigns::choice_list(kFunctions), false, "the limit-state function g"});
+  docs.insert(docs.begin() + 2, {"function.dimension", "integer", "", "2", "[1, 1000]; 2 for four_branch and parabolic", false,
+                                 "linear: the number of inputs n"});
+  docs.push_back({"function.u<i>", "number", "", "0", "any finite value", true,
+                  "the i-th standard-normal input, i = 1 ... dimension (disperse it: { normal = 1.0 })"});
+  return docs;
+}
+
 void AnalyticKind::parse(const toml::table& root, campaigns::CampaignParser& p, Scenario& s) {
   const toml::node* f = root.get("function");
   if (!f) return;

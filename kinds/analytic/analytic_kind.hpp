@@ -28,6 +28,7 @@ class AnalyticKind final : public campaigns::MissionKind {
   std::string name() const override { return "analytic"; }
   void shape(const toml::table& root, const campaigns::CampaignParser& p) override;
   const std::vector<campaigns::NumericKey>& keys() const override { return keys_; }
+  std::vector<campaigns::KeyDoc> key_docs() const override;
   std::vector<std::string> sections() const override { return {"function"}; }
   void parse(const toml::table& root, campaigns::CampaignParser& p, campaigns::Scenario& base) override;
   void check(const campaigns::Scenario& s, const campaigns::CampaignParser& p) const override;

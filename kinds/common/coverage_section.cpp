@@ -39,6 +39,34 @@ std::vector<double> CoverageSettings::lon_deg() const {
   return grid_deg > 0 ? node_axis(-180.0, 180.0 - grid_deg, grid_deg) : std::vector<double>{};
 }
 
+std::vector<campaigns::KeyDoc> coverage_key_docs() {
+  const CoverageSettings d;
+  auto yes_no = [](bool b) { return std::string(b ? "true" : "false"); };
+  return {
+      {"coverage.stations", "array of tables", "", "", "[{ name, lon_deg, lat_deg }, ...]", false,
+       "ground stations whose visibility of the orbit is recorded (each name prefixes its result columns)"},
+      {"coverage.stations.name", "string", "", "", "letters, digits and _, not starting with a digit", false, "the station's name"},
+      {"coverage.stations.lon_deg", "number", "degree", "", "[-360, 360]", false, "the station's Moon-fixed longitude"},
+      {"coverage.stations.lat_deg", "number", "degree", "", "[-90, 90]", false, "the station's Moon-fixed latitude"},
+      {"coverage.grid_deg", "number", "degree", campaigns::number_text(d.grid_deg), "0, or [0.25, 30] dividing 180", false,
+       "a map of every site on a lon/lat node grid of this step (0: no map)"},
+      {"coverage.elevation", "string", "", d.elevation_name, "direction, topocentric", false,
+       "elevation of the satellite seen from a site: direction only, or from the surface point (topocentric)"},
+      {"coverage.satellites", "integer", "", std::to_string(d.satellites), "[1, 64]", false,
+       "satellites on the one orbit, phased by a period over their number"},
+      {"coverage.series_points", "integer", "", std::to_string(d.series_points), "[0, 100000]", false,
+       "points of the stored elevation series per station and satellite (0: none)"},
+      {"coverage.wrap", "boolean", "", yes_no(d.wrap), "true, false", false, "visibility runs may continue across the end of the span"},
+      {"coverage.swath", "boolean", "", yes_no(d.swath), "true, false", false, "record the swath a sensor's cone sweeps along the flown track"},
+      {"coverage.swath_cell_deg", "number", "degree", campaigns::number_text(d.swath_cell_deg), "[0.01, 10]", false, "the cells of the swath raster"},
+      {"coverage.swath_every_days", "number", "day", campaigns::number_text(d.swath_every_days), "[0.001, 10000]", false,
+       "how often the swath's covered fraction is stored"},
+      {"coverage.swath_passes", "string", "", d.swath_passes, "both, ascending, descending", false, "which passes count towards the swath"},
+      {"coverage.record_step_s", "number", "s", campaigns::number_text(d.record_step_s), "[0.1, 3600]", false,
+       "the sampling step of the ground track for the swath"},
+  };
+}
+
 void parse_coverage_section(const toml::table& t, campaigns::CampaignParser& p, CoverageSettings& s,
                             const std::vector<std::string>& numeric_leaves) {
   std::set<std::string> allowed = {"stations", "grid_deg", "elevation", "satellites", "series_points", "wrap",

@@ -33,6 +33,7 @@
 #include <toml++/toml.h>
 
 #include "campaigns/campaign_parser.hpp"
+#include "campaigns/key_reference.hpp"
 #include "io/result_schema.hpp"
 #include "models/coverage/visibility.hpp"
 
@@ -68,6 +69,10 @@ struct CoverageSettings {
 
 // The section's structure keys (the numeric leaves are the kind's, passed to read them and to
 // accept them). Fails naming file, line and key.
+// The key reference of the [coverage] keys parse_coverage_section reads itself (the numeric
+// leaves are the kind's table's).
+std::vector<campaigns::KeyDoc> coverage_key_docs();
+
 void parse_coverage_section(const toml::table& section, campaigns::CampaignParser& p, CoverageSettings& s,
                             const std::vector<std::string>& numeric_leaves);
 

@@ -14,6 +14,7 @@ class Cr3bpKind final : public campaigns::MissionKind {
  public:
   std::string name() const override { return "cr3bp"; }
   const std::vector<campaigns::NumericKey>& keys() const override { return cr3bp_keys(); }
+  std::vector<campaigns::KeyDoc> key_docs() const override;
   std::vector<std::string> sections() const override {
     return {"system", "initial", "thrust", "integrator", "poincare", "capture", "escape", "analysis", "coverage"};
   }

@@ -171,6 +171,29 @@ const std::vector<campaigns::NumericKey>& HillKind::keys() const {
   return k;
 }
 
+std::vector<campaigns::KeyDoc> HillKind::key_docs() const {
+  std::vector<campaigns::KeyDoc> docs = campaigns::numeric_key_docs(keys(), {
+      {"campaign.max_days", "the flight's horizon: a sample that lives this long ends as max_duration"},
+      {"orbit.a_km", "initial mean semi-major axis"},
+      {"orbit.e", "initial mean eccentricity"},
+      {"orbit.i_deg", "initial inclination to the lunar equator"},
+      {"orbit.raan_deg", "initial node"},
+      {"orbit.argp_deg", "initial argument of periapsis"},
+      {"orbit.mean_anomaly_deg", "initial mean anomaly"},
+      {"orbit.frozen", "true (1): e and argp come from the frozen-orbit theory at the sample's a and i"},
+      {"model.degree", "the zonal truncation of the averaged field"},
+      {"model.nu_rad_s", "the Earth's mean motion about the Moon (the Hill term)"},
+      {"model.sample_min", "the cadence of the element averages"},
+      {"integrator.tolerance", "rkf78's relative error tolerance per step"},
+      {"integrator.max_steps", "a sample taking more steps ends as failed"},
+  });
+  const HillSettings d;
+  docs.push_back({"orbit.frozen_branch", "string", "", d.frozen_branch, "lowest_e, argp_90, argp_270", false,
+                  "frozen = true: which frozen orbit when an (a, i) has several"});
+  docs.push_back({"model.file", "string", "", d.model, "a zonal model file in the data path", false, "the zonal coefficients"});
+  return docs;
+}
+
 void HillKind::parse(const toml::table& root, campaigns::CampaignParser& p, Scenario& s) {
   if (auto* t = root.get("orbit")) {
     const auto& tb = p.table(*t, "orbit");

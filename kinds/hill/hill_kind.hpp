@@ -17,6 +17,7 @@ class HillKind final : public campaigns::MissionKind {
  public:
   std::string name() const override { return "hill"; }
   const std::vector<campaigns::NumericKey>& keys() const override;
+  std::vector<campaigns::KeyDoc> key_docs() const override;
   std::vector<std::string> sections() const override { return {"orbit", "model", "integrator"}; }
   void parse(const toml::table& root, campaigns::CampaignParser& p, campaigns::Scenario& base) override;
   void check(const campaigns::Scenario& s, const campaigns::CampaignParser& p) const override;

@@ -17,6 +17,7 @@ class LunarKind final : public campaigns::MissionKind {
   const std::vector<campaigns::NumericKey>& keys() const override { return lunar_keys(); }
   std::vector<std::string> sections() const override;
   std::vector<std::string> keys_in_section(const std::string& section) const override;
+  std::vector<campaigns::KeyDoc> key_docs() const override;  // kinds/lunar/lunar_key_docs.cpp
   void parse(const toml::table& root, campaigns::CampaignParser& p, campaigns::Scenario& base) override;
   void complete(campaigns::Scenario& s) const override;
   void check(const campaigns::Scenario& s, const campaigns::CampaignParser& p) const override;

@@ -5,7 +5,7 @@ give the same values and root attributes bit for bit as the golden digests in
 tests/golden/<preset>.json (tests/python/results_digest.py --attributes: every dataset but the
 timing columns, every root attribute but those naming the machine or the moment). The
 digests were first taken before the mission-kind refactoring and extended to every quick
-preset and to the attributes before the architecture round (issue 28), so a refactoring is
+preset and to the attributes before the architecture refactoring, so a refactoring is
 held to bit-identical files. A deliberate change of the physics regenerates them:
     for p in ...; do perilune run campaigns/presets/$p.toml --out /tmp/$p.h5 --overwrite
                      tests/python/results_digest.py /tmp/$p.h5 --attributes --json tests/golden/$p.json; done

@@ -1,0 +1,62 @@
+#!/usr/bin/env python3
+"""The reference pages are the product's own output and the docs speak of the product as it is:
+- docs/reference/campaign-keys.md is exactly `perilune keys --markdown`;
+- no page of docs/, the README or a source comment refers to development sessions, rounds or
+  issue numbers (history belongs in CHANGELOG.md), and nothing in the README or docs points
+  outside the repository (../shared).
+Run: ctest -R docs_reference (pytest, PERILUNE_BINARY set)"""
+import os
+import re
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import perilune_binary  # noqa: E402
+
+root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def test_campaign_keys_page_is_the_commands_output():
+    page = open(os.path.join(root, "docs", "reference", "campaign-keys.md")).read()
+    printed = subprocess.run([perilune_binary(), "keys", "--markdown"], check=True, capture_output=True, text=True).stdout
+    assert page == printed, "docs/reference/campaign-keys.md differs from `perilune keys --markdown`; regenerate it with that command"
+
+
+def tracked(*patterns):
+    out = subprocess.run(["git", "-C", root, "ls-files", *patterns], capture_output=True, text=True)
+    if out.returncode != 0:  # not a git checkout (an unpacked source tree): walk it
+        found = []
+        for base, _, files in os.walk(root):
+            if "/build" in base or "/.git" in base:
+                continue
+            found += [os.path.relpath(os.path.join(base, f), root) for f in files]
+        return found
+    return out.stdout.split()
+
+
+HISTORY = re.compile(r"\b(session|round|issue) #?[0-9]", re.IGNORECASE)
+SOURCE = (".md", ".cpp", ".hpp", ".py", ".sh", ".txt", ".toml", ".ipynb", ".yml", ".json", ".cmake")
+
+
+def test_no_development_history_in_docs_or_sources():
+    hits = []
+    for rel in tracked():
+        if rel == "CHANGELOG.md" or not rel.endswith(SOURCE) or rel.startswith("tests/golden/"):
+            continue
+        with open(os.path.join(root, rel), errors="replace") as fh:
+            for n, line in enumerate(fh, 1):
+                if HISTORY.search(line):
+                    hits.append(f"{rel}:{n}: {line.strip()[:120]}")
+    assert not hits, "development history outside CHANGELOG.md:\n  " + "\n  ".join(hits[:40])
+
+
+def test_docs_point_inside_the_repository():
+    hits = []
+    for rel in tracked("README.md", "docs"):
+        if not rel.endswith((".md", ".ipynb")):
+            continue
+        with open(os.path.join(root, rel), errors="replace") as fh:
+            for n, line in enumerate(fh, 1):
+                if "../shared" in line:
+                    hits.append(f"{rel}:{n}: {line.strip()[:120]}")
+    assert not hits, "links outside the repository:\n  " + "\n  ".join(hits)
