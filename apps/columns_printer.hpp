@@ -1,6 +1,6 @@
 #pragma once
 // `perilune columns`: a kind's result columns, trajectory variables and stop events as
-// Markdown, printed from the kind's own table (docs/results-format.md embeds this output,
+// Markdown, printed from the kind's own table (docs/reference/results-file.md embeds this output,
 // and a test keeps the two equal).
 #include <iosfwd>
 

@@ -1,6 +1,6 @@
 #pragma once
 // The campaign results file (HDF5, format_version 2; ../shared/spec/interface.md and
-// docs/results-format.md). Its /results and /trajectories datasets come from the mission
+// docs/reference/results-file.md). Its /results and /trajectories datasets come from the mission
 // kind's io::ResultSchema; nothing here names a kind's quantity.
 //
 // Every dataset is created up front, chunked, in a file with the latest library version

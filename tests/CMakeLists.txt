@@ -54,6 +54,12 @@ perilune_pytest(python_reads_results check_results.py)
 perilune_pytest(python_reads_running_campaign live_read.py)
 perilune_pytest(docs_column_list docs_columns.py)
 perilune_pytest(docs_reference docs_reference.py)
+# The documentation site (scripts/docs: mkdocs --strict) and headless Chromium on two of its pages;
+# the screenshots stay in the build folder.
+perilune_pytest(docs_site docs_site.py)
+set_tests_properties(docs_site PROPERTIES ENVIRONMENT "PERILUNE_BINARY=$<TARGET_FILE:perilune>;PERILUNE_SCREENSHOT_DIR=${CMAKE_BINARY_DIR}/docs-site" TIMEOUT 300)
+perilune_pytest(guide_commands guide_commands.py)
+set_tests_properties(guide_commands PROPERTIES TIMEOUT 900)
 perilune_pytest(presets_bit_identical presets_bit_identical.py)
 add_test(NAME presets_without_warnings COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/presets_quiet.sh $<TARGET_FILE:perilune>)
 # The Python API over the extension (python/CMakeLists.txt), under pytest.

@@ -1,7 +1,7 @@
 #pragma once
 // The lunar kind's table of result columns and trajectory variables: the one place each is
 // declared (name, HDF5 type, units, description, and how a LunarOutcome fills it). The
-// results file, the reader, merge, summary and docs/results-format.md follow from it.
+// results file, the reader, merge, summary and docs/reference/results-file.md follow from it.
 #include <string>
 #include <vector>
 

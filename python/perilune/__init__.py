@@ -31,3 +31,14 @@ from perilune.campaign import Campaign, CampaignError, RunRefused, Validation, W
 
 __all__ = ["Campaign", "CampaignError", "RunRefused", "Validation", "WriteError", "open_results", "fly", "columns", "kinds"]
 __version__ = "0.1.0"
+
+_PLOT_MODULES = ("plots", "montecarlo_plots", "coverage_plots")
+
+
+def __getattr__(name):
+    """perilune.plots, perilune.montecarlo_plots, perilune.coverage_plots on first use: matplotlib
+    is imported only by a program that plots."""
+    if name in _PLOT_MODULES:
+        import importlib
+        return importlib.import_module("perilune." + name)
+    raise AttributeError(f"module 'perilune' has no attribute {name!r}")

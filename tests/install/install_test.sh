@@ -17,7 +17,7 @@ prefix="$work/prefix"
 cmake --install "$build" --prefix "$prefix" > "$work/install.log" || { cat "$work/install.log"; fail "cmake --install"; }
 for f in bin/perilune bin/perilune-plot bin/perilune-compare bin/perilune-convert-de405 \
          share/perilune/presets/quickstart.toml share/perilune/tools/perilune_plot.py share/perilune/data/README.txt \
-         lib/python3/dist-packages/perilune/__init__.py lib/python3/dist-packages/perilune/campaign.py share/doc/perilune/README.md share/doc/perilune/results-format.md; do
+         lib/python3/dist-packages/perilune/__init__.py lib/python3/dist-packages/perilune/campaign.py share/doc/perilune/README.md share/doc/perilune/reference/results-file.md; do
   [ -e "$prefix/$f" ] || fail "not installed: $f"
 done
 

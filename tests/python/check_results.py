@@ -1,5 +1,5 @@
 """Runs a two-sample campaign, then reads its file with h5py, pandas (via h5py) and xarray (h5netcdf)
-and checks the results-file contract (docs/results-format.md).
+and checks the results-file contract (docs/reference/results-file.md).
 Run: ctest -R python_reads_results (pytest, PERILUNE_BINARY set)"""
 import os
 import subprocess

@@ -60,3 +60,22 @@ def test_docs_point_inside_the_repository():
                 if "../shared" in line:
                     hits.append(f"{rel}:{n}: {line.strip()[:120]}")
     assert not hits, "links outside the repository:\n  " + "\n  ".join(hits)
+
+
+def test_command_line_page_names_every_command_and_option():
+    page = open(os.path.join(root, "docs", "reference", "command-line.md")).read()
+    top = subprocess.run([perilune_binary(), "--help"], capture_output=True, text=True).stdout
+    commands = re.findall(r"^  (\w+)\s{2,}", top.split("Subcommands:", 1)[1], re.MULTILINE)
+    assert len(commands) >= 10, top
+    missing = []
+    for cmd in commands:
+        head = f"## perilune {cmd}\n"
+        if head not in page:
+            missing.append(head.strip())
+            continue
+        section = page.split(head, 1)[1].split("\n## ", 1)[0]
+        helptext = subprocess.run([perilune_binary(), cmd, "--help"], capture_output=True, text=True).stdout
+        for option in sorted(set(re.findall(r"^\s+(--[a-z][a-z0-9-]*)", helptext, re.MULTILINE)) - {"--help"}):
+            if option not in section:
+                missing.append(f"perilune {cmd} {option}")
+    assert not missing, "docs/reference/command-line.md lacks: " + ", ".join(missing)
