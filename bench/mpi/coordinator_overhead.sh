@@ -3,7 +3,7 @@
 # threaded: bench/mpi/trivial-20000.toml (20,000 trivial samples) run 3 times each way,
 # alternating, with `mpirun --oversubscribe -n RANKS` (default 3: rank 0 + 2 workers) and
 # --threads 1 per worker. Prints each run's wall time and rank 0's "mpi:" line (messages,
-# bytes per sample, coordinator busy time per sample).
+# bytes per sample, coordinator busy time per sample; it is on the summary's stream, stdout).
 # Usage: bench/mpi/coordinator_overhead.sh [PERILUNE_BINARY] [RANKS]
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -17,7 +17,7 @@ for rep in 1 2 3; do
   echo "threaded ($((ranks - 1)) threads): $(echo "$e - $s" | bc) s wall"
   s=$(date +%s.%N)
   mpirun --oversubscribe -n "$ranks" "$bin" run "$here/trivial-20000.toml" --out "$dir/m.h5" --overwrite --threads 1 \
-    --progress none 2> "$dir/m.log" > /dev/null
+    --progress none > "$dir/m.log" 2>&1
   e=$(date +%s.%N)
   echo "mpirun -n $ranks: $(echo "$e - $s" | bc) s wall; $(grep '^mpi:' "$dir/m.log")"
 done

@@ -79,3 +79,13 @@ def test_command_line_page_names_every_command_and_option():
             if option not in section:
                 missing.append(f"perilune {cmd} {option}")
     assert not missing, "docs/reference/command-line.md lacks: " + ", ".join(missing)
+
+
+def test_version_follows_the_changelog():
+    changelog = open(os.path.join(root, "CHANGELOG.md")).read()
+    released = re.findall(r"^## \[(\d+\.\d+\.\d+)\] - \d{4}-\d{2}-\d{2}$", changelog, re.MULTILINE)
+    assert released, "CHANGELOG.md has no released section '## [X.Y.Z] - YYYY-MM-DD'"
+    cmake = re.search(r"project\(perilune VERSION (\d+\.\d+\.\d+)", open(os.path.join(root, "CMakeLists.txt")).read()).group(1)
+    printed = subprocess.run([perilune_binary(), "--version"], capture_output=True, text=True).stdout.strip()
+    package = re.search(r'^__version__ = "([^"]+)"', open(os.path.join(root, "python", "perilune", "__init__.py")).read(), re.MULTILINE).group(1)
+    assert released[0] == cmake == package and printed.endswith(cmake), (released[0], cmake, package, printed)
