@@ -8,6 +8,7 @@
 
 #include "apps/command.hpp"
 #include "campaigns/results_summary.hpp"
+#include "io/crash_probe.hpp"
 #include "io/damaged_file.hpp"
 #include "kinds/registry.hpp"
 
@@ -15,6 +16,7 @@ namespace perilune::apps {
 namespace {
 
 int summarize(const std::string& file, const std::vector<std::string>& events) {
+  io::refuse_if_strings_crash(file);
   campaigns::Campaign c = kinds::campaign_of_file(io::read_root_attributes(file), file);
   const io::ResultSchema schema = c.kind->schema(c);
   for (const std::string& e : events) {

@@ -244,6 +244,9 @@ std::size_t Campaign::trajectory_length() const {
 
 namespace {
 
+// The most samples a campaign may have (grid points x samples_per_point, refinement candidates).
+constexpr double kMaxSamples = 1e8;
+
 std::vector<double> range_values(CampaignParser& p, const toml::node& n, const std::string& key) {
   std::vector<double> out;
   if (const toml::array* arr = n.as_array()) {
@@ -433,6 +436,12 @@ const toml::node* read_grid_section(CampaignParser& p, const toml::table& tb, co
       if (ax.key == key) p.fail(k.source(), "grid." + key, "given twice");
     c.grid.push_back({key, range_values(p, v, "grid." + key)});
     p.note(key, k.source());
+    // Refused as soon as the axes multiply past the bound: before the next axis is laid out,
+    // and before any value is checked (a grid of 10^12 points is said no to in microseconds).
+    double points = 1.0;
+    for (const GridAxis& ax : c.grid) points *= static_cast<double>(ax.values.size());
+    if (points > kMaxSamples)
+      p.fail(k.source(), "grid." + key, "the grid would have " + number_text(points) + " points, more than 1e8 samples");
   }
   return refine_node;
 }
@@ -607,6 +616,10 @@ void check_scenario(const CampaignParser& p, const Campaign& c, const Scenario& 
 
 void check_samples(CampaignParser& p, const Campaign& c) {
   const MissionKind& K = *c.kind;
+  // Overflow-safe product of the axis lengths, first: nothing is checked of a campaign too large to fly.
+  double total = static_cast<double>(c.dispersion.samples_per_point);
+  for (const GridAxis& ax : c.grid) total *= static_cast<double>(ax.values.size());
+  if (total > kMaxSamples) p.fail({}, "grid", "more than 1e8 samples (grid points x samples_per_point)");
   check_scenario(p, c, c.base);
   for (const GridAxis& ax : c.grid) {
     for (double v : ax.values) {
@@ -621,10 +634,6 @@ void check_samples(CampaignParser& p, const Campaign& c) {
     }
   }
   K.check_campaign(c, p);
-  // Overflow-safe product of the axis lengths.
-  double total = static_cast<double>(c.dispersion.samples_per_point);
-  for (const GridAxis& ax : c.grid) total *= static_cast<double>(ax.values.size());
-  if (total > 100'000'000) p.fail({}, "grid", "more than 1e8 samples (grid points x samples_per_point)");
 }
 
 // grid.refine: the refinement and its candidate slots, each candidate checked.

@@ -1,6 +1,7 @@
 #include "campaigns/campaign_runner.hpp"
 
 #include "campaigns/precision_stop.hpp"
+#include "io/crash_probe.hpp"
 #include "io/damaged_file.hpp"
 
 #include <fcntl.h>
@@ -219,8 +220,8 @@ ResumeSources resume_sources(const Campaign& c, const io::ResultSchema& schema, 
     if (!fs::exists(p)) continue;
     std::string sha, name;
     try {
-      const io::ResultsReader reader(p, schema);
-      reader.statuses(0, reader.n_samples());  // readable through to the rows
+      io::refuse_if_strings_crash(p);
+      const io::ResultsReader reader(p, schema);  // its metadata and attributes; rows are checked block by block
       sha = reader.attrs().get("campaign_sha256");
       name = reader.attrs().get("campaign_name");
     } catch (const std::exception& e) {
@@ -243,17 +244,33 @@ ResumeSources resume_sources(const Campaign& c, const io::ResultSchema& schema, 
 }
 
 // Hands each final row of `reader` not yet `seen` to `take` (marking it), reading blocks of
-// rows, and skipping the blocks with none.
+// rows, and skipping the blocks with none. A block that cannot be read (a failed checksum, a
+// damaged dataset header) goes to `unreadable` with the reason and is skipped, its rows left
+// unseen (flown again); without it the error is thrown.
+using UnreadableBlock = std::function<void(const std::string& why)>;
 void for_each_new_final_row(const io::ResultsReader& reader, std::vector<char>& seen, bool trajectories,
-                            const std::function<void(const io::SampleRow&)>& take) {
+                            const std::function<void(const io::SampleRow&)>& take, const UnreadableBlock& unreadable = {}) {
   const std::size_t m = std::min(seen.size(), reader.n_samples());
   for (std::size_t b = 0; b < m; b += kRowBlock) {
     const std::size_t e = std::min(m, b + kRowBlock);
-    const std::vector<std::int8_t> st = reader.statuses(b, e);
-    bool any = false;
-    for (std::size_t k = b; k < e; ++k) any |= st[k - b] != 0 && !seen[k];
-    if (!any) continue;
-    for (const io::SampleRow& r : reader.rows(b, e, trajectories)) {
+    std::vector<std::int8_t> st;
+    std::vector<io::SampleRow> rows;
+    try {
+      st = reader.statuses(b, e);
+      bool any = false;
+      for (std::size_t k = b; k < e; ++k) any |= st[k - b] != 0 && !seen[k];
+      if (!any) continue;
+      rows = reader.rows(b, e, trajectories);
+    } catch (const io::UnreadableRows& u) {
+      if (!unreadable) throw;
+      unreadable(u.what());
+      continue;
+    } catch (const std::runtime_error& err) {  // reads only: take() runs below, outside
+      if (!unreadable) throw;
+      unreadable("rows " + std::to_string(b) + "-" + std::to_string(e - 1) + " cannot be read (" + err.what() + ")");
+      continue;
+    }
+    for (const io::SampleRow& r : rows) {
       if (r.status == io::SampleStatus::kPending || seen[r.index]) continue;
       seen[r.index] = 1;
       take(r);
@@ -263,9 +280,10 @@ void for_each_new_final_row(const io::ResultsReader& reader, std::vector<char>& 
 
 // Hands every final row of the sources to `take` once (the journal first, then the files in
 // order; the first copy of a row wins), reading a journal record or a block of rows at a time.
-// Returns how many. With trajectories false, rows come without them (counting).
+// Returns how many. A block of a file that fails its checksums is not reused: its rows not in
+// the journal are flown again (each such block noted on `log` when given).
 std::size_t for_each_reused(const ResumeSources& rs, const fs::path& out, const io::ResultSchema& schema, std::size_t n,
-                            bool trajectories, const std::function<void(const io::SampleRow&)>& take) {
+                            const std::function<void(const io::SampleRow&)>& take, std::ostream* log = nullptr) {
   std::vector<char> seen(n, 0);
   std::size_t count = 0;
   auto offer = [&](const io::SampleRow& r) {
@@ -281,10 +299,15 @@ std::size_t for_each_reused(const ResumeSources& rs, const fs::path& out, const 
       for (const io::SampleRow& r : rows) offer(r);
   }
   for (const fs::path& p : rs.files)
-    for_each_new_final_row(io::ResultsReader(p, schema), seen, trajectories, [&](const io::SampleRow& r) {
-      ++count;
-      take(r);
-    });
+    for_each_new_final_row(
+        io::ResultsReader(p, schema), seen, true,
+        [&](const io::SampleRow& r) {
+          ++count;
+          take(r);
+        },
+        [&](const std::string& why) {
+          if (log) *log << "note: " << p.string() << ": " << why << "; those not in the journal are flown again\n";
+        });
   return count;
 }
 
@@ -618,7 +641,7 @@ RunSummary run_campaign(const Campaign& c, const KindModels& m, const RunOptions
   std::size_t n_reused = 0;  // safe in the sources until the new journal holds them
   if (o.resume) {
     sources = resume_sources(c, schema, o.out, source, log);
-    n_reused = for_each_reused(sources, o.out, schema, sum.n_samples, false, [](const io::SampleRow&) {});
+    n_reused = for_each_reused(sources, o.out, schema, sum.n_samples, [](const io::SampleRow&) {}, &log);
     log << "resume: " << n_reused << " of " << sum.n_samples << " samples already final in " << o.out.string()
         << " and its journal; they are not flown again\n";
   } else {
@@ -647,7 +670,7 @@ RunSummary run_campaign(const Campaign& c, const KindModels& m, const RunOptions
     std::function<void(const std::function<void(const io::SampleRow&)>&)> reuse;
     if (o.resume)
       reuse = [&](const std::function<void(const io::SampleRow&)>& take) {
-        for_each_reused(sources, o.out, schema, sum.n_samples, true, take);
+        for_each_reused(sources, o.out, schema, sum.n_samples, take);
       };
     run_samples(c, m, o, log, stop, t0, schema, reuse, *journal, *writer, sum);  // ends on a checkpoint
     writer->close();
@@ -672,8 +695,19 @@ void check_output_path(const fs::path& out, bool overwrite, bool resume) {
 std::size_t merge_results(const fs::path& out, const std::vector<fs::path>& shards, bool overwrite, const KindRegistry& kinds) {
   if (shards.empty()) throw RunRefused("merge needs at least one shard file");
   if (fs::exists(out) && !overwrite) throw RunRefused(out.string() + " exists; pass --overwrite to replace it");
-  const io::RootAttributes first = io::read_root_attributes(shards.front());
-  const Campaign c = campaign_of_file(first, shards.front(), kinds);
+  for (const fs::path& p : shards) io::refuse_if_strings_crash(p);
+  auto damaged = [](const fs::path& p, const std::exception& e) {
+    return io::DamagedFile(p, std::string("a shard that cannot be read (") + e.what() + ")");
+  };
+  const Campaign c = [&] {
+    try {
+      return campaign_of_file(io::read_root_attributes(shards.front()), shards.front(), kinds);
+    } catch (const io::DamagedFile&) {
+      throw;
+    } catch (const std::runtime_error& e) {
+      throw damaged(shards.front(), e);
+    }
+  }();
   io::ResultsLayout layout = make_layout(c, nullptr);
   const io::ResultSchema& schema = layout.schema;
   std::vector<std::unique_ptr<io::ResultsReader>> readers;
@@ -683,7 +717,7 @@ std::size_t merge_results(const fs::path& out, const std::vector<fs::path>& shar
     } catch (const io::DamagedFile&) {
       throw;
     } catch (const std::runtime_error& e) {
-      throw io::DamagedFile(p, std::string("a shard that cannot be read (") + e.what() + ")");
+      throw damaged(p, e);
     }
     const std::string sha = readers.back()->attrs().get("campaign_sha256");
     if (sha != c.sha256)
@@ -696,18 +730,28 @@ std::size_t merge_results(const fs::path& out, const std::vector<fs::path>& shar
   layout.number_attrs = r0.attrs().numbers;
   layout.number_attrs["format_version"] = io::kResultsFormatVersion;
   layout.string_attrs["kind"] = c.kind->name();
-  layout.fixed = r0.fixed();
+  const auto read_first = [&](auto&& read) {
+    try {
+      return read();
+    } catch (const std::runtime_error& e) {
+      throw damaged(shards.front(), e);
+    }
+  };
+  layout.fixed = read_first([&] { return r0.fixed(); });
   {
-    const std::vector<std::string> have = r0.input_names();
+    const std::vector<std::string> have = read_first([&] { return r0.input_names(); });
     const auto generated = layout.input_rows;
     std::vector<std::string> names;
     for (const io::InputColumn& col : layout.inputs) names.push_back(col.name);
-    layout.input_rows = [&r0, have, generated, names, n = r0.n_samples()](std::size_t b, std::size_t e,
-                                                                          std::vector<std::vector<double>>& inputs,
-                                                                          std::vector<std::int32_t>& grid_index) {
+    layout.input_rows = [&r0, &damaged, first = shards.front(), have, generated, names, n = r0.n_samples()](
+                            std::size_t b, std::size_t e, std::vector<std::vector<double>>& inputs, std::vector<std::int32_t>& grid_index) {
       generated(b, e, inputs, grid_index);
-      for (std::size_t k = 0; k < names.size(); ++k)
-        if (e <= n && std::find(have.begin(), have.end(), names[k]) != have.end()) inputs[k] = r0.input(names[k], b, e);
+      try {
+        for (std::size_t k = 0; k < names.size(); ++k)
+          if (e <= n && std::find(have.begin(), have.end(), names[k]) != have.end()) inputs[k] = r0.input(names[k], b, e);
+      } catch (const std::runtime_error& err) {
+        throw damaged(first, err);  // the writer passes a DamagedFile through (not a write failure)
+      }
     };
   }
   FileLock lock(out);
@@ -721,14 +765,22 @@ std::size_t merge_results(const fs::path& out, const std::vector<fs::path>& shar
     std::vector<char> seen(layout.n_samples, 0);
     std::size_t since = 0;
     for (std::size_t s = 0; s < readers.size(); ++s) {
-      for_each_new_final_row(*readers[s], seen, true, [&](const io::SampleRow& r) {
-        ++n_final;
-        writer->write(r);
-        if (++since == kCheckpointRows) {
-          writer->checkpoint();
-          since = 0;
-        }
-      });
+      try {
+        for_each_new_final_row(*readers[s], seen, true, [&](const io::SampleRow& r) {
+          ++n_final;
+          writer->write(r);
+          if (++since == kCheckpointRows) {
+            writer->checkpoint();
+            since = 0;
+          }
+        });
+      } catch (const io::WriteError&) {
+        throw;
+      } catch (const io::DamagedFile&) {
+        throw;
+      } catch (const std::runtime_error& e) {  // a read of the shard (its rows' writes throw WriteError)
+        throw damaged(shards[s], e);
+      }
       if (line) line->update(static_cast<double>(s + 1), std::to_string(n_final) + " final rows");
     }
     if (line) line->finish(std::to_string(n_final) + " final rows");
@@ -736,6 +788,13 @@ std::size_t merge_results(const fs::path& out, const std::vector<fs::path>& shar
     writer->write_statistics(compute_statistics(c, schema, StoredRowSource(*writer, schema)));
     writer->close();
     c.kind->finish(c, out, std::cerr);
+  } catch (const io::DamagedFile&) {
+    // A damaged shard: nothing half-merged is left behind.
+    if (writer) writer->abandon();
+    writer.reset();
+    std::error_code ec;
+    fs::remove(out, ec);
+    throw;
   } catch (const io::WriteError& e) {
     // The shards are untouched: a half-written merge is removed, and the merge can run again.
     writer.reset();

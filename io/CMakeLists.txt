@@ -16,6 +16,7 @@ add_library(perilune_io
   results_tables.cpp
   row_journal.cpp
   write_error.cpp
+  crash_probe.cpp
 )
 target_include_directories(perilune_io PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(perilune_io PUBLIC perilune_models PRIVATE ${HDF5_C_LIBRARIES} ${HDF5_HL_LIBRARIES} OpenSSL::Crypto ZLIB::ZLIB)

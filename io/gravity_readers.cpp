@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -42,7 +43,8 @@ bool parse_real(std::string s, double& out) {
   const char* e = b + s.size();
   if (*b == '+') ++b;
   auto [ptr, ec] = std::from_chars(b, e, out);
-  return ec == std::errc() && ptr == e;
+  // from_chars reads "nan" and "inf": no field, header or coefficient may be either.
+  return ec == std::errc() && ptr == e && std::isfinite(out);
 }
 
 bool parse_int(const std::string& s0, int& out) {
@@ -88,6 +90,18 @@ void check_complete(const fs::path& path, const std::vector<char>& seen, int deg
       }
     }
   }
+}
+
+// Stores coefficient (n, m), refusing what no gravity field holds: a fully normalized
+// coefficient (the only kind read) of a body's field lies far inside [-1, 1] (C00 = 1 is set, not
+// read; the Moon's largest, C20, is -9.1e-5), so a magnitude above 1 is a damaged record.
+void store(models::GravityField& f, std::vector<char>& seen, const fs::path& path, long ln, int n, int m, double c, double s) {
+  if (n > 0 && (std::abs(c) > 1.0 || std::abs(s) > 1.0))
+    fail(path, ln, "coefficient n=" + std::to_string(n) + " m=" + std::to_string(m) +
+                       " has a magnitude above 1, which no normalized field has (a damaged record?)");
+  f.C[models::GravityField::index(n, m)] = c;
+  f.S[models::GravityField::index(n, m)] = m == 0 ? 0.0 : s;
+  seen[models::GravityField::index(n, m)] = 1;
 }
 
 void finish(models::GravityField& f, const fs::path& path) {
@@ -154,16 +168,14 @@ models::GravityField read_gmat_cof(const fs::path& path) {
       if (line.size() < 15 || !parse_int(line.substr(6, 5), n) || !parse_int(line.substr(11, 3), m)) {
         fail(path, ln, "malformed RECOEF: degree expected in columns 7-11, order in 12-14");
       }
-      if (!parse_real(line.substr(14, 24), c)) fail(path, ln, "malformed C coefficient in columns 15-38");
+      if (!parse_real(line.substr(14, 24), c)) fail(path, ln, "malformed or non-finite C coefficient in columns 15-38");
       const std::string s_text = line.size() > 38 ? trim(line.substr(38, 21)) : "";
-      if (!s_text.empty() && !parse_real(s_text, s)) fail(path, ln, "malformed S coefficient in columns 39-59");
+      if (!s_text.empty() && !parse_real(s_text, s)) fail(path, ln, "malformed or non-finite S coefficient in columns 39-59");
       if (n < 0 || m < 0 || m > n || n > f.degree || m > f.order) {
         fail(path, ln, "RECOEF n=" + std::to_string(n) + " m=" + std::to_string(m) +
                            " outside the declared degree/order");
       }
-      f.C[models::GravityField::index(n, m)] = c;
-      f.S[models::GravityField::index(n, m)] = m == 0 ? 0.0 : s;
-      seen[models::GravityField::index(n, m)] = 1;
+      store(f, seen, path, ln, n, m, c, s);
       continue;
     }
     fail(path, ln, "unrecognized record '" + line.substr(0, std::min<std::size_t>(line.size(), 10)) +
@@ -216,15 +228,13 @@ models::GravityField read_shadr(const fs::path& path) {
     double c = 0, s = 0;
     if (fields.size() < 4 || !parse_int(fields[0], n) || !parse_int(fields[1], m) ||
         !parse_real(fields[2], c) || !parse_real(fields[3], s)) {
-      fail(path, ln, "malformed SHADR record: expected 'n, m, C, S, sigma_C, sigma_S'");
+      fail(path, ln, "malformed SHADR record (or a non-finite value): expected 'n, m, C, S, sigma_C, sigma_S'");
     }
     if (n < 0 || m < 0 || m > n || n > f.degree || m > order) {
       fail(path, ln, "record n=" + std::to_string(n) + " m=" + std::to_string(m) +
                          " outside the header's degree/order");
     }
-    f.C[models::GravityField::index(n, m)] = c;
-    f.S[models::GravityField::index(n, m)] = m == 0 ? 0.0 : s;
-    seen[models::GravityField::index(n, m)] = 1;
+    store(f, seen, path, ln, n, m, c, s);
   }
   if (!header) fail(path, ln, "empty file: no SHADR header");
   check_complete(path, seen, f.degree, order, ln);
@@ -287,14 +297,12 @@ models::GravityField read_icgem_gfc(const fs::path& path) {
     double c = 0, s = 0;
     if (fields.size() < 5 || !parse_int(fields[1], n) || !parse_int(fields[2], m) ||
         !parse_real(fields[3], c) || !parse_real(fields[4], s)) {
-      fail(path, ln, "malformed gfc record: expected 'gfc n m C S [sigma_C sigma_S]'");
+      fail(path, ln, "malformed gfc record (or a non-finite value): expected 'gfc n m C S [sigma_C sigma_S]'");
     }
     if (n < 0 || m < 0 || m > n || n > f.degree) {
       fail(path, ln, "record n=" + std::to_string(n) + " m=" + std::to_string(m) + " outside max_degree");
     }
-    f.C[models::GravityField::index(n, m)] = c;
-    f.S[models::GravityField::index(n, m)] = m == 0 ? 0.0 : s;
-    seen[models::GravityField::index(n, m)] = 1;
+    store(f, seen, path, ln, n, m, c, s);
   }
   if (in_header) fail(path, ln, "no end_of_head: not an ICGEM .gfc file or truncated header");
   check_complete(path, seen, f.degree, f.degree, ln);

@@ -1,5 +1,7 @@
 #include "io/results_file_internal.hpp"
 
+#include "io/damaged_file.hpp"
+
 namespace perilune::io::detail {
 
 void check(herr_t st, const std::string& what) {
@@ -328,6 +330,11 @@ void read_rows_of(hid_t ds, hid_t memtype, std::size_t begin, std::size_t end, v
   if (m == 0) return;
   check(H5Sselect_hyperslab(fs, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr), "select rows");
   H5Handle ms = checked_handle(H5Screate_simple(1, &m, nullptr), H5Sclose, "dataspace");
-  check(H5Dread(ds, memtype, ms, fs, H5P_DEFAULT, out), "read rows");
+  if (H5Dread(ds, memtype, ms, fs, H5P_DEFAULT, out) < 0) {
+    note_hdf5_failure();
+    char name[256] = "a dataset";
+    H5Iget_name(ds, name, sizeof name);
+    throw UnreadableRows(name, begin, end);
+  }
 }
 }  // namespace perilune::io::detail

@@ -1,4 +1,5 @@
 // ResultsWriter: the results file created from its layout, rows streamed in blocks, checkpoints, statistics.
+#include "io/damaged_file.hpp"
 #include "io/results_file_internal.hpp"
 
 namespace perilune::io {
@@ -163,6 +164,9 @@ struct ResultsWriter::Impl {
     } catch (const std::logic_error&) {
       throw;
     } catch (const WriteError&) {
+      failed = true;
+      throw;
+    } catch (const DamagedFile&) {  // a source read for the file (a merge's shard), not this write
       failed = true;
       throw;
     } catch (const std::runtime_error& e) {

@@ -133,12 +133,15 @@ void RowJournal::remove() {
 struct JournalReader::Impl {
   std::ifstream in;
   fs::path path;
+  std::uint64_t size = 0;  // bytes in the file: no record length read from it may exceed what is left
 };
 
 JournalReader::JournalReader(const fs::path& path) : impl_(std::make_unique<Impl>()) {
   impl_->path = path;
   impl_->in.open(path, std::ios::binary);
   if (!impl_->in) throw std::runtime_error(path.string() + ": cannot open the row journal");
+  std::error_code ec;
+  impl_->size = fs::file_size(path, ec);
   const std::size_t magic = sizeof kMagic - 1;
   std::vector<char> head(magic + 4);
   try {
@@ -173,6 +176,10 @@ bool JournalReader::next(std::vector<SampleRow>& rows) {
   std::uint32_t h[3];
   if (!in.read(reinterpret_cast<char*>(h), sizeof h)) return in.gcount() == 0 ? false : stop();
   const std::uint32_t stored = h[0], raw = h[1], crc = h[2];
+  // The lengths are not under the CRC (it covers the stored bytes): a damaged length must not
+  // reach the allocator. A record lies within the file, and deflate expands at most 1032:1.
+  const std::uint64_t left = impl_->size - static_cast<std::uint64_t>(in.tellg());
+  if (stored > left || static_cast<std::uint64_t>(raw) > 1032ull * stored + 1024) return stop();
   std::vector<char> z(stored);
   if (!in.read(z.data(), stored) || crc_of(z.data(), stored) != crc) return stop();
   std::vector<char> decoded(raw);

@@ -10,7 +10,7 @@ function(perilune_test name)
   target_compile_definitions(${name} PRIVATE PERILUNE_SOURCE_ROOT="${PERILUNE_SOURCE_ROOT}"
     PERILUNE_BINARY="$<TARGET_FILE:perilune>")
   target_compile_options(${name} PRIVATE ${PERILUNE_WARNINGS})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS unit)
 endfunction()
 include(GoogleTest)
 

@@ -50,6 +50,29 @@ TEST(Campaign, UnknownKeysAndImpossibleValuesNameFileLineKey) {
             std::string::npos);
 }
 
+// NaN and infinities (TOML's nan, inf) and absurd sizes are refused before any work, naming
+// the file, line and key: a value, a horizon of 1e300 days, a grid of 10^12 points (refused as
+// its second axis is laid out, before any value is checked), a dispersion sigma.
+TEST(Campaign, NonFiniteAndAbsurdValuesAreRefusedWithTheirKey) {
+  for (const char* text : {"[orbit]\na_km = nan\n", "[orbit]\ni_deg = inf\n", "[orbit]\nraan_deg = -inf\n"}) {
+    const std::string e = error_of(text);
+    EXPECT_NE(e.find("bad.toml:2"), std::string::npos) << e;
+    EXPECT_NE(e.find("orbit."), std::string::npos) << e;
+  }
+  const std::string horizon = error_of("[campaign]\nmax_days = 1e300\n");
+  EXPECT_NE(horizon.find("campaign.max_days"), std::string::npos) << horizon;
+  const std::string grid = error_of("[grid]\n\"orbit.i_deg\" = { start = 0.0, stop = 90.0, step = 0.0001 }\n"
+                                    "\"orbit.raan_deg\" = { start = 0.0, stop = 360.0, step = 0.0001 }\n");
+  EXPECT_NE(grid.find("bad.toml:3"), std::string::npos) << grid;
+  EXPECT_NE(grid.find("grid.orbit.raan_deg"), std::string::npos) << grid;
+  EXPECT_NE(grid.find("more than 1e8"), std::string::npos) << grid;
+  EXPECT_NE(error_of("[grid]\n\"orbit.i_deg\" = { start = 0.0, stop = 1e12, step = 1.0 }\n").find("more than 1e7"), std::string::npos);
+  EXPECT_NE(error_of("[grid]\n\"orbit.i_deg\" = [0.0, nan]\n").find("grid.orbit.i_deg"), std::string::npos);
+  const std::string sigma = error_of("[dispersion]\n\"orbit.i_deg\" = { normal = nan }\n");
+  EXPECT_NE(sigma.find("bad.toml:2"), std::string::npos) << sigma;
+  EXPECT_NE(sigma.find("finite"), std::string::npos) << sigma;
+}
+
 // [integrator] order: the orders stormer_thrust is built for, named in the error; recorded as
 // the file attribute integrator_order (the default 6 included).
 TEST(Campaign, StormerThrustOrderIsOneOfTheBuiltOnes) {

@@ -118,3 +118,26 @@ TEST(DataPath, MissingFileSaysWhereItLooked) {
 }
 
 }  // namespace
+
+// A NaN, an infinity or an absurd magnitude in a coefficient (from_chars reads "nan" and
+// "inf") is refused with the record's line, in each format; a degree of 10^6 in a header too.
+TEST(GravityReaders, NonFiniteAndAbsurdCoefficientsAreRefusedWithTheirLine) {
+  const fs::path dir = perilune::testing::temp_dir("absurdgrav");
+  const std::string head = "POTFIELD  2  2  0 4.9e12 1.738e6 1.0\nRECOEF    2  0   -9.08901807506000e-05\n";
+  std::ofstream(dir / "nan.cof") << head << "RECOEF    2  1   nan                    1.0e-10\nEND\n";
+  std::ofstream(dir / "big.cof") << head << "RECOEF    2  1   1.0e300                1.0e-10\nEND\n";
+  for (const char* f : {"nan.cof", "big.cof"}) {
+    const std::string e = error_of(dir / f);
+    EXPECT_NE(e.find(std::string(f) + ":3"), std::string::npos) << e;
+  }
+  EXPECT_NE(error_of(dir / "big.cof").find("magnitude above 1"), std::string::npos) << error_of(dir / "big.cof");
+  std::ofstream(dir / "inf.sha") << "1738.0, 4902.8, 0.0, 2, 2, 1, 0, 0\n2, 0, -9e-5, 0, 0, 0\n2, 1, inf, 0, 0, 0\n";
+  EXPECT_NE(error_of(dir / "inf.sha").find("inf.sha:3"), std::string::npos) << error_of(dir / "inf.sha");
+  std::ofstream(dir / "nangm.sha") << "1738.0, nan, 0.0, 2, 2, 1, 0, 0\n2, 0, -9e-5, 0, 0, 0\n2, 1, 0, 0, 0, 0\n";
+  EXPECT_NE(error_of(dir / "nangm.sha").find("nangm.sha:1"), std::string::npos) << error_of(dir / "nangm.sha");
+  std::ofstream(dir / "nan.gfc") << "product_type gravity_field\nmax_degree 2\nearth_gravity_constant 3.9e12\n"
+                                    "radius 1738000.0\nnorm fully_normalized\nend_of_head\ngfc 2 0 -9e-5 0.0\ngfc 2 1 0.0 NaN\n";
+  EXPECT_NE(error_of(dir / "nan.gfc").find("nan.gfc:8"), std::string::npos) << error_of(dir / "nan.gfc");
+  std::ofstream(dir / "million.sha") << "1738.0, 4902.8, 0.0, 1000000, 1000000, 1, 0, 0\n";
+  EXPECT_NE(error_of(dir / "million.sha").find("at most 3000"), std::string::npos) << error_of(dir / "million.sha");
+}

@@ -113,6 +113,50 @@ TEST(RowJournal, TornOrCorruptTailIsCutAtTheLastWholeRecord) {
   EXPECT_GE(got.rows.size(), 1u);
   for (std::size_t k = 0; k < got.rows.size(); ++k) expect_equal(got.rows[k], rows[k]);
 
+  // A damaged length field (not under the CRC) claiming gigabytes ends the journal there,
+  // without allocating them (under AddressSanitizer a 4 GB allocation would abort the test):
+  // the second record's stored length (field 0), then its raw length (field 1).
+  for (const int field : {0, 1}) {
+    write_one_record_per_row();
+    std::vector<char> bytes;
+    {
+      std::ifstream in(p, std::ios::binary);
+      bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    std::size_t pos = std::strlen("perilune-row-journal 1\n");  // header: magic, u32 n, n bytes, u32 CRC
+    std::uint32_t n = 0;
+    std::memcpy(&n, bytes.data() + pos, 4);
+    pos += 4 + n + 4;
+    std::uint32_t stored = 0;  // the first record: u32 stored, u32 raw, u32 CRC, stored bytes
+    std::memcpy(&stored, bytes.data() + pos, 4);
+    const std::size_t second = pos + 12 + stored;
+    ASSERT_LT(second + 12, bytes.size());
+    const std::uint32_t huge = 0xF0000000u;
+    std::memcpy(bytes.data() + second + 4 * static_cast<std::size_t>(field), &huge, 4);
+    std::ofstream(p, std::ios::binary | std::ios::trunc).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    got = io::read_journal(p);
+    ASSERT_EQ(got.rows.size(), 1u) << "field " << field;
+    expect_equal(got.rows[0], rows[0]);
+    EXPECT_GT(got.ignored_bytes, 0u);
+#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)  // their shadow memory needs the address space
+    // The same read with 512 MB of address space: a reader that allocated the claimed length
+    // would throw std::bad_alloc here.
+    const pid_t child = fork();
+    if (child == 0) {
+      const rlimit cap{512ull << 20, 512ull << 20};
+      setrlimit(RLIMIT_AS, &cap);
+      try {
+        _exit(io::read_journal(p).rows.size() == 1 ? 0 : 1);
+      } catch (...) {
+        _exit(2);
+      }
+    }
+    int status = 0;
+    waitpid(child, &status, 0);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "field " << field << ": status " << status;
+#endif
+  }
+
   std::ofstream(dir / "not.journal") << "something else entirely";
   try {
     io::read_journal(dir / "not.journal");
