@@ -35,6 +35,10 @@ endif()
 if(PERILUNE_TSAN)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
+  # The gravity kernel's target_clones resolver (an ifunc) runs while the loader relocates,
+  # before ThreadSanitizer's runtime is up, and crashes there: the TSan build takes the
+  # baseline kernel only.
+  add_compile_definitions(PERILUNE_NO_CLONES)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -9,7 +9,6 @@
 #include <sys/file.h>
 #include <unistd.h>
 
-#include <tbb/concurrent_queue.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -32,6 +31,8 @@
 #include "campaigns/row_source.hpp"
 #include "campaigns/statistics.hpp"
 #include "io/row_journal.hpp"
+#include "campaigns/row_queue.hpp"
+#include "engine/parallel_region.hpp"
 
 namespace perilune::campaigns {
 
@@ -349,11 +350,17 @@ void ThreadExecutor::run(const Campaign& c, const KindModels& m, const std::vect
                          const std::atomic<bool>* cancel, const std::function<void(io::SampleRow&&)>& deliver) {
   const io::ResultSchema schema = c.kind->schema(c);
   tbb::task_arena arena(threads);
+  const engine::ParallelRegion region;
   arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, todo.size(), 1), [&](const auto& range) {
-      for (std::size_t k = range.begin(); k != range.end(); ++k) deliver(fly_or_fail(c, m, todo[k], cancel, schema));
+    // The index form (grain 1, as a blocked_range of grain 1 would be): the range object TBB
+    // splits between workers stays in its own frames, where ThreadSanitizer is told to look away.
+    tbb::parallel_for(std::size_t{0}, todo.size(), [&](std::size_t k) {
+      region.task_begins();
+      deliver(fly_or_fail(c, m, todo[k], cancel, schema));
+      region.task_ends();
     });
   });
+  region.joined();
 }
 
 namespace {
@@ -420,8 +427,7 @@ class SampleRun {
   void fly_all(const std::vector<std::size_t>& list) {
     ThreadExecutor threaded;
     SampleExecutor& executor = o_.executor ? *o_.executor : threaded;
-    tbb::concurrent_bounded_queue<io::SampleRow> queue;
-    queue.set_capacity(4 * sum_.threads + 4);
+    RowQueue<io::SampleRow> queue(4 * static_cast<std::size_t>(sum_.threads) + 4);
     std::exception_ptr worker_error, write_error;
     std::thread workers([&] {
       try {
@@ -434,11 +440,7 @@ class SampleRun {
     });
     for (std::size_t received = 0; received < list.size(); ++received) {
       io::SampleRow r;
-      try {
-        queue.pop(r);
-      } catch (const tbb::user_abort&) {
-        break;
-      }
+      if (!queue.pop(r)) break;  // aborted: the fliers failed
       if (write_error) continue;  // draining: the workers see `stop`
       const auto now = std::chrono::steady_clock::now();
       try {

@@ -17,13 +17,15 @@
 
 namespace perilune::io {
 
-void probe_in_child(const std::filesystem::path& file, const std::string& what, const std::function<void()>& read,
-                    double limit_seconds) {
+namespace {
+
+// The child's end: 0 returned, 1 threw, -1 killed by signal `signal_out`, -2 over the limit.
+int run_in_child(const std::function<void()>& read, double limit_seconds, int& signal_out) {
   const pid_t child = fork();
-  if (child < 0) return;  // no process to spare: the command reads the file as it would have
+  if (child < 0) return 0;  // no process to spare: the caller reads the file as it would have
   if (child == 0) {
-    // The child: no exit handlers (HDF5's would close the parent's open objects' copies), no
-    // output; its status says whether the read threw.
+    // The child: no exit handlers (HDF5's would close copies of the parent's open objects) and
+    // default signal handling; its status says whether the read threw.
     signal(SIGINT, SIG_DFL);
     signal(SIGTERM, SIG_DFL);
     int code = 0;
@@ -39,17 +41,36 @@ void probe_in_child(const std::filesystem::path& file, const std::string& what, 
   while (true) {
     const pid_t done = waitpid(child, &status, WNOHANG);
     if (done == child) break;
-    if (done < 0) return;
+    if (done < 0) return 0;
     if (std::chrono::steady_clock::now() > deadline) {
       kill(child, SIGKILL);
       waitpid(child, &status, 0);
-      throw DamagedFile(file, "reading " + what + " did not end within " + std::to_string(static_cast<int>(limit_seconds)) + " s");
+      return -2;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
-  if (WIFSIGNALED(status))
-    throw DamagedFile(file, "reading " + what + " crashes the HDF5 library (signal " + std::to_string(WTERMSIG(status)) + ", " +
-                                strsignal(WTERMSIG(status)) + ")");
+  if (WIFSIGNALED(status)) {
+    signal_out = WTERMSIG(status);
+    return -1;
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 0;
+}
+
+}  // namespace
+
+bool survives_in_child(const std::function<void()>& read, double limit_seconds) {
+  int sig = 0;
+  return run_in_child(read, limit_seconds, sig) >= 0;
+}
+
+void probe_in_child(const std::filesystem::path& file, const std::string& what, const std::function<void()>& read,
+                    double limit_seconds) {
+  int sig = 0;
+  const int end = run_in_child(read, limit_seconds, sig);
+  if (end == -2)
+    throw DamagedFile(file, "reading " + what + " did not end within " + std::to_string(static_cast<int>(limit_seconds)) + " s");
+  if (end == -1)
+    throw DamagedFile(file, "reading " + what + " crashes the HDF5 library (signal " + std::to_string(sig) + ", " + strsignal(sig) + ")");
 }
 
 namespace {

@@ -12,8 +12,13 @@
 // of a campaign, about a second for the 10^7 messages of a 10^7-row file). POSIX only.
 #include <filesystem>
 #include <functional>
+#include <string>
 
 namespace perilune::io {
+
+// Runs `read` in a forked child: false when the child is killed by a signal or takes longer than
+// limit_seconds (true when it returns or throws, or when no child could be forked).
+bool survives_in_child(const std::function<void()>& read, double limit_seconds = 20.0);
 
 // Runs `read` in a forked child; throws DamagedFile naming `file` and `what` when the child is
 // killed by a signal or takes longer than limit_seconds.

@@ -1,5 +1,7 @@
 #include "io/surrogate_cache.hpp"
 
+#include "io/crash_probe.hpp"
+
 #include <hdf5.h>
 #include <unistd.h>
 
@@ -162,6 +164,16 @@ fs::path surrogate_cache_file(const fs::path& dir, const models::GravityField& f
                 sha256_hex(cache_key(field, exact, spec)).substr(0, 16) + ".h5");
 }
 
+std::vector<float> read_surrogate_cache(const fs::path& file, const std::string& key, std::size_t count, double& max_error_kms2) {
+  if (!fs::exists(file)) return {};
+  if (!survives_in_child([&] {
+        double e = 0.0;
+        (void)try_read(file, key, 0, e);  // the attributes (the key is a string) and the header
+      }))
+    return {};
+  return try_read(file, key, count, max_error_kms2);
+}
+
 SurrogateLoad load_or_build_surrogate(const fs::path& dir, const models::GravityField& field,
                                       const models::SphericalHarmonicGravity& exact,
                                       const models::SurrogateSpec& spec,
@@ -171,7 +183,7 @@ SurrogateLoad load_or_build_surrogate(const fs::path& dir, const models::Gravity
   out.file = surrogate_cache_file(dir, field, exact, spec);
   std::size_t count = 0;
   models::GravitySurrogate::layout(spec, count);
-  std::vector<float> v = try_read(out.file, key, count, out.max_error_kms2);
+  std::vector<float> v = read_surrogate_cache(out.file, key, count, out.max_error_kms2);
   if (!v.empty()) {
     out.surrogate = std::make_unique<models::GravitySurrogate>(exact, spec, std::move(v));
     return out;

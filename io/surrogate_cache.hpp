@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "models/gravity_field.hpp"
 #include "models/gravity_surrogate.hpp"
@@ -43,5 +44,12 @@ SurrogateLoad load_or_build_surrogate(const std::filesystem::path& dir,
                                       const models::SphericalHarmonicGravity& exact,
                                       const models::SurrogateSpec& spec,
                                       const models::SurrogateBuildMonitor& monitor = {});
+
+// The cached values of `file` when it holds the table of `key` with `count` values and every
+// chunk passes its checksum; empty otherwise (absent, unreadable, another key, damaged). Its
+// strings are read in a forked child first (io/crash_probe.hpp): an entry that crashes HDF5 is
+// treated as absent, and rebuilt.
+std::vector<float> read_surrogate_cache(const std::filesystem::path& file, const std::string& key, std::size_t count,
+                                        double& max_error_kms2);
 
 }  // namespace perilune::io

@@ -22,6 +22,7 @@
 #include <random>
 #include <sstream>
 #include <stdexcept>
+#include "engine/parallel_region.hpp"
 
 namespace perilune::models {
 namespace {
@@ -240,7 +241,9 @@ GravitySurrogate::GravitySurrogate(const SphericalHarmonicGravity& exact,
     for (int j = 0; j < levels_[i].nlat; ++j) row_of.emplace_back(i, j);
   std::atomic<std::size_t> rows_done{0};
   auto cancelled = [&] { return monitor.cancel && monitor.cancel->load(); };
+  const engine::ParallelRegion region;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, row_of.size()), [&](const tbb::blocked_range<std::size_t>& rg) {
+    const auto task = region.task();
     auto ws = exact.make_workspace();
     SphericalHarmonicGravity::OrderSums sums;
     for (std::size_t q = rg.begin(); q != rg.end(); ++q) {
@@ -267,6 +270,7 @@ GravitySurrogate::GravitySurrogate(const SphericalHarmonicGravity& exact,
       }
     }
   });
+  region.joined();
   if (cancelled()) throw SurrogateBuildCancelled();
   build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -340,9 +344,11 @@ Eigen::Vector3d GravitySurrogate::interpolate(const Eigen::Vector3d& r, double r
 double GravitySurrogate::max_error(std::size_t points, unsigned long long seed) const {
   constexpr std::size_t kChunk = 256;
   const std::size_t chunks = (points + kChunk - 1) / kChunk;
-  return tbb::parallel_reduce(
+  const engine::ParallelRegion region;
+  const double worst = tbb::parallel_reduce(
       tbb::blocked_range<std::size_t>(0, chunks), 0.0,
       [&](const tbb::blocked_range<std::size_t>& rg, double acc) {
+        const auto task = region.task();
         auto ws = exact_.make_workspace();
         for (std::size_t ch = rg.begin(); ch != rg.end(); ++ch) {
           std::mt19937_64 rng(seed * 1000003ull + ch);
@@ -356,7 +362,12 @@ double GravitySurrogate::max_error(std::size_t points, unsigned long long seed) 
         }
         return acc;
       },
-      [](double a, double b) { return std::max(a, b); });
+      [&](double a, double b) {
+        region.joined();
+        return std::max(a, b);
+      });
+  region.joined();
+  return worst;
 }
 
 }  // namespace perilune::models

@@ -214,8 +214,8 @@ TEST(CampaignEngine, ShardsMergeIntoTheUnshardedFile) {
 // 20,000 tiny samples: memory must not grow with the sample count beyond the input tables
 // (about 30 numeric inputs x 8 bytes x 20,000 = 5 MB, plus the per-row scalars for statistics).
 TEST(CampaignEngine, TwentyThousandSamplesStayInBoundedMemory) {
-#if defined(__SANITIZE_ADDRESS__)
-  GTEST_SKIP() << "AddressSanitizer's shadow memory and quarantine make RSS meaningless here";
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  GTEST_SKIP() << "a sanitizer's shadow memory (and AddressSanitizer's quarantine) make RSS meaningless here";
 #endif
   const fs::path dir = perilune::testing::temp_dir("rss");
   const fs::path c = write(dir, "c.toml",

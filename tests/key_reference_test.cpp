@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <regex>
+#include <cctype>
 #include <set>
 #include <string>
 #include <vector>
@@ -79,9 +79,12 @@ void expect_same(const std::set<std::string>& documented, const std::set<std::st
       unmatched.erase(d);
       continue;
     }
-    const std::regex family(d.substr(0, d.find('<')) + "[0-9]+");
+    // The family "u<i>": the prefix, then digits only.
+    const std::string prefix = d.substr(0, d.find('<'));
     for (const std::string& p : parsed)
-      if (std::regex_match(p, family)) unmatched.erase(p);
+      if (p.size() > prefix.size() && p.rfind(prefix, 0) == 0 &&
+          std::all_of(p.begin() + static_cast<std::ptrdiff_t>(prefix.size()), p.end(), [](unsigned char ch) { return std::isdigit(ch) != 0; }))
+        unmatched.erase(p);
   }
   for (const std::string& p : unmatched) ADD_FAILURE() << where << ": the parser accepts '" << p << "', which the key reference omits";
 }

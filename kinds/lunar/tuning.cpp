@@ -22,6 +22,7 @@
 
 #include "engine/random_streams.hpp"
 #include "models/constants.hpp"
+#include "engine/parallel_region.hpp"
 
 namespace perilune::lunar {
 
@@ -89,16 +90,21 @@ struct WeightProblem {
     const std::size_t n = dvs.size() / 3;
     std::vector<double> J(n), sec(n);
     tbb::task_arena arena(std::max(1, sh->threads));
+    const engine::ParallelRegion region;
     arena.execute([&] {
       // One candidate per task: their costs differ by orders of magnitude (an early impact
       // versus a full horizon), so chunks of several would leave a thread idle.
+      // (The index form: the range object TBB splits between workers stays in its own frames.)
       tbb::parallel_for(
-          tbb::blocked_range<std::size_t>(0, n, 1),
-          [&](const tbb::blocked_range<std::size_t>& r) {
-            for (std::size_t k = r.begin(); k != r.end(); ++k) J[k] = evaluate(*sh, &dvs[3 * k], sec[k]);
+          std::size_t{0}, n,
+          [&](std::size_t k) {
+            region.task_begins();
+            J[k] = evaluate(*sh, &dvs[3 * k], sec[k]);
+            region.task_ends();
           },
           tbb::simple_partitioner());
     });
+    region.joined();
     std::lock_guard<std::mutex> lock(sh->mu);
     for (std::size_t k = 0; k < n; ++k) {  // recorded in candidate order: reproducible
       sh->history.push_back({dvs[3 * k], dvs[3 * k + 1], dvs[3 * k + 2], J[k]});
