@@ -35,6 +35,9 @@ def tracked(*patterns):
 
 
 HISTORY = re.compile(r"\b(session|round|issue) #?[0-9]", re.IGNORECASE)
+# The pages and the README are held to the plain pattern (no word boundary: "around 20" reads as
+# a round too, so a page says "between 20 and 30"); sources to the word.
+HISTORY_IN_DOCS = re.compile(r"session [0-9]|round [0-9]|issue [0-9]", re.IGNORECASE)
 SOURCE = (".md", ".cpp", ".hpp", ".py", ".sh", ".txt", ".toml", ".ipynb", ".yml", ".json", ".cmake")
 
 
@@ -45,7 +48,7 @@ def test_no_development_history_in_docs_or_sources():
             continue
         with open(os.path.join(root, rel), errors="replace") as fh:
             for n, line in enumerate(fh, 1):
-                if HISTORY.search(line):
+                if (HISTORY_IN_DOCS if rel.startswith("docs/") or rel == "README.md" else HISTORY).search(line):
                     hits.append(f"{rel}:{n}: {line.strip()[:120]}")
     assert not hits, "development history outside CHANGELOG.md:\n  " + "\n  ".join(hits[:40])
 
