@@ -12,9 +12,12 @@ namespace perilune::campaigns {
 std::vector<KeyDoc> numeric_key_docs(const std::vector<NumericKey>& keys, const std::map<std::string, std::string>& meanings) {
   std::vector<KeyDoc> out;
   std::set<std::string> used;
+  // Every kind has the horizon key (campaigns/campaign.hpp): its meaning is the engine's unless
+  // the kind gives its own.
+  static const std::string horizon = "the flight's horizon: a sample that lives this long ends as max_duration";
   for (const NumericKey& k : keys) {
     auto it = meanings.find(k.name);
-    if (it == meanings.end()) throw std::logic_error("key reference: numeric key " + k.name + " has no meaning line");
+    if (it == meanings.end() && k.name != kHorizonKey) throw std::logic_error("key reference: numeric key " + k.name + " has no meaning line");
     used.insert(k.name);
     KeyDoc d;
     d.key = k.name;
@@ -23,7 +26,7 @@ std::vector<KeyDoc> numeric_key_docs(const std::vector<NumericKey>& keys, const 
     d.default_text = k.optional() ? "" : number_text(k.default_value);
     d.valid = k.range.describe();
     d.varies = true;
-    d.meaning = it->second;
+    d.meaning = it != meanings.end() ? it->second : horizon;
     out.push_back(d);
   }
   for (const auto& [name, meaning] : meanings)

@@ -27,7 +27,8 @@ struct KeyDoc {
 };
 
 // The numeric keys of a kind's table as KeyDocs (unit, default, range from the table);
-// meanings maps each dotted name to its line. std::logic_error when a key has no meaning
+// meanings maps each dotted name to its line (the horizon, campaign.max_days, has the engine's
+// unless given). std::logic_error when a key has no meaning
 // (the reference must cover the whole table) or a meaning names no key.
 std::vector<KeyDoc> numeric_key_docs(const std::vector<NumericKey>& keys, const std::map<std::string, std::string>& meanings);
 

@@ -10,7 +10,6 @@ namespace {
 
 const std::map<std::string, std::string>& numeric_meanings() {
   static const std::map<std::string, std::string> m = {
-      {"campaign.max_days", "the flight's horizon: a sample that lives this long ends as max_duration"},
       {"system.mu", "the mass ratio m_Moon / (m_Earth + m_Moon)"},
       {"system.du_km", "the distance unit DU (the Earth-Moon distance)"},
       {"system.gm_km3s2", "G (m_Earth + m_Moon): with du_km it sets the time unit TU = sqrt(DU^3 / GM)"},

@@ -173,7 +173,6 @@ const std::vector<campaigns::NumericKey>& HillKind::keys() const {
 
 std::vector<campaigns::KeyDoc> HillKind::key_docs() const {
   std::vector<campaigns::KeyDoc> docs = campaigns::numeric_key_docs(keys(), {
-      {"campaign.max_days", "the flight's horizon: a sample that lives this long ends as max_duration"},
       {"orbit.a_km", "initial mean semi-major axis"},
       {"orbit.e", "initial mean eccentricity"},
       {"orbit.i_deg", "initial inclination to the lunar equator"},

@@ -13,7 +13,6 @@ using campaigns::KeyDoc;
 
 const std::map<std::string, std::string>& numeric_meanings() {
   static const std::map<std::string, std::string> m = {
-      {"campaign.max_days", "the flight's horizon: a sample that lives this long ends as max_duration"},
       {"orbit.a_km", "initial osculating semi-major axis"},
       {"orbit.e", "initial osculating eccentricity"},
       {"orbit.i_deg", "initial inclination to the frame's equator"},

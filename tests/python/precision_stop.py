@@ -9,7 +9,6 @@
 - refusals: an unknown event (naming the valid ones), stop without a dispersion.
 Run: ctest -R precision_stop (pytest, PERILUNE_BINARY set)"""
 import os
-import shutil
 import signal
 import subprocess
 import sys
@@ -22,7 +21,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from results_digest import differing  # noqa: E402
 
-from checks import check, finish, perilune_binary  # noqa: E402
+from checks import check, finish, mpirun, perilune_binary  # noqa: E402
 
 binary = perilune_binary()
 
@@ -98,16 +97,11 @@ def test_precision_stop():
         bad, _ = differing(m, s1)
         check(not bad, "two shards merged equal one run (%s)" % (bad or "every dataset"))
 
-        mpirun = shutil.which("mpirun")
-        if mpirun:
-            env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMPI_MCA_btl_vader_single_copy_mechanism="none")
-            mp = os.path.join(tmp, "mpi.h5")
-            r = subprocess.run([mpirun, "--oversubscribe", "-n", "3", binary, "run", stopped, "--out", mp, "--threads", "1", "--progress", "none"],
-                               capture_output=True, text=True, env=env)
+        mp = os.path.join(tmp, "mpi.h5")
+        r = mpirun(binary, ["run", stopped, "--out", mp, "--threads", "1", "--progress", "none"])
+        if r is not None:
             bad, _ = differing(mp, s1)
             check(r.returncode == 0 and not bad, "mpirun -n 3 equals one run (%s)" % (bad or "every dataset"))
-        else:
-            print("skip MPI: no mpirun")
 
         # kill -9 part-way through a longer stopped run, then --resume.
         big = write(os.path.join(tmp, "big.toml"), betas="0.0", n=600000, stop='stop = { event = "failure", half_width = 0.002, block = 4000 }')

@@ -26,7 +26,7 @@ from scipy import stats
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from results_digest import differing  # noqa: E402
 
-from checks import check, finish, perilune_binary  # noqa: E402
+from checks import check, finish, mpirun, perilune_binary  # noqa: E402
 
 binary = perilune_binary()
 
@@ -135,16 +135,11 @@ def test_rare_event():
         check(not bad, "resumed file equals the uninterrupted one (%s)" % (bad or "every dataset"))
 
         # MPI, when installed: rank 0 and two workers.
-        mpirun = shutil.which("mpirun")
-        if mpirun:
-            env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMPI_MCA_btl_vader_single_copy_mechanism="none")
-            m = os.path.join(tmp, "mpi.h5")
-            r = subprocess.run([mpirun, "--oversubscribe", "-n", "3", binary, "run", toml, "--out", m, "--threads", "1", "--progress", "none"],
-                               capture_output=True, text=True, env=env)
+        m = os.path.join(tmp, "mpi.h5")
+        r = mpirun(binary, ["run", toml, "--out", m, "--threads", "1", "--progress", "none"])
+        if r is not None:
             bad, _ = differing(m, one)
             check(r.returncode == 0 and not bad, "mpirun -n 3 equals the threaded file (%s) %s" % (bad or "every dataset", r.stderr[-300:] if r.returncode else ""))
-        else:
-            print("skip MPI: no mpirun")
 
         # A grid of replicates: one estimate per grid point.
         grid = os.path.join(tmp, "grid.toml")
