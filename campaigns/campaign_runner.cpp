@@ -354,11 +354,9 @@ void ThreadExecutor::run(const Campaign& c, const KindModels& m, const std::vect
   arena.execute([&] {
     // The index form (grain 1, as a blocked_range of grain 1 would be): the range object TBB
     // splits between workers stays in its own frames, where ThreadSanitizer is told to look away.
-    tbb::parallel_for(std::size_t{0}, todo.size(), [&](std::size_t k) {
-      region.task_begins();
+    tbb::parallel_for(std::size_t{0}, todo.size(), region.body([&](std::size_t k) {
       deliver(fly_or_fail(c, m, todo[k], cancel, schema));
-      region.task_ends();
-    });
+    }));
   });
   region.joined();
 }

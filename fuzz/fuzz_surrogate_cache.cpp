@@ -9,10 +9,10 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = perilune::fuzzing::write_input(data, size, ".h5");
-  // The seed corpus's entries hold small tables; the harness asks for their key and size as
-  // written by scripts/fuzz (attribute "key" of the seed), and for a wrong size too.
+  // The seed (fuzz/corpus/surrogate_cache/small.h5) holds a table of 4096 values under the key
+  // "fuzz": the harness asks for that key and size, and for wrong sizes too.
   double max_error = 0.0;
-  for (std::size_t count : {std::size_t{0}, std::size_t{1}, std::size_t{1 << 16}})
+  for (std::size_t count : {std::size_t{0}, std::size_t{1}, std::size_t{4096}})
     (void)perilune::io::read_surrogate_cache(path, "fuzz", count, max_error);
   return 0;
 }

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "io/crash_probe.hpp"
 #include "io/h5_handle.hpp"
 
 namespace perilune::io {
@@ -60,9 +61,7 @@ models::ChebyshevBody read_body(hid_t file, const char* name, int n_records, con
   return b;
 }
 
-}  // namespace
-
-std::shared_ptr<const models::De405Data> read_de405(const std::filesystem::path& path) {
+std::shared_ptr<const models::De405Data> read_unprobed(const std::filesystem::path& path) {
   const std::string p = path.string();
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   H5Handle f{H5Fopen(p.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
@@ -80,6 +79,16 @@ std::shared_ptr<const models::De405Data> read_de405(const std::filesystem::path&
   d->librations = read_body(f.id, "librations", d->n_records, p);
   d->source = p;
   return d;
+}
+
+}  // namespace
+
+// HDF5 1.10 over-reads its own buffers on some damaged object headers (an attribute message
+// whose length runs past its block: found by fuzz_de405), so the whole read runs once in a
+// forked child first (io/crash_probe.hpp); a child that crashes refuses the file instead.
+std::shared_ptr<const models::De405Data> read_de405(const std::filesystem::path& path) {
+  probe_in_child(path, "the ephemeris", [&] { (void)read_unprobed(path); });
+  return read_unprobed(path);
 }
 
 std::shared_ptr<const models::De405Data> load_de405(const DataPath& data) {

@@ -2,11 +2,14 @@
 
 #include <hdf5.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -15,24 +18,67 @@
 #include "io/damaged_file.hpp"
 #include "io/results_file_internal.hpp"
 
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define PERILUNE_HAS_SANITIZER 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define PERILUNE_HAS_SANITIZER 1
+#endif
+#endif
+#ifndef PERILUNE_HAS_SANITIZER
+#define PERILUNE_HAS_SANITIZER 0
+#endif
+#if PERILUNE_HAS_SANITIZER
+#include <sanitizer/common_interface_defs.h>
+#endif
+
 namespace perilune::io {
 
 namespace {
 
-// The child's end: 0 returned, 1 threw, -1 killed by signal `signal_out`, -2 over the limit.
-int run_in_child(const std::function<void()>& read, double limit_seconds, int& signal_out) {
+// How the child ends. Any other exit status is a crash too: a sanitizer that caught a wild read
+// in the child exits with its own status (1 for AddressSanitizer), not by a signal.
+constexpr int kChildReturned = 0, kChildThrew = 101, kChildFoundDamage = 102;
+
+// The child may map 1 GiB more than the parent had: a damaged length field makes HDF5 allocate
+// (and touch) what it claims, gigabytes, before it reads a byte, and the strings of a sound file
+// need a small part of that. (Not under a sanitizer, whose shadow memory an address-space limit
+// breaks.)
+void limit_child_memory() {
+#if !PERILUNE_HAS_SANITIZER
+  std::ifstream statm("/proc/self/statm");
+  unsigned long long pages = 0;
+  if (!(statm >> pages)) return;
+  const rlim_t bytes = static_cast<rlim_t>(pages) * static_cast<rlim_t>(sysconf(_SC_PAGESIZE)) + (rlim_t{1} << 30);
+  const rlimit lim{bytes, bytes};
+  setrlimit(RLIMIT_AS, &lim);
+#endif
+}
+
+// The child's end: 0 returned, 1 threw, 2 threw DamagedFile, -1 crashed (killed by signal
+// `signal_out`, or exited with another status: `signal_out` 0, the status in `status_out`), -2
+// over the limit.
+int run_in_child(const std::function<void()>& read, double limit_seconds, int& signal_out, int& status_out) {
   const pid_t child = fork();
   if (child < 0) return 0;  // no process to spare: the caller reads the file as it would have
   if (child == 0) {
     // The child: no exit handlers (HDF5's would close copies of the parent's open objects) and
-    // default signal handling; its status says whether the read threw.
+    // default signal handling; its status says whether the read threw. Under a fuzzer, a report
+    // in the child is the protection working: the fuzzer's death callback (which records the
+    // input as a finding of the parent) is taken away.
+#if PERILUNE_HAS_SANITIZER
+    __sanitizer_set_death_callback(nullptr);
+#endif
     signal(SIGINT, SIG_DFL);
     signal(SIGTERM, SIG_DFL);
-    int code = 0;
+    limit_child_memory();
+    int code = kChildReturned;
     try {
       read();
+    } catch (const DamagedFile&) {
+      code = kChildFoundDamage;
     } catch (...) {
-      code = 1;
+      code = kChildThrew;
     }
     _exit(code);
   }
@@ -53,24 +99,32 @@ int run_in_child(const std::function<void()>& read, double limit_seconds, int& s
     signal_out = WTERMSIG(status);
     return -1;
   }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 0;
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : kChildReturned;
+  if (code == kChildReturned) return 0;
+  if (code == kChildThrew) return 1;
+  if (code == kChildFoundDamage) return 2;
+  status_out = code;
+  return -1;
 }
 
 }  // namespace
 
 bool survives_in_child(const std::function<void()>& read, double limit_seconds) {
-  int sig = 0;
-  return run_in_child(read, limit_seconds, sig) >= 0;
+  int sig = 0, code = 0;
+  return run_in_child(read, limit_seconds, sig, code) >= 0;
 }
 
 void probe_in_child(const std::filesystem::path& file, const std::string& what, const std::function<void()>& read,
                     double limit_seconds) {
-  int sig = 0;
-  const int end = run_in_child(read, limit_seconds, sig);
+  int sig = 0, code = 0;
+  const int end = run_in_child(read, limit_seconds, sig, code);
   if (end == -2)
     throw DamagedFile(file, "reading " + what + " did not end within " + std::to_string(static_cast<int>(limit_seconds)) + " s");
-  if (end == -1)
+  if (end == -1 && sig != 0)
     throw DamagedFile(file, "reading " + what + " crashes the HDF5 library (signal " + std::to_string(sig) + ", " + strsignal(sig) + ")");
+  if (end == -1)
+    throw DamagedFile(file, "reading " + what + " crashes the HDF5 library (exit status " + std::to_string(code) + ")");
+  if (end == 2) throw DamagedFile(file, "reading " + what + " finds sizes that do not fit in the file");
 }
 
 namespace {
@@ -100,7 +154,38 @@ herr_t each_attribute(hid_t loc, const char* name, const H5A_info_t*, void*) {
   return 0;
 }
 
-herr_t each_object(hid_t root, const char* name, const H5O_info_t* info, void*) {
+// Whether HDF5's error stack (of the call that just failed) says it could not allocate.
+bool allocation_failed() {
+  bool found = false;
+  H5Ewalk2(
+      H5E_DEFAULT, H5E_WALK_DOWNWARD,
+      [](unsigned, const H5E_error2_t* e, void* out) -> herr_t {
+        if (e->min_num == H5E_NOSPACE || e->min_num == H5E_CANTALLOC) *static_cast<bool*>(out) = true;
+        return 0;
+      },
+      &found);
+  return found;
+}
+
+// Variable-length strings of a dataset are allocated through this bound: no string of a file can
+// be longer than the file, so a length that is (a damaged global heap entry) is damage, found
+// before HDF5 allocates gigabytes for it.
+struct StringBound {
+  std::size_t file_bytes = 0;
+  bool exceeded = false;           // a string longer than the file
+  bool allocation_failed = false;  // HDF5 could not allocate what a string claims
+};
+void* bounded_alloc(std::size_t size, void* info) {
+  auto* b = static_cast<StringBound*>(info);
+  if (size > b->file_bytes) {
+    b->exceeded = true;
+    return nullptr;
+  }
+  return std::malloc(size);
+}
+void bounded_free(void* p, void*) { std::free(p); }
+
+herr_t each_object(hid_t root, const char* name, const H5O_info_t* info, void* bound_ptr) {
   const hid_t o = H5Oopen(root, name, H5P_DEFAULT);
   if (o < 0) return -1;
   H5Handle obj(o, H5Oclose);
@@ -112,9 +197,15 @@ herr_t each_object(hid_t root, const char* name, const H5O_info_t* info, void*) 
   const hssize_t n = H5Sget_simple_extent_npoints(space);
   if (n <= 0) return 0;
   H5Handle mem = detail::variable_string_type();
+  auto* bound = static_cast<StringBound*>(bound_ptr);
+  H5Handle xfer = checked_handle(H5Pcreate(H5P_DATASET_XFER), H5Pclose, "transfer properties");
+  detail::check(H5Pset_vlen_mem_manager(xfer, bounded_alloc, bound, bounded_free, nullptr), "bound string sizes");
   std::vector<char*> values(static_cast<std::size_t>(n), nullptr);
-  if (H5Dread(obj, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0) return -1;
-  H5Dvlen_reclaim(mem, space, H5P_DEFAULT, values.data());
+  if (H5Dread(obj, mem, H5S_ALL, H5S_ALL, xfer, values.data()) < 0) {
+    bound->allocation_failed = allocation_failed();  // before a closing call clears the stack
+    return -1;
+  }
+  H5Dvlen_reclaim(mem, space, xfer, values.data());
   return 0;
 }
 
@@ -122,7 +213,15 @@ herr_t each_object(hid_t root, const char* name, const H5O_info_t* info, void*) 
 
 void read_every_string(const std::filesystem::path& results_file) {
   const H5Handle f = detail::open_for_reading(results_file);
-  detail::check(H5Ovisit(f, H5_INDEX_NAME, H5_ITER_NATIVE, each_object, nullptr), "read every string of " + results_file.string());
+  StringBound bound;
+  std::error_code ec;
+  bound.file_bytes = static_cast<std::size_t>(std::filesystem::file_size(results_file, ec));
+  const herr_t visited = H5Ovisit(f, H5_INDEX_NAME, H5_ITER_NATIVE, each_object, &bound);
+  if (bound.exceeded)
+    throw DamagedFile(results_file, "a variable-length string claims more bytes than the whole file holds");
+  if (visited < 0 && bound.allocation_failed)
+    throw DamagedFile(results_file, "a variable-length string claims more memory than reading a sound file needs");
+  detail::check(visited, "read every string of " + results_file.string());
 }
 
 }  // namespace perilune::io

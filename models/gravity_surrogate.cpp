@@ -242,8 +242,7 @@ GravitySurrogate::GravitySurrogate(const SphericalHarmonicGravity& exact,
   std::atomic<std::size_t> rows_done{0};
   auto cancelled = [&] { return monitor.cancel && monitor.cancel->load(); };
   const engine::ParallelRegion region;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, row_of.size()), [&](const tbb::blocked_range<std::size_t>& rg) {
-    const auto task = region.task();
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, row_of.size()), region.body([&](const tbb::blocked_range<std::size_t>& rg) {
     auto ws = exact.make_workspace();
     SphericalHarmonicGravity::OrderSums sums;
     for (std::size_t q = rg.begin(); q != rg.end(); ++q) {
@@ -269,7 +268,7 @@ GravitySurrogate::GravitySurrogate(const SphericalHarmonicGravity& exact,
         for (int c = 0; c < 3; ++c) out[3 * k + c] = static_cast<float>(d[c]);
       }
     }
-  });
+  }));
   region.joined();
   if (cancelled()) throw SurrogateBuildCancelled();
   build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -347,8 +346,7 @@ double GravitySurrogate::max_error(std::size_t points, unsigned long long seed) 
   const engine::ParallelRegion region;
   const double worst = tbb::parallel_reduce(
       tbb::blocked_range<std::size_t>(0, chunks), 0.0,
-      [&](const tbb::blocked_range<std::size_t>& rg, double acc) {
-        const auto task = region.task();
+      region.body([&](const tbb::blocked_range<std::size_t>& rg, double acc) {
         auto ws = exact_.make_workspace();
         for (std::size_t ch = rg.begin(); ch != rg.end(); ++ch) {
           std::mt19937_64 rng(seed * 1000003ull + ch);
@@ -361,7 +359,7 @@ double GravitySurrogate::max_error(std::size_t points, unsigned long long seed) 
           }
         }
         return acc;
-      },
+      }),
       [&](double a, double b) {
         region.joined();
         return std::max(a, b);

@@ -10,13 +10,15 @@ function(perilune_test name)
   target_compile_definitions(${name} PRIVATE PERILUNE_SOURCE_ROOT="${PERILUNE_SOURCE_ROOT}"
     PERILUNE_BINARY="$<TARGET_FILE:perilune>")
   target_compile_options(${name} PRIVATE ${PERILUNE_WARNINGS})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS unit)
+  # Labelled "unit" and with the executable, so a run can select executables (scripts/sanitizers).
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS "unit;${name}")
 endfunction()
 include(GoogleTest)
 
 perilune_test(gravity_test gravity_vs_geographiclib_test.cpp gravity_readers_test.cpp)
 perilune_test(models_test time_frames_ephemeris_test.cpp third_body_shadow_test.cpp integrator_elements_test.cpp stormer_cowell_test.cpp split_stormer_test.cpp impulse_event_test.cpp)
-perilune_test(campaign_test campaign_test.cpp dispersed_inputs_test.cpp events_test.cpp results_file_test.cpp control_test.cpp sample_row_codec_test.cpp row_journal_test.cpp)
+perilune_test(campaign_test campaign_test.cpp dispersed_inputs_test.cpp events_test.cpp results_file_test.cpp control_test.cpp sample_row_codec_test.cpp row_journal_test.cpp
+  reader_fuzz_findings_test.cpp)
 perilune_test(campaign_engine_test campaign_engine_test.cpp streamed_statistics_test.cpp)
 target_include_directories(campaign_engine_test PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(campaign_engine_test PRIVATE ${HDF5_C_LIBRARIES})

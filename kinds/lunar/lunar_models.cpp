@@ -97,12 +97,13 @@ LunarModels::LunarModels(const Campaign& c, const LunarSettings& settings, const
       // Only a build reports (a cache read does not), with the row total: the line starts then.
       std::unique_ptr<campaigns::ProgressLine> line;
       std::once_flag line_started;
+      const auto size = key;  // a structured binding is not capturable before Clang 16
       models::SurrogateBuildMonitor monitor;
       monitor.cancel = campaigns::setup_cancel();
       monitor.progress = [&](std::size_t done, std::size_t total) {
         std::call_once(line_started, [&] {
           std::ostringstream label;
-          label << "gravity surrogate " << key.first << "x" << key.second << " build";
+          label << "gravity surrogate " << size.first << "x" << size.second << " build";
           line = campaigns::setup_progress(label.str(), static_cast<double>(total), "latitude rows");
         });
         if (line) line->update(static_cast<double>(done));

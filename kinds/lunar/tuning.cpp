@@ -97,11 +97,7 @@ struct WeightProblem {
       // (The index form: the range object TBB splits between workers stays in its own frames.)
       tbb::parallel_for(
           std::size_t{0}, n,
-          [&](std::size_t k) {
-            region.task_begins();
-            J[k] = evaluate(*sh, &dvs[3 * k], sec[k]);
-            region.task_ends();
-          },
+          region.body([&](std::size_t k) { J[k] = evaluate(*sh, &dvs[3 * k], sec[k]); }),
           tbb::simple_partitioner());
     });
     region.joined();

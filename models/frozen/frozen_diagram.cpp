@@ -61,10 +61,9 @@ FrozenDiagram frozen_diagram(const AveragedZonalHill& m, double a_km, const Incl
   // Inclinations are independent: solved in parallel, then chained into branches in order.
   std::vector<std::vector<FrozenOrbit>> per_i(static_cast<std::size_t>(steps) + 1);
   const engine::ParallelRegion region;
-  tbb::parallel_for(tbb::blocked_range<long>(0, steps + 1), [&](const tbb::blocked_range<long>& r) {
-    const auto task = region.task();
+  tbb::parallel_for(tbb::blocked_range<long>(0, steps + 1), region.body([&](const tbb::blocked_range<long>& r) {
     for (long k = r.begin(); k != r.end(); ++k) per_i[static_cast<std::size_t>(k)] = frozen_orbits(m, a_km, grid.at(k), e_max, samples);
-  });
+  }));
   region.joined();
   std::vector<FrozenOrbit> previous;
   for (long k = 0; k <= steps; ++k) {
