@@ -1,6 +1,7 @@
 #include "io/crash_probe.hpp"
 
 #include <hdf5.h>
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -18,16 +19,6 @@
 #include "io/damaged_file.hpp"
 #include "io/results_file_internal.hpp"
 
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-#define PERILUNE_HAS_SANITIZER 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
-#define PERILUNE_HAS_SANITIZER 1
-#endif
-#endif
-#ifndef PERILUNE_HAS_SANITIZER
-#define PERILUNE_HAS_SANITIZER 0
-#endif
 #if PERILUNE_HAS_SANITIZER
 #include <sanitizer/common_interface_defs.h>
 #endif
@@ -63,11 +54,12 @@ int run_in_child(const std::function<void()>& read, double limit_seconds, int& s
   if (child < 0) return 0;  // no process to spare: the caller reads the file as it would have
   if (child == 0) {
     // The child: no exit handlers (HDF5's would close copies of the parent's open objects) and
-    // default signal handling; its status says whether the read threw. Under a fuzzer, a report
-    // in the child is the protection working: the fuzzer's death callback (which records the
-    // input as a finding of the parent) is taken away.
+    // default signal handling; its status says whether the read threw. Under a sanitizer, a
+    // report in the child is the protection working: the fuzzer's death callback (which would
+    // record the input as a finding of the parent) is taken away and the report goes nowhere.
 #if PERILUNE_HAS_SANITIZER
     __sanitizer_set_death_callback(nullptr);
+    if (const int null_fd = open("/dev/null", O_WRONLY); null_fd >= 0) dup2(null_fd, STDERR_FILENO);
 #endif
     signal(SIGINT, SIG_DFL);
     signal(SIGTERM, SIG_DFL);

@@ -15,7 +15,22 @@
 #include <functional>
 #include <string>
 
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define PERILUNE_HAS_SANITIZER 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define PERILUNE_HAS_SANITIZER 1
+#endif
+#endif
+#ifndef PERILUNE_HAS_SANITIZER
+#define PERILUNE_HAS_SANITIZER 0
+#endif
+
 namespace perilune::io {
+
+// Whether the child's memory is bounded (1 GiB beyond the parent's): not under a sanitizer, whose
+// shadow memory an address-space limit breaks.
+inline constexpr bool kProbeBoundsMemory = !PERILUNE_HAS_SANITIZER;
 
 // Runs `read` in a forked child: false when the child crashes or takes longer than limit_seconds
 // (true when it returns or throws, or when no child could be forked).

@@ -10,8 +10,7 @@ function(perilune_test name)
   target_compile_definitions(${name} PRIVATE PERILUNE_SOURCE_ROOT="${PERILUNE_SOURCE_ROOT}"
     PERILUNE_BINARY="$<TARGET_FILE:perilune>")
   target_compile_options(${name} PRIVATE ${PERILUNE_WARNINGS})
-  # Labelled "unit" and with the executable, so a run can select executables (scripts/sanitizers).
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS "unit;${name}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS unit)
 endfunction()
 include(GoogleTest)
 

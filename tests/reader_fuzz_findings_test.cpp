@@ -44,13 +44,17 @@ TEST(ReaderFuzzFindings, ResultsHeapCopyOverlapIsRefused) {
   EXPECT_NE(why.find(file.string()), std::string::npos) << why;
 }
 
-// A heap reference of the message column whose length field claims 3.3 GB: HDF5 allocates that
-// much for the conversion before it reads. Refused, and named as damage.
+// A heap reference of a string dataset whose length field claims 3.3 GB: HDF5 allocates that much
+// for the conversion before it reads. Refused; where the probe bounds its child's memory (not
+// under a sanitizer) the probe refuses it as damage, before the command's own read allocates.
 TEST(ReaderFuzzFindings, ResultsStringLongerThanTheFileIsRefused) {
   const auto file = kFindings / "results-string-length-3gb.h5";
   const std::string why = refusal([&] { perilune::fuzzing::read_results_as_commands_do(file); });
-  EXPECT_NE(why.find(file.string()), std::string::npos) << why;
-  EXPECT_NE(why.find("damaged"), std::string::npos) << why;
+  EXPECT_FALSE(why.empty());
+  if (perilune::io::kProbeBoundsMemory) {
+    EXPECT_NE(why.find(file.string()), std::string::npos) << why;
+    EXPECT_NE(why.find("damaged"), std::string::npos) << why;
+  }
 }
 
 }  // namespace
