@@ -46,12 +46,16 @@ void limit_child_memory() {
 #endif
 }
 
-// The child's end: 0 returned, 1 threw, 2 threw DamagedFile, -1 crashed (killed by signal
-// `signal_out`, or exited with another status: `signal_out` 0, the status in `status_out`), -2
-// over the limit.
-int run_in_child(const std::function<void()>& read, double limit_seconds, int& signal_out, int& status_out) {
+// How the child ended: `signal` is set for a crash by a signal, `status` for a crash by an exit
+// status of its own (a sanitizer's report).
+struct ChildEnd {
+  enum Kind { kReturned, kThrew, kFoundDamage, kCrashed, kTimedOut } kind = kReturned;
+  int signal = 0, status = 0;
+};
+
+ChildEnd run_in_child(const std::function<void()>& read, double limit_seconds) {
   const pid_t child = fork();
-  if (child < 0) return 0;  // no process to spare: the caller reads the file as it would have
+  if (child < 0) return {};  // no process to spare: the caller reads the file as it would have
   if (child == 0) {
     // The child: no exit handlers (HDF5's would close copies of the parent's open objects) and
     // default signal handling; its status says whether the read threw. Under a sanitizer, a
@@ -79,44 +83,40 @@ int run_in_child(const std::function<void()>& read, double limit_seconds, int& s
   while (true) {
     const pid_t done = waitpid(child, &status, WNOHANG);
     if (done == child) break;
-    if (done < 0) return 0;
+    if (done < 0) return {};
     if (std::chrono::steady_clock::now() > deadline) {
       kill(child, SIGKILL);
       waitpid(child, &status, 0);
-      return -2;
+      return {ChildEnd::kTimedOut};
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
-  if (WIFSIGNALED(status)) {
-    signal_out = WTERMSIG(status);
-    return -1;
-  }
+  if (WIFSIGNALED(status)) return {ChildEnd::kCrashed, WTERMSIG(status)};
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : kChildReturned;
-  if (code == kChildReturned) return 0;
-  if (code == kChildThrew) return 1;
-  if (code == kChildFoundDamage) return 2;
-  status_out = code;
-  return -1;
+  if (code == kChildReturned) return {};
+  if (code == kChildThrew) return {ChildEnd::kThrew};
+  if (code == kChildFoundDamage) return {ChildEnd::kFoundDamage};
+  return {ChildEnd::kCrashed, 0, code};
 }
 
 }  // namespace
 
 bool survives_in_child(const std::function<void()>& read, double limit_seconds) {
-  int sig = 0, code = 0;
-  return run_in_child(read, limit_seconds, sig, code) >= 0;
+  const ChildEnd::Kind kind = run_in_child(read, limit_seconds).kind;
+  return kind != ChildEnd::kCrashed && kind != ChildEnd::kTimedOut;
 }
 
 void probe_in_child(const std::filesystem::path& file, const std::string& what, const std::function<void()>& read,
                     double limit_seconds) {
-  int sig = 0, code = 0;
-  const int end = run_in_child(read, limit_seconds, sig, code);
-  if (end == -2)
+  const ChildEnd end = run_in_child(read, limit_seconds);
+  if (end.kind == ChildEnd::kTimedOut)
     throw DamagedFile(file, "reading " + what + " did not end within " + std::to_string(static_cast<int>(limit_seconds)) + " s");
-  if (end == -1 && sig != 0)
-    throw DamagedFile(file, "reading " + what + " crashes the HDF5 library (signal " + std::to_string(sig) + ", " + strsignal(sig) + ")");
-  if (end == -1)
-    throw DamagedFile(file, "reading " + what + " crashes the HDF5 library (exit status " + std::to_string(code) + ")");
-  if (end == 2) throw DamagedFile(file, "reading " + what + " finds sizes that do not fit in the file");
+  if (end.kind == ChildEnd::kCrashed && end.signal != 0)
+    throw DamagedFile(file, "reading " + what + " crashes the HDF5 library (signal " + std::to_string(end.signal) + ", " +
+                                strsignal(end.signal) + ")");
+  if (end.kind == ChildEnd::kCrashed)
+    throw DamagedFile(file, "reading " + what + " crashes the HDF5 library (exit status " + std::to_string(end.status) + ")");
+  if (end.kind == ChildEnd::kFoundDamage) throw DamagedFile(file, "reading " + what + " finds sizes that do not fit in the file");
 }
 
 namespace {
