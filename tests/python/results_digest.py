@@ -7,11 +7,15 @@ the same campaign compare the physics, bit for bit, across format versions.
 
 With attributes=True (--attributes) every root attribute is digested too, but for those that
 name the machine or the moment (created_utc, software_version, gravity_file: the data path):
-what tests/python/presets_bit_identical.py holds the presets' files to.
+what tests/python/presets_bit_identical.py holds the presets' files to. The gravity_surrogate
+text is digested without its provenance (built in N s or read, and the cache file's path): a
+build's wall time depends on the machine's load, and the same surrogate read from a cache is the
+same physics.
 
 Usage: results_digest.py FILE.h5 [--attributes] [--json OUT]"""
 import hashlib
 import json
+import re
 import sys
 
 import h5py
@@ -19,6 +23,7 @@ import numpy as np
 
 SKIP = {"results/wall_seconds", "tuning/core_seconds", "results/stop_event"}
 MACHINE_ATTRIBUTES = {"created_utc", "software_version", "gravity_file"}
+SURROGATE_PROVENANCE = re.compile(r"(built in \d+ s|read) \([^)]*\), ")
 
 
 def digest(path, attributes=False):
@@ -44,6 +49,8 @@ def digest(path, attributes=False):
         for k in names:
             if k in f.attrs:
                 v = f.attrs[k]
+                if k == "gravity_surrogate":
+                    v = SURROGATE_PROVENANCE.sub("", v.decode() if isinstance(v, bytes) else str(v))
                 out["@" + k] = hashlib.sha256(str(v).encode()).hexdigest()
     return out
 
