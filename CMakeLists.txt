@@ -59,6 +59,7 @@ add_subdirectory(models)
 add_subdirectory(io)
 add_subdirectory(campaigns)
 add_subdirectory(kinds)
+add_subdirectory(bench/machine)  # perilune bench's sections: built with the command, not with the benches
 add_subdirectory(apps)
 if(PERILUNE_PYTHON_MODULE)
   add_subdirectory(python)

@@ -1,6 +1,7 @@
 #include "models/spherical_harmonic_gravity.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
@@ -24,9 +25,39 @@ double k3_factor(int n, int m) {
 
 }  // namespace
 
+// Compiled for x86-64-v3 (AVX2 + FMA) and the baseline; the loader picks the best the CPU
+// runs, so the portable build still uses FMA where it exists (GCC function multiversioning).
+// The 8-lane entry points are compiled for x86-64-v4 (AVX-512) alone and only called on a CPU
+// that has it.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(PERILUNE_NO_CLONES)
+#define PERILUNE_KERNEL_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define PERILUNE_KERNEL_CLONES
+#endif
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define PERILUNE_KERNEL_V4 __attribute__((target("arch=x86-64-v4")))
+#define PERILUNE_HAS_V4_KERNEL 1
+#else
+#define PERILUNE_KERNEL_V4
+#define PERILUNE_HAS_V4_KERNEL 0
+#endif
+
+int SphericalHarmonicGravity::widest_lanes() {
+  static const int lanes = [] {
+    int widest = 4;
+#if PERILUNE_HAS_V4_KERNEL
+    if (__builtin_cpu_supports("x86-64-v4")) widest = 8;
+#endif
+    if (const char* cap = std::getenv("PERILUNE_KERNEL_LANES"); cap && std::string(cap) == "4") widest = 4;
+    return widest;
+  }();
+  return lanes;
+}
+
 SphericalHarmonicGravity::SphericalHarmonicGravity(const GravityField& field, int degree,
-                                                   int order)
-    : degree_(degree), order_(order), mu_(field.mu_km3s2), radius_(field.radius_km) {
+                                                   int order, int lanes)
+    : degree_(degree), order_(order), lanes_(lanes == 0 ? widest_lanes() : lanes), mu_(field.mu_km3s2),
+      radius_(field.radius_km) {
   if (degree < 0 || order < 0 || order > degree || degree > field.degree ||
       order > field.order) {
     throw std::invalid_argument("gravity field '" + field.name + "' holds degree " +
@@ -34,20 +65,33 @@ SphericalHarmonicGravity::SphericalHarmonicGravity(const GravityField& field, in
                                 std::to_string(field.order) + "; requested " +
                                 std::to_string(degree) + "x" + std::to_string(order));
   }
-  const int N = degree, M = order;
+  if (lanes_ != 4 && lanes_ != 8) throw std::invalid_argument("gravity kernel: lanes must be 4 or 8");
+  if (lanes_ == 8 && widest_lanes() < 8)
+    throw std::invalid_argument("gravity kernel: 8 lanes need an x86-64-v4 (AVX-512) CPU and PERILUNE_KERNEL_LANES unset");
+  const int M = order;
   sectoral_.assign(static_cast<std::size_t>(M) + 2, 1.0);
   if (M + 1 >= 1) sectoral_[1] = std::sqrt(3.0);
   for (int m = 2; m <= M + 1; ++m) {
     sectoral_[m] = std::sqrt((2.0 * m + 1.0) / (2.0 * m)) * sectoral_[m - 1];
   }
-  for (int m0 = 0; m0 <= M; m0 += kLanes) {
+  if (lanes_ == 8) {
+    lay_out<8>(field, rows8_);
+  } else {
+    lay_out<4>(field, rows4_);
+  }
+}
+
+template <int L>
+void SphericalHarmonicGravity::lay_out(const GravityField& field, std::vector<Row<L>>& rows) {
+  const int N = degree_, M = order_;
+  for (int m0 = 0; m0 <= M; m0 += L) {
     Block blk;
     blk.m0 = m0;
     blk.steps = N - m0 + 1;
-    blk.first = rows_.size();
+    blk.first = rows.size();
     for (int k = 0; k < blk.steps; ++k) {
-      Row row{};
-      for (int j = 0; j < kLanes; ++j) {
+      Row<L> row{};
+      for (int j = 0; j < L; ++j) {
         const int m = m0 + j;
         const int n = m + k;
         if (m > M || n > N) continue;  // padding lanes stay all-zero
@@ -59,33 +103,45 @@ SphericalHarmonicGravity::SphericalHarmonicGravity(const GravityField& field, in
         row.b1[j] = rec_b(n + 1, m + 1);
         row.k3[j] = k3_factor(n, m);
       }
-      rows_.push_back(row);
+      rows.push_back(row);
     }
     blocks_.push_back(blk);
   }
 }
 
+template <>
+const SphericalHarmonicGravity::Row<4>* SphericalHarmonicGravity::rows<4>() const {
+  return rows4_.data();
+}
+template <>
+const SphericalHarmonicGravity::Row<8>* SphericalHarmonicGravity::rows<8>() const {
+  return rows8_.data();
+}
+
 SphericalHarmonicGravity::Workspace SphericalHarmonicGravity::make_workspace() const {
   Workspace ws;
-  ws.rm.assign(static_cast<std::size_t>(order_) + kLanes + 2, 0.0);
-  ws.im.assign(static_cast<std::size_t>(order_) + kLanes + 2, 0.0);
+  ws.rm.assign(static_cast<std::size_t>(order_) + kMaxLanes + 2, 0.0);
+  ws.im.assign(static_cast<std::size_t>(order_) + kMaxLanes + 2, 0.0);
   return ws;
 }
 
 // The degree recursion, block by block: for one rho = R/r and u it calls
 // per_block(m0, s1c, s1s, s3c, s3s, s4c, s4s) with the sums over n of each of the block's
 // orders (lanes past the order M are zero). Inlined into its callers, so each is compiled
-// for the instruction set of its clone.
-template <class PerBlock>
-inline void SphericalHarmonicGravity::sum_orders(double rho, double u, PerBlock&& per_block) const {
-  constexpr int L = kLanes;
+// for the instruction set of its entry point; per lane the operations and their order do not
+// depend on L.
+template <int L, class PerBlock>
+inline __attribute__((always_inline)) void SphericalHarmonicGravity::sum_orders(double rho, double u,
+                                                                                PerBlock&& per_block) const {
+  using V = Lanes<L>;
   const int M = order_;
   const double urho = u * rho, rho2 = rho * rho;
-  const Lanes U = {urho, urho, urho, urho}, R2 = {rho2, rho2, rho2, rho2};
+  const V U = V{} + urho, R2 = V{} + rho2;
   double rho_m0 = 1.0;  // rho^m0 for the current block's first order
+  const Row<L>* all = rows<L>();
   for (const Block& blk : blocks_) {
     const int m0 = blk.m0;
-    Lanes vc, wn1, f;
+    V vc, wn1, f;
     double rp = rho_m0;
     for (int j = 0; j < L; ++j) {
       const int m = m0 + j;
@@ -95,27 +151,27 @@ inline void SphericalHarmonicGravity::sum_orders(double rho, double u, PerBlock&
       f[j] = 2.0 * m + 1.0;  // n + m + 1 at n = m
       rp *= rho;
     }
-    Lanes vp = {0, 0, 0, 0}, wn = {0, 0, 0, 0};
-    const Row* row = rows_.data() + blk.first;
-    Lanes s1c = row->c * vc, s1s = row->s * vc;
-    Lanes s3c = {0, 0, 0, 0}, s3s = {0, 0, 0, 0};
-    Lanes s4c = f * s1c, s4s = f * s1s;
-    const Lanes one = {1, 1, 1, 1};
+    V vp = V{}, wn = V{};
+    const Row<L>* row = all + blk.first;
+    V s1c = row->c * vc, s1s = row->s * vc;
+    V s3c = V{}, s3s = V{};
+    V s4c = f * s1c, s4s = f * s1s;
+    const V one = V{} + 1.0;
     for (int k = 1; k < blk.steps; ++k) {
-      const Row& q = row[k];
-      const Lanes vnew = q.a0 * U * vc - q.b0 * R2 * vp;
+      const Row<L>& q = row[k];
+      const V vnew = q.a0 * U * vc - q.b0 * R2 * vp;
       vp = vc;
       vc = vnew;
-      const Lanes wnew = q.a1 * U * wn1 - q.b1 * R2 * wn;
+      const V wnew = q.a1 * U * wn1 - q.b1 * R2 * wn;
       wn = wn1;
       wn1 = wnew;
       f += one;
       s1c += q.c * vnew;
       s1s += q.s * vnew;
-      const Lanes w3 = q.k3 * wn;
+      const V w3 = q.k3 * wn;
       s3c += q.c * w3;
       s3s += q.s * w3;
-      const Lanes fv = f * vnew;
+      const V fv = f * vnew;
       s4c += q.c * fv;
       s4s += q.s * fv;
     }
@@ -165,17 +221,10 @@ inline void combine_block(PinesSums& p, int m0, const Lanes& s1c, const Lanes& s
     p.add(m0 + j, s1c[j], s1s[j], s3c[j], s3s[j], s4c[j], s4s[j], rm, im);
 }
 
-// Compiled for x86-64-v3 (AVX2 + FMA) and the baseline; the loader picks the best the CPU
-// runs, so the portable build still uses FMA where it exists (GCC function multiversioning).
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(PERILUNE_NO_CLONES)
-#define PERILUNE_KERNEL_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
-#else
-#define PERILUNE_KERNEL_CLONES
-#endif
-
-PERILUNE_KERNEL_CLONES
-Eigen::Vector3d SphericalHarmonicGravity::acceleration(const Eigen::Vector3d& r, Workspace& ws,
-                                                       double* potential) const {
+template <int L>
+inline __attribute__((always_inline)) Eigen::Vector3d SphericalHarmonicGravity::accelerate(const Eigen::Vector3d& r,
+                                                                                         Workspace& ws,
+                                                                                         double* potential) const {
   const double r2 = r.squaredNorm();
   const double rn = std::sqrt(r2);
   const double inv_r = 1.0 / rn;
@@ -186,33 +235,36 @@ Eigen::Vector3d SphericalHarmonicGravity::acceleration(const Eigen::Vector3d& r,
   double* im = ws.im.data();
   powers_of_s_it(s, t, M, rm, im);
   PinesSums p;
-  sum_orders(rho, u, [&](int m0, const Lanes& s1c, const Lanes& s1s, const Lanes& s3c, const Lanes& s3s,
-                         const Lanes& s4c, const Lanes& s4s) { combine_block(p, m0, s1c, s1s, s3c, s3s, s4c, s4s, rm, im, M, kLanes); });
+  using V = Lanes<L>;
+  sum_orders<L>(rho, u, [&](int m0, const V& s1c, const V& s1s, const V& s3c, const V& s3s, const V& s4c,
+                            const V& s4s) { combine_block(p, m0, s1c, s1s, s3c, s3s, s4c, s4s, rm, im, M, L); });
   p.a4 -= u * p.a3;
   const double g = mu_ * inv_r * inv_r;
   if (potential) *potential = mu_ * inv_r * p.pot;
   return {g * (p.a1 + s * p.a4), g * (p.a2 + t * p.a4), g * (p.a3 + u * p.a4)};
 }
 
-PERILUNE_KERNEL_CLONES
-void SphericalHarmonicGravity::order_sums(double rho, double u, OrderSums& out) const {
+template <int L>
+inline __attribute__((always_inline)) void SphericalHarmonicGravity::sums_into(double rho, double u,
+                                                                               OrderSums& out) const {
   out.rho = rho;
   out.u = u;
-  out.v.resize(6 * kLanes * blocks_.size());
+  out.v.resize(6 * static_cast<std::size_t>(L) * blocks_.size());
   double* v = out.v.data();
-  sum_orders(rho, u, [&](int m0, const Lanes& s1c, const Lanes& s1s, const Lanes& s3c, const Lanes& s3s,
-                         const Lanes& s4c, const Lanes& s4s) {
-    double* o = v + 6 * m0;  // block m0 / kLanes: its six lane vectors
-    for (const Lanes* x : {&s1c, &s1s, &s3c, &s3s, &s4c, &s4s}) {
-      for (int j = 0; j < kLanes; ++j) o[j] = (*x)[j];
-      o += kLanes;
+  using V = Lanes<L>;
+  sum_orders<L>(rho, u, [&](int m0, const V& s1c, const V& s1s, const V& s3c, const V& s3s, const V& s4c,
+                            const V& s4s) {
+    double* o = v + 6 * m0;  // block m0 / L: its six lane vectors
+    for (const V* x : {&s1c, &s1s, &s3c, &s3s, &s4c, &s4s}) {
+      for (int j = 0; j < L; ++j) o[j] = (*x)[j];
+      o += L;
     }
   });
 }
 
-PERILUNE_KERNEL_CLONES
-Eigen::Vector3d SphericalHarmonicGravity::acceleration_from_sums(const OrderSums& sums, double s, double t,
-                                                                 double inv_r, Workspace& ws) const {
+template <int L>
+inline __attribute__((always_inline)) Eigen::Vector3d SphericalHarmonicGravity::combine_sums(
+    const OrderSums& sums, double s, double t, double inv_r, Workspace& ws) const {
   const int M = order_;
   double* rm = ws.rm.data();
   double* im = ws.im.data();
@@ -220,10 +272,10 @@ Eigen::Vector3d SphericalHarmonicGravity::acceleration_from_sums(const OrderSums
   PinesSums p;
   const double* v = sums.v.data();
   for (const Block& blk : blocks_) {
-    Lanes x[6];
+    Lanes<L> x[6];
     for (int k = 0; k < 6; ++k)
-      for (int j = 0; j < kLanes; ++j) x[k][j] = v[6 * blk.m0 + kLanes * k + j];
-    combine_block(p, blk.m0, x[0], x[1], x[2], x[3], x[4], x[5], rm, im, M, kLanes);
+      for (int j = 0; j < L; ++j) x[k][j] = v[6 * blk.m0 + L * k + j];
+    combine_block(p, blk.m0, x[0], x[1], x[2], x[3], x[4], x[5], rm, im, M, L);
   }
   const double u = sums.u;
   p.a4 -= u * p.a3;
@@ -231,12 +283,63 @@ Eigen::Vector3d SphericalHarmonicGravity::acceleration_from_sums(const OrderSums
   return {g * (p.a1 + s * p.a4), g * (p.a2 + t * p.a4), g * (p.a3 + u * p.a4)};
 }
 
+Eigen::Vector3d SphericalHarmonicGravity::acceleration(const Eigen::Vector3d& r, Workspace& ws,
+                                                       double* potential) const {
+  return lanes_ == 8 ? acceleration8(r, ws, potential) : acceleration4(r, ws, potential);
+}
+void SphericalHarmonicGravity::order_sums(double rho, double u, OrderSums& out) const {
+  lanes_ == 8 ? order_sums8(rho, u, out) : order_sums4(rho, u, out);
+}
+Eigen::Vector3d SphericalHarmonicGravity::acceleration_from_sums(const OrderSums& sums, double s, double t,
+                                                                 double inv_r, Workspace& ws) const {
+  return lanes_ == 8 ? from_sums8(sums, s, t, inv_r, ws) : from_sums4(sums, s, t, inv_r, ws);
+}
+
+PERILUNE_KERNEL_CLONES
+Eigen::Vector3d SphericalHarmonicGravity::acceleration4(const Eigen::Vector3d& r, Workspace& ws,
+                                                        double* potential) const {
+  return accelerate<4>(r, ws, potential);
+}
+PERILUNE_KERNEL_CLONES
+void SphericalHarmonicGravity::order_sums4(double rho, double u, OrderSums& out) const { sums_into<4>(rho, u, out); }
+PERILUNE_KERNEL_CLONES
+Eigen::Vector3d SphericalHarmonicGravity::from_sums4(const OrderSums& sums, double s, double t, double inv_r,
+                                                     Workspace& ws) const {
+  return combine_sums<4>(sums, s, t, inv_r, ws);
+}
+
+#if PERILUNE_HAS_V4_KERNEL
+PERILUNE_KERNEL_V4
+Eigen::Vector3d SphericalHarmonicGravity::acceleration8(const Eigen::Vector3d& r, Workspace& ws,
+                                                        double* potential) const {
+  return accelerate<8>(r, ws, potential);
+}
+PERILUNE_KERNEL_V4
+void SphericalHarmonicGravity::order_sums8(double rho, double u, OrderSums& out) const { sums_into<8>(rho, u, out); }
+PERILUNE_KERNEL_V4
+Eigen::Vector3d SphericalHarmonicGravity::from_sums8(const OrderSums& sums, double s, double t, double inv_r,
+                                                     Workspace& ws) const {
+  return combine_sums<8>(sums, s, t, inv_r, ws);
+}
+#else
+// Never called: the constructor refuses 8 lanes without the x86-64-v4 entry points.
+Eigen::Vector3d SphericalHarmonicGravity::acceleration8(const Eigen::Vector3d& r, Workspace& ws,
+                                                        double* potential) const {
+  return acceleration4(r, ws, potential);
+}
+void SphericalHarmonicGravity::order_sums8(double rho, double u, OrderSums& out) const { order_sums4(rho, u, out); }
+Eigen::Vector3d SphericalHarmonicGravity::from_sums8(const OrderSums& sums, double s, double t, double inv_r,
+                                                     Workspace& ws) const {
+  return from_sums4(sums, s, t, inv_r, ws);
+}
+#endif
+
 double SphericalHarmonicGravity::flops_per_evaluation() const {
   double lane_steps = 0.0;
-  for (const Block& b : blocks_) lane_steps += static_cast<double>(kLanes) * (b.steps - 1);
+  for (const Block& b : blocks_) lane_steps += static_cast<double>(lanes_) * (b.steps - 1);
   const double orders = order_ + 1.0;
-  // Block starts: 4 lanes x (2 products for vc, 3 for wn1, 2 for f) + 6 first sums.
-  const double block_starts = static_cast<double>(blocks_.size()) * (kLanes * 7.0 + kLanes * 6.0);
+  // Block starts: per lane (2 products for vc, 3 for wn1, 2 for f) + 6 first sums.
+  const double block_starts = static_cast<double>(blocks_.size()) * (lanes_ * 7.0 + lanes_ * 6.0);
   return 25.0 * lane_steps + 6.0 * orders + 18.0 * orders + block_starts + 40.0;
 }
 

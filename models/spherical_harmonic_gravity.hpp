@@ -16,9 +16,13 @@
 // the unnormalized A_nm = d^m P_n / du^m, so column m+1 is needed at degree n only.)
 //
 // Algorithm: forward column recursion in n for rho^n Abar_nm (the standard normalized
-// three-term recursion, stable to high degree), run for blocks of kLanes consecutive orders
-// at once in one SIMD vector (GCC vector extensions: 4 doubles, one AVX register or two SSE2
-// registers), so the sequential dependency of one column is hidden behind the others.
+// three-term recursion, stable to high degree), run for blocks of consecutive orders at once in
+// one SIMD vector (GCC vector extensions), so the sequential dependency of one column is hidden
+// behind the others. A block is 8 orders on a core with AVX-512 (x86-64-v4: two 512-bit FMA
+// units do twice the work per cycle of the AVX2 code) and 4 elsewhere (x86-64-v3 AVX2 + FMA,
+// or the SSE2 baseline), chosen when the kernel is built; every lane does the same operations
+// in the same order at either width, so the result does not depend on it (bit-identical at
+// degree 165, tests/gravity_vs_geographiclib_test.cpp: LaneWidthDoesNotChangeABit).
 // Coefficients (C, S, recursion factors, k3) are laid out per block in exactly the order the
 // loop reads them. No allocation, no division, no branch in the inner loop.
 //
@@ -37,15 +41,21 @@ namespace perilune::models {
 
 class SphericalHarmonicGravity {
  public:
-  static constexpr int kLanes = 4;
+  static constexpr int kMaxLanes = 8;
 
   struct Workspace {
     std::vector<double> rm, im;  // real/imag parts of (s + i t)^m, m = 0..M+1
   };
 
-  SphericalHarmonicGravity(const GravityField& field, int degree, int order);
+  // Orders per block the CPU runs at its widest: 8 with AVX-512 (x86-64-v4), else 4. The
+  // environment variable PERILUNE_KERNEL_LANES=4 caps it (for A/B measurements).
+  static int widest_lanes();
+
+  // lanes: 4 or 8 orders per block, 0 for widest_lanes(); 8 needs an x86-64-v4 CPU.
+  SphericalHarmonicGravity(const GravityField& field, int degree, int order, int lanes = 0);
 
   int degree() const { return degree_; }
+  int lanes() const { return lanes_; }
   int order() const { return order_; }
   double mu() const { return mu_; }
   double radius() const { return radius_; }
@@ -63,7 +73,7 @@ class SphericalHarmonicGravity {
   // plus K O(order) combinations.
   struct OrderSums {
     double rho = 0.0, u = 0.0;
-    std::vector<double> v;  // per block of kLanes orders: s1c, s1s, s3c, s3s, s4c, s4s, kLanes each
+    std::vector<double> v;  // per block of lanes() orders: s1c, s1s, s3c, s3s, s4c, s4s, lanes() each
   };
   void order_sums(double rho, double u, OrderSums& out) const;
   // acceleration() at the point with s, t = x/r, y/r and 1/r = inv_r, from the sums of its rho
@@ -81,24 +91,48 @@ class SphericalHarmonicGravity {
   double flops_per_evaluation() const;
 
  private:
-  template <class PerBlock>
-  void sum_orders(double rho, double u, PerBlock&& per_block) const;
-  typedef double Lanes __attribute__((vector_size(kLanes * sizeof(double))));
-  struct alignas(32) Row {  // one recursion step k of one block, for all lanes
-    Lanes c, s;
-    Lanes a0, b0;  // column m recursion at degree n = m + k
-    Lanes a1, b1;  // column m + 1 recursion at degree n + 1
-    Lanes k3;
+  template <int L>
+  struct LanesOf {
+    typedef double type __attribute__((vector_size(L * sizeof(double))));
+  };
+  template <int L>
+  using Lanes = typename LanesOf<L>::type;
+  template <int L>
+  struct alignas(L * sizeof(double)) Row {  // one recursion step k of one block, for all lanes
+    Lanes<L> c, s;
+    Lanes<L> a0, b0;  // column m recursion at degree n = m + k
+    Lanes<L> a1, b1;  // column m + 1 recursion at degree n + 1
+    Lanes<L> k3;
   };
   struct Block {
     int m0 = 0;
     int steps = 0;        // rows in this block
     std::size_t first = 0;  // index of its first row
   };
+  template <int L>
+  void lay_out(const GravityField& field, std::vector<Row<L>>& rows);
+  template <int L>
+  const Row<L>* rows() const;
+  template <int L, class PerBlock>
+  void sum_orders(double rho, double u, PerBlock&& per_block) const;
+  template <int L>
+  Eigen::Vector3d accelerate(const Eigen::Vector3d& r, Workspace& ws, double* potential) const;
+  template <int L>
+  void sums_into(double rho, double u, OrderSums& out) const;
+  template <int L>
+  Eigen::Vector3d combine_sums(const OrderSums& sums, double s, double t, double inv_r, Workspace& ws) const;
+  // The entry points compiled per instruction set (spherical_harmonic_gravity.cpp).
+  Eigen::Vector3d acceleration4(const Eigen::Vector3d& r, Workspace& ws, double* potential) const;
+  Eigen::Vector3d acceleration8(const Eigen::Vector3d& r, Workspace& ws, double* potential) const;
+  void order_sums4(double rho, double u, OrderSums& out) const;
+  void order_sums8(double rho, double u, OrderSums& out) const;
+  Eigen::Vector3d from_sums4(const OrderSums& sums, double s, double t, double inv_r, Workspace& ws) const;
+  Eigen::Vector3d from_sums8(const OrderSums& sums, double s, double t, double inv_r, Workspace& ws) const;
 
-  int degree_, order_;
+  int degree_, order_, lanes_;
   double mu_, radius_;
-  std::vector<Row> rows_;
+  std::vector<Row<4>> rows4_;  // the layout of the width in use; the other stays empty
+  std::vector<Row<8>> rows8_;
   std::vector<Block> blocks_;
   std::vector<double> sectoral_;  // Abar_mm, m = 0..M+1
 };

@@ -138,6 +138,42 @@ TEST(GravityKernel, AccelerationIsGradientOfPotential) {
   }
 }
 
+// The block width (8 orders per AVX-512 vector, 4 per AVX2 one) changes which orders share a
+// register, never the operations of one order or the order of the final sum: acceleration,
+// potential and the per-order sums the surrogate build uses are equal to the bit, at full
+// degree and at orders that leave a partly filled last block (165x100: 101 orders).
+TEST(GravityKernel, LaneWidthDoesNotChangeABit) {
+  if (SphericalHarmonicGravity::widest_lanes() < 8) GTEST_SKIP() << "this CPU runs 4 lanes only (no AVX-512)";
+  const auto& f = perilune::testing::lp165p();
+  for (const auto& [n, m] : {std::pair{165, 165}, std::pair{165, 100}, std::pair{20, 20}, std::pair{7, 2}}) {
+    const SphericalHarmonicGravity k4(f, n, m, 4), k8(f, n, m, 8);
+    ASSERT_EQ(k4.lanes(), 4);
+    ASSERT_EQ(k8.lanes(), 8);
+    auto w4 = k4.make_workspace(), w8 = k8.make_workspace();
+    int differing = 0;
+    for (const auto& p : random_points(400, f.radius_km, 0.0, 200.0, 11)) {
+      double u4 = 0, u8 = 0;
+      const Eigen::Vector3d a4 = k4.acceleration(p, w4, &u4), a8 = k8.acceleration(p, w8, &u8);
+      differing += a4 != a8 || u4 != u8;
+      SphericalHarmonicGravity::OrderSums s4, s8;
+      const double inv_r = 1.0 / p.norm();
+      k4.order_sums(f.radius_km * inv_r, p.z() * inv_r, s4);
+      k8.order_sums(f.radius_km * inv_r, p.z() * inv_r, s8);
+      const Eigen::Vector3d b4 = k4.acceleration_from_sums(s4, p.x() * inv_r, p.y() * inv_r, inv_r, w4);
+      const Eigen::Vector3d b8 = k8.acceleration_from_sums(s8, p.x() * inv_r, p.y() * inv_r, inv_r, w8);
+      differing += b4 != b8;
+    }
+    EXPECT_EQ(differing, 0) << n << "x" << m;
+  }
+}
+
+TEST(GravityKernel, EightLanesAreRefusedWhereTheCpuLacksThem) {
+  const auto& f = perilune::testing::lp165p();
+  EXPECT_THROW(SphericalHarmonicGravity(f, 20, 20, 5), std::invalid_argument);
+  if (SphericalHarmonicGravity::widest_lanes() == 8) GTEST_SKIP() << "this CPU has AVX-512";
+  EXPECT_THROW(SphericalHarmonicGravity(f, 20, 20, 8), std::invalid_argument);
+}
+
 TEST(GravityKernel, RejectsDegreeAboveTheFile) {
   const auto& f = perilune::testing::lp165p();
   EXPECT_THROW(SphericalHarmonicGravity(f, 166, 166), std::invalid_argument);

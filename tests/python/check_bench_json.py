@@ -35,6 +35,16 @@ def test_bench_quick_json():
     # The exact kernel against the hardware: a flop count, an achieved rate and the core's peak.
     assert data["gravity_flops_per_eval_165"] > 3e5
     assert 0 < data["gravity_gflops_165"] and data["core_peak_gflops"] > 0 and data["kernel_code_peak_gflops"] > 0
+    # The block width the kernel runs at; on an AVX-512 core its 8 lanes against 4, timed and
+    # compared bit for bit (a difference is a failure: the width must not change a result).
+    assert data["gravity_kernel_lanes"] in (4, 8)
+    if data["gravity_kernel_lanes"] == 8:
+        s = data["gravity_lanes_speedup_165"]
+        assert 0 < s["min"] <= s["median"] <= s["max"] and s["repeats"] >= 3, s
+        assert data["gravity_lanes_bit_identical"] is True
+        assert data["kernel_isa"] == "avx512"
+    else:
+        assert data["gravity_lanes_speedup_165"] is None and data["gravity_lanes_bit_identical"] is None
     assert "1" in data["parallel_efficiency"]
     # Maintained propagation, the same cell through both integrators in one run.
     for key in ("maintained_core_s_per_day", "maintained_core_s_per_day_rkf78", "maintained_speedup_vs_rkf78"):

@@ -7,9 +7,9 @@
 // nominal MHz is not (it put a measured kernel at 109 % of a "peak" once).
 #include <optional>
 
-namespace perilune::apps {
+namespace perilune::machine_bench {
 
 // GFLOP/s at 4 lanes (AVX2 + FMA) or 8 lanes (AVX-512F); nullopt when the CPU lacks the ISA.
 std::optional<double> measured_fma_gflops(int lanes);
 
-}  // namespace perilune::apps
+}  // namespace perilune::machine_bench

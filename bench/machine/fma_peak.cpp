@@ -1,10 +1,10 @@
-#include "apps/fma_peak.hpp"
+#include "bench/machine/fma_peak.hpp"
 
 #include <time.h>
 
 #include <algorithm>
 
-namespace perilune::apps {
+namespace perilune::machine_bench {
 namespace {
 
 constexpr int kChains = 12;
@@ -62,4 +62,4 @@ std::optional<double> measured_fma_gflops(int lanes) {
   return std::nullopt;
 }
 
-}  // namespace perilune::apps
+}  // namespace perilune::machine_bench
