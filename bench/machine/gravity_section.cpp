@@ -135,6 +135,30 @@ void kernel_peak_section(const models::GravityField& field, double ns_165, bool 
   j["kernel_isa"] = isa;
   j["gravity_kernel_lanes"] = lanes;
 
+  // The fraction of the core's peak, each repeat timing the kernel and the FMA loop back to back:
+  // on a shared machine the clock drifts between sections, so the two best values above can come
+  // from different moments; this ratio cannot.
+  const std::vector<Eigen::Vector3d> pts = bench_points();
+  const int calls = quick ? 500 : 5000, repeats = quick ? 5 : 9;
+  volatile double sink = 0;
+  auto ww = widest.make_workspace();
+  const auto widest_ns = [&] {
+    return best_ns_per_call([&](int k) { sink = sink + widest.acceleration(pts[static_cast<std::size_t>(k) % pts.size()], ww).x(); },
+                            calls, 1);
+  };
+  std::vector<double> fractions;
+  if (std::isfinite(core_isa == "avx512" ? fma8 : fma4))
+    for (int r = 0; r < repeats; ++r) {
+      const double ns = widest_ns();
+      fractions.push_back(flops_165 / ns / measured_fma_gflops(core_isa == "avx512" ? 8 : 4).value_or(nan));
+    }
+  const Spread fraction = spread_of(fractions);
+  if (fraction.n)
+    out << "  fraction of the core's peak, kernel and FMA loop timed back to back: " << std::setprecision(3)
+        << fraction.median << " (range " << fraction.min << "-" << fraction.max << " over " << fraction.n
+        << " repeats)\n" << std::setprecision(2);
+  j["gravity_peak_fraction_165"] = spread_json(fraction);
+
   // The block width's own effect: the same points through 4-lane blocks and the widest, timed
   // interleaved, and every acceleration and potential compared bit for bit.
   if (lanes == 4) {
@@ -143,20 +167,16 @@ void kernel_peak_section(const models::GravityField& field, double ns_165, bool 
     return;
   }
   const models::SphericalHarmonicGravity four(field, 165, 165, 4);
-  auto w4 = four.make_workspace(), ww = widest.make_workspace();
-  const std::vector<Eigen::Vector3d> pts = bench_points();
+  auto w4 = four.make_workspace();
   long differing = 0;
   for (const auto& p : pts) {
     double u4 = 0, uw = 0;
     differing += four.acceleration(p, w4, &u4) != widest.acceleration(p, ww, &uw) || u4 != uw;
   }
-  const int calls = quick ? 500 : 5000, repeats = quick ? 5 : 9;
-  volatile double sink = 0;
   std::vector<double> speedups;
   for (int r = 0; r < repeats; ++r) {
     const double t4 = best_ns_per_call([&](int k) { sink = sink + four.acceleration(pts[static_cast<std::size_t>(k) % pts.size()], w4).x(); }, calls, 1);
-    const double tw = best_ns_per_call([&](int k) { sink = sink + widest.acceleration(pts[static_cast<std::size_t>(k) % pts.size()], ww).x(); }, calls, 1);
-    speedups.push_back(t4 / tw);
+    speedups.push_back(t4 / widest_ns());
   }
   const Spread sp = spread_of(speedups);
   out << "  " << lanes << " lanes against 4: " << spread_text(sp) << " faster; accelerations and potentials at "

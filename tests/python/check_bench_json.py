@@ -45,6 +45,8 @@ def test_bench_quick_json():
         assert data["kernel_isa"] == "avx512"
     else:
         assert data["gravity_lanes_speedup_165"] is None and data["gravity_lanes_bit_identical"] is None
+    s = data["gravity_peak_fraction_165"]  # null only on a core without AVX2 (no FMA loop to time)
+    assert s is None or 0 < s["min"] <= s["median"] <= s["max"] and s["repeats"] >= 3, s
     assert "1" in data["parallel_efficiency"]
     # Maintained propagation, the same cell through both integrators in one run.
     for key in ("maintained_core_s_per_day", "maintained_core_s_per_day_rkf78", "maintained_speedup_vs_rkf78"):
