@@ -87,7 +87,8 @@ class SphericalHarmonicGravity {
   // the last block included: what the hardware does): 25 per lane and recursion step (the two
   // three-term recursions 5 + 5, the degree counter 1, the six sums 6 x 2, the products k3 wn
   // and f v 2), 6 per order for (s + i t)^m, 18 per order for the block ends, about 40 of
-  // set-up. 354,808 at degree and order 165 (perilune bench: gravity_gflops_165).
+  // set-up. 354,808 at degree and order 165 with 4 lanes, 363,208 with 8 (perilune bench:
+  // gravity_gflops_165).
   double flops_per_evaluation() const;
 
  private:
