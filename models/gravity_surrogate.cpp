@@ -243,8 +243,9 @@ GravitySurrogate::GravitySurrogate(const SphericalHarmonicGravity& exact,
   auto cancelled = [&] { return monitor.cancel && monitor.cancel->load(); };
   const engine::ParallelRegion region;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, row_of.size()), region.body([&](const tbb::blocked_range<std::size_t>& rg) {
-    auto ws = exact.make_workspace();
     SphericalHarmonicGravity::OrderSums sums;
+    std::vector<double> ss, ts;
+    std::vector<Eigen::Vector3d> acc;
     for (std::size_t q = rg.begin(); q != rg.end(); ++q) {
       if (cancelled()) return;  // the rest of the rows are abandoned; the constructor throws
       if (monitor.progress) monitor.progress(rows_done.fetch_add(1) + 1, row_of.size());
@@ -258,13 +259,22 @@ GravitySurrogate::GravitySurrogate(const SphericalHarmonicGravity& exact,
       // row, then O(order) per point, ~1/100 of a point-by-point exact evaluation at degree
       // 165. The stored floats are the point-by-point ones except a few in 100,000 one float
       // ulp off (the rounding of |p| and of multiply-adds; tests/surrogate_test.cpp).
+      // The row's points then go through row_from_sums, SIMD lanes of points at a time, which
+      // equals the per-point acceleration_from_sums to the bit.
       const double u = std::sin(lat), cl = std::cos(lat), inv_r = 1.0 / r;
       exact.order_sums(exact.radius() * inv_r, u, sums);
+      ss.resize(static_cast<std::size_t>(l.nlon));
+      ts.resize(ss.size());
+      acc.resize(ss.size());
       for (int k = 0; k < l.nlon; ++k) {
         const double lon = (k - kHalf) * l.h;
-        const double s = cl * std::cos(lon), t = cl * std::sin(lon);
-        const Eigen::Vector3d p = r * Eigen::Vector3d(s, t, u);
-        const Eigen::Vector3d d = exact.acceleration_from_sums(sums, s, t, inv_r, ws) - central(p, exact.mu());
+        ss[k] = cl * std::cos(lon);
+        ts[k] = cl * std::sin(lon);
+      }
+      exact.row_from_sums(sums, ss.data(), ts.data(), l.nlon, inv_r, acc.data());
+      for (int k = 0; k < l.nlon; ++k) {
+        const Eigen::Vector3d p = r * Eigen::Vector3d(ss[k], ts[k], u);
+        const Eigen::Vector3d d = acc[k] - central(p, exact.mu());
         for (int c = 0; c < 3; ++c) out[3 * k + c] = static_cast<float>(d[c]);
       }
     }

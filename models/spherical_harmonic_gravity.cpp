@@ -1,9 +1,13 @@
 #include "models/spherical_harmonic_gravity.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <memory>
+#include <new>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace perilune::models {
 namespace {
@@ -283,6 +287,65 @@ inline __attribute__((always_inline)) Eigen::Vector3d SphericalHarmonicGravity::
   return {g * (p.a1 + s * p.a4), g * (p.a2 + t * p.a4), g * (p.a3 + u * p.a4)};
 }
 
+// combine_sums() for a row of points, lanes of points side by side. Every line is the scalar
+// code's (powers_of_s_it, PinesSums::add, the final products) with the point's values in a
+// vector and the order's sums as scalars, which GCC broadcasts without arithmetic: per lane the
+// same operations in the same order, contracted into the same multiply-adds.
+template <int L>
+inline __attribute__((always_inline)) void SphericalHarmonicGravity::combine_row(const OrderSums& sums,
+                                                                                const double* s, const double* t,
+                                                                                int count, double inv_r,
+                                                                                Eigen::Vector3d* out) const {
+  using V = Lanes<L>;
+  const int M = order_;
+  // (s + i t)^m per lane, in storage aligned for V (std::vector<V> is not, for the 64-byte V
+  // of the x86-64-v4 entry point).
+  struct Free {
+    void operator()(V* p) const { std::free(p); }
+  };
+  const std::size_t bytes = (static_cast<std::size_t>(M) + 2) * sizeof(V);
+  const std::unique_ptr<V[], Free> rm(static_cast<V*>(std::aligned_alloc(sizeof(V), bytes))),
+      im(static_cast<V*>(std::aligned_alloc(sizeof(V), bytes)));
+  if (!rm || !im) throw std::bad_alloc();
+  const double* v = sums.v.data();
+  const double u = sums.u;
+  const double g = mu_ * inv_r * inv_r;
+  for (int k0 = 0; k0 < count; k0 += L) {
+    V sv, tv;
+    for (int j = 0; j < L; ++j) {
+      const int k = std::min(k0 + j, count - 1);  // a short last chunk repeats its last point
+      sv[j] = s[k];
+      tv[j] = t[k];
+    }
+    rm[0] = V{} + 1.0;
+    im[0] = V{};
+    for (int m = 1; m <= M + 1; ++m) {
+      rm[m] = sv * rm[m - 1] - tv * im[m - 1];
+      im[m] = sv * im[m - 1] + tv * rm[m - 1];
+    }
+    V pot = V{}, a1 = V{}, a2 = V{}, a3 = V{}, a4 = V{};
+    for (const Block& blk : blocks_) {
+      for (int j = 0; j < L && blk.m0 + j <= M; ++j) {
+        const int m = blk.m0 + j;
+        const double* x = v + 6 * blk.m0 + j;
+        const double s1c = x[0], s1s = x[L], s3c = x[2 * L], s3s = x[3 * L], s4c = x[4 * L], s4s = x[5 * L];
+        const V rmm = rm[m], imm = im[m];
+        pot += s1c * rmm + s1s * imm;
+        if (m > 0) {
+          const V rm1 = rm[m - 1], im1 = im[m - 1];
+          a1 += m * (s1c * rm1 + s1s * im1);
+          a2 += m * (s1s * rm1 - s1c * im1);
+        }
+        a3 += s3c * rmm + s3s * imm;
+        a4 -= s4c * rmm + s4s * imm;
+      }
+    }
+    a4 -= u * a3;
+    const V x = g * (a1 + sv * a4), y = g * (a2 + tv * a4), z = g * (a3 + u * a4);
+    for (int j = 0; j < L && k0 + j < count; ++j) out[k0 + j] = {x[j], y[j], z[j]};
+  }
+}
+
 Eigen::Vector3d SphericalHarmonicGravity::acceleration(const Eigen::Vector3d& r, Workspace& ws,
                                                        double* potential) const {
   return lanes_ == 8 ? acceleration8(r, ws, potential) : acceleration4(r, ws, potential);
@@ -293,6 +356,10 @@ void SphericalHarmonicGravity::order_sums(double rho, double u, OrderSums& out) 
 Eigen::Vector3d SphericalHarmonicGravity::acceleration_from_sums(const OrderSums& sums, double s, double t,
                                                                  double inv_r, Workspace& ws) const {
   return lanes_ == 8 ? from_sums8(sums, s, t, inv_r, ws) : from_sums4(sums, s, t, inv_r, ws);
+}
+void SphericalHarmonicGravity::row_from_sums(const OrderSums& sums, const double* s, const double* t, int count,
+                                             double inv_r, Eigen::Vector3d* out) const {
+  lanes_ == 8 ? row_from_sums8(sums, s, t, count, inv_r, out) : row_from_sums4(sums, s, t, count, inv_r, out);
 }
 
 PERILUNE_KERNEL_CLONES
@@ -308,7 +375,18 @@ Eigen::Vector3d SphericalHarmonicGravity::from_sums4(const OrderSums& sums, doub
   return combine_sums<4>(sums, s, t, inv_r, ws);
 }
 
+PERILUNE_KERNEL_CLONES
+void SphericalHarmonicGravity::row_from_sums4(const OrderSums& sums, const double* s, const double* t, int count,
+                                              double inv_r, Eigen::Vector3d* out) const {
+  combine_row<4>(sums, s, t, count, inv_r, out);
+}
+
 #if PERILUNE_HAS_V4_KERNEL
+PERILUNE_KERNEL_V4
+void SphericalHarmonicGravity::row_from_sums8(const OrderSums& sums, const double* s, const double* t, int count,
+                                              double inv_r, Eigen::Vector3d* out) const {
+  combine_row<8>(sums, s, t, count, inv_r, out);
+}
 PERILUNE_KERNEL_V4
 Eigen::Vector3d SphericalHarmonicGravity::acceleration8(const Eigen::Vector3d& r, Workspace& ws,
                                                         double* potential) const {
@@ -331,6 +409,10 @@ void SphericalHarmonicGravity::order_sums8(double rho, double u, OrderSums& out)
 Eigen::Vector3d SphericalHarmonicGravity::from_sums8(const OrderSums& sums, double s, double t, double inv_r,
                                                      Workspace& ws) const {
   return from_sums4(sums, s, t, inv_r, ws);
+}
+void SphericalHarmonicGravity::row_from_sums8(const OrderSums& sums, const double* s, const double* t, int count,
+                                              double inv_r, Eigen::Vector3d* out) const {
+  row_from_sums4(sums, s, t, count, inv_r, out);
 }
 #endif
 

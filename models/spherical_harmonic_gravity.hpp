@@ -83,6 +83,15 @@ class SphericalHarmonicGravity {
   Eigen::Vector3d acceleration_from_sums(const OrderSums& sums, double s, double t, double inv_r,
                                          Workspace& ws) const;
 
+  // acceleration_from_sums() for `count` points that share the sums (a latitude row of the
+  // surrogate's grid): s[k], t[k] and the row's 1/r in, out[k] out. The points go through SIMD
+  // lanes (lanes() at a time), each lane doing the per-point function's operations in its order,
+  // so out[k] equals acceleration_from_sums(sums, s[k], t[k], inv_r, ws) to the bit
+  // (tests/surrogate_test.cpp); the per-point order loop is a chain of dependent multiply-adds,
+  // the lanes run independent chains side by side.
+  void row_from_sums(const OrderSums& sums, const double* s, const double* t, int count, double inv_r,
+                     Eigen::Vector3d* out) const;
+
   // Floating-point operations one acceleration() executes (an FMA counts 2, padded lanes of
   // the last block included: what the hardware does): 25 per lane and recursion step (the two
   // three-term recursions 5 + 5, the degree counter 1, the six sums 6 x 2, the products k3 wn
@@ -122,6 +131,9 @@ class SphericalHarmonicGravity {
   void sums_into(double rho, double u, OrderSums& out) const;
   template <int L>
   Eigen::Vector3d combine_sums(const OrderSums& sums, double s, double t, double inv_r, Workspace& ws) const;
+  template <int L>
+  void combine_row(const OrderSums& sums, const double* s, const double* t, int count, double inv_r,
+                   Eigen::Vector3d* out) const;
   // The entry points compiled per instruction set (spherical_harmonic_gravity.cpp).
   Eigen::Vector3d acceleration4(const Eigen::Vector3d& r, Workspace& ws, double* potential) const;
   Eigen::Vector3d acceleration8(const Eigen::Vector3d& r, Workspace& ws, double* potential) const;
@@ -129,6 +141,10 @@ class SphericalHarmonicGravity {
   void order_sums8(double rho, double u, OrderSums& out) const;
   Eigen::Vector3d from_sums4(const OrderSums& sums, double s, double t, double inv_r, Workspace& ws) const;
   Eigen::Vector3d from_sums8(const OrderSums& sums, double s, double t, double inv_r, Workspace& ws) const;
+  void row_from_sums4(const OrderSums& sums, const double* s, const double* t, int count, double inv_r,
+                      Eigen::Vector3d* out) const;
+  void row_from_sums8(const OrderSums& sums, const double* s, const double* t, int count, double inv_r,
+                      Eigen::Vector3d* out) const;
 
   int degree_, order_, lanes_;
   double mu_, radius_;

@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <fstream>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "kinds/registry.hpp"
 #include "campaigns/campaign.hpp"
@@ -102,6 +104,40 @@ TEST(GravitySurrogate, OrderSumsReproduceTheExactKernel) {
       const Eigen::Vector3d a = exact().acceleration_from_sums(sums, p.x() * inv_r, p.y() * inv_r, inv_r, ws);
       const Eigen::Vector3d b = exact().acceleration(p, ws);
       EXPECT_LT((a - b).norm(), 1e-17 * b.norm()) << lat_deg << " " << lon_deg;
+    }
+  }
+}
+
+// The surrogate build combines a row's points in SIMD lanes (row_from_sums); each must equal the
+// per-point acceleration_from_sums to the bit, at both block widths, at full order and at orders
+// that leave a partly filled block, for row lengths that leave a short last chunk of points.
+TEST(GravitySurrogate, RowOfPointsEqualsThePointByPointCombination) {
+  const auto& f = perilune::testing::lp165p();
+  std::vector<int> widths = {4};
+  if (models::SphericalHarmonicGravity::widest_lanes() == 8) widths.push_back(8);
+  for (const int lanes : widths) {
+    for (const auto& [n, m] : {std::pair{40, 40}, std::pair{165, 165}, std::pair{60, 37}}) {
+      const models::SphericalHarmonicGravity k(f, n, m, lanes);
+      auto ws = k.make_workspace();
+      models::SphericalHarmonicGravity::OrderSums sums;
+      int differing = 0, points = 0;
+      for (double lat_deg : {-90.3, -63.0, 0.0, 27.0, 89.9}) {
+        const double la = lat_deg * M_PI / 180, r = 1788.0, inv_r = 1.0 / r;
+        k.order_sums(k.radius() * inv_r, std::sin(la), sums);
+        for (const int count : {1, 7, 29}) {
+          std::vector<double> s(count), t(count);
+          std::vector<Eigen::Vector3d> row(count);
+          for (int q = 0; q < count; ++q) {
+            const double lo = (q - 3) * 0.217;
+            s[q] = std::cos(la) * std::cos(lo);
+            t[q] = std::cos(la) * std::sin(lo);
+          }
+          k.row_from_sums(sums, s.data(), t.data(), count, inv_r, row.data());
+          for (int q = 0; q < count; ++q, ++points)
+            differing += row[q] != k.acceleration_from_sums(sums, s[q], t[q], inv_r, ws);
+        }
+      }
+      EXPECT_EQ(differing, 0) << lanes << " lanes, " << n << "x" << m << ": " << differing << " of " << points;
     }
   }
 }

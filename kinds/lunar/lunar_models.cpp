@@ -74,12 +74,13 @@ LunarModels::LunarModels(const Campaign& c, const LunarSettings& settings, const
         const auto levels = models::GravitySurrogate::layout(spec, floats);
         const std::filesystem::path file = io::surrogate_cache_file(dir, field_, *kernel, spec);
         // Build cost: one degree recursion per latitude row (an exact evaluation, about 10 us
-        // at degree 165, quadratic in the degree) and an O(order) sum per node, about 7 ns
-        // per order on this class of machine (docs/performance.md, "Building the surrogate").
+        // at degree 165, quadratic in the degree) and an O(order) sum per node, about 1 ns
+        // per order on this class of machine with the nodes of a row in SIMD lanes
+        // (docs/performance.md, "Building the surrogate").
         double rows = 0.0;
         for (const auto& l : levels) rows += l.nlat;
         const double core_s = rows * 10e-6 * std::pow((kernel->degree() + 2.0) / 167.0, 2) +
-                              floats / 3.0 * 7e-9 * (kernel->order() + 1.0);
+                              floats / 3.0 * 1e-9 * (kernel->order() + 1.0);
         std::ostringstream o;
         o.precision(3);
         o << "gravity surrogate " << key.first << "x" << key.second << ", altitude " << band[0] << "-" << band[1]
