@@ -25,3 +25,7 @@ add_library(perilune_models
 target_include_directories(perilune_models PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(perilune_models PUBLIC perilune_engine)
 target_compile_options(perilune_models PRIVATE ${PERILUNE_WARNINGS})
+# The surrogate's AVX2 contraction states its fused multiply-adds as intrinsics and needs every
+# other multiply and add to round twice, as the portable version's do (its longitude and radial
+# sums are the same operations); GCC would otherwise fuse them inside AVX2 + FMA functions.
+set_source_files_properties(gravity_surrogate.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

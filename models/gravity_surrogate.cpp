@@ -78,61 +78,186 @@ Eigen::Vector3d central(const Eigen::Vector3d& r, double mu) {
 
 constexpr std::size_t kHugePage = std::size_t{2} << 20;
 
-// sum_b wl[b] * row_b for the kS rows of a level's stencil, each kS nodes x 3 floats, into
-// 3 kS doubles. The hot loop of an evaluation: with AVX2 + FMA (picked at run time, the
-// default build stays portable) six 4-double registers accumulate, one FMA per 4 floats.
-void accumulate_rows_generic(const float* base, std::size_t stride, const double* wl, double* out) {
-  for (int e = 0; e < 3 * kS; ++e) out[e] = 0.0;
-  for (int b = 0; b < kS; ++b) {
-    const float* q = base + static_cast<std::size_t>(b) * stride;
-    for (int e = 0; e < 3 * kS; ++e) out[e] += wl[b] * static_cast<double>(q[e]);
+// The contraction of an evaluation's stencil: on each level a, the kS rows b (kS nodes x 3
+// floats each, `stride` floats apart) are summed with the latitude weights wl[a][b], node by
+// node, then the nodes with the longitude weights wo[a][c], then the levels with the radial
+// weights wr[a]:
+//   sum = sum_a wr[a] (sum_c wo[a][c] (sum_b wl[a][b] q_ab[3c .. 3c+2]))
+// in that order, every sum from zero, one term at a time. The two versions below do the same
+// latitude sums are fused multiply-adds where the CPU has AVX2 + FMA (picked at run time, the
+// default build stays portable) and a multiply then an add elsewhere; the longitude and
+// radial sums are a multiply then an add in both. The AVX2 version keeps a level's 24 row
+// sums in six registers and takes each node's three components out of them with a blend and
+// a permute, the same operations per element as three scalar sums: where the row sums went
+// through memory and came back as 3-component pieces, the store-to-load forwarding of the
+// pieces that straddle two stores stalled (the longitude sums were a third of a warm lookup).
+struct Stencil {
+  const float* base[kS];
+  std::size_t stride[kS];
+  double wl[kS][kS], wo[kS][kS];  // [node][level]: level a's weight of its node k is wl[k][a]
+  double wr[kS];
+};
+
+// Where each of an evaluation's kS levels puts the point: level a's grid coordinates
+//   x_lat = ((lat + pi/2) / h_a - 1/2) + kHalf,  x_lon = lon / h_a + kHalf
+// (node units; the first kHalf nodes of each axis are ghosts) split into the node below and
+// the fraction past it (split), and the fractions' Lagrange weights (lagrange_weights), stored
+// by node then level. The AVX2 version does the same operations on four levels at a time (the
+// floor is exact, the rest a multiply, an add or a subtract per lane, never fused), so it
+// gives the same bits; the weights of sixteen axes were the largest part of a lookup whose
+// rows are in cache.
+struct LevelAxes {
+  double inv_h[kS];                 // 1 / h_a
+  double lat_hi[kS], lon_hi[kS];    // the highest node split may return on each axis
+  int il[kS], io[kS];               // out: the node below the point on each axis
+};
+
+void level_axes_generic(double lat, double lon, LevelAxes& ax, Stencil& st) {
+  for (int a = 0; a < kS; ++a) {
+    double tl, to, wl[kS], wo[kS];
+    ax.il[a] = split((lat + 0.5 * std::numbers::pi) * ax.inv_h[a] - 0.5 + kH, kH - 1, static_cast<int>(ax.lat_hi[a]), tl);
+    ax.io[a] = split(lon * ax.inv_h[a] + kH, kH - 1, static_cast<int>(ax.lon_hi[a]), to);
+    lagrange_weights(tl, wl);
+    lagrange_weights(to, wo);
+    for (int k = 0; k < kS; ++k) {
+      st.wl[k][a] = wl[k];
+      st.wo[k][a] = wo[k];
+    }
   }
 }
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(PERILUNE_NO_CLONES)
-__attribute__((target("avx2,fma"))) void accumulate_rows_avx2(const float* base, std::size_t stride,
-                                                                const double* wl, double* out) {
-  static_assert(kS == 8, "unrolled for 8 nodes x 3 components = six 4-lane vectors");
-  __m256d a0 = _mm256_setzero_pd(), a1 = a0, a2 = a0, a3 = a0, a4 = a0, a5 = a0;
-  for (int b = 0; b < kS; ++b) {
-    const float* q = base + static_cast<std::size_t>(b) * stride;
-    const __m256d w = _mm256_set1_pd(wl[b]);
-    a0 = _mm256_fmadd_pd(w, _mm256_cvtps_pd(_mm_loadu_ps(q)), a0);
-    a1 = _mm256_fmadd_pd(w, _mm256_cvtps_pd(_mm_loadu_ps(q + 4)), a1);
-    a2 = _mm256_fmadd_pd(w, _mm256_cvtps_pd(_mm_loadu_ps(q + 8)), a2);
-    a3 = _mm256_fmadd_pd(w, _mm256_cvtps_pd(_mm_loadu_ps(q + 12)), a3);
-    a4 = _mm256_fmadd_pd(w, _mm256_cvtps_pd(_mm_loadu_ps(q + 16)), a4);
-    a5 = _mm256_fmadd_pd(w, _mm256_cvtps_pd(_mm_loadu_ps(q + 20)), a5);
-  }
-  _mm256_storeu_pd(out, a0);
-  _mm256_storeu_pd(out + 4, a1);
-  _mm256_storeu_pd(out + 8, a2);
-  _mm256_storeu_pd(out + 12, a3);
-  _mm256_storeu_pd(out + 16, a4);
-  _mm256_storeu_pd(out + 20, a5);
-}
 const bool kHaveAvx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-inline void accumulate_rows(const float* base, std::size_t stride, const double* wl, double* out) {
-  if (kHaveAvx2) accumulate_rows_avx2(base, stride, wl, out);
-  else accumulate_rows_generic(base, stride, wl, out);
+// split and lagrange_weights on four lanes, operation for operation.
+__attribute__((target("avx2,fma"), always_inline)) inline __m256d split4(__m256d x, __m256d hi, __m128i& node) {
+  const __m256d lo = _mm256_set1_pd(static_cast<double>(kH - 1));
+  __m256d f = _mm256_floor_pd(x);
+  __m256d t = _mm256_sub_pd(x, f);
+  const __m256d below = _mm256_cmp_pd(f, lo, _CMP_LT_OQ), above = _mm256_cmp_pd(f, hi, _CMP_GT_OQ);
+  t = _mm256_blendv_pd(t, _mm256_sub_pd(x, lo), below);
+  t = _mm256_blendv_pd(t, _mm256_sub_pd(x, hi), above);
+  f = _mm256_blendv_pd(_mm256_blendv_pd(f, lo, below), hi, above);
+  node = _mm256_cvttpd_epi32(f);
+  return t;
+}
+__attribute__((target("avx2,fma"), always_inline)) inline void lagrange_weights4(__m256d t, double (*w)[kS], int lane0) {
+  __m256d left[kS], right[kS];
+  left[0] = _mm256_set1_pd(1.0);
+  for (int k = 1; k < kS; ++k)
+    left[k] = _mm256_mul_pd(left[k - 1], _mm256_sub_pd(t, _mm256_set1_pd(static_cast<double>(k - 1 - (kH - 1)))));
+  right[kS - 1] = _mm256_set1_pd(1.0);
+  for (int k = kS - 2; k >= 0; --k)
+    right[k] = _mm256_mul_pd(right[k + 1], _mm256_sub_pd(t, _mm256_set1_pd(static_cast<double>(k + 1 - (kH - 1)))));
+  for (int k = 0; k < kS; ++k)
+    _mm256_storeu_pd(&w[k][lane0], _mm256_mul_pd(_mm256_mul_pd(_mm256_set1_pd(kDenominators[k]), left[k]), right[k]));
+}
+__attribute__((target("avx2,fma"))) void level_axes_avx2(double lat, double lon, LevelAxes& ax, Stencil& st) {
+  static_assert(kS % 4 == 0, "levels in groups of four lanes");
+  const __m256d lat_pi2 = _mm256_set1_pd(lat + 0.5 * std::numbers::pi), lon4 = _mm256_set1_pd(lon);
+  const __m256d half = _mm256_set1_pd(0.5), ghosts = _mm256_set1_pd(static_cast<double>(kH));
+  for (int g = 0; g < kS; g += 4) {
+    const __m256d inv_h = _mm256_loadu_pd(&ax.inv_h[g]);
+    const __m256d x_lat = _mm256_add_pd(_mm256_sub_pd(_mm256_mul_pd(lat_pi2, inv_h), half), ghosts);
+    const __m256d x_lon = _mm256_add_pd(_mm256_mul_pd(lon4, inv_h), ghosts);
+    __m128i il, io;
+    const __m256d tl = split4(x_lat, _mm256_loadu_pd(&ax.lat_hi[g]), il);
+    const __m256d to = split4(x_lon, _mm256_loadu_pd(&ax.lon_hi[g]), io);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(&ax.il[g]), il);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(&ax.io[g]), io);
+    lagrange_weights4(tl, st.wl, g);
+    lagrange_weights4(to, st.wo, g);
+  }
+}
+inline void level_axes(double lat, double lon, LevelAxes& ax, Stencil& st) {
+  if (kHaveAvx2) level_axes_avx2(lat, lon, ax, st);
+  else level_axes_generic(lat, lon, ax, st);
 }
 #else
-inline void accumulate_rows(const float* base, std::size_t stride, const double* wl, double* out) {
-  accumulate_rows_generic(base, stride, wl, out);
+inline void level_axes(double lat, double lon, LevelAxes& ax, Stencil& st) { level_axes_generic(lat, lon, ax, st); }
+#endif
+
+
+void sum_levels_generic(const Stencil& st, double* out) {
+  double sum[3] = {0.0, 0.0, 0.0};
+  for (int a = 0; a < kS; ++a) {
+    double row[3 * kS];
+    for (int e = 0; e < 3 * kS; ++e) row[e] = 0.0;
+    for (int b = 0; b < kS; ++b) {
+      const float* q = st.base[a] + static_cast<std::size_t>(b) * st.stride[a];
+      for (int e = 0; e < 3 * kS; ++e) row[e] += st.wl[b][a] * static_cast<double>(q[e]);
+    }
+    double node_sum[3] = {0.0, 0.0, 0.0};
+    for (int c = 0; c < kS; ++c)
+      for (int k = 0; k < 3; ++k) node_sum[k] += st.wo[c][a] * row[3 * c + k];
+    for (int k = 0; k < 3; ++k) sum[k] += st.wr[a] * node_sum[k];
+  }
+  for (int k = 0; k < 3; ++k) out[k] = sum[k];
 }
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(PERILUNE_NO_CLONES)
+// Node c's (x, y, z) in lanes 0-2 (lane 3 whatever) from the row registers, where element
+// e = 3c + k sits in register e / 4, lane e % 4: the nodes of three registers repeat the
+// pattern 0-2 | 3, 4-5 | 6-7, 8 | 9-11.
+__attribute__((target("avx2,fma"), always_inline)) inline __m256d node_of(const __m256d* v, int c) {
+  const int g = 3 * (c / 4);  // the three registers holding nodes 4 (c / 4) .. 4 (c / 4) + 3
+  switch (c % 4) {
+    case 0: return v[g];
+    case 1: return _mm256_permute4x64_pd(_mm256_blend_pd(v[g], v[g + 1], 0b0011), 0b00010011);
+    case 2: return _mm256_permute4x64_pd(_mm256_blend_pd(v[g + 1], v[g + 2], 0b0001), 0b00001110);
+    default: return _mm256_permute4x64_pd(v[g + 2], 0b00111001);
+  }
+}
+
+__attribute__((target("avx2,fma"))) void sum_levels_avx2(const Stencil& st, double* out) {
+  static_assert(kS == 8, "unrolled for 8 nodes x 3 components = six 4-lane vectors");
+  __m256d sum = _mm256_setzero_pd();
+  for (int a = 0; a < kS; ++a) {
+    __m256d v[6];
+    for (__m256d& x : v) x = _mm256_setzero_pd();
+    for (int b = 0; b < kS; ++b) {
+      const float* q = st.base[a] + static_cast<std::size_t>(b) * st.stride[a];
+      const __m256d w = _mm256_set1_pd(st.wl[b][a]);
+      for (int r = 0; r < 6; ++r) v[r] = _mm256_fmadd_pd(w, _mm256_cvtps_pd(_mm_loadu_ps(q + 4 * r)), v[r]);
+    }
+    __m256d node_sum = _mm256_setzero_pd();
+    for (int c = 0; c < kS; ++c)
+      node_sum = _mm256_add_pd(node_sum, _mm256_mul_pd(_mm256_set1_pd(st.wo[c][a]), node_of(v, c)));
+    sum = _mm256_add_pd(sum, _mm256_mul_pd(_mm256_set1_pd(st.wr[a]), node_sum));
+  }
+  alignas(32) double lanes[4];
+  _mm256_store_pd(lanes, sum);
+  for (int k = 0; k < 3; ++k) out[k] = lanes[k];
+}
+inline void sum_levels(const Stencil& st, double* out) {
+  if (kHaveAvx2) sum_levels_avx2(st, out);
+  else sum_levels_generic(st, out);
+}
+#else
+inline void sum_levels(const Stencil& st, double* out) { sum_levels_generic(st, out); }
 #endif
 
 // The kS rows of a level's stencil, kS nodes x 3 floats (96 bytes: two or three cache lines,
 // so the first float, the one a line further and the last; floats are 4-byte aligned, so these
 // three land in every line a row touches).
+// A prefetch the optimizer keeps. __builtin_prefetch has no effect a compiler must preserve,
+// so a function made of nothing else (GravitySurrogate::prefetch) counts as side-effect free
+// to GCC's interprocedural analysis, and under LTO its calls were deleted; a volatile asm is
+// never removed.
+inline void prefetch_line(const float* p) {
+#if defined(__x86_64__) && defined(__GNUC__)
+  asm volatile("prefetcht0 %0" : : "m"(*p));
+#else
+  __builtin_prefetch(p);
+#endif
+}
 inline void prefetch_rows(const float* base, std::size_t stride) {
   constexpr int kLineFloats = 64 / static_cast<int>(sizeof(float));
   static_assert(3 * kS <= 2 * kLineFloats, "a row must span at most three lines");
   for (int b = 0; b < kS; ++b) {
     const float* q = base + static_cast<std::size_t>(b) * stride;
-    __builtin_prefetch(q);
-    __builtin_prefetch(q + kLineFloats);
-    __builtin_prefetch(q + 3 * kS - 1);
+    prefetch_line(q);
+    prefetch_line(q + kLineFloats);
+    prefetch_line(q + 3 * kS - 1);
   }
 }
 
@@ -294,60 +419,76 @@ GravitySurrogate::GravitySurrogate(const SphericalHarmonicGravity& exact,
   std::copy(values.begin(), values.end(), values_.get());
 }
 
-// One level's 8 x 8 latitude-longitude rows each hold 8 nodes x 3 components contiguously:
-// the latitude weight multiplies a whole row into 24 independent accumulators
-// (accumulate_rows), and the longitude weights are applied once at the end.
-[[gnu::always_inline]] inline const float* GravitySurrogate::level_stencil(int i, double lat, double lon, double* wl,
-                                                                           double* wo) const {
-  const Level& l = levels_[i];
-  double tl, to;
-  const int il = split((lat + 0.5 * std::numbers::pi) * l.inv_h - 0.5 + kHalf, kHalf - 1, l.nlat - 1 - kHalf, tl);
-  const int io = split(lon * l.inv_h + kHalf, kHalf - 1, l.nlon - 1 - kHalf, to);
-  lagrange_weights(tl, wl);
-  lagrange_weights(to, wo);
-  return values_.get() + l.offset + static_cast<std::size_t>(il - (kHalf - 1)) * static_cast<std::size_t>(l.nlon) * 3 +
-         static_cast<std::size_t>(io - (kHalf - 1)) * 3;
+GravitySurrogate::Coordinates GravitySurrogate::coordinates_of(const Eigen::Vector3d& r, double rho) {
+  Coordinates c{rho, std::atan2(r.z(), std::hypot(r.x(), r.y())), std::atan2(r.y(), r.x())};
+  if (c.lon < 0.0) c.lon += 2.0 * std::numbers::pi;
+  return c;
 }
 
 Eigen::Vector3d GravitySurrogate::acceleration(const Eigen::Vector3d& r,
                                                SphericalHarmonicGravity::Workspace& ws) const {
   const double rho = r.norm();
   if (!covers(rho)) return exact_.acceleration(r, ws);
-  return interpolate(r, rho);
+  return interpolate(r, coordinates_of(r, rho));
 }
 
-Eigen::Vector3d GravitySurrogate::interpolate(const Eigen::Vector3d& r, double rho) const {
-  const double lat = std::atan2(r.z(), std::hypot(r.x(), r.y()));
-  double lon = std::atan2(r.y(), r.x());
-  if (lon < 0.0) lon += 2.0 * std::numbers::pi;
+Eigen::Vector3d GravitySurrogate::acceleration(const Eigen::Vector3d& r, SphericalHarmonicGravity::Workspace& ws,
+                                               Track& track) const {
+  const Eigen::Vector3d a = acceleration(r, ws);
+  if (track.points == 2) {
+    const Eigen::Vector3d next = 3.0 * (r - track.r[0]) + track.r[1];
+    const double rho = next.norm();
+    if (covers(rho)) prefetch(coordinates_of(next, rho));
+  }
+  track.r[1] = track.r[0];
+  track.r[0] = r;
+  track.points = std::min(track.points + 1, 2);
+  return a;
+}
+
+Eigen::Vector3d GravitySurrogate::interpolate(const Eigen::Vector3d& r, const Coordinates& c) const {
   double tr;
-  const int ir = split((rho - r0_) * inv_dr_, kHalf - 1, spec_.levels() - 1 - kHalf, tr);
-  double wr[kS];
-  lagrange_weights(tr, wr);
-  // Where every level's stencil lies, and a prefetch of all 64 rows before any is summed:
-  // the loads, not the arithmetic, are the cost (each row is one or two cache lines of a
-  // grid far larger than the caches), so they should all be in flight at once.
-  double wl[kS][kS], wo[kS][kS];
-  const float* base[kS];
+  const int ir = split((c.rho - r0_) * inv_dr_, kHalf - 1, spec_.levels() - 1 - kHalf, tr);
+  Stencil st;
+  lagrange_weights(tr, st.wr);
+  const Level* level = &levels_[static_cast<std::size_t>(ir - (kHalf - 1))];
+  LevelAxes ax;
   for (int a = 0; a < kS; ++a) {
-    base[a] = level_stencil(ir - (kHalf - 1) + a, lat, lon, wl[a], wo[a]);
-    const std::size_t stride = static_cast<std::size_t>(levels_[ir - (kHalf - 1) + a].nlon) * 3;
-    prefetch_rows(base[a], stride);
+    ax.inv_h[a] = level[a].inv_h;
+    ax.lat_hi[a] = level[a].nlat - 1 - kHalf;
+    ax.lon_hi[a] = level[a].nlon - 1 - kHalf;
   }
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  level_axes(c.lat, c.lon, ax, st);
+  // Where every level's stencil lies (one level's kS x kS rows of kS nodes x 3 components,
+  // each row contiguous), and a prefetch of all 64 rows before any is summed: the loads, not
+  // the arithmetic, are the cost when the rows are not in cache (each row is one or two cache
+  // lines of a grid far larger than the caches), so they should all be in flight at once.
   for (int a = 0; a < kS; ++a) {
-    const std::size_t stride = static_cast<std::size_t>(levels_[ir - (kHalf - 1) + a].nlon) * 3;
-    double row[3 * kS];
-    accumulate_rows(base[a], stride, wl[a], row);
-    double sx = 0.0, sy = 0.0, sz = 0.0;
-    for (int c = 0; c < kS; ++c) {
-      sx += wo[a][c] * row[3 * c];
-      sy += wo[a][c] * row[3 * c + 1];
-      sz += wo[a][c] * row[3 * c + 2];
-    }
-    sum += wr[a] * Eigen::Vector3d(sx, sy, sz);
+    const Level& l = level[a];
+    st.stride[a] = static_cast<std::size_t>(l.nlon) * 3;
+    st.base[a] = values_.get() + l.offset + static_cast<std::size_t>(ax.il[a] - (kHalf - 1)) * st.stride[a] +
+                 static_cast<std::size_t>(ax.io[a] - (kHalf - 1)) * 3;
+    prefetch_rows(st.base[a], st.stride[a]);
   }
-  return central(r, exact_.mu()) + sum;
+  double sum[3];
+  sum_levels(st, sum);
+  return central(r, exact_.mu()) + Eigen::Vector3d(sum[0], sum[1], sum[2]);
+}
+
+void GravitySurrogate::prefetch(const Coordinates& c) const {
+  // The nodes as interpolate finds them, to within a node: the coordinates are positive (the
+  // ghost nodes come first), so truncation is the floor, and a hint needs no more.
+  const auto node = [](double x, int lo, int hi) { return std::clamp(static_cast<int>(x), lo, hi); };
+  const int ir = node((c.rho - r0_) * inv_dr_, kHalf - 1, spec_.levels() - 1 - kHalf);
+  for (int a = 0; a < kS; ++a) {
+    const Level& l = levels_[static_cast<std::size_t>(ir - (kHalf - 1) + a)];
+    const int il = node((c.lat + 0.5 * std::numbers::pi) * l.inv_h - 0.5 + kHalf, kHalf - 1, l.nlat - 1 - kHalf);
+    const int io = node(c.lon * l.inv_h + kHalf, kHalf - 1, l.nlon - 1 - kHalf);
+    const std::size_t stride = static_cast<std::size_t>(l.nlon) * 3;
+    prefetch_rows(values_.get() + l.offset + static_cast<std::size_t>(il - (kHalf - 1)) * stride +
+                      static_cast<std::size_t>(io - (kHalf - 1)) * 3,
+                  stride);
+  }
 }
 
 double GravitySurrogate::max_error(std::size_t points, unsigned long long seed) const {

@@ -90,6 +90,21 @@ class GravitySurrogate {
   Eigen::Vector3d acceleration(const Eigen::Vector3d& r,
                                SphericalHarmonicGravity::Workspace& ws) const;
   bool covers(double r_km) const { return r_km >= spec_.r_lo_km && r_km < spec_.r_hi_km; }
+  // Where a caller's last two evaluations were (body-fixed km), for the overload below; one
+  // per trajectory.
+  struct Track {
+    int points = 0;  // evaluations held (0-2)
+    Eigen::Vector3d r[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  // latest first
+  };
+  // acceleration(r, ws), then the loads of the rows of the caller's next evaluation started, at
+  // the point extrapolated from this one and the two before in `track`,
+  //   r_k+1 = 3 (r_k - r_k-1) + r_k-2
+  // (exact for evenly spaced evaluations of a path with constant third derivative; along a
+  // lunar orbit at 20 s a few metres off, against ~7 km between nodes), so that they arrive
+  // while the caller does other work. For a fixed-step method, one evaluation a step, evenly
+  // spaced; the rows, from memory, were about half of a lookup's time. The value returned is
+  // acceleration(r, ws)'s to the bit: the prefetch is a hint, wherever the next evaluation is.
+  Eigen::Vector3d acceleration(const Eigen::Vector3d& r, SphericalHarmonicGravity::Workspace& ws, Track& track) const;
 
   const SurrogateSpec& spec() const { return spec_; }
   const std::vector<Level>& levels() const { return levels_; }
@@ -111,9 +126,12 @@ class GravitySurrogate {
     void operator()(float* p) const;
   };
   void lay_out();
-  Eigen::Vector3d interpolate(const Eigen::Vector3d& r, double rho) const;
-  // First float of level i's stencil around (lat, lon), and its latitude/longitude weights.
-  const float* level_stencil(int i, double lat, double lon, double* wl, double* wo) const;
+  struct Coordinates {
+    double rho, lat, lon;  // km, rad (lon in [0, 2 pi))
+  };
+  static Coordinates coordinates_of(const Eigen::Vector3d& r, double rho);
+  Eigen::Vector3d interpolate(const Eigen::Vector3d& r, const Coordinates& c) const;
+  void prefetch(const Coordinates& c) const;
 
   const SphericalHarmonicGravity& exact_;
   SurrogateSpec spec_;

@@ -99,7 +99,7 @@ void LunarDynamics::derivative(double t, const State& y, State& dy) {
   const Vec3 r = position_km(y);
   const Vec3 r_body = env.icrf_to_body * r;
   Vec3 acc = env.icrf_to_body.transpose() *
-             (surrogate_  ? surrogate_->acceleration(r_body, ws_)
+             (surrogate_  ? (prefetch_ ? surrogate_->acceleration(r_body, ws_, track_) : surrogate_->acceleration(r_body, ws_))
               : external_ ? (*external_)(r_body)
                           : gravity_.acceleration(r_body, ws_));
   if (pert_.earth) {

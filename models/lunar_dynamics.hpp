@@ -118,6 +118,13 @@ class LunarDynamics {
   void set_environment_interpolation(bool on);
   // Evaluate the field through this surrogate of the same kernel (nullptr: the exact kernel).
   void use_surrogate(const GravitySurrogate* s) { surrogate_ = s; }
+  // Each surrogate evaluation starts the loads of the next one's rows, at the point
+  // extrapolated from the last three (GravitySurrogate::acceleration with a Track): for the
+  // fixed-step methods, one evaluation a step, evenly spaced. Results never depend on it.
+  void set_surrogate_prefetch(bool on) {
+    prefetch_ = on;
+    track_ = {};
+  }
   // Or through another implementation of the same field (body-fixed km -> km/s^2): the
   // peer-pipeline bench flies GeographicLib's this way. nullptr: back to the kernel.
   using GravityFunction = std::function<Vec3(const Vec3&)>;
@@ -168,6 +175,8 @@ class LunarDynamics {
  private:
   const SphericalHarmonicGravity& gravity_;
   const GravitySurrogate* surrogate_ = nullptr;
+  bool prefetch_ = false;
+  GravitySurrogate::Track track_;
   bool direction_estimate_ = false;
   const GravityFunction* external_ = nullptr;
   const LunarEnvironment& env_;

@@ -28,6 +28,9 @@ perilune_test(frozen_orbits_test frozen_orbits_test.cpp)
 target_include_directories(mission_kind_test PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(mission_kind_test PRIVATE ${HDF5_C_LIBRARIES})
 perilune_test(surrogate_test surrogate_test.cpp)
+# Its stated evaluation rounds every multiply and add on its own, as the library's does
+# (models/CMakeLists.txt): a fused one would not be the sum it states.
+set_source_files_properties(surrogate_test.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 perilune_test(force_model_test force_model_additions_test.cpp)
 perilune_test(sensitivity_test sensitivity_test.cpp)
 perilune_test(subset_simulation_test subset_simulation_test.cpp precision_stop_test.cpp)

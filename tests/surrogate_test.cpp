@@ -6,8 +6,10 @@
 // spacing are measured by bench/surrogate_bench (docs/performance.md).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <random>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -154,6 +156,112 @@ TEST(GravitySurrogate, PolesAndLongitudeSeam) {
       }
     }
   }
+}
+
+// The evaluation as the header states it, one scalar operation at a time in the stated order:
+// each level's latitude sums (a fused multiply-add per term on a CPU with AVX2 + FMA, where
+// the library takes its AVX2 path; a multiply and an add elsewhere), then its longitude sums,
+// then the radial sum, every multiply and add rounded on its own. The library's vector code
+// must give these bits exactly: it is the one path results are reproduced by, and the golden
+// digests fly no surrogate. The arithmetic of the weights is restated as well (prefix times
+// suffix products), since another form of the same polynomial would round differently.
+namespace {
+Eigen::Vector3d stated_evaluation(const models::GravitySurrogate& s, const Eigen::Vector3d& r) {
+  constexpr int S = models::GravitySurrogate::kStencil, H = models::GravitySurrogate::kHalf;
+  const bool fused = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  const auto split = [](double x, int lo, int hi, double& t) {
+    const double f = std::floor(x);
+    int i = static_cast<int>(f);
+    t = x - f;
+    if (i < lo) i = lo, t = x - lo;
+    else if (i > hi) i = hi, t = x - hi;
+    return i;
+  };
+  const auto weights = [](double t, double* w) {
+    double left[S], right[S], den[S];
+    for (int k = 0; k < S; ++k) {
+      double p = 1.0;
+      for (int j = 0; j < S; ++j)
+        if (j != k) p *= static_cast<double>(k - j);
+      den[k] = 1.0 / p;
+    }
+    left[0] = 1.0;
+    for (int k = 1; k < S; ++k) left[k] = left[k - 1] * (t - static_cast<double>(k - H));
+    right[S - 1] = 1.0;
+    for (int k = S - 2; k >= 0; --k) right[k] = right[k + 1] * (t - static_cast<double>(k + 2 - H));
+    for (int k = 0; k < S; ++k) w[k] = den[k] * left[k] * right[k];
+  };
+  const double rho = r.norm();
+  const double lat = std::atan2(r.z(), std::hypot(r.x(), r.y()));
+  double lon = std::atan2(r.y(), r.x());
+  if (lon < 0.0) lon += 2.0 * M_PI;
+  double tr, wr[S];
+  const int ir = split((rho - s.spec().r0_km()) * (1.0 / s.spec().dr_km), H - 1, s.spec().levels() - 1 - H, tr);
+  weights(tr, wr);
+  double sum[3] = {0.0, 0.0, 0.0};
+  for (int a = 0; a < S; ++a) {
+    const models::GravitySurrogate::Level& l = s.levels()[ir - (H - 1) + a];
+    double tl, to, wl[S], wo[S];
+    const int il = split((lat + 0.5 * M_PI) * l.inv_h - 0.5 + H, H - 1, l.nlat - 1 - H, tl);
+    const int io = split(lon * l.inv_h + H, H - 1, l.nlon - 1 - H, to);
+    weights(tl, wl);
+    weights(to, wo);
+    double node[3] = {0.0, 0.0, 0.0};
+    for (int c = 0; c < S; ++c) {
+      for (int k = 0; k < 3; ++k) {
+        double row = 0.0;  // latitude sum of node c's component k
+        for (int b = 0; b < S; ++b) {
+          const float q = s.values()[l.offset + (static_cast<std::size_t>(il - (H - 1) + b) * l.nlon + (io - (H - 1) + c)) * 3 + k];
+          if (fused) row = std::fma(wl[b], static_cast<double>(q), row);
+          else row = row + wl[b] * static_cast<double>(q);
+        }
+        const double term = wo[c] * row;
+        node[k] = node[k] + term;
+      }
+    }
+    for (int k = 0; k < 3; ++k) {
+      const double term = wr[a] * node[k];
+      sum[k] = sum[k] + term;
+    }
+  }
+  const double rr = r.squaredNorm();
+  const Eigen::Vector3d central = (-exact().mu() / (rr * std::sqrt(rr))) * r;
+  return central + Eigen::Vector3d(sum[0], sum[1], sum[2]);
+}
+}  // namespace
+
+TEST(GravitySurrogate, EvaluationIsTheStatedSumToTheBit) {
+  auto ws = exact().make_workspace();
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::uniform_real_distribution<double> u(surrogate().spec().r_lo_km, surrogate().spec().r_hi_km);
+  int differing = 0;
+  for (int p = 0; p < 5000; ++p) {
+    const Eigen::Vector3d x = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized() * u(rng);
+    if (surrogate().acceleration(x, ws) != stated_evaluation(surrogate(), x)) ++differing;
+  }
+  EXPECT_EQ(differing, 0) << " of 5000 points";
+}
+
+// The evaluation that also prefetches the next one's rows returns the plain evaluation's bits,
+// along an orbit that crosses the poles and the longitude seam, leaves the shell (exact kernel
+// there, the track restarts) and comes back; and a point far from the extrapolated one (a
+// trajectory that jumps) changes nothing either.
+TEST(GravitySurrogate, PrefetchingEvaluationsEqualThePlainOnes) {
+  auto ws = exact().make_workspace();
+  models::GravitySurrogate::Track track;
+  int evaluations = 0, inside = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const double u = 0.004 * k;  // ~0.5 deg of arc per evaluation, about a 20 s step at 50 km
+    const double r = 1788.0 + 12.0 * std::sin(0.37 * u) + (k % 997 == 500 ? 30.0 : 0.0);  // 1776-1800 km, one jump out
+    const Eigen::Vector3d p = r * Eigen::Vector3d(std::cos(u), 0.02 * std::sin(u), std::sin(u)).normalized();
+    const Eigen::Vector3d plain = surrogate().acceleration(p, ws);
+    EXPECT_EQ(surrogate().acceleration(p, ws, track), plain) << "evaluation " << k;
+    ++evaluations;
+    if (surrogate().covers(p.norm())) ++inside;
+  }
+  EXPECT_GT(inside, 1000);
+  EXPECT_LT(inside, evaluations);  // the walk does leave the shell
 }
 
 TEST(GravitySurrogate, OutsideTheShellIsTheExactKernel) {

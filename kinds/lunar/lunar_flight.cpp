@@ -232,6 +232,7 @@ struct Lookahead {
 };
 Lookahead lookahead_from(const ScenarioSetup& setup, const State& y) {
   Lookahead L{setup.dyn, 0.0, 0.0};
+  L.d.set_surrogate_prefetch(false);  // flown by RKF7(8): its stages are not evenly spaced
   L.mu = L.d.mu();
   const models::OsculatingDetail osc = models::cartesian_to_osculating(L.d.position_km(y), L.d.velocity_kms(y), L.mu);
   L.period = 2 * M_PI * std::sqrt(std::pow(std::abs(osc.el.a), 3) / L.mu) / L.d.units().time_s;
@@ -362,6 +363,7 @@ engine::PropagationOutcome<LunarDynamics::kDim> propagate(
     std::span<engine::StepHandler<LunarDynamics::kDim, LunarDynamics::kSecondOrderDim>* const> handlers) {
   dyn.set_direction_estimate(method != IntegratorMethod::kRkf78);
   dyn.set_environment_interpolation(method == IntegratorMethod::kStormerThrust);
+  dyn.set_surrogate_prefetch(method != IntegratorMethod::kRkf78);
   if (method == IntegratorMethod::kStormer) {
     ps.initial_step = fixed_step;
     engine::Propagator<engine::Rkf78Tableau, LunarDynamics, StormerStepper> prop(ps);
