@@ -434,14 +434,28 @@ Eigen::Vector3d GravitySurrogate::acceleration(const Eigen::Vector3d& r,
 
 Eigen::Vector3d GravitySurrogate::acceleration(const Eigen::Vector3d& r, SphericalHarmonicGravity::Workspace& ws,
                                                Track& track) const {
-  const Eigen::Vector3d a = acceleration(r, ws);
-  if (track.points == 2) {
-    const Eigen::Vector3d next = 3.0 * (r - track.r[0]) + track.r[1];
-    const double rho = next.norm();
-    if (covers(rho)) prefetch(coordinates_of(next, rho));
+  const double rho = r.norm();
+  if (!covers(rho)) {
+    track.points = 0;
+    return exact_.acceleration(r, ws);
   }
-  track.r[1] = track.r[0];
-  track.r[0] = r;
+  const Coordinates c = coordinates_of(r, rho);
+  const Eigen::Vector3d a = interpolate(r, c);
+  if (track.points == 2) {
+    // x_k+1 = 3 (x_k - x_k-1) + x_k-2 in each coordinate, the longitude's differences taken
+    // across the 0 / 2 pi seam the short way.
+    const auto wrapped = [](double d) {
+      return d > std::numbers::pi ? d - 2.0 * std::numbers::pi : d < -std::numbers::pi ? d + 2.0 * std::numbers::pi : d;
+    };
+    Coordinates next{3.0 * (c.rho - track.c[0].rho) + track.c[1].rho, 3.0 * (c.lat - track.c[0].lat) + track.c[1].lat,
+                     c.lon + 2.0 * wrapped(c.lon - track.c[0].lon) - wrapped(track.c[0].lon - track.c[1].lon)};
+    next.lat = std::clamp(next.lat, -0.5 * std::numbers::pi, 0.5 * std::numbers::pi);
+    if (next.lon < 0.0) next.lon += 2.0 * std::numbers::pi;
+    if (next.lon >= 2.0 * std::numbers::pi) next.lon -= 2.0 * std::numbers::pi;
+    if (covers(next.rho)) prefetch(next);
+  }
+  track.c[1] = track.c[0];
+  track.c[0] = c;
   track.points = std::min(track.points + 1, 2);
   return a;
 }

@@ -90,20 +90,23 @@ class GravitySurrogate {
   Eigen::Vector3d acceleration(const Eigen::Vector3d& r,
                                SphericalHarmonicGravity::Workspace& ws) const;
   bool covers(double r_km) const { return r_km >= spec_.r_lo_km && r_km < spec_.r_hi_km; }
-  // Where a caller's last two evaluations were (body-fixed km), for the overload below; one
-  // per trajectory.
+  // Where a caller's last evaluations were: radius (km), latitude and longitude (rad); for the
+  // overload below, one per trajectory.
+  struct Coordinates {
+    double rho = 0.0, lat = 0.0, lon = 0.0;  // lon in [0, 2 pi)
+  };
   struct Track {
-    int points = 0;  // evaluations held (0-2)
-    Eigen::Vector3d r[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  // latest first
+    int points = 0;     // evaluations held (0-2)
+    Coordinates c[2];   // latest first
   };
   // acceleration(r, ws), then the loads of the rows of the caller's next evaluation started, at
-  // the point extrapolated from this one and the two before in `track`,
-  //   r_k+1 = 3 (r_k - r_k-1) + r_k-2
-  // (exact for evenly spaced evaluations of a path with constant third derivative; along a
-  // lunar orbit at 20 s a few metres off, against ~7 km between nodes), so that they arrive
-  // while the caller does other work. For a fixed-step method, one evaluation a step, evenly
-  // spaced; the rows, from memory, were about half of a lookup's time. The value returned is
-  // acceleration(r, ws)'s to the bit: the prefetch is a hint, wherever the next evaluation is.
+  // the point extrapolated from this one and the two before in `track`, coordinate by
+  // coordinate: x_k+1 = 3 (x_k - x_k-1) + x_k-2 (exact for evenly spaced evaluations of a path
+  // with constant third derivative; along a lunar orbit at 20 s a few metres off, against ~7 km
+  // between nodes), so that they arrive while the caller does other work. For a fixed-step
+  // method, one evaluation a step, evenly spaced; the rows, from memory, were about half of a
+  // lookup's time. The value returned is acceleration(r, ws)'s to the bit: the prefetch is a
+  // hint, wherever the next evaluation really is.
   Eigen::Vector3d acceleration(const Eigen::Vector3d& r, SphericalHarmonicGravity::Workspace& ws, Track& track) const;
 
   const SurrogateSpec& spec() const { return spec_; }
@@ -126,9 +129,6 @@ class GravitySurrogate {
     void operator()(float* p) const;
   };
   void lay_out();
-  struct Coordinates {
-    double rho, lat, lon;  // km, rad (lon in [0, 2 pi))
-  };
   static Coordinates coordinates_of(const Eigen::Vector3d& r, double rho);
   Eigen::Vector3d interpolate(const Eigen::Vector3d& r, const Coordinates& c) const;
   void prefetch(const Coordinates& c) const;
