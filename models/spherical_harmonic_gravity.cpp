@@ -60,7 +60,7 @@ int SphericalHarmonicGravity::widest_lanes() {
 
 SphericalHarmonicGravity::SphericalHarmonicGravity(const GravityField& field, int degree,
                                                    int order, int lanes)
-    : degree_(degree), order_(order), lanes_(lanes == 0 ? widest_lanes() : lanes), mu_(field.mu_km3s2),
+    : degree_(degree), order_(order), mu_(field.mu_km3s2),
       radius_(field.radius_km) {
   if (degree < 0 || order < 0 || order > degree || degree > field.degree ||
       order > field.order) {
@@ -69,8 +69,9 @@ SphericalHarmonicGravity::SphericalHarmonicGravity(const GravityField& field, in
                                 std::to_string(field.order) + "; requested " +
                                 std::to_string(degree) + "x" + std::to_string(order));
   }
-  if (lanes_ != 4 && lanes_ != 8) throw std::invalid_argument("gravity kernel: lanes must be 4 or 8");
-  if (lanes_ == 8 && widest_lanes() < 8)
+  const int width = lanes == 0 ? widest_lanes() : lanes;
+  if (width != 4 && width != 8) throw std::invalid_argument("gravity kernel: lanes must be 4 or 8");
+  if (width == 8 && widest_lanes() < 8)
     throw std::invalid_argument("gravity kernel: 8 lanes need an x86-64-v4 (AVX-512) CPU and PERILUNE_KERNEL_LANES unset");
   const int M = order;
   sectoral_.assign(static_cast<std::size_t>(M) + 2, 1.0);
@@ -78,11 +79,10 @@ SphericalHarmonicGravity::SphericalHarmonicGravity(const GravityField& field, in
   for (int m = 2; m <= M + 1; ++m) {
     sectoral_[m] = std::sqrt((2.0 * m + 1.0) / (2.0 * m)) * sectoral_[m - 1];
   }
-  if (lanes_ == 8) {
-    lay_out<8>(field, rows8_);
-  } else {
-    lay_out<4>(field, rows4_);
-  }
+  if (width == 8)
+    lay_out<8>(field, rows_.emplace<1>());
+  else
+    lay_out<4>(field, rows_.emplace<0>());
 }
 
 template <int L>
@@ -113,13 +113,9 @@ void SphericalHarmonicGravity::lay_out(const GravityField& field, std::vector<Ro
   }
 }
 
-template <>
-const SphericalHarmonicGravity::Row<4>* SphericalHarmonicGravity::rows<4>() const {
-  return rows4_.data();
-}
-template <>
-const SphericalHarmonicGravity::Row<8>* SphericalHarmonicGravity::rows<8>() const {
-  return rows8_.data();
+template <int L>
+const SphericalHarmonicGravity::Row<L>* SphericalHarmonicGravity::rows() const {
+  return std::get<std::vector<Row<L>>>(rows_).data();
 }
 
 SphericalHarmonicGravity::Workspace SphericalHarmonicGravity::make_workspace() const {
@@ -186,10 +182,16 @@ inline __attribute__((always_inline)) void SphericalHarmonicGravity::sum_orders(
 
 namespace {
 
+// The point-dependent part of the combination, written once for T = double (one point) and
+// T = a lane vector of points (combine_row): the order's sums stay scalars, which GCC broadcasts
+// without arithmetic, so a lane does the operations of the scalar code in the same order and
+// they contract into the same multiply-adds.
+
 // (s + i t)^m for m = 0..M+1 into rm, im.
-void powers_of_s_it(double s, double t, int M, double* rm, double* im) {
-  rm[0] = 1.0;
-  im[0] = 0.0;
+template <class T>
+inline void powers_of_s_it(const T& s, const T& t, int M, T* rm, T* im) {
+  rm[0] = T{} + 1.0;
+  im[0] = T{};
   for (int m = 1; m <= M + 1; ++m) {
     rm[m] = s * rm[m - 1] - t * im[m - 1];
     im[m] = s * im[m - 1] + t * rm[m - 1];
@@ -197,14 +199,15 @@ void powers_of_s_it(double s, double t, int M, double* rm, double* im) {
 }
 
 // One order's contribution to the potential and Pines' a1..a4 (the header's formulas).
+template <class T>
 struct PinesSums {
-  double pot = 0.0, a1 = 0.0, a2 = 0.0, a3 = 0.0, a4 = 0.0;
-  inline void add(int m, double s1c, double s1s, double s3c, double s3s, double s4c, double s4s, const double* rm,
-                  const double* im) {
-    const double rmm = rm[m], imm = im[m];
+  T pot{}, a1{}, a2{}, a3{}, a4{};
+  inline void add(int m, double s1c, double s1s, double s3c, double s3s, double s4c, double s4s, const T* rm,
+                  const T* im) {
+    const T rmm = rm[m], imm = im[m];
     pot += s1c * rmm + s1s * imm;
     if (m > 0) {
-      const double rm1 = rm[m - 1], im1 = im[m - 1];
+      const T rm1 = rm[m - 1], im1 = im[m - 1];
       a1 += m * (s1c * rm1 + s1s * im1);
       a2 += m * (s1s * rm1 - s1c * im1);
     }
@@ -218,7 +221,7 @@ struct PinesSums {
 // One block's orders added to the sums, from the block's lane vectors: acceleration() and
 // acceleration_from_sums() both go through this one piece of code.
 template <class Lanes>
-inline void combine_block(PinesSums& p, int m0, const Lanes& s1c, const Lanes& s1s, const Lanes& s3c,
+inline void combine_block(PinesSums<double>& p, int m0, const Lanes& s1c, const Lanes& s1s, const Lanes& s3c,
                           const Lanes& s3s, const Lanes& s4c, const Lanes& s4s, const double* rm, const double* im,
                           int M, int lanes) {
   for (int j = 0; j < lanes && m0 + j <= M; ++j)
@@ -238,7 +241,7 @@ inline __attribute__((always_inline)) Eigen::Vector3d SphericalHarmonicGravity::
   double* rm = ws.rm.data();
   double* im = ws.im.data();
   powers_of_s_it(s, t, M, rm, im);
-  PinesSums p;
+  PinesSums<double> p;
   using V = Lanes<L>;
   sum_orders<L>(rho, u, [&](int m0, const V& s1c, const V& s1s, const V& s3c, const V& s3s, const V& s4c,
                             const V& s4s) { combine_block(p, m0, s1c, s1s, s3c, s3s, s4c, s4s, rm, im, M, L); });
@@ -273,7 +276,7 @@ inline __attribute__((always_inline)) Eigen::Vector3d SphericalHarmonicGravity::
   double* rm = ws.rm.data();
   double* im = ws.im.data();
   powers_of_s_it(s, t, M, rm, im);
-  PinesSums p;
+  PinesSums<double> p;
   const double* v = sums.v.data();
   for (const Block& blk : blocks_) {
     Lanes<L> x[6];
@@ -287,10 +290,8 @@ inline __attribute__((always_inline)) Eigen::Vector3d SphericalHarmonicGravity::
   return {g * (p.a1 + s * p.a4), g * (p.a2 + t * p.a4), g * (p.a3 + u * p.a4)};
 }
 
-// combine_sums() for a row of points, lanes of points side by side. Every line is the scalar
-// code's (powers_of_s_it, PinesSums::add, the final products) with the point's values in a
-// vector and the order's sums as scalars, which GCC broadcasts without arithmetic: per lane the
-// same operations in the same order, contracted into the same multiply-adds.
+// combine_sums() for a row of points, lanes of points side by side: powers_of_s_it and
+// PinesSums on lane vectors, the final products as combine_sums writes them.
 template <int L>
 inline __attribute__((always_inline)) void SphericalHarmonicGravity::combine_row(const OrderSums& sums,
                                                                                 const double* s, const double* t,
@@ -317,49 +318,34 @@ inline __attribute__((always_inline)) void SphericalHarmonicGravity::combine_row
       sv[j] = s[k];
       tv[j] = t[k];
     }
-    rm[0] = V{} + 1.0;
-    im[0] = V{};
-    for (int m = 1; m <= M + 1; ++m) {
-      rm[m] = sv * rm[m - 1] - tv * im[m - 1];
-      im[m] = sv * im[m - 1] + tv * rm[m - 1];
-    }
-    V pot = V{}, a1 = V{}, a2 = V{}, a3 = V{}, a4 = V{};
+    powers_of_s_it(sv, tv, M, rm.get(), im.get());
+    PinesSums<V> p;
     for (const Block& blk : blocks_) {
       for (int j = 0; j < L && blk.m0 + j <= M; ++j) {
-        const int m = blk.m0 + j;
         const double* x = v + 6 * blk.m0 + j;
-        const double s1c = x[0], s1s = x[L], s3c = x[2 * L], s3s = x[3 * L], s4c = x[4 * L], s4s = x[5 * L];
-        const V rmm = rm[m], imm = im[m];
-        pot += s1c * rmm + s1s * imm;
-        if (m > 0) {
-          const V rm1 = rm[m - 1], im1 = im[m - 1];
-          a1 += m * (s1c * rm1 + s1s * im1);
-          a2 += m * (s1s * rm1 - s1c * im1);
-        }
-        a3 += s3c * rmm + s3s * imm;
-        a4 -= s4c * rmm + s4s * imm;
+        p.add(blk.m0 + j, x[0], x[L], x[2 * L], x[3 * L], x[4 * L], x[5 * L], rm.get(), im.get());
       }
     }
-    a4 -= u * a3;
-    const V x = g * (a1 + sv * a4), y = g * (a2 + tv * a4), z = g * (a3 + u * a4);
+    p.a4 -= u * p.a3;
+    const V x = g * (p.a1 + sv * p.a4), y = g * (p.a2 + tv * p.a4), z = g * (p.a3 + u * p.a4);
     for (int j = 0; j < L && k0 + j < count; ++j) out[k0 + j] = {x[j], y[j], z[j]};
   }
 }
 
 Eigen::Vector3d SphericalHarmonicGravity::acceleration(const Eigen::Vector3d& r, Workspace& ws,
                                                        double* potential) const {
-  return lanes_ == 8 ? acceleration8(r, ws, potential) : acceleration4(r, ws, potential);
+  return lanes() == 8 ? acceleration8(r, ws, potential) : acceleration4(r, ws, potential);
 }
 void SphericalHarmonicGravity::order_sums(double rho, double u, OrderSums& out) const {
-  lanes_ == 8 ? order_sums8(rho, u, out) : order_sums4(rho, u, out);
+  lanes() == 8 ? order_sums8(rho, u, out) : order_sums4(rho, u, out);
 }
 Eigen::Vector3d SphericalHarmonicGravity::acceleration_from_sums(const OrderSums& sums, double s, double t,
                                                                  double inv_r, Workspace& ws) const {
-  return lanes_ == 8 ? from_sums8(sums, s, t, inv_r, ws) : from_sums4(sums, s, t, inv_r, ws);
+  return lanes() == 8 ? from_sums8(sums, s, t, inv_r, ws) : from_sums4(sums, s, t, inv_r, ws);
 }
 void SphericalHarmonicGravity::row_from_sums(const OrderSums& sums, const double* s, const double* t, int count,
                                              double inv_r, Eigen::Vector3d* out) const {
-  lanes_ == 8 ? row_from_sums8(sums, s, t, count, inv_r, out) : row_from_sums4(sums, s, t, count, inv_r, out);
+  lanes() == 8 ? row_from_sums8(sums, s, t, count, inv_r, out) : row_from_sums4(sums, s, t, count, inv_r, out);
 }
 
 PERILUNE_KERNEL_CLONES
@@ -418,10 +404,10 @@ void SphericalHarmonicGravity::row_from_sums8(const OrderSums& sums, const doubl
 
 double SphericalHarmonicGravity::flops_per_evaluation() const {
   double lane_steps = 0.0;
-  for (const Block& b : blocks_) lane_steps += static_cast<double>(lanes_) * (b.steps - 1);
+  for (const Block& b : blocks_) lane_steps += static_cast<double>(lanes()) * (b.steps - 1);
   const double orders = order_ + 1.0;
   // Block starts: per lane (2 products for vc, 3 for wn1, 2 for f) + 6 first sums.
-  const double block_starts = static_cast<double>(blocks_.size()) * (lanes_ * 7.0 + lanes_ * 6.0);
+  const double block_starts = static_cast<double>(blocks_.size()) * (lanes() * 7.0 + lanes() * 6.0);
   return 25.0 * lane_steps + 6.0 * orders + 18.0 * orders + block_starts + 40.0;
 }
 

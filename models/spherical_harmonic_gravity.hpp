@@ -33,6 +33,7 @@
 // (tests/gravity_vs_geographiclib_test.cpp).
 #include <Eigen/Dense>
 
+#include <variant>
 #include <vector>
 
 #include "models/gravity_field.hpp"
@@ -55,7 +56,7 @@ class SphericalHarmonicGravity {
   SphericalHarmonicGravity(const GravityField& field, int degree, int order, int lanes = 0);
 
   int degree() const { return degree_; }
-  int lanes() const { return lanes_; }
+  int lanes() const { return rows_.index() == 1 ? 8 : 4; }
   int order() const { return order_; }
   double mu() const { return mu_; }
   double radius() const { return radius_; }
@@ -146,10 +147,9 @@ class SphericalHarmonicGravity {
   void row_from_sums8(const OrderSums& sums, const double* s, const double* t, int count, double inv_r,
                       Eigen::Vector3d* out) const;
 
-  int degree_, order_, lanes_;
+  int degree_, order_;
   double mu_, radius_;
-  std::vector<Row<4>> rows4_;  // the layout of the width in use; the other stays empty
-  std::vector<Row<8>> rows8_;
+  std::variant<std::vector<Row<4>>, std::vector<Row<8>>> rows_;  // the layout of the width in use
   std::vector<Block> blocks_;
   std::vector<double> sectoral_;  // Abar_mm, m = 0..M+1
 };

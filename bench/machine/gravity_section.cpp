@@ -29,6 +29,14 @@ std::vector<Eigen::Vector3d> bench_points() {
   return pts;
 }
 
+// The best nanoseconds an exact evaluation takes over `calls` calls cycling through `pts`.
+double kernel_ns(const models::SphericalHarmonicGravity& kernel, models::SphericalHarmonicGravity::Workspace& ws,
+                 const std::vector<Eigen::Vector3d>& pts, int calls) {
+  volatile double sink = 0;
+  return best_ns_per_call([&](int k) { sink = sink + kernel.acceleration(pts[static_cast<std::size_t>(k) % pts.size()], ws).x(); },
+                          calls, 1);
+}
+
 // A core's double-precision peak: clock (cpuinfo "cpu MHz", the nominal one: turbo raises it)
 // x SIMD lanes x 2 (FMA) x `units` FMA units, for avx512 (8 lanes) and avx2 + fma (4); SSE2 has
 // no FMA: 2 lanes x `units` ports.
@@ -79,7 +87,7 @@ double gravity_section(const models::GravityField& field, bool quick, std::ostre
     std::vector<double> ratios;
     ours[n] = geolib[n] = 1e300;
     for (int r = 0; r < repeats; ++r) {
-      const double o = best_ns_per_call([&](int k) { sink = sink + kernel.acceleration(pts[static_cast<std::size_t>(k) % 1000], ws).x(); }, calls, 1);
+      const double o = kernel_ns(kernel, ws, pts, calls);
       const double g = best_ns_per_call([&](int k) {
         double gx, gy, gz;
         const auto& p = pts[static_cast<std::size_t>(k) % 1000];
@@ -140,12 +148,8 @@ void kernel_peak_section(const models::GravityField& field, double ns_165, bool 
   // from different moments; this ratio cannot.
   const std::vector<Eigen::Vector3d> pts = bench_points();
   const int calls = quick ? 500 : 5000, repeats = quick ? 5 : 9;
-  volatile double sink = 0;
   auto ww = widest.make_workspace();
-  const auto widest_ns = [&] {
-    return best_ns_per_call([&](int k) { sink = sink + widest.acceleration(pts[static_cast<std::size_t>(k) % pts.size()], ww).x(); },
-                            calls, 1);
-  };
+  const auto widest_ns = [&] { return kernel_ns(widest, ww, pts, calls); };
   std::vector<double> fractions;
   if (std::isfinite(core_isa == "avx512" ? fma8 : fma4))
     for (int r = 0; r < repeats; ++r) {
@@ -175,7 +179,7 @@ void kernel_peak_section(const models::GravityField& field, double ns_165, bool 
   }
   std::vector<double> speedups;
   for (int r = 0; r < repeats; ++r) {
-    const double t4 = best_ns_per_call([&](int k) { sink = sink + four.acceleration(pts[static_cast<std::size_t>(k) % pts.size()], w4).x(); }, calls, 1);
+    const double t4 = kernel_ns(four, w4, pts, calls);
     speedups.push_back(t4 / widest_ns());
   }
   const Spread sp = spread_of(speedups);
