@@ -83,7 +83,7 @@ constexpr std::size_t kHugePage = std::size_t{2} << 20;
 // node, then the nodes with the longitude weights wo[a][c], then the levels with the radial
 // weights wr[a]:
 //   sum = sum_a wr[a] (sum_c wo[a][c] (sum_b wl[a][b] q_ab[3c .. 3c+2]))
-// in that order, every sum from zero, one term at a time. The two versions below do the same
+// in that order, every sum from zero, one term at a time. In both versions below the
 // latitude sums are fused multiply-adds where the CPU has AVX2 + FMA (picked at run time, the
 // default build stays portable) and a multiply then an add elsewhere; the longitude and
 // radial sums are a multiply then an add in both. The AVX2 version keeps a level's 24 row
@@ -478,15 +478,18 @@ Eigen::Vector3d GravitySurrogate::interpolate(const Eigen::Vector3d& r, const Co
   // the arithmetic, are the cost when the rows are not in cache (each row is one or two cache
   // lines of a grid far larger than the caches), so they should all be in flight at once.
   for (int a = 0; a < kS; ++a) {
-    const Level& l = level[a];
-    st.stride[a] = static_cast<std::size_t>(l.nlon) * 3;
-    st.base[a] = values_.get() + l.offset + static_cast<std::size_t>(ax.il[a] - (kHalf - 1)) * st.stride[a] +
-                 static_cast<std::size_t>(ax.io[a] - (kHalf - 1)) * 3;
+    st.stride[a] = static_cast<std::size_t>(level[a].nlon) * 3;
+    st.base[a] = stencil_rows(level[a], ax.il[a], ax.io[a]);
     prefetch_rows(st.base[a], st.stride[a]);
   }
   double sum[3];
   sum_levels(st, sum);
   return central(r, exact_.mu()) + Eigen::Vector3d(sum[0], sum[1], sum[2]);
+}
+
+const float* GravitySurrogate::stencil_rows(const Level& l, int il, int io) const {
+  return values_.get() + l.offset + static_cast<std::size_t>(il - (kHalf - 1)) * static_cast<std::size_t>(l.nlon) * 3 +
+         static_cast<std::size_t>(io - (kHalf - 1)) * 3;
 }
 
 void GravitySurrogate::prefetch(const Coordinates& c) const {
@@ -498,10 +501,7 @@ void GravitySurrogate::prefetch(const Coordinates& c) const {
     const Level& l = levels_[static_cast<std::size_t>(ir - (kHalf - 1) + a)];
     const int il = node((c.lat + 0.5 * std::numbers::pi) * l.inv_h - 0.5 + kHalf, kHalf - 1, l.nlat - 1 - kHalf);
     const int io = node(c.lon * l.inv_h + kHalf, kHalf - 1, l.nlon - 1 - kHalf);
-    const std::size_t stride = static_cast<std::size_t>(l.nlon) * 3;
-    prefetch_rows(values_.get() + l.offset + static_cast<std::size_t>(il - (kHalf - 1)) * stride +
-                      static_cast<std::size_t>(io - (kHalf - 1)) * 3,
-                  stride);
+    prefetch_rows(stencil_rows(l, il, io), static_cast<std::size_t>(l.nlon) * 3);
   }
 }
 

@@ -132,6 +132,9 @@ class GravitySurrogate {
   static Coordinates coordinates_of(const Eigen::Vector3d& r, double rho);
   Eigen::Vector3d interpolate(const Eigen::Vector3d& r, const Coordinates& c) const;
   void prefetch(const Coordinates& c) const;
+  // First float of the stencil whose node below the point is (il, io) on level l: its kStencil
+  // rows start here, nlon * 3 floats apart.
+  const float* stencil_rows(const Level& l, int il, int io) const;
 
   const SphericalHarmonicGravity& exact_;
   SurrogateSpec spec_;
